@@ -1,0 +1,51 @@
+#pragma once
+// Exact collision checking of a disc-shaped vehicle against the obstacles of a scenario, at an
+// instant and along a linear space-time motion (continuous time, docs/semantics.md).
+//
+// Thread safety: after construction every const method may be called concurrently.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "mortonplan/core/scenario.hpp"
+#include "mortonplan/core/state.hpp"
+
+namespace mortonplan {
+
+/// A contact: which obstacle, and a time [time steps] at which the disc touches it.
+struct CollisionHit {
+  std::int64_t obstacle_id = 0;
+  double t = 0.0;
+};
+
+class CollisionWorld {
+ public:
+  /// Builds the broad phase over all obstacle pieces (one per obstacle and integer step
+  /// interval, one per static obstacle). radius: vehicle disc radius [map units], >= 0.
+  CollisionWorld(const Scenario& scenario, double radius);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+
+  /// Exact: a hit iff the closed disc at s.xy() intersects an obstacle that exists at s.t.
+  std::optional<CollisionHit> check_state(const StateXYT& s) const;
+  /// Exact for translating shapes, conservative (never a false "free") for rotating pieces:
+  /// a hit iff at some t in [a.t, b.t] the disc on the segment a->b intersects an obstacle
+  /// existing at t. Requires a.t <= b.t.
+  std::optional<CollisionHit> check_motion(const StateXYT& a, const StateXYT& b) const;
+
+  bool state_free(const StateXYT& s) const { return !check_state(s); }
+  bool motion_free(const StateXYT& a, const StateXYT& b) const { return !check_motion(a, b); }
+
+  double radius() const;
+  /// Number of space-time pieces in the broad phase.
+  std::size_t piece_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mortonplan

@@ -1,0 +1,33 @@
+#pragma once
+// The drivable area: the union of lanelet polygons, with exact point and segment containment.
+// Thread safety: const methods may be called concurrently.
+
+#include <memory>
+#include <span>
+
+#include "mortonplan/core/aabb.hpp"
+#include "mortonplan/core/lanelet.hpp"
+
+namespace mortonplan {
+
+class DrivableArea {
+ public:
+  explicit DrivableArea(std::span<const Lanelet> lanelets);
+  ~DrivableArea();
+  DrivableArea(DrivableArea&&) noexcept;
+  DrivableArea& operator=(DrivableArea&&) noexcept;
+
+  bool empty() const;
+  Aabb2 bounds() const;
+  /// Point in the closed union of polygons.
+  bool contains(Vec2 p) const;
+  /// Every point of the segment a-b lies in the union (gaps between neighbouring lanelets
+  /// shorter than 1e-6 map units are closed; docs/semantics.md).
+  bool contains_segment(Vec2 a, Vec2 b) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mortonplan

@@ -1,0 +1,51 @@
+#pragma once
+// Every constraint of one motion between two waypoints (docs/semantics.md): forward time, speed,
+// map bounds, road keeping, collisions. Planners and the path validator share it, so what a
+// planner accepts is exactly what the validator accepts.
+// Thread safety: const methods may be called concurrently.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "mortonplan/collision/collision_world.hpp"
+#include "mortonplan/collision/drivable_area.hpp"
+#include "mortonplan/core/constraints.hpp"
+#include "mortonplan/core/scenario.hpp"
+
+namespace mortonplan {
+
+enum class ViolationKind { TimeNotIncreasing, Speed, OutOfBounds, OffRoad, Collision, NotAtStart, GoalNotReached, Empty };
+
+struct Violation {
+  ViolationKind kind = ViolationKind::Collision;
+  std::optional<std::int64_t> obstacle_id;
+  std::optional<double> t;  ///< [time steps]
+  std::string detail;       ///< one line, human readable
+};
+
+class MotionValidator {
+ public:
+  /// Keeps a reference to scenario: it must outlive the validator.
+  MotionValidator(const Scenario& scenario, const Constraints& constraints);
+
+  /// Bounds, road and collision at one state.
+  std::optional<Violation> check_state(const StateXYT& s) const;
+  /// The whole motion a->b: a.t < b.t, speed, bounds and road along the segment, collisions.
+  std::optional<Violation> check_motion(const StateXYT& a, const StateXYT& b) const;
+  /// Cheap tests only (time, speed, bounds, road), no collision query.
+  std::optional<Violation> check_motion_kinematics(const StateXYT& a, const StateXYT& b) const;
+
+  const CollisionWorld& collision() const { return world_; }
+  const DrivableArea& drivable_area() const { return area_; }
+  const Constraints& constraints() const { return constraints_; }
+  const Scenario& scenario() const { return *scenario_; }
+
+ private:
+  const Scenario* scenario_;
+  Constraints constraints_;
+  CollisionWorld world_;
+  DrivableArea area_;
+};
+
+}  // namespace mortonplan

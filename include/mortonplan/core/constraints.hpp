@@ -1,0 +1,18 @@
+#pragma once
+// The motion constraints a path must satisfy besides collision freedom (docs/semantics.md).
+
+namespace mortonplan {
+
+struct Constraints {
+  /// Vehicle disc radius [map units]; 0 = a point.
+  double radius = 0.0;
+  /// Maximum planar speed [map units per time step]; 0 = unlimited. The CLI takes
+  /// [map units per second] and multiplies by Scenario::dt.
+  double max_speed = 0.0;
+  /// The vehicle's centre stays inside the union of lanelet polygons.
+  bool road_keeping = false;
+  /// The vehicle's centre stays inside Scenario::bounds when the scenario has them.
+  bool keep_in_bounds = true;
+};
+
+}  // namespace mortonplan

@@ -1,0 +1,65 @@
+#pragma once
+// Planner interface, request/result structs, and the name -> factory table.
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mortonplan/core/constraints.hpp"
+#include "mortonplan/core/params.hpp"
+#include "mortonplan/core/scenario.hpp"
+
+namespace mortonplan {
+
+struct PlanRequest {
+  const Scenario* scenario = nullptr;  ///< must outlive solve()
+  std::size_t problem_index = 0;
+  Constraints constraints;
+  std::uint64_t seed = 1;
+  /// Planner parameters (step, goal-bias, max-iterations, time-limit, ...), see planner_table().
+  ParamSet params;
+};
+
+enum class PlanStatus { Solved, Failed };
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::Failed;
+  Path path;
+  double time_ms = 0.0;  ///< wall time of solve(), including the final validation
+  std::size_t iterations = 0;
+  std::size_t tree_nodes = 0;
+  /// Planner-specific counters (nn queries, exact checks, ...), by name.
+  std::map<std::string, double> stats;
+  std::string message;  ///< why it failed, or empty
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  /// Plans; deterministic for (request, seed) apart from the deadline. Returned paths in
+  /// Solved results have passed validate_path().
+  virtual PlanResult solve(const PlanRequest& request) = 0;
+};
+
+struct PlannerInfo {
+  std::string name;
+  std::string description;
+  std::vector<ParamSpec> params;
+  std::unique_ptr<Planner> (*make)();
+};
+
+/// The explicit table of planners (rrt, and ompl-rrt when built with OMPL).
+const std::vector<PlannerInfo>& planner_table();
+/// Throws InputError "unknown planner 'x' (known: ...)".
+const PlannerInfo& find_planner(std::string_view name);
+/// Parameters shared by every planner: time-limit, max-iterations, ...
+const std::vector<ParamSpec>& common_planner_params();
+/// A ParamSet with common params plus the planner's own, all at their defaults.
+ParamSet default_params(const PlannerInfo& info);
+
+}  // namespace mortonplan

@@ -1,0 +1,48 @@
+#pragma once
+// What every planner derives from a request: the sampling box in (x, y, t), the goal sampler, the
+// time metric, and the shared MotionValidator.
+//
+// Sampling box: Scenario::bounds when set; else the drivable area's bounding box when road
+// keeping is on; else the box around start, goals, lanelets and obstacles. Time: [t0, t_max],
+// t0 the initial time, t_max the latest goal time.
+
+#include <random>
+
+#include "mortonplan/collision/motion_validator.hpp"
+#include "mortonplan/core/aabb.hpp"
+#include "mortonplan/planner/planner.hpp"
+
+namespace mortonplan {
+
+class PlanningSpace {
+ public:
+  /// Throws InputError when the problem index is out of range or the problem has no goal.
+  explicit PlanningSpace(const PlanRequest& request);
+
+  const Scenario& scenario() const { return *scenario_; }
+  const PlanningProblem& problem() const { return *problem_; }
+  const MotionValidator& validator() const { return validator_; }
+  const Constraints& constraints() const { return validator_.constraints(); }
+  const Aabb2& sampling_box() const { return box_; }
+  double t0() const { return problem_->initial.t; }
+  double t_max() const { return t_max_; }
+
+  /// Uniform state in sampling_box() x [t0, t_max].
+  StateXYT sample_uniform(std::mt19937_64& rng) const;
+  /// A state in one goal region (alternative picked uniformly): position uniform in the region's
+  /// bounding box, rejected until inside (falls back to the region's centre); t uniform in the goal
+  /// time interval clipped to [t0, t_max].
+  StateXYT sample_goal(std::mt19937_64& rng) const;
+  /// A point of goal `g` closest to p (p itself when inside; for shapes without a closed form, the
+  /// centre of the nearest shape).
+  Vec2 goal_target(std::size_t g, Vec2 p) const;
+
+ private:
+  const Scenario* scenario_;
+  const PlanningProblem* problem_;
+  MotionValidator validator_;
+  Aabb2 box_;
+  double t_max_;
+};
+
+}  // namespace mortonplan
