@@ -53,8 +53,12 @@ struct PlannerInfo {
   std::unique_ptr<Planner> (*make)();
 };
 
-/// The explicit table of planners (rrt, and ompl-rrt when built with OMPL).
+/// The explicit table of planners: the built-in ones (rrt, ...) followed by registered peers.
+/// Not thread-safe against concurrent register_planner(); register before planning starts.
 const std::vector<PlannerInfo>& planner_table();
+/// Adds a planner built outside the core (e.g. ompl-rrt from the OMPL peer library, see
+/// mortonplan/peers/ompl_rrt.hpp). Throws InputError when the name is already taken.
+void register_planner(PlannerInfo info);
 /// Throws InputError "unknown planner 'x' (known: ...)".
 const PlannerInfo& find_planner(std::string_view name);
 /// Parameters shared by every planner: time-limit, max-iterations, ...
