@@ -1,0 +1,34 @@
+#pragma once
+// Exact nearest-neighbour index on nanoflann's dynamic kd-tree over (x, y, w*t), with the
+// forward-time filter applied inside the search (a result set that only accepts points with
+// t < query t), so pruning stays exact.
+// Not thread-safe for writes; const queries may run concurrently.
+
+#include <memory>
+#include <vector>
+
+#include "mortonplan/nn/nearest_index.hpp"
+
+namespace mortonplan {
+
+class KdTreeIndex {
+ public:
+  explicit KdTreeIndex(double time_weight);
+  ~KdTreeIndex();
+  KdTreeIndex(KdTreeIndex&&) noexcept;
+  KdTreeIndex& operator=(KdTreeIndex&&) noexcept;
+
+  std::uint32_t add(const StateXYT& s);
+  void remove(std::uint32_t i);
+  std::size_t size() const;
+  /// Exact nearest point with t < q.t (ties: any of the tied points).
+  std::optional<NearestResult> nearest_before(const StateXYT& q) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+static_assert(NearestIndex<KdTreeIndex>);
+
+}  // namespace mortonplan
