@@ -1,0 +1,41 @@
+#pragma once
+// Baseline RRT in space-time (x, y, t), the reference planner of Luo & Suh, "Accelerating Path
+// Planning for Autonomous Driving with Hardware-Assisted Memoization": uniform samples in the
+// sampling box x [t0, t_max], goal bias, nearest tree node strictly earlier in time (exact
+// kd-tree), steering by a fixed step in the (x, y, w*t) metric with an optional speed limit,
+// exact continuous-time motion checks, connection to the goal when in reach. Stops on success,
+// the iteration limit or the deadline. Deterministic for a seed (the deadline aside). The path is
+// re-validated with validate_path before it is returned.
+//
+// The nearest-neighbour index is a compile-time choice (NearestIndex concept).
+// Thread safety: one solve() at a time per instance; separate instances are independent.
+
+#include <vector>
+
+#include "mortonplan/core/params.hpp"
+#include "mortonplan/nn/nearest_index.hpp"
+#include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/steering.hpp"
+
+namespace mortonplan {
+
+struct RrtParams {
+  double step = 1.0;
+  double goal_bias = 0.05;
+  double time_weight = 1.0;
+  long long max_iterations = 200000;
+  double time_limit_s = 10.0;
+
+  /// Parameters as registered in the planner table: step, goal-bias, time-weight.
+  static std::vector<ParamSpec> specs();
+  /// Reads step, goal-bias, time-weight and the common max-iterations, time-limit.
+  static RrtParams from(const ParamSet& params);
+};
+
+template <NearestIndex NN>
+class RrtPlanner final : public Planner {
+ public:
+  PlanResult solve(const PlanRequest& request) override;
+};
+
+}  // namespace mortonplan

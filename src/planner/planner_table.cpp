@@ -1,0 +1,56 @@
+#include <algorithm>
+#include <string>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/nn/kd_tree_index.hpp"
+#include "mortonplan/nn/linear_index.hpp"
+#include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/rrt.hpp"
+
+namespace mortonplan {
+namespace {
+
+std::vector<PlannerInfo>& table() {
+  static std::vector<PlannerInfo> planners = {
+      {"rrt", "baseline space-time RRT, exact kd-tree nearest neighbour, exact collision checks", RrtParams::specs(),
+       []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<KdTreeIndex>>(); }},
+      {"rrt-linear", "baseline RRT with a linear-scan nearest neighbour (oracle for testing)", RrtParams::specs(),
+       []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<LinearIndex>>(); }},
+  };
+  return planners;
+}
+
+}  // namespace
+
+const std::vector<PlannerInfo>& planner_table() { return table(); }
+
+void register_planner(PlannerInfo info) {
+  auto& t = table();
+  if (std::any_of(t.begin(), t.end(), [&](const PlannerInfo& p) { return p.name == info.name; }))
+    throw InputError("planner '" + info.name + "' is already registered");
+  t.push_back(std::move(info));
+}
+
+const PlannerInfo& find_planner(std::string_view name) {
+  for (const PlannerInfo& p : table())
+    if (p.name == name) return p;
+  std::string known;
+  for (const PlannerInfo& p : table()) known += (known.empty() ? "" : ", ") + p.name;
+  throw InputError("--planner: unknown planner '" + std::string(name) + "' (known: " + known + ")");
+}
+
+const std::vector<ParamSpec>& common_planner_params() {
+  static const std::vector<ParamSpec> specs = {
+      {"time-limit", "wall-clock limit per planning run [s]", ParamKind::Real, "10", 1e-3, 86400.0, {}},
+      {"max-iterations", "maximum number of samples", ParamKind::Integer, "200000", 1.0, 1e12, {}},
+  };
+  return specs;
+}
+
+ParamSet default_params(const PlannerInfo& info) {
+  ParamSet set(common_planner_params());
+  set.merge(info.params);
+  return set;
+}
+
+}  // namespace mortonplan

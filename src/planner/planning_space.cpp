@@ -1,0 +1,146 @@
+#include "mortonplan/planner/planning_space.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/planner/steering.hpp"
+
+namespace mortonplan {
+namespace {
+
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
+Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
+  const Vec2 ab = b - a;
+  const double l2 = norm2(ab);
+  const double s = l2 > 0.0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+  return a + ab * s;
+}
+
+// Closest point of a closed shape to p (p itself when inside).
+Vec2 closest_point(const Shape& shape, Vec2 p) {
+  if (contains(shape, p)) return p;
+  return std::visit(Overloaded{[&](const Rectangle& r) {
+                                 const Vec2 q = rotate(p - r.center, -r.orientation);
+                                 const Vec2 c{std::clamp(q.x, -r.length * 0.5, r.length * 0.5),
+                                              std::clamp(q.y, -r.width * 0.5, r.width * 0.5)};
+                                 return r.center + rotate(c, r.orientation);
+                               },
+                               [&](const Circle& c) {
+                                 const Vec2 d = p - c.center;
+                                 const double n = norm(d);
+                                 return n > 0.0 ? c.center + d * (c.radius / n) : c.center;
+                               },
+                               [&](const Polygon& poly) {
+                                 Vec2 best = poly.vertices.front();
+                                 double bd = std::numeric_limits<double>::infinity();
+                                 const auto& v = poly.vertices;
+                                 for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+                                   const Vec2 c = closest_on_segment(v[j], v[i], p);
+                                   if (norm2(c - p) < bd) {
+                                     bd = norm2(c - p);
+                                     best = c;
+                                   }
+                                 }
+                                 return best;
+                               }},
+                    shape);
+}
+
+}  // namespace
+
+PlanningSpace::PlanningSpace(const PlanRequest& request)
+    : scenario_(request.scenario),
+      problem_([&]() -> const PlanningProblem* {
+        if (!request.scenario) throw InputError("plan request without a scenario");
+        if (request.problem_index >= request.scenario->problems.size())
+          throw InputError(request.scenario->source_file + ": planning problem index " +
+                           std::to_string(request.problem_index) + " out of range");
+        const PlanningProblem& p = request.scenario->problems[request.problem_index];
+        if (p.goals.empty())
+          throw InputError(request.scenario->source_file + ": planning problem " + std::to_string(p.id) +
+                           " has no goal state");
+        return &p;
+      }()),
+      validator_(*request.scenario, request.constraints) {
+  const Scenario& s = *scenario_;
+  if (s.bounds && request.constraints.keep_in_bounds) {
+    box_ = *s.bounds;
+  } else if (request.constraints.road_keeping && !validator_.drivable_area().empty()) {
+    box_ = validator_.drivable_area().bounds();
+  } else {
+    box_.expand(problem_->initial.xy());
+    for (const GoalState& g : problem_->goals)
+      if (g.has_position()) box_.expand(bounds(g.position));
+    box_.expand(s.lanelet_bounds());
+    for (const Obstacle& o : s.obstacles) {
+      if (o.motion == ObstacleMotion::Static) {
+        box_.expand(bounds(transformed(o.shape, o.static_pose)));
+      } else if (o.motion == ObstacleMotion::Trajectory) {
+        for (const Pose& p : o.poses) box_.expand(bounds(transformed(o.shape, p)));
+      } else {
+        for (const ShapeSet& occ : o.occupancies) box_.expand(bounds(occ));
+      }
+    }
+  }
+  t_max_ = problem_->latest_goal_time();
+  if (!(t_max_ > t0()))
+    throw InputError(s.source_file + ": planning problem " + std::to_string(problem_->id) +
+                     ": latest goal time " + std::to_string(t_max_) + " is not after the initial time");
+}
+
+StateXYT PlanningSpace::sample_uniform(std::mt19937_64& rng) const {
+  const double x = box_.lo.x + (box_.hi.x - box_.lo.x) * unit_uniform(rng);
+  const double y = box_.lo.y + (box_.hi.y - box_.lo.y) * unit_uniform(rng);
+  const double t = t0() + (t_max_ - t0()) * unit_uniform(rng);
+  return {x, y, t};
+}
+
+StateXYT PlanningSpace::sample_goal(std::mt19937_64& rng) const {
+  const auto& goals = problem_->goals;
+  const std::size_t g = std::min<std::size_t>(goals.size() - 1, std::size_t(unit_uniform(rng) * double(goals.size())));
+  const GoalState& goal = goals[g];
+  const double lo = std::max(goal.time.lo, t0());
+  const double hi = std::min(goal.time.hi, t_max_);
+  const double t = lo + (hi - lo) * unit_uniform(rng);
+  if (!goal.has_position()) {
+    const StateXYT u = sample_uniform(rng);
+    return {u.x, u.y, t};
+  }
+  const Aabb2 b = bounds(goal.position);
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    const Vec2 p{b.lo.x + (b.hi.x - b.lo.x) * unit_uniform(rng), b.lo.y + (b.hi.y - b.lo.y) * unit_uniform(rng)};
+    if (contains(goal.position, p)) return {p.x, p.y, t};
+  }
+  const Vec2 c = center_of(goal.position.front());
+  return {c.x, c.y, t};
+}
+
+Vec2 PlanningSpace::goal_target(std::size_t g, Vec2 p) const {
+  const GoalState& goal = problem_->goals.at(g);
+  if (!goal.has_position()) return p;
+  Vec2 best = p;
+  double bd = std::numeric_limits<double>::infinity();
+  for (const Shape& s : goal.position) {
+    Vec2 c = closest_point(s, p);
+    // Rounding can leave a boundary point just outside: pull it slightly toward the interior.
+    if (!contains(s, c)) c = c + (center_of(s) - c) * 1e-6;
+    if (!contains(s, c)) c = center_of(s);
+    const double d = norm2(c - p);
+    if (d < bd) {
+      bd = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+}  // namespace mortonplan

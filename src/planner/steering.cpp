@@ -1,0 +1,56 @@
+#include "mortonplan/planner/steering.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace mortonplan {
+
+StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p) {
+  assert(to.t > from.t);
+  Vec2 d = to.xy() - from.xy();
+  double dt = to.t - from.t;
+  const double dist = std::sqrt(norm2(d) + dt * dt * p.time_weight * p.time_weight);
+  if (dist > p.step) {
+    const double s = p.step / dist;
+    d = d * s;
+    dt *= s;
+  }
+  if (p.max_speed > 0.0) {
+    const double limit = p.max_speed * dt;
+    const double n = norm(d);
+    if (n > limit) d = d * (limit / n);
+  }
+  return {from.x + d.x, from.y + d.y, from.t + dt};
+}
+
+std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateXYT& from, const SteerParams& p) {
+  const auto& goals = space.problem().goals;
+  std::optional<StateXYT> best;
+  double best_d2 = p.step * p.step;
+  for (std::size_t g = 0; g < goals.size(); ++g) {
+    const Vec2 target = space.goal_target(g, from.xy());
+    const double dxy = norm(target - from.xy());
+    // Earliest admissible arrival: after `from`, inside the goal window, within the speed limit.
+    double dt_min = 1e-6;
+    if (p.max_speed > 0.0) dt_min = std::max(dt_min, dxy / p.max_speed * (1.0 + 1e-12));
+    const double t = std::max(goals[g].time.lo, from.t + dt_min);
+    if (t > goals[g].time.hi || t > space.t_max()) continue;
+    const double wt = (t - from.t) * p.time_weight;
+    const double d2 = dxy * dxy + wt * wt;
+    if (d2 <= best_d2) {
+      best_d2 = d2;
+      best = StateXYT{target.x, target.y, t};
+    }
+  }
+  return best;
+}
+
+Path extract_path(std::span<const TreeNode> nodes, std::uint32_t leaf) {
+  Path path;
+  for (std::uint32_t i = leaf; i != TreeNode::kNoParent; i = nodes[i].parent) path.push_back(nodes[i].state);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace mortonplan
