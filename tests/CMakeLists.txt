@@ -31,3 +31,7 @@ mortonplan_area_tests(apps DEPS mortonplan_io nlohmann_json::nlohmann_json)
 if(TARGET test_apps)
   add_dependencies(test_apps mortonplan_cli)
 endif()
+
+# The installed package works for a downstream CMake project.
+add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
