@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/synthetic.hpp"
+#include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/planner/steering.hpp"
+
+namespace mortonplan {
+namespace {
+
+PlanResult plan(const Scenario& s, const std::string& planner, std::uint64_t seed, Constraints c = {},
+                std::vector<std::pair<std::string, std::string>> params = {}) {
+  const PlannerInfo& info = find_planner(planner);
+  PlanRequest req;
+  req.scenario = &s;
+  req.constraints = c;
+  req.seed = seed;
+  req.params = default_params(info);
+  for (auto& [k, v] : params) req.params.set(k, v);
+  return info.make()->solve(req);
+}
+
+Constraints synthetic_constraints() {
+  Constraints c;
+  c.road_keeping = true;  // the synthetic map bounds are its one lanelet
+  return c;
+}
+
+TEST(Steering, RespectsStepForwardTimeAndSpeed) {
+  std::mt19937_64 rng(9);
+  for (int i = 0; i < 10000; ++i) {
+    const StateXYT a{unit_uniform(rng) * 10, unit_uniform(rng) * 10, unit_uniform(rng) * 10};
+    const StateXYT b{unit_uniform(rng) * 10, unit_uniform(rng) * 10, a.t + 1e-6 + unit_uniform(rng) * 10};
+    const SteerParams p{0.5 + unit_uniform(rng), 0.1 + unit_uniform(rng) * 3, i % 2 ? 0.0 : 0.3};
+    const StateXYT c = steer(a, b, p);
+    EXPECT_GT(c.t, a.t);
+    const double d = std::sqrt(norm2(c.xy() - a.xy()) + std::pow((c.t - a.t) * p.time_weight, 2));
+    EXPECT_LE(d, p.step * (1 + 1e-12));
+    if (p.max_speed > 0) EXPECT_LE(norm(c.xy() - a.xy()), p.max_speed * (c.t - a.t) * (1 + 1e-12));
+  }
+}
+
+// Every solved path on many random synthetic scenarios is exactly valid, and the kd-tree planner
+// makes the same decisions as the linear-scan oracle planner (identical paths).
+TEST(Rrt, SolvedPathsAreValidAndMatchLinearScanOracle) {
+  int solved = 0, runs = 0;
+  for (std::uint64_t s = 1; s <= 40; ++s) {
+    const SyntheticConfig cfg{s % 2 ? 30.0 : 50.0, s % 3 ? 20 : 40, int(3 + s % 8), s};
+    const Scenario scenario = generate_synthetic(cfg);
+    const Constraints c = synthetic_constraints();
+    const MotionValidator validator(scenario, c);
+    for (std::uint64_t seed : {1ull, 2ull}) {
+      ++runs;
+      const PlanResult a = plan(scenario, "rrt", seed, c, {{"max-iterations", "20000"}});
+      const PlanResult b = plan(scenario, "rrt-linear", seed, c, {{"max-iterations", "20000"}});
+      ASSERT_EQ(a.status, b.status) << synthetic_name(cfg) << " seed " << seed;
+      EXPECT_EQ(a.iterations, b.iterations);
+      ASSERT_EQ(a.path.size(), b.path.size());
+      for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+      if (a.status != PlanStatus::Solved) continue;
+      ++solved;
+      const ValidationReport r = validate_path(validator, scenario.problems[0], a.path);
+      EXPECT_TRUE(r.valid) << synthetic_name(cfg) << " seed " << seed << ": " << r.reason;
+    }
+  }
+  EXPECT_GE(solved, runs * 9 / 10);
+}
+
+TEST(Rrt, DeterministicForASeed) {
+  const Scenario s = generate_synthetic({100.0, 100, 10, 4});
+  const PlanResult a = plan(s, "rrt", 17, synthetic_constraints());
+  const PlanResult b = plan(s, "rrt", 17, synthetic_constraints());
+  ASSERT_EQ(a.status, PlanStatus::Solved);
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_EQ(a.iterations, b.iterations);
+  const PlanResult c = plan(s, "rrt", 18, synthetic_constraints());
+  EXPECT_NE(a.path, c.path);
+}
+
+TEST(Rrt, HonoursMaxSpeed) {
+  const Scenario s = generate_synthetic({100.0, 100, 5, 2});
+  Constraints c = synthetic_constraints();
+  c.max_speed = 2.0;  // map units per time step: 141 units in <= 100 steps needs >= 1.41
+  const PlanResult r = plan(s, "rrt", 3, c);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+  for (std::size_t i = 1; i < r.path.size(); ++i)
+    EXPECT_LE(norm(r.path[i].xy() - r.path[i - 1].xy()), 2.0 * (r.path[i].t - r.path[i - 1].t) + 1e-9);
+}
+
+TEST(Rrt, FailsCleanlyWhenUnreachable) {
+  const Scenario s = generate_synthetic({100.0, 10, 5, 2});
+  Constraints c = synthetic_constraints();
+  c.max_speed = 1.0;  // 141 units in 10 steps is impossible
+  const PlanResult r = plan(s, "rrt", 1, c, {{"max-iterations", "3000"}});
+  EXPECT_EQ(r.status, PlanStatus::Failed);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_EQ(r.iterations, 3000u);
+}
+
+TEST(Rrt, StopsAtTheDeadline) {
+  const Scenario s = generate_synthetic({200.0, 10, 20, 2});
+  Constraints c = synthetic_constraints();
+  c.max_speed = 1.0;
+  const PlanResult r = plan(s, "rrt", 1, c, {{"time-limit", "0.05"}, {"max-iterations", "1000000000"}});
+  EXPECT_EQ(r.status, PlanStatus::Failed);
+  EXPECT_LT(r.time_ms, 2000.0);
+}
+
+TEST(PlannerTable, UnknownPlannerNamesKnownOnes) {
+  try {
+    find_planner("nope");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rrt"), std::string::npos);
+  }
+}
+
+// USA_US101-20_1_T-1 with a realistic speed limit (40 m/s); skipped without ../shared.
+TEST(Rrt, SolvesUS101) {
+  const std::filesystem::path file =
+      std::filesystem::path(MORTONPLAN_SHARED_DATA) / "commonroad/scenarios/2020a/USA_US101-20_1_T-1.xml";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "shared data absent";
+  const Scenario s = read_commonroad(file);
+  Constraints c;
+  c.road_keeping = true;
+  c.max_speed = 40.0 * s.dt;
+  const MotionValidator validator(s, c);
+  int solved = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const PlanResult r = plan(s, "rrt", seed, c);
+    if (r.status != PlanStatus::Solved) continue;
+    ++solved;
+    EXPECT_TRUE(validate_path(validator, s.problems[0], r.path).valid);
+  }
+  EXPECT_GE(solved, 10);
+}
+
+}  // namespace
+}  // namespace mortonplan
