@@ -15,6 +15,10 @@
 namespace mortonplan {
 
 /// A contact: which obstacle, and a time [time steps] at which the disc touches it.
+/// For a translating (or static, or occupancy) piece t is the earliest instant of contact with
+/// that piece along the queried motion (distance <= r + 1e-9 there); for a rotating piece it is an
+/// instant at which a contact was verified (or, at the refinement limit, an instant within 2e-9 map
+/// units of contact). See docs/collision.md.
 struct CollisionHit {
   std::int64_t obstacle_id = 0;
   double t = 0.0;
@@ -23,7 +27,8 @@ struct CollisionHit {
 class CollisionWorld {
  public:
   /// Builds the broad phase over all obstacle pieces (one per obstacle and integer step
-  /// interval, one per static obstacle). radius: vehicle disc radius [map units], >= 0.
+  /// interval, one per static obstacle). radius: vehicle disc radius [map units], >= 0 and finite
+  /// (else throws InputError). Does not keep a reference to the scenario.
   CollisionWorld(const Scenario& scenario, double radius);
   ~CollisionWorld();
   CollisionWorld(CollisionWorld&&) noexcept;
@@ -35,6 +40,15 @@ class CollisionWorld {
   /// a hit iff at some t in [a.t, b.t] the disc on the segment a->b intersects an obstacle
   /// existing at t. Requires a.t <= b.t.
   std::optional<CollisionHit> check_motion(const StateXYT& a, const StateXYT& b) const;
+
+  /// Like check_motion, but visits every candidate piece and returns the hit with the smallest t
+  /// (used for reports; slower on colliding motions).
+  std::optional<CollisionHit> earliest_contact(const StateXYT& a, const StateXYT& b) const;
+
+  /// Reference implementations without the broad phase (every piece's narrow phase is run), for
+  /// tests and benchmarks. Same answers as check_state / earliest_contact.
+  std::optional<CollisionHit> check_state_brute_force(const StateXYT& s) const;
+  std::optional<CollisionHit> earliest_contact_brute_force(const StateXYT& a, const StateXYT& b) const;
 
   bool state_free(const StateXYT& s) const { return !check_state(s); }
   bool motion_free(const StateXYT& a, const StateXYT& b) const { return !check_motion(a, b); }

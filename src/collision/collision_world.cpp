@@ -1,0 +1,492 @@
+#include "mortonplan/collision/collision_world.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "mortonplan/collision/detail/bvh.hpp"
+#include "mortonplan/collision/detail/geometry.hpp"
+#include "mortonplan/core/error.hpp"
+
+namespace mortonplan {
+namespace {
+
+using detail::point_in_polygon_parity;
+using detail::point_segment_d2;
+using detail::segment_segment_d2;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Contact tolerance [map units]: distances <= r + kContactEps count as contact (conservative
+/// against rounding in the frame transforms).
+constexpr double kContactEps = 1e-9;
+/// Rotation refinement stops (answering "collision") once the rotation bound is below this [map units].
+constexpr double kRotationTol = 1e-9;
+constexpr int kMaxRotationDepth = 60;
+
+/// One convex-or-not primitive of a shape, in its piece's local frame.
+struct Prim {
+  Aabb2 box;  ///< local bounds (circle: centre +- R)
+  Vec2 c;     ///< circle centre
+  double R = 0.0;
+  std::uint32_t v0 = 0, nv = 0;  ///< polygon vertices [v0, v0 + nv) in verts; nv == 0: circle
+};
+
+/// A space-time piece: an obstacle over a closed time interval in which its reference point moves
+/// linearly and its orientation changes linearly.
+struct Piece {
+  Aabb3 box;        ///< conservative space-time bounds, inflated by the vehicle radius
+  double t0, t1;    ///< closed existence interval of the piece [time steps]
+  double tref;      ///< time of p0 / th0 (0 for static pieces)
+  Vec2 p0, dp;      ///< reference point at tref [map units] and its velocity [map units per step]
+  double th0, w;    ///< orientation at tref [rad] and angular rate [rad per step]
+  double c0, s0;    ///< cos/sin of th0 (used when w == 0)
+  double rmax;      ///< max distance of the shape from the reference point [map units]
+  std::uint32_t a0, a1, b0, b1;  ///< prim ranges [a0, a1) and [b0, b1)
+  std::int64_t id;
+};
+
+Vec2 to_frame(double c, double s, Vec2 v) { return {c * v.x + s * v.y, -s * v.x + c * v.y}; }
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  double radius = 0.0;
+  double rr = 0.0;  ///< radius + kContactEps
+  std::vector<Piece> pieces;  ///< in BVH slot order
+  std::vector<Prim> prims;
+  std::vector<Vec2> verts;
+  detail::Bvh bvh;
+
+  // ---- construction ------------------------------------------------------------------------
+  /// Appends the prims of `set` (in the frame they are given in); returns [begin, end).
+  std::pair<std::uint32_t, std::uint32_t> add_set(const ShapeSet& set) {
+    const auto begin = static_cast<std::uint32_t>(prims.size());
+    for (const Shape& sh : set) {
+      Prim p;
+      if (const auto* c = std::get_if<Circle>(&sh)) {
+        p.c = c->center;
+        p.R = std::max(c->radius, 0.0);
+        p.box.expand(p.c - Vec2{p.R, p.R});
+        p.box.expand(p.c + Vec2{p.R, p.R});
+      } else {
+        std::vector<Vec2> v =
+            std::holds_alternative<Rectangle>(sh) ? corners(std::get<Rectangle>(sh)) : std::get<Polygon>(sh).vertices;
+        if (v.empty()) continue;
+        p.v0 = static_cast<std::uint32_t>(verts.size());
+        p.nv = static_cast<std::uint32_t>(v.size());
+        for (Vec2 q : v) {
+          verts.push_back(q);
+          p.box.expand(q);
+        }
+      }
+      prims.push_back(p);
+    }
+    return {begin, static_cast<std::uint32_t>(prims.size())};
+  }
+
+  double rmax_of(std::uint32_t b, std::uint32_t e) const {
+    double m = 0.0;
+    for (std::uint32_t i = b; i < e; ++i) {
+      const Prim& p = prims[i];
+      if (p.nv == 0) m = std::max(m, norm(p.c) + p.R);
+      for (std::uint32_t k = 0; k < p.nv; ++k) m = std::max(m, norm(verts[p.v0 + k]));
+    }
+    return m;
+  }
+
+  /// World bounds of prims [b, e) placed at position pos with orientation th.
+  Aabb2 world_box(std::uint32_t b, std::uint32_t e, Vec2 pos, double th) const {
+    const double c = std::cos(th), s = std::sin(th);
+    auto w = [&](Vec2 q) { return pos + Vec2{c * q.x - s * q.y, s * q.x + c * q.y}; };
+    Aabb2 box;
+    for (std::uint32_t i = b; i < e; ++i) {
+      const Prim& p = prims[i];
+      if (p.nv == 0) {
+        box.expand(w(p.c) - Vec2{p.R, p.R});
+        box.expand(w(p.c) + Vec2{p.R, p.R});
+      }
+      for (std::uint32_t k = 0; k < p.nv; ++k) box.expand(w(verts[p.v0 + k]));
+    }
+    return box;
+  }
+
+  void finish_piece(Piece& pc) {
+    pc.c0 = std::cos(pc.th0);
+    pc.s0 = std::sin(pc.th0);
+    pc.rmax = std::max(rmax_of(pc.a0, pc.a1), rmax_of(pc.b0, pc.b1));
+    // Bounds: the shape at both end orientations placed at both end positions, then the rotation
+    // bound (every point is within |w| * len / 2 * rmax of one of those placements).
+    const bool infinite = !std::isfinite(pc.t0) || !std::isfinite(pc.t1);
+    const double len = infinite ? 0.0 : pc.t1 - pc.t0;
+    const double ta = infinite ? pc.tref : pc.t0, tb = infinite ? pc.tref : pc.t1;
+    Aabb2 box;
+    for (double tp : {ta, tb}) {
+      const Vec2 pos = pc.p0 + pc.dp * (tp - pc.tref);
+      for (double to : {ta, tb}) {
+        const double th = pc.th0 + pc.w * (to - pc.tref);
+        box.expand(world_box(pc.a0, pc.a1, pos, th));
+        box.expand(world_box(pc.b0, pc.b1, pos, th));
+      }
+    }
+    const double rot = std::abs(pc.w) * len * 0.5 * pc.rmax;
+    const double scale = 1.0 + std::max({std::abs(box.lo.x), std::abs(box.lo.y), std::abs(box.hi.x), std::abs(box.hi.y)});
+    pc.box.xy = box.inflated(radius + rot + 1e-9 * scale + kContactEps);
+    pc.box.t0 = pc.t0;
+    pc.box.t1 = pc.t1;
+    if (!box.empty()) pieces.push_back(pc);
+  }
+
+  // ---- narrow phase ------------------------------------------------------------------------
+  /// Does the segment [p, q] (local frame) come within rr of prims of the piece?
+  bool segment_hits(const Piece& pc, Vec2 p, Vec2 q, double r) const {
+    Aabb2 sb;
+    sb.expand(p);
+    sb.expand(q);
+    sb = sb.inflated(r);
+    const double r2 = r * r;
+    auto range = [&](std::uint32_t b, std::uint32_t e) {
+      for (std::uint32_t i = b; i < e; ++i) {
+        const Prim& pr = prims[i];
+        if (!pr.box.overlaps(sb)) continue;
+        if (pr.nv == 0) {
+          const double rad = pr.R + r;
+          if (point_segment_d2(pr.c, p, q) <= rad * rad) return true;
+          continue;
+        }
+        const Vec2* v = verts.data() + pr.v0;
+        if (point_in_polygon_parity(v, pr.nv, p)) return true;
+        for (std::uint32_t k = 0, j = pr.nv - 1; k < pr.nv; j = k++)
+          if (segment_segment_d2(p, q, v[j], v[k]) <= r2) return true;
+      }
+      return false;
+    };
+    return range(pc.a0, pc.a1) || range(pc.b0, pc.b1);
+  }
+
+  /// Is the point p (local frame) within r of prims of the piece?
+  bool point_hits(const Piece& pc, Vec2 p, double r) const {
+    const double r2 = r * r;
+    auto range = [&](std::uint32_t b, std::uint32_t e) {
+      for (std::uint32_t i = b; i < e; ++i) {
+        const Prim& pr = prims[i];
+        if (!pr.box.inflated(r).contains(p)) continue;
+        if (pr.nv == 0) {
+          const double rad = pr.R + r;
+          if (norm2(p - pr.c) <= rad * rad) return true;
+          continue;
+        }
+        const Vec2* v = verts.data() + pr.v0;
+        if (point_in_polygon_parity(v, pr.nv, p)) return true;
+        for (std::uint32_t k = 0, j = pr.nv - 1; k < pr.nv; j = k++)
+          if (point_segment_d2(p, v[j], v[k]) <= r2) return true;
+      }
+      return false;
+    };
+    return range(pc.a0, pc.a1) || range(pc.b0, pc.b1);
+  }
+
+  /// First u in [0, 1] where dist(p + (q - p) u, edge [a, b]) <= r, given that the segments come
+  /// within r. The distance is convex in u: bisection between u = 0 and the minimiser.
+  static double first_edge_contact(Vec2 p, Vec2 q, Vec2 a, Vec2 b, double r2) {
+    auto g = [&](double u) { return point_segment_d2(lerp(p, q, u), a, b); };
+    if (g(0.0) <= r2) return 0.0;
+    // Minimiser candidates: u = 1, the projections of a and b, the crossing parameter.
+    double best_u = 1.0, best = g(1.0);
+    auto consider = [&](double u) {
+      const double v = g(u);
+      if (v < best) best = v, best_u = u;
+    };
+    double s;
+    point_segment_d2(a, p, q, &s);
+    consider(s);
+    point_segment_d2(b, p, q, &s);
+    consider(s);
+    const Vec2 d = q - p, e = b - a;
+    const double den = cross(d, e);
+    if (den != 0.0) {
+      const double u = cross(a - p, e) / den;
+      if (u >= 0.0 && u <= 1.0) consider(u);
+    }
+    if (best > r2) return best_u;  // rounding disagreement with the decision: closest approach
+    double lo = 0.0, hi = best_u;  // g(lo) > r2 >= g(hi), g decreasing on [lo, hi]
+    for (int it = 0; it < 64 && hi - lo > 1e-15; ++it) {
+      const double m = 0.5 * (lo + hi);
+      (g(m) <= r2 ? hi : lo) = m;
+    }
+    return hi;
+  }
+
+  /// Earliest u in [0, 1] at which the local segment point is within r of the piece's prims
+  /// (assumes segment_hits(pc, p, q, r)).
+  double first_contact(const Piece& pc, Vec2 p, Vec2 q, double r) const {
+    const double r2 = r * r;
+    double best = 2.0;
+    auto range = [&](std::uint32_t b, std::uint32_t e) {
+      for (std::uint32_t i = b; i < e; ++i) {
+        const Prim& pr = prims[i];
+        if (pr.nv == 0) {
+          const double rad = pr.R + r;
+          double s;
+          if (point_segment_d2(pr.c, p, q, &s) > rad * rad) continue;
+          const Vec2 m = p - pr.c, d = q - p;
+          const double A = norm2(d), B = 2.0 * dot(m, d), C = norm2(m) - rad * rad;
+          double u = s;  // closest approach as a fallback
+          if (C <= 0.0) {
+            u = 0.0;
+          } else if (A > 0.0) {
+            const double disc = B * B - 4.0 * A * C;
+            if (disc >= 0.0) {
+              const double root = (-B - std::sqrt(disc)) / (2.0 * A);
+              if (root >= 0.0 && root <= s) u = root;
+            }
+          }
+          best = std::min(best, u);
+          continue;
+        }
+        const Vec2* v = verts.data() + pr.v0;
+        if (point_in_polygon_parity(v, pr.nv, p)) {
+          best = 0.0;
+          return;
+        }
+        for (std::uint32_t k = 0, j = pr.nv - 1; k < pr.nv; j = k++)
+          if (segment_segment_d2(p, q, v[j], v[k]) <= r2) best = std::min(best, first_edge_contact(p, q, v[j], v[k], r2));
+      }
+    };
+    range(pc.a0, pc.a1);
+    if (best > 0.0) range(pc.b0, pc.b1);
+    return best > 1.0 ? 0.0 : best;
+  }
+
+  Vec2 ref_at(const Piece& pc, double t) const { return pc.p0 + pc.dp * (t - pc.tref); }
+
+  /// Exact instant test of a world point against the piece at time t (t inside the piece).
+  bool point_hits_at(const Piece& pc, Vec2 v, double t) const {
+    double c = pc.c0, s = pc.s0;
+    if (pc.w != 0.0) {
+      const double th = pc.th0 + pc.w * (t - pc.tref);
+      c = std::cos(th);
+      s = std::sin(th);
+    }
+    return point_hits(pc, to_frame(c, s, v - ref_at(pc, t)), rr);
+  }
+
+  /// Rotating piece over the sub-interval [s0, s1] of [ta, tb]; the vehicle moves va -> vb on [ta, tb].
+  bool rotating_hits(const Piece& pc, double ta, double tb, Vec2 va, Vec2 vb, double s0, double s1, int depth,
+                     double* t_hit) const {
+    auto veh = [&](double t) { return t == tb ? vb : lerp(va, vb, (t - ta) / (tb - ta)); };
+    const double tm = 0.5 * (s0 + s1);
+    const double th = pc.th0 + pc.w * (tm - pc.tref);
+    const double c = std::cos(th), s = std::sin(th);
+    const double delta = std::abs(pc.w) * (s1 - s0) * 0.5 * pc.rmax;
+    const Vec2 q0 = to_frame(c, s, veh(s0) - ref_at(pc, s0));
+    const Vec2 q1 = to_frame(c, s, veh(s1) - ref_at(pc, s1));
+    if (!segment_hits(pc, q0, q1, rr + delta)) return false;
+    for (double t : {s0, tm, s1}) {
+      if (point_hits_at(pc, veh(t), t)) {
+        if (t_hit) *t_hit = t;
+        return true;
+      }
+    }
+    if (delta <= kRotationTol || depth >= kMaxRotationDepth || !(tm > s0 && tm < s1)) {
+      if (t_hit) *t_hit = tm;  // conservative: cannot separate within the tolerance
+      return true;
+    }
+    return rotating_hits(pc, ta, tb, va, vb, s0, tm, depth + 1, t_hit) ||
+           rotating_hits(pc, ta, tb, va, vb, tm, s1, depth + 1, t_hit);
+  }
+
+  /// Narrow phase of one piece against the motion a -> b (a.t <= b.t). t_hit: contact time when wanted.
+  bool motion_hits(const Piece& pc, const StateXYT& a, const StateXYT& b, double* t_hit) const {
+    double ta, tb;
+    Vec2 va, vb;
+    const double dt = b.t - a.t;
+    if (dt > 0.0) {
+      ta = std::max(a.t, pc.t0);
+      tb = std::min(b.t, pc.t1);
+      if (ta > tb) return false;
+      va = ta == a.t ? a.xy() : lerp(a.xy(), b.xy(), (ta - a.t) / dt);
+      vb = tb == b.t ? b.xy() : lerp(a.xy(), b.xy(), (tb - a.t) / dt);
+    } else {
+      if (a.t < pc.t0 || a.t > pc.t1) return false;
+      ta = tb = a.t;
+      va = a.xy();
+      vb = b.xy();
+    }
+    if (pc.w == 0.0 || ta == tb) {
+      double c = pc.c0, s = pc.s0;
+      if (pc.w != 0.0) {
+        const double th = pc.th0 + pc.w * (ta - pc.tref);
+        c = std::cos(th);
+        s = std::sin(th);
+      }
+      const Vec2 qa = to_frame(c, s, va - ref_at(pc, ta));
+      const Vec2 qb = to_frame(c, s, vb - ref_at(pc, tb));
+      if (!segment_hits(pc, qa, qb, rr)) return false;
+      if (t_hit) *t_hit = ta + (tb - ta) * first_contact(pc, qa, qb, rr);
+      return true;
+    }
+    return rotating_hits(pc, ta, tb, va, vb, ta, tb, 0, t_hit);
+  }
+
+  bool state_hits(const Piece& pc, const StateXYT& s) const {
+    if (s.t < pc.t0 || s.t > pc.t1) return false;
+    return point_hits_at(pc, s.xy(), s.t);
+  }
+};
+
+CollisionWorld::CollisionWorld(const Scenario& scenario, double radius) : impl_(std::make_unique<Impl>()) {
+  if (!(radius >= 0.0) || !std::isfinite(radius))
+    throw InputError("collision world: vehicle radius " + std::to_string(radius) + ": expected a finite value >= 0");
+  Impl& m = *impl_;
+  m.radius = radius;
+  m.rr = radius + kContactEps;
+  for (const Obstacle& o : scenario.obstacles) {
+    Piece pc{};
+    pc.id = o.id;
+    switch (o.motion) {
+      case ObstacleMotion::Static: {
+        std::tie(pc.a0, pc.a1) = m.add_set(o.shape);
+        pc.b0 = pc.b1 = pc.a1;
+        pc.t0 = -kInf;
+        pc.t1 = kInf;
+        pc.tref = 0.0;
+        pc.p0 = o.static_pose.position;
+        pc.th0 = o.static_pose.orientation;
+        m.finish_piece(pc);
+        break;
+      }
+      case ObstacleMotion::Trajectory: {
+        if (o.poses.empty()) break;
+        std::tie(pc.a0, pc.a1) = m.add_set(o.shape);
+        pc.b0 = pc.b1 = pc.a1;
+        const std::size_t n = o.poses.size();
+        for (std::size_t i = 0; i + 1 < std::max<std::size_t>(n, 2); ++i) {
+          const Pose& p = o.poses[i];
+          const Pose& q = o.poses[std::min(i + 1, n - 1)];
+          pc.t0 = pc.tref = static_cast<double>(o.first_step) + static_cast<double>(i);
+          pc.t1 = n == 1 ? pc.t0 : pc.t0 + 1.0;
+          pc.p0 = p.position;
+          pc.dp = q.position - p.position;
+          pc.th0 = p.orientation;
+          pc.w = n == 1 ? 0.0 : wrap_angle(q.orientation - p.orientation);
+          m.finish_piece(pc);
+        }
+        break;
+      }
+      case ObstacleMotion::OccupancySet: {
+        const std::size_t n = o.occupancies.size();
+        if (n == 0) break;
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+        for (const ShapeSet& s : o.occupancies) ranges.push_back(m.add_set(s));
+        pc.th0 = 0.0;
+        for (std::size_t i = 0; i + 1 < std::max<std::size_t>(n, 2); ++i) {
+          pc.t0 = pc.tref = static_cast<double>(o.first_step) + static_cast<double>(i);
+          pc.t1 = n == 1 ? pc.t0 : pc.t0 + 1.0;
+          std::tie(pc.a0, pc.a1) = ranges[i];
+          std::tie(pc.b0, pc.b1) = n == 1 ? ranges[i] : ranges[i + 1];
+          if (n == 1) pc.b0 = pc.b1;
+          m.finish_piece(pc);
+        }
+        break;
+      }
+    }
+  }
+  std::vector<Aabb3> boxes;
+  boxes.reserve(m.pieces.size());
+  for (const Piece& pc : m.pieces) boxes.push_back(pc.box);
+  m.bvh = detail::Bvh(boxes, 2);
+  std::vector<Piece> sorted;
+  sorted.reserve(m.pieces.size());
+  for (std::uint32_t i : m.bvh.order()) sorted.push_back(m.pieces[i]);
+  m.pieces = std::move(sorted);
+}
+
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+double CollisionWorld::radius() const { return impl_->radius; }
+std::size_t CollisionWorld::piece_count() const { return impl_->pieces.size(); }
+
+std::optional<CollisionHit> CollisionWorld::check_state(const StateXYT& s) const {
+  const Impl& m = *impl_;
+  assert(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.t));
+  Aabb3 q;
+  q.xy.expand(s.xy());
+  q.t0 = q.t1 = s.t;
+  std::optional<CollisionHit> hit;
+  m.bvh.visit(q, [&](std::uint32_t slot) {
+    const Piece& pc = m.pieces[slot];
+    if (!pc.box.xy.contains(s.xy()) || !m.state_hits(pc, s)) return false;
+    hit = CollisionHit{pc.id, s.t};
+    return true;
+  });
+  return hit;
+}
+
+std::optional<CollisionHit> CollisionWorld::check_motion(const StateXYT& a, const StateXYT& b) const {
+  const Impl& m = *impl_;
+  assert(a.t <= b.t);
+  assert(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(b.x) && std::isfinite(b.y));
+  Aabb3 q;
+  q.xy.expand(a.xy());
+  q.xy.expand(b.xy());
+  q.t0 = a.t;
+  q.t1 = b.t;
+  std::optional<CollisionHit> hit;
+  m.bvh.visit(q, [&](std::uint32_t slot) {
+    const Piece& pc = m.pieces[slot];
+    if (!pc.box.overlaps(q)) return false;
+    double t = a.t;
+    if (!m.motion_hits(pc, a, b, &t)) return false;
+    hit = CollisionHit{pc.id, t};
+    return true;
+  });
+  return hit;
+}
+
+namespace {
+void keep_earliest(std::optional<CollisionHit>& best, std::int64_t id, double t) {
+  if (!best || t < best->t || (t == best->t && id < best->obstacle_id)) best = CollisionHit{id, t};
+}
+}  // namespace
+
+std::optional<CollisionHit> CollisionWorld::earliest_contact(const StateXYT& a, const StateXYT& b) const {
+  const Impl& m = *impl_;
+  assert(a.t <= b.t);
+  Aabb3 q;
+  q.xy.expand(a.xy());
+  q.xy.expand(b.xy());
+  q.t0 = a.t;
+  q.t1 = b.t;
+  std::optional<CollisionHit> best;
+  m.bvh.visit(q, [&](std::uint32_t slot) {
+    const Piece& pc = m.pieces[slot];
+    double t = a.t;
+    if (pc.box.overlaps(q) && m.motion_hits(pc, a, b, &t)) keep_earliest(best, pc.id, t);
+    return false;
+  });
+  return best;
+}
+
+std::optional<CollisionHit> CollisionWorld::check_state_brute_force(const StateXYT& s) const {
+  for (const Piece& pc : impl_->pieces)
+    if (impl_->state_hits(pc, s)) return CollisionHit{pc.id, s.t};
+  return std::nullopt;
+}
+
+std::optional<CollisionHit> CollisionWorld::earliest_contact_brute_force(const StateXYT& a, const StateXYT& b) const {
+  assert(a.t <= b.t);
+  std::optional<CollisionHit> best;
+  for (const Piece& pc : impl_->pieces) {
+    double t = a.t;
+    if (impl_->motion_hits(pc, a, b, &t)) keep_earliest(best, pc.id, t);
+  }
+  return best;
+}
+
+}  // namespace mortonplan

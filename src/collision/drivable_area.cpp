@@ -1,0 +1,153 @@
+#include "mortonplan/collision/drivable_area.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <vector>
+
+#include "mortonplan/collision/detail/bvh.hpp"
+#include "mortonplan/collision/detail/geometry.hpp"
+
+namespace mortonplan {
+namespace {
+
+/// Points within this distance of a polygon boundary count as on it [map units].
+constexpr double kBoundaryTol = 1e-9;
+/// Uncovered stretches of a segment shorter than this are closed [map units] (docs/collision.md).
+constexpr double kGapTol = 1e-6;
+
+struct Poly {
+  std::uint32_t v0 = 0, nv = 0;
+  Aabb2 box;
+};
+
+struct Span {
+  double lo, hi;
+};
+
+/// Per-thread scratch buffers, reused across queries (no allocation once warm).
+struct Scratch {
+  std::vector<double> params;
+  std::vector<Span> spans;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+}  // namespace
+
+struct DrivableArea::Impl {
+  std::vector<Vec2> verts;
+  std::vector<Poly> polys;  ///< in BVH slot order
+  detail::Bvh bvh;
+  Aabb2 bounds;
+
+  bool poly_contains(const Poly& p, Vec2 q) const {
+    if (!p.box.inflated(kBoundaryTol).contains(q)) return false;
+    const Vec2* v = verts.data() + p.v0;
+    return detail::point_in_polygon_parity(v, p.nv, q) ||
+           detail::polygon_boundary_d2(v, p.nv, q) <= kBoundaryTol * kBoundaryTol;
+  }
+
+  /// Appends to `out` the parameter spans of [a, b] lying in polygon p (closed).
+  void covered_spans(const Poly& p, Vec2 a, Vec2 b, std::vector<double>& params, std::vector<Span>& out) const {
+    const Vec2* v = verts.data() + p.v0;
+    const Vec2 d = b - a;
+    params.clear();
+    params.push_back(0.0);
+    params.push_back(1.0);
+    for (std::uint32_t k = 0, j = p.nv - 1; k < p.nv; j = k++) {
+      const Vec2 e0 = v[j], e1 = v[k], e = e1 - e0;
+      const double den = cross(d, e);
+      if (den != 0.0) {
+        const double u = cross(e0 - a, e) / den;
+        const double w = cross(e0 - a, d) / den;
+        if (u > 0.0 && u < 1.0 && w >= -1e-12 && w <= 1.0 + 1e-12) params.push_back(u);
+      }
+      // Vertices on (or next to) the segment, and overlapping collinear edges, split it too.
+      double s;
+      if (detail::point_segment_d2(e0, a, b, &s) <= kBoundaryTol * kBoundaryTol && s > 0.0 && s < 1.0)
+        params.push_back(s);
+    }
+    std::sort(params.begin(), params.end());
+    for (std::size_t i = 0; i + 1 < params.size(); ++i) {
+      const double lo = params[i], hi = params[i + 1];
+      if (hi <= lo) continue;
+      if (poly_contains(p, lerp(a, b, 0.5 * (lo + hi)))) {
+        if (!out.empty() && out.back().hi >= lo) {
+          out.back().hi = std::max(out.back().hi, hi);
+        } else {
+          out.push_back({lo, hi});
+        }
+      }
+    }
+  }
+};
+
+DrivableArea::DrivableArea(std::span<const Lanelet> lanelets) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  std::vector<Poly> polys;
+  std::vector<Aabb3> boxes;
+  for (const Lanelet& l : lanelets) {
+    const Polygon poly = l.polygon();
+    if (poly.vertices.size() < 3) continue;
+    Poly p;
+    p.v0 = static_cast<std::uint32_t>(m.verts.size());
+    p.nv = static_cast<std::uint32_t>(poly.vertices.size());
+    for (Vec2 q : poly.vertices) {
+      m.verts.push_back(q);
+      p.box.expand(q);
+    }
+    m.bounds.expand(p.box);
+    polys.push_back(p);
+    Aabb3 b;
+    b.xy = p.box.inflated(kGapTol);
+    b.t0 = b.t1 = 0.0;
+    boxes.push_back(b);
+  }
+  m.bvh = detail::Bvh(boxes, 2);
+  for (std::uint32_t i : m.bvh.order()) m.polys.push_back(polys[i]);
+}
+
+DrivableArea::~DrivableArea() = default;
+DrivableArea::DrivableArea(DrivableArea&&) noexcept = default;
+DrivableArea& DrivableArea::operator=(DrivableArea&&) noexcept = default;
+
+bool DrivableArea::empty() const { return impl_->polys.empty(); }
+Aabb2 DrivableArea::bounds() const { return impl_->bounds; }
+
+bool DrivableArea::contains(Vec2 p) const {
+  const Impl& m = *impl_;
+  Aabb3 q;
+  q.xy.expand(p);
+  q.t0 = q.t1 = 0.0;
+  return m.bvh.visit(q, [&](std::uint32_t slot) { return m.poly_contains(m.polys[slot], p); });
+}
+
+bool DrivableArea::contains_segment(Vec2 a, Vec2 b) const {
+  const Impl& m = *impl_;
+  const double len = norm(b - a);
+  if (len <= kGapTol) return contains(a) || contains(b) || contains(lerp(a, b, 0.5));
+  Scratch& sc = scratch();
+  sc.spans.clear();
+  Aabb3 q;
+  q.xy.expand(a);
+  q.xy.expand(b);
+  q.t0 = q.t1 = 0.0;
+  m.bvh.visit(q, [&](std::uint32_t slot) {
+    m.covered_spans(m.polys[slot], a, b, sc.params, sc.spans);
+    return false;
+  });
+  std::sort(sc.spans.begin(), sc.spans.end(), [](const Span& x, const Span& y) { return x.lo < y.lo; });
+  const double gap = kGapTol / len;
+  double covered = 0.0;
+  for (const Span& s : sc.spans) {
+    if (s.lo > covered + gap) return false;
+    covered = std::max(covered, s.hi);
+    if (covered >= 1.0) return true;
+  }
+  return covered >= 1.0 - gap;
+}
+
+}  // namespace mortonplan

@@ -1,0 +1,87 @@
+#include "mortonplan/collision/path_validator.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace mortonplan {
+namespace {
+
+constexpr double kStartTol = 1e-9;
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+std::string state_text(const StateXYT& s) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g, t=%.6g)", s.x, s.y, s.t);
+  return buf;
+}
+
+ValidationReport fail(std::optional<std::size_t> waypoint, Violation v, std::string reason) {
+  ValidationReport r;
+  r.valid = false;
+  r.waypoint = waypoint;
+  r.violation = std::move(v);
+  r.reason = std::move(reason);
+  return r;
+}
+
+}  // namespace
+
+ValidationReport validate_path(const MotionValidator& validator, const PlanningProblem& problem,
+                               std::span<const StateXYT> path) {
+  if (path.empty()) return fail(std::nullopt, {ViolationKind::Empty, std::nullopt, std::nullopt, "empty path"}, "empty path");
+  const StateXYT& s0 = path.front();
+  const StateXYT& init = problem.initial;
+  if (std::abs(s0.x - init.x) > kStartTol || std::abs(s0.y - init.y) > kStartTol || std::abs(s0.t - init.t) > kStartTol) {
+    std::string d = "waypoint 0 " + state_text(s0) + " is not the initial state " + state_text(init);
+    return fail(0, {ViolationKind::NotAtStart, std::nullopt, s0.t, d}, d);
+  }
+  if (auto v = validator.check_state(s0)) {
+    std::string reason = "waypoint 0: " + v->detail;
+    return fail(0, std::move(*v), std::move(reason));
+  }
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    auto v = validator.check_motion(path[i], path[i + 1]);
+    if (!v) continue;
+    if (v->kind == ViolationKind::Collision) {
+      // Report the earliest contact along the motion (check_motion stops at the first piece found).
+      if (const auto hit = validator.collision().earliest_contact(path[i], path[i + 1])) {
+        v->obstacle_id = hit->obstacle_id;
+        v->t = hit->t;
+        v->detail = "collision with obstacle " + std::to_string(hit->obstacle_id) + " at t=" + num(hit->t);
+      }
+    }
+    std::string reason = "waypoint " + std::to_string(i) + " -> " + std::to_string(i + 1) + ": " + v->detail;
+    return fail(i, std::move(*v), std::move(reason));
+  }
+  const StateXYT& last = path.back();
+  const std::size_t li = path.size() - 1;
+  ValidationReport ok;
+  ok.valid = true;
+  if (problem.goals.empty()) {
+    ok.reason = "valid (no goal)";
+    return ok;
+  }
+  if (const auto g = problem.goal_reached(last)) {
+    ok.goal_index = *g;
+    ok.reason = "valid (goal " + std::to_string(*g) + ")";
+    return ok;
+  }
+  std::string why;
+  for (std::size_t g = 0; g < problem.goals.size(); ++g) {
+    const GoalState& goal = problem.goals[g];
+    why += (g ? "; goal " : "goal ") + std::to_string(g) + ": ";
+    if (!goal.time.contains(last.t))
+      why += "t=" + num(last.t) + " not in [" + num(goal.time.lo) + ", " + num(goal.time.hi) + "]";
+    else
+      why += "outside the goal region";
+  }
+  std::string d = "last waypoint " + std::to_string(li) + " " + state_text(last) + " reaches no goal (" + why + ")";
+  return fail(li, {ViolationKind::GoalNotReached, std::nullopt, last.t, d}, d);
+}
+
+}  // namespace mortonplan
