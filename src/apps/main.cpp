@@ -1,2 +1,63 @@
-// placeholder until the CLI lands
-int main() { return 0; }
+// mortonplan: command-line tool (docs/cli.md). Exit codes: 0 success, 1 not solved / invalid, 2 bad input or usage.
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "cli_common.hpp"
+#include "mortonplan/core/error.hpp"
+#ifdef MORTONPLAN_HAVE_OMPL
+#include "mortonplan/peers/ompl_rrt.hpp"
+#endif
+
+namespace {
+
+/// Prints "mortonplan: <what>" as exactly one line on stderr and returns 2.
+int usage_error(std::string what) {
+  for (char& c : what)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!what.empty() && what.back() == ' ') what.pop_back();
+  std::cerr << "mortonplan: " << what << std::endl;
+  return 2;
+}
+
+int run(int argc, char** argv) {
+  using namespace mortonplan::cli;
+#ifdef MORTONPLAN_HAVE_OMPL
+  mortonplan::register_ompl_planners();
+#endif
+  CLI::App app{"mortonplan: space-time path planning among moving obstacles on CommonRoad scenarios", "mortonplan"};
+  app.require_subcommand(1);
+  std::vector<std::unique_ptr<Command>> commands;
+  commands.push_back(make_plan_command());
+  commands.push_back(make_validate_command());
+  commands.push_back(make_info_command());
+  commands.push_back(make_generate_command());
+  commands.push_back(make_plot_command());
+  commands.push_back(make_demo_command());
+  commands.push_back(make_bench_command());
+  for (auto& c : commands) c->add_to(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return usage_error(e.what());
+  }
+  for (auto& c : commands)
+    if (c->sub->parsed()) return c->run();
+  return usage_error("expected a subcommand (plan, validate, info, generate, plot, demo, bench)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const mortonplan::InputError& e) {
+    return usage_error(e.what());
+  } catch (const std::exception& e) {
+    return usage_error(std::string("error: ") + e.what());
+  } catch (...) {
+    return usage_error("unknown error");
+  }
+}

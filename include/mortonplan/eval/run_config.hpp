@@ -1,0 +1,46 @@
+#pragma once
+// How the CLI's and the bench runner's flags turn into Constraints and planner ParamSets, so that
+// `plan`, `validate` and `bench` agree.
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mortonplan/core/constraints.hpp"
+#include "mortonplan/core/params.hpp"
+#include "mortonplan/core/scenario.hpp"
+#include "mortonplan/planner/planner.hpp"
+
+namespace mortonplan {
+
+/// Constraint flags as the user gives them; unset fields keep the base value.
+struct ConstraintOptions {
+  std::optional<double> radius;         ///< [map units], finite, >= 0
+  std::optional<double> max_speed_mps;  ///< [map units per second], finite, >= 0; 0 = unlimited
+  bool off_road = false;                ///< turn road keeping off
+};
+
+/// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in bounds.
+Constraints default_constraints(const Scenario& scenario);
+/// base with the given options applied; max_speed = max_speed_mps * scenario.dt [map units per step].
+/// Throws InputError "--radius: ..." / "--max-speed: ..." on negative or non-finite values.
+Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options);
+
+/// Parameter flags the user gave, in the order given: (name without "--", value text).
+using ParamOverrides = std::vector<std::pair<std::string, std::string>>;
+
+/// default_params(info) with every override set. Throws InputError "--name: not a parameter of planner
+/// 'x' (its parameters: ...)" for a name the planner lacks, or ParamSet::set's error for a bad value.
+ParamSet planner_params(const PlannerInfo& info, const ParamOverrides& overrides);
+/// Same, but overrides the planner lacks are skipped (bench with several planners).
+ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& overrides);
+
+/// The time weight [map units per time step] for length_xyt: "time-weight" when the set has it, else 1.
+double time_weight_of(const ParamSet& params);
+
+/// The summary group of a scenario: "l100_T10_N5" for a synthetic benchmark id
+/// "synthetic_l100_T10_N5_s3", else the benchmark id itself (or `fallback` when the id is empty).
+std::string config_key(const std::string& benchmark_id, const std::string& fallback = "");
+
+}  // namespace mortonplan

@@ -1,0 +1,221 @@
+#include "cli_common.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/core/params.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/planner/planner.hpp"
+
+namespace mortonplan::cli {
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
+  }
+  return q + "'";
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::optional<std::filesystem::path> find_plot_script() {
+  std::vector<std::filesystem::path> dirs;
+  if (const char* env = std::getenv("MORTONPLAN_TOOLS"); env && *env) dirs.emplace_back(env);
+#ifdef MORTONPLAN_TOOLS_DIR
+  dirs.emplace_back(MORTONPLAN_TOOLS_DIR);
+#endif
+#ifdef MORTONPLAN_INSTALLED_TOOLS_DIR
+  dirs.emplace_back(MORTONPLAN_INSTALLED_TOOLS_DIR);
+#endif
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(d / "plot.py", ec)) return d / "plot.py";
+  }
+  return std::nullopt;
+}
+
+std::string last_line_of(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  return last;
+}
+
+}  // namespace
+
+double parse_real(const std::string& text, const std::string& flag, double min, double max) {
+  const double v = parse_finite_double(text, flag);
+  if (v < min || v > max) throw InputError(flag + ": " + text + " is out of range [" + num(min) + ", " + num(max) + "]");
+  return v;
+}
+
+long long parse_int(const std::string& text, const std::string& flag, long long min, long long max) {
+  const long long v = parse_integer(text, flag);
+  if (v < min || v > max)
+    throw InputError(flag + ": " + text + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  return v;
+}
+
+std::uint64_t parse_seed(const std::string& text, const std::string& flag) {
+  return static_cast<std::uint64_t>(parse_int(text, flag, 0, std::numeric_limits<long long>::max()));
+}
+
+void ParamFlags::add_to(CLI::App& app) {
+  std::vector<ParamSpec> all = common_planner_params();
+  for (const PlannerInfo& info : planner_table()) all.insert(all.end(), info.params.begin(), info.params.end());
+  std::set<std::string> seen;
+  for (const ParamSpec& s : all) {
+    if (!seen.insert(s.name).second) continue;
+    if (app.get_option_no_throw("--" + s.name) != nullptr) continue;  // never shadow a built-in flag
+    std::string& slot = values_[s.name];
+    std::string desc = s.description + " (planner parameter, default " + s.default_value + ")";
+    CLI::Option* o = app.add_option("--" + s.name, slot, desc)->group("Planner parameters");
+    options_.emplace_back(s.name, o);
+  }
+}
+
+ParamOverrides ParamFlags::given() const {
+  ParamOverrides out;
+  for (const auto& [name, opt] : options_)
+    if (opt->count() > 0) out.emplace_back(name, values_.at(name));
+  return out;
+}
+
+void ConstraintFlags::add_to(CLI::App& app) {
+  radius_opt_ = app.add_option("--radius", radius_, "vehicle disc radius [map units], >= 0 (default 0: a point)")
+                    ->group("Constraints");
+  max_speed_opt_ =
+      app.add_option("--max-speed", max_speed_,
+                     "maximum planar speed [map units per second], >= 0; converted with the scenario's dt (default 0: "
+                     "unlimited)")
+          ->group("Constraints");
+  app.add_flag("--off-road", off_road_, "turn road keeping off (default: on when the scenario has lanelets)")
+      ->group("Constraints");
+}
+
+ConstraintOptions ConstraintFlags::options() const {
+  ConstraintOptions o;
+  if (radius_opt_->count()) o.radius = parse_real(radius_, "--radius", 0.0, 1e300);
+  if (max_speed_opt_->count()) o.max_speed_mps = parse_real(max_speed_, "--max-speed", 0.0, 1e300);
+  o.off_road = off_road_;
+  return o;
+}
+
+void ProblemFlag::add_to(CLI::App& app) {
+  opt_ = app.add_option("--planning-problem", text_, "planning problem id (default: the first in the file)");
+}
+
+std::optional<std::int64_t> ProblemFlag::id() const {
+  if (!opt_->count()) return std::nullopt;
+  return parse_integer(text_, "--planning-problem");
+}
+
+Scenario load_scenario(const std::string& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
+  Scenario s = read_commonroad(file);
+  if (s.source_file.empty()) s.source_file = file;
+  return s;
+}
+
+std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t> id, const std::string& file) {
+  if (scenario.problems.empty()) throw InputError(file + ": scenario has no planning problem");
+  if (!id) return 0;
+  return scenario.problem_index(*id);
+}
+
+void write_json(const nlohmann::json& doc, const std::string& file, const std::string& flag) {
+  const std::string text = doc.dump() + "\n";
+  if (file == "-") {
+    std::cout << text << std::flush;
+    return;
+  }
+  std::ofstream out(file, std::ios::binary);
+  if (!out) throw InputError(flag + ": cannot write " + file);
+  out << text;
+  if (!out.flush()) throw InputError(flag + ": cannot write " + file);
+}
+
+void check_plot_output(const std::string& out, const std::string& flag) {
+  const std::string ext = std::filesystem::path(out).extension().string();
+  if (ext != ".png" && ext != ".svg" && ext != ".pdf")
+    throw InputError(flag + ": " + out + ": expected a file name ending in .png, .svg or .pdf");
+}
+
+void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out) {
+  const auto script = find_plot_script();
+  if (!script) throw InputError("plot: tools/plot.py not found (set MORTONPLAN_TOOLS to the tools directory)");
+  static std::atomic<int> counter{0};
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path();
+  const std::string stem = "mortonplan-plot-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const std::filesystem::path data = tmp / (stem + ".json");
+  const std::filesystem::path err = tmp / (stem + ".err");
+  {
+    std::ofstream f(data, std::ios::binary);
+    if (!f || !(f << plot_data.dump()) || !f.flush()) throw InputError("plot: cannot write temporary file " + data.string());
+  }
+  std::string python = "python3";
+  if (const char* env = std::getenv("MORTONPLAN_PYTHON"); env && *env) python = env;
+  const std::string cmd = shell_quote(python) + " " + shell_quote(script->string()) + " " + shell_quote(data.string()) +
+                          " " + shell_quote(out.string()) + " </dev/null >/dev/null 2>" + shell_quote(err.string());
+  const int status = std::system(cmd.c_str());
+  std::string msg = last_line_of(err);
+  std::error_code ec;
+  std::filesystem::remove(data, ec);
+  std::filesystem::remove(err, ec);
+  if (status == -1) throw InputError("plot: cannot start " + python);
+  if (!WIFEXITED(status)) throw InputError("plot: " + python + " was killed");
+  const int code = WEXITSTATUS(status);
+  if (code == 127) throw InputError("plot: " + python + " not found (install python3 and python3-matplotlib)");
+  if (code != 0) {
+    if (msg.empty()) msg = python + " " + script->string() + " exited with status " + std::to_string(code);
+    throw InputError("plot: " + msg);
+  }
+}
+
+std::string summary_text(const nlohmann::json& run) {
+  std::ostringstream os;
+  os << "scenario     " << run.value("scenario", "") << " (" << run.value("benchmark_id", "") << ", planning problem "
+     << run.value("planning_problem", 0LL) << ")\n";
+  os << "planner      " << run.value("planner", "") << ", seed " << run.value("seed", 0ULL) << "\n";
+  os << "status       " << run.value("status", "");
+  if (!run.value("message", "").empty()) os << " (" << run.value("message", "") << ")";
+  os << "\n";
+  const auto& path = run.at("path");
+  if (!path.empty()) {
+    os << "path         " << path.size() << " waypoints, ends at (" << path.back()[0].get<double>() << ", "
+       << path.back()[1].get<double>() << ") t=" << path.back()[2].get<double>() << " [steps]\n";
+    os << "length       " << run.value("length_xy", 0.0) << " (xy), " << run.value("length_xyt", 0.0) << " (xyt)\n";
+  }
+  os << "time         " << run.value("time_ms", 0.0) << " ms\n";
+  os << "iterations   " << run.value("iterations", 0ULL) << ", tree nodes " << run.value("tree_nodes", 0ULL) << "\n";
+  if (run.contains("stats") && !run["stats"].empty()) {
+    os << "stats       ";
+    for (const auto& [k, v] : run["stats"].items()) os << " " << k << "=" << v.dump();
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace mortonplan::cli

@@ -1,0 +1,91 @@
+#pragma once
+// Internals of the `mortonplan` command-line tool shared by its subcommands (not installed).
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "mortonplan/core/scenario.hpp"
+#include "mortonplan/eval/run_config.hpp"
+
+namespace mortonplan::cli {
+
+/// Strict flag parsing (whole string, finite); throw InputError "--flag: ...".
+double parse_real(const std::string& text, const std::string& flag, double min, double max);
+long long parse_int(const std::string& text, const std::string& flag, long long min, long long max);
+std::uint64_t parse_seed(const std::string& text, const std::string& flag);
+
+/// One string option per planner parameter name (union over planner_table() and the common params).
+class ParamFlags {
+ public:
+  void add_to(CLI::App& app);
+  /// The flags the user gave, in planner-table order.
+  ParamOverrides given() const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<std::pair<std::string, CLI::Option*>> options_;
+};
+
+/// --radius, --max-speed, --off-road.
+class ConstraintFlags {
+ public:
+  void add_to(CLI::App& app);
+  ConstraintOptions options() const;
+
+ private:
+  std::string radius_, max_speed_;
+  bool off_road_ = false;
+  CLI::Option* radius_opt_ = nullptr;
+  CLI::Option* max_speed_opt_ = nullptr;
+};
+
+/// --planning-problem ID.
+class ProblemFlag {
+ public:
+  void add_to(CLI::App& app);
+  std::optional<std::int64_t> id() const;
+
+ private:
+  std::string text_;
+  CLI::Option* opt_ = nullptr;
+};
+
+Scenario load_scenario(const std::string& file);
+/// Problem index: the flag, else `recorded`, else the first problem. Throws when the scenario has none.
+std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t> id, const std::string& file);
+
+/// Writes `doc` to a file ("-" = stdout), one JSON document plus a newline. Throws InputError naming the file.
+void write_json(const nlohmann::json& doc, const std::string& file, const std::string& flag);
+
+/// Runs tools/plot.py on plot data. Throws InputError "plot: ..." (python3 / matplotlib missing, bad output).
+void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out);
+/// Throws InputError unless out ends in .png, .svg or .pdf.
+void check_plot_output(const std::string& out, const std::string& flag);
+
+/// Human summary of a run for the terminal.
+std::string summary_text(const nlohmann::json& run);
+
+/// Subcommands: each adds itself to the app; run() is called when it was selected. Returns the exit code.
+struct Command {
+  virtual ~Command() = default;
+  virtual void add_to(CLI::App& app) = 0;
+  virtual int run() = 0;
+  CLI::App* sub = nullptr;
+};
+
+std::unique_ptr<Command> make_plan_command();
+std::unique_ptr<Command> make_validate_command();
+std::unique_ptr<Command> make_info_command();
+std::unique_ptr<Command> make_generate_command();
+std::unique_ptr<Command> make_plot_command();
+std::unique_ptr<Command> make_demo_command();
+std::unique_ptr<Command> make_bench_command();
+
+}  // namespace mortonplan::cli

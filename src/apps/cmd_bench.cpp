@@ -1,0 +1,95 @@
+// `mortonplan bench`: a thin layer over run_bench (src/eval/bench_runner.cpp).
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/eval/bench_runner.hpp"
+
+namespace mortonplan::cli {
+namespace {
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = s.find(',', start);
+    std::string item = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty()) throw InputError("--planners: empty planner name in '" + s + "'");
+    out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+class BenchCommand : public Command {
+ public:
+  void add_to(CLI::App& app) override {
+    sub = app.add_subcommand("bench", "run scenarios x planners x seeds 1..R on a thread pool; summary table");
+    sub->add_option("inputs", inputs_, "scenario files and/or directories (all *.xml inside, sorted)")->required();
+    sub->add_option("--planners", planners_, "comma-separated planner names; the first is the baseline (default rrt)");
+    seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and planner, 1..1000000 (default 1)");
+    threads_opt_ = sub->add_option("--threads", threads_, "worker threads, 1..1024 (default: all cores)");
+    sub->add_option("--json", json_, "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");
+    problem_.add_to(*sub);
+    constraints_.add_to(*sub);
+    params_.add_to(*sub);
+  }
+
+  int run() override {
+    BenchRequest req;
+    req.planners = split_commas(planners_);
+    req.seeds = seeds_opt_->count() ? static_cast<std::uint64_t>(parse_int(seeds_, "--seeds", 1, 1000000)) : 1;
+    req.threads = threads_opt_->count() ? static_cast<unsigned>(parse_int(threads_, "--threads", 1, 1024)) : 0;
+    req.params = params_.given();
+    req.constraints = constraints_.options();
+    req.planning_problem = problem_.id();
+    for (const std::string& p : req.planners) find_planner(p);  // unknown names before reading any file
+    std::vector<Scenario> scenarios;
+    for (const auto& f : collect_scenario_files(inputs_)) scenarios.push_back(load_scenario(f.string()));
+    req.scenarios = scenarios;
+    std::ofstream jsonl;
+    if (!json_.empty() && json_ != "-") {
+      jsonl.open(json_, std::ios::binary);
+      if (!jsonl) throw InputError("--json: cannot write " + json_);
+    }
+    const bool tty = ::isatty(STDERR_FILENO) == 1;
+    if (tty) {
+      req.progress = [](std::size_t done, std::size_t total) {
+        const int width = 40;
+        const int filled = total ? static_cast<int>(width * done / total) : width;
+        std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu runs", filled, "########################################",
+                     width - filled, "", done, total);
+        if (done == total) std::fputc('\n', stderr);
+        std::fflush(stderr);
+      };
+    }
+    const BenchOutcome out = run_bench(req);
+    if (!json_.empty()) {
+      std::ostream& os = json_ == "-" ? std::cout : static_cast<std::ostream&>(jsonl);
+      for (const BenchRow& row : out.rows) os << bench_row_to_json(row).dump() << "\n";
+      os.flush();
+      if (!os) throw InputError("--json: cannot write " + json_);
+    }
+    (json_ == "-" ? std::cerr : std::cout) << format_summary(out.summary) << std::flush;
+    return out.summary.invalid == 0 && out.summary.errors == 0 ? 0 : 1;
+  }
+
+ private:
+  std::vector<std::string> inputs_;
+  std::string planners_ = "rrt", seeds_, threads_, json_;
+  CLI::Option *seeds_opt_ = nullptr, *threads_opt_ = nullptr;
+  ProblemFlag problem_;
+  ConstraintFlags constraints_;
+  ParamFlags params_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_bench_command() { return std::make_unique<BenchCommand>(); }
+
+}  // namespace mortonplan::cli

@@ -1,0 +1,302 @@
+#include "mortonplan/eval/bench_runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "mortonplan/collision/motion_validator.hpp"
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/error.hpp"
+
+namespace mortonplan {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string label_of(const Scenario& s) {
+  if (!s.source_file.empty()) return s.source_file;
+  return s.info.benchmark_id;
+}
+
+std::string stem_of(const std::string& label) { return std::filesystem::path(label).stem().string(); }
+
+/// Per scenario: sorted position, chosen problem, constraints and the shared (const, thread-safe) validator.
+struct ScenarioJob {
+  const Scenario* scenario = nullptr;
+  std::string label;
+  std::string config;
+  std::size_t problem_index = 0;
+  Constraints constraints;
+  std::unique_ptr<MotionValidator> validator;
+};
+
+std::string fmt(double v, int precision) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  return buf;
+}
+
+}  // namespace
+
+double median(std::vector<double> values) {
+  if (values.empty()) return kNaN;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double geometric_mean(std::span<const double> values) {
+  if (values.empty()) return kNaN;
+  double sum = 0.0;
+  for (double v : values) sum += std::log(v);
+  return std::exp(sum / static_cast<double>(values.size()));
+}
+
+std::vector<std::filesystem::path> collect_scenario_files(std::span<const std::string> inputs) {
+  std::vector<std::filesystem::path> files;
+  for (const std::string& in : inputs) {
+    const std::filesystem::path p(in);
+    std::error_code ec;
+    if (std::filesystem::is_directory(p, ec)) {
+      std::vector<std::filesystem::path> found;
+      for (const auto& e : std::filesystem::directory_iterator(p, ec))
+        if (e.is_regular_file() && e.path().extension() == ".xml") found.push_back(e.path());
+      if (ec) throw InputError(in + ": cannot list directory (" + ec.message() + ")");
+      if (found.empty()) throw InputError(in + ": directory contains no *.xml scenario files");
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (std::filesystem::exists(p, ec)) {
+      files.push_back(p);
+    } else {
+      throw InputError(in + ": no such file or directory");
+    }
+  }
+  return files;
+}
+
+BenchSummary summarize(std::span<const BenchRow> rows, const std::vector<std::string>& planners) {
+  BenchSummary s;
+  s.planners = planners;
+  for (const BenchRow& r : rows)
+    if (std::find(s.configs.begin(), s.configs.end(), r.config) == s.configs.end()) s.configs.push_back(r.config);
+  const std::size_t np = planners.size();
+  for (const std::string& c : s.configs) {
+    for (const std::string& p : planners) {
+      BenchCell cell;
+      cell.config = c;
+      cell.planner = p;
+      std::vector<double> times, clamped, lengths;
+      for (const BenchRow& r : rows) {
+        if (r.config != c || r.record.planner != p) continue;
+        ++cell.runs;
+        if (r.error) {
+          ++cell.errors;
+          continue;
+        }
+        times.push_back(r.result.time_ms);
+        clamped.push_back(std::max(r.result.time_ms, 1e-3));
+        if (r.result.status == PlanStatus::Solved) {
+          ++cell.solved;
+          if (!r.valid) ++cell.invalid;
+          lengths.push_back(length_xy(r.result.path));
+        }
+      }
+      cell.success_rate = cell.runs ? double(cell.solved) / double(cell.runs) : 0.0;
+      cell.median_time_ms = median(times);
+      cell.geomean_time_ms = geometric_mean(clamped);
+      cell.median_length_xy = median(lengths);
+      s.invalid += cell.invalid;
+      s.errors += cell.errors;
+      s.cells.push_back(cell);
+    }
+  }
+  s.median_time_ratio.assign(s.configs.size(), std::vector<double>(np, kNaN));
+  for (std::size_t c = 0; c < s.configs.size(); ++c) {
+    const double base = s.cells[c * np].median_time_ms;
+    for (std::size_t p = 0; p < np; ++p) {
+      const double t = s.cells[c * np + p].median_time_ms;
+      if (std::isfinite(base) && std::isfinite(t) && base > 0 && t > 0) s.median_time_ratio[c][p] = t / base;
+    }
+  }
+  s.overall_speedup.assign(np, kNaN);
+  for (std::size_t p = 0; p < np; ++p) {
+    std::vector<double> ratios;
+    for (std::size_t c = 0; c < s.configs.size(); ++c)
+      if (std::isfinite(s.median_time_ratio[c][p])) ratios.push_back(s.median_time_ratio[c][p]);
+    s.overall_speedup[p] = geometric_mean(ratios);
+  }
+  return s;
+}
+
+BenchOutcome run_bench(const BenchRequest& request) {
+  if (request.planners.empty()) throw InputError("--planners: expected at least one planner");
+  if (request.seeds == 0) throw InputError("--seeds: expected at least 1");
+  std::vector<const PlannerInfo*> infos;
+  std::vector<ParamSet> params;
+  for (const std::string& name : request.planners) {
+    const PlannerInfo& info = find_planner(name);
+    for (const PlannerInfo* seen : infos)
+      if (seen->name == name) throw InputError("--planners: '" + name + "' listed twice");
+    infos.push_back(&info);
+    params.push_back(planner_params_lenient(info, request.params));
+  }
+  for (const auto& [name, value] : request.params) {
+    bool used = false;
+    for (const ParamSet& p : params) used = used || p.has(name);
+    if (!used) {
+      std::string list;
+      for (const std::string& n : request.planners) list += (list.empty() ? "" : ", ") + n;
+      throw InputError("--" + name + ": not a parameter of any chosen planner (" + list + ")");
+    }
+  }
+
+  // Scenarios in label order (stable for equal labels).
+  std::vector<ScenarioJob> scen(request.scenarios.size());
+  for (std::size_t i = 0; i < request.scenarios.size(); ++i) {
+    scen[i].scenario = &request.scenarios[i];
+    scen[i].label = label_of(request.scenarios[i]);
+  }
+  std::stable_sort(scen.begin(), scen.end(), [](const ScenarioJob& a, const ScenarioJob& b) { return a.label < b.label; });
+  for (ScenarioJob& sj : scen) {
+    const Scenario& sc = *sj.scenario;
+    if (sc.problems.empty()) throw InputError(sj.label + ": scenario has no planning problem");
+    sj.problem_index = request.planning_problem ? sc.problem_index(*request.planning_problem) : 0;
+    sj.constraints = apply_constraint_options(default_constraints(sc), sc, request.constraints);
+    sj.config = config_key(sc.info.benchmark_id, stem_of(sj.label));
+    sj.validator = std::make_unique<MotionValidator>(sc, sj.constraints);
+  }
+
+  const std::size_t np = infos.size();
+  const std::size_t per_scenario = np * request.seeds;
+  const std::size_t total = scen.size() * per_scenario;
+  std::vector<BenchRow> rows(total);
+
+  auto run_job = [&](std::size_t job) {
+    const ScenarioJob& sj = scen[job / per_scenario];
+    const std::size_t p = (job % per_scenario) / request.seeds;
+    const std::uint64_t seed = job % request.seeds + 1;
+    BenchRow& row = rows[job];
+    row.config = sj.config;
+    row.record.scenario = sj.label;
+    row.record.benchmark_id = sj.scenario->info.benchmark_id;
+    row.record.planner = infos[p]->name;
+    row.record.seed = seed;
+    row.record.planning_problem = sj.scenario->problems[sj.problem_index].id;
+    row.record.dt = sj.scenario->dt;
+    row.record.constraints = sj.constraints;
+    row.record.params = params[p];
+    try {
+      PlanRequest req;
+      req.scenario = sj.scenario;
+      req.problem_index = sj.problem_index;
+      req.constraints = sj.constraints;
+      req.seed = seed;
+      req.params = params[p];
+      std::unique_ptr<Planner> planner = infos[p]->make();
+      row.result = planner->solve(req);
+      if (row.result.status == PlanStatus::Solved) {
+        const ValidationReport rep =
+            validate_path(*sj.validator, sj.scenario->problems[sj.problem_index], row.result.path);
+        row.valid = rep.valid;
+        row.validation = rep.reason;
+      }
+    } catch (const std::exception& e) {
+      row.error = true;
+      row.result = PlanResult{};
+      row.result.message = e.what();
+    }
+  };
+
+  unsigned threads = request.threads ? request.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(total, 1)));
+  std::atomic<std::size_t> next{0};
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  {
+    std::vector<std::jthread> pool;
+    pool.reserve(threads);
+    for (unsigned t = 0; t < threads; ++t) {
+      pool.emplace_back([&] {
+        for (std::size_t job = next.fetch_add(1); job < total; job = next.fetch_add(1)) {
+          run_job(job);
+          std::lock_guard lock(progress_mutex);
+          ++done;
+          if (request.progress) request.progress(done, total);
+        }
+      });
+    }
+  }  // joins
+
+  BenchOutcome out;
+  out.summary = summarize(rows, request.planners);
+  out.rows = std::move(rows);
+  return out;
+}
+
+nlohmann::json bench_row_to_json(const BenchRow& row) {
+  nlohmann::json j = run_to_json(row.result, row.record);
+  if (row.error) j["status"] = "error";
+  j["config"] = row.config;
+  j["valid"] = row.valid;
+  j["validation"] = row.validation;
+  j["error"] = row.error;
+  return j;
+}
+
+std::string format_summary(const BenchSummary& s) {
+  std::ostringstream os;
+  std::size_t wc = 6, wp = 7;
+  for (const std::string& c : s.configs) wc = std::max(wc, c.size());
+  for (const std::string& p : s.planners) wp = std::max(wp, p.size());
+  char line[512];
+  std::snprintf(line, sizeof line, "%-*s  %-*s %6s %7s %8s %11s %11s %11s %7s %6s\n", int(wc), "config", int(wp),
+                "planner", "runs", "solved", "success", "median_ms", "geomean_ms", "median_len", "invalid", "errors");
+  os << line;
+  for (const BenchCell& c : s.cells) {
+    std::snprintf(line, sizeof line, "%-*s  %-*s %6zu %7zu %7s%% %11s %11s %11s %7zu %6zu\n", int(wc),
+                  c.config.c_str(), int(wp), c.planner.c_str(), c.runs, c.solved, fmt(100.0 * c.success_rate, 1).c_str(),
+                  fmt(c.median_time_ms, 3).c_str(), fmt(c.geomean_time_ms, 3).c_str(),
+                  fmt(c.median_length_xy, 2).c_str(), c.invalid, c.errors);
+    os << line;
+  }
+  if (s.planners.size() >= 2) {
+    const std::string& base = s.planners[0];
+    os << "\nmedian time ratio vs " << base << " (planner / " << base << "; > 1 means " << base << " is faster)\n";
+    std::snprintf(line, sizeof line, "%-*s", int(wc), "config");
+    os << line;
+    for (std::size_t p = 1; p < s.planners.size(); ++p) {
+      std::snprintf(line, sizeof line, "  %*s", int(std::max<std::size_t>(wp, 8)), s.planners[p].c_str());
+      os << line;
+    }
+    os << "\n";
+    for (std::size_t c = 0; c < s.configs.size(); ++c) {
+      std::snprintf(line, sizeof line, "%-*s", int(wc), s.configs[c].c_str());
+      os << line;
+      for (std::size_t p = 1; p < s.planners.size(); ++p) {
+        const double r = s.median_time_ratio[c][p];
+        std::snprintf(line, sizeof line, "  %*s", int(std::max<std::size_t>(wp, 8)),
+                      std::isfinite(r) ? (fmt(r, 2) + "x").c_str() : "-");
+        os << line;
+      }
+      os << "\n";
+    }
+    for (std::size_t p = 1; p < s.planners.size(); ++p) {
+      const double g = s.overall_speedup[p];
+      os << "overall geometric-mean speedup of " << base << " over " << s.planners[p] << ": "
+         << (std::isfinite(g) ? fmt(g, 2) + "x" : std::string("-")) << "\n";
+    }
+  }
+  os << "invalid solved paths: " << s.invalid << ", planner errors: " << s.errors << "\n";
+  return os.str();
+}
+
+}  // namespace mortonplan

@@ -1,0 +1,160 @@
+#include "mortonplan/eval/result_json.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/eval/run_config.hpp"
+#include "mortonplan/planner/planner.hpp"
+
+namespace mortonplan {
+namespace {
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+[[noreturn]] void fail(const std::filesystem::path& file, const std::string& what) {
+  throw InputError(file.string() + ": " + one_line(what));
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, "cannot open result file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::exception& e) {
+    fail(file, std::string("malformed JSON: ") + e.what());
+  }
+}
+
+Path parse_path(const nlohmann::json& doc, const std::filesystem::path& file) {
+  if (!doc.is_object()) fail(file, "expected a JSON object at the top level");
+  auto it = doc.find("path");
+  if (it == doc.end()) fail(file, "missing \"path\"");
+  if (!it->is_array()) fail(file, "\"path\": expected an array of [x, y, t] waypoints");
+  Path path;
+  path.reserve(it->size());
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const nlohmann::json& w = (*it)[i];
+    bool ok = w.is_array() && w.size() == 3;
+    if (ok)
+      for (const auto& v : w) ok = ok && v.is_number() && std::isfinite(v.get<double>());
+    if (!ok) fail(file, "path[" + std::to_string(i) + "]: expected [x, y, t] with three finite numbers, got " + w.dump());
+    path.push_back({w[0].get<double>(), w[1].get<double>(), w[2].get<double>()});
+  }
+  return path;
+}
+
+double finite_nonneg(const nlohmann::json& c, const char* key, const std::filesystem::path& file) {
+  const nlohmann::json& v = c.at(key);
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
+    fail(file, std::string("constraints.") + key + ": expected a finite number >= 0, got " + v.dump());
+  return v.get<double>();
+}
+
+bool boolean(const nlohmann::json& c, const char* key, const std::filesystem::path& file) {
+  const nlohmann::json& v = c.at(key);
+  if (!v.is_boolean()) fail(file, std::string("constraints.") + key + ": expected true or false, got " + v.dump());
+  return v.get<bool>();
+}
+
+}  // namespace
+
+nlohmann::json result_to_json(const PlanResult& result, const std::string& scenario, const std::string& planner,
+                              std::uint64_t seed, double time_weight) {
+  nlohmann::json j;
+  j["scenario"] = scenario;
+  j["planner"] = planner;
+  j["seed"] = seed;
+  j["status"] = result.status == PlanStatus::Solved ? "solved" : "failed";
+  nlohmann::json path = nlohmann::json::array();
+  for (const StateXYT& s : result.path) path.push_back({s.x, s.y, s.t});
+  j["path"] = std::move(path);
+  j["length_xy"] = length_xy(result.path);
+  j["length_xyt"] = length_xyt(result.path, time_weight);
+  j["time_ms"] = result.time_ms;
+  j["iterations"] = result.iterations;
+  j["tree_nodes"] = result.tree_nodes;
+  nlohmann::json stats = nlohmann::json::object();
+  for (const auto& [name, value] : result.stats) {
+    if (std::isfinite(value))
+      stats[name] = value;
+    else
+      stats[name] = nullptr;
+  }
+  j["stats"] = std::move(stats);
+  j["message"] = result.message;
+  return j;
+}
+
+Path read_result_path(const std::filesystem::path& file) { return parse_path(read_json_file(file), file); }
+
+nlohmann::json constraints_to_json(const Constraints& c, double dt) {
+  return {{"radius", c.radius},
+          {"max_speed", c.max_speed},
+          {"max_speed_mps", dt > 0 ? c.max_speed / dt : 0.0},
+          {"road_keeping", c.road_keeping},
+          {"keep_in_bounds", c.keep_in_bounds}};
+}
+
+nlohmann::json params_to_json(const ParamSet& params) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const ParamSpec& s : params.specs()) {
+    switch (s.kind) {
+      case ParamKind::Real:
+        j[s.name] = params.real(s.name);
+        break;
+      case ParamKind::Integer:
+        j[s.name] = params.integer(s.name);
+        break;
+      case ParamKind::Bool:
+        j[s.name] = params.boolean(s.name);
+        break;
+      case ParamKind::Choice:
+        j[s.name] = params.text(s.name);
+        break;
+    }
+  }
+  return j;
+}
+
+nlohmann::json run_to_json(const PlanResult& result, const RunRecord& record) {
+  nlohmann::json j = result_to_json(result, record.scenario, record.planner, record.seed, time_weight_of(record.params));
+  j["benchmark_id"] = record.benchmark_id;
+  j["planning_problem"] = record.planning_problem;
+  j["constraints"] = constraints_to_json(record.constraints, record.dt);
+  j["params"] = params_to_json(record.params);
+  return j;
+}
+
+ResultFile read_result_file(const std::filesystem::path& file) {
+  const nlohmann::json doc = read_json_file(file);
+  ResultFile r;
+  r.path = parse_path(doc, file);
+  if (auto it = doc.find("status"); it != doc.end()) {
+    if (!it->is_string()) fail(file, "\"status\": expected a string");
+    r.status = it->get<std::string>();
+  }
+  if (auto it = doc.find("planning_problem"); it != doc.end() && !it->is_null()) {
+    if (!it->is_number_integer()) fail(file, "\"planning_problem\": expected an integer id, got " + it->dump());
+    r.planning_problem = it->get<std::int64_t>();
+  }
+  if (auto it = doc.find("constraints"); it != doc.end() && !it->is_null()) {
+    if (!it->is_object()) fail(file, "\"constraints\": expected an object");
+    Constraints c;
+    if (it->contains("radius")) c.radius = finite_nonneg(*it, "radius", file);
+    if (it->contains("max_speed")) c.max_speed = finite_nonneg(*it, "max_speed", file);
+    if (it->contains("road_keeping")) c.road_keeping = boolean(*it, "road_keeping", file);
+    if (it->contains("keep_in_bounds")) c.keep_in_bounds = boolean(*it, "keep_in_bounds", file);
+    r.constraints = c;
+  }
+  return r;
+}
+
+}  // namespace mortonplan

@@ -1,0 +1,67 @@
+#include "mortonplan/eval/run_config.hpp"
+
+#include <cmath>
+#include <regex>
+
+#include "mortonplan/core/error.hpp"
+
+namespace mortonplan {
+namespace {
+
+std::string param_names(const ParamSet& p) {
+  std::string names;
+  for (const ParamSpec& s : p.specs()) names += (names.empty() ? "--" : ", --") + s.name;
+  return names;
+}
+
+}  // namespace
+
+Constraints default_constraints(const Scenario& scenario) {
+  Constraints c;
+  c.road_keeping = !scenario.lanelets.empty();
+  return c;
+}
+
+Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options) {
+  if (options.radius) {
+    const double r = *options.radius;
+    if (!std::isfinite(r) || r < 0) throw InputError("--radius: expected a finite number >= 0");
+    base.radius = r;
+  }
+  if (options.max_speed_mps) {
+    const double v = *options.max_speed_mps;
+    if (!std::isfinite(v) || v < 0) throw InputError("--max-speed: expected a finite number >= 0");
+    base.max_speed = v * scenario.dt;
+  }
+  if (options.off_road) base.road_keeping = false;
+  return base;
+}
+
+ParamSet planner_params(const PlannerInfo& info, const ParamOverrides& overrides) {
+  ParamSet p = default_params(info);
+  for (const auto& [name, value] : overrides) {
+    if (!p.has(name))
+      throw InputError("--" + name + ": not a parameter of planner '" + info.name + "' (its parameters: " +
+                       param_names(p) + ")");
+    p.set(name, value);
+  }
+  return p;
+}
+
+ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& overrides) {
+  ParamSet p = default_params(info);
+  for (const auto& [name, value] : overrides)
+    if (p.has(name)) p.set(name, value);
+  return p;
+}
+
+double time_weight_of(const ParamSet& params) { return params.has("time-weight") ? params.real("time-weight") : 1.0; }
+
+std::string config_key(const std::string& benchmark_id, const std::string& fallback) {
+  static const std::regex synthetic(R"(^synthetic_(l[0-9.]+_T[0-9]+_N[0-9]+)_s[0-9]+$)");
+  std::smatch m;
+  if (std::regex_match(benchmark_id, m, synthetic)) return m[1].str();
+  return benchmark_id.empty() ? fallback : benchmark_id;
+}
+
+}  // namespace mortonplan
