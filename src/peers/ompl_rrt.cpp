@@ -49,9 +49,14 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 constexpr const char* kName = "ompl-rrt";
-/// OMPL's own default longest-valid-segment fraction (StateSpace::longestValidSegmentFraction_):
-/// the sampling motion validator checks states at most fraction * maximum extent apart.
-constexpr double kDefaultSegmentFraction = 0.01;
+/// OMPL's defaults: RRT range = 0.2 * maximum extent of the space (SelfConfig), longest valid
+/// segment = 0.01 * maximum extent (StateSpace's default fraction), i.e. a full-range edge is
+/// checked at 20 states. With our much shorter range ("step"), "segment-fraction" = 0 (auto) keeps
+/// that ratio: resolution = step / 20. A positive "segment-fraction" is passed to OMPL as is
+/// (0.01 = OMPL's literal default).
+constexpr double kOmplDefaultRangeFraction = 0.2;
+constexpr double kOmplDefaultSegmentFraction = 0.01;
+constexpr double kChecksPerRange = kOmplDefaultRangeFraction / kOmplDefaultSegmentFraction;  // 20
 
 // ---- seeding ----------------------------------------------------------------------------------
 
@@ -296,8 +301,9 @@ std::vector<ParamSpec> ompl_rrt_params() {
       {"time-weight", "w in the metric sqrt(dx^2 + dy^2 + (w*dt)^2) [map units per time step]", ParamKind::Real,
        "1.0", 1e-6, 1e6, {}},
       {"segment-fraction",
-       "OMPL longest valid segment fraction: states checked every fraction * maximum extent of the space",
-       ParamKind::Real, "0.01", 1e-6, 1.0, {}},
+       "OMPL longest valid segment fraction (states checked every fraction * maximum extent); 0 = auto, "
+       "resolution = step / 20 (OMPL's default range-to-resolution ratio)",
+       ParamKind::Real, "0", 0.0, 1.0, {}},
   };
 }
 
@@ -330,7 +336,7 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
   const double step = real_param(params, "step", 1.0);
   const double goal_bias = real_param(params, "goal-bias", 0.05);
   const double w = real_param(params, "time-weight", 1.0);
-  const double segment_fraction = real_param(params, "segment-fraction", kDefaultSegmentFraction);
+  const double segment_fraction_param = real_param(params, "segment-fraction", 0.0);  // 0: auto
   const double time_limit = real_param(params, "time-limit", 0.0);              // [s], <= 0: none
   const long long max_iterations = integer_param(params, "max-iterations", 0);  // <= 0: none
 
@@ -374,9 +380,14 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     si->setStateValidityChecker(checker);
     si->setMotionValidator(std::make_shared<SamplingMotionValidator>(si.get(), *checker, w,
                                                                      space.constraints().max_speed, counters));
+    const double extent = state_space->getMaximumExtent();
+    const double segment_fraction = segment_fraction_param > 0.0
+                                        ? segment_fraction_param
+                                        : std::min(1.0, step / (kChecksPerRange * extent));
     si->setStateValidityCheckingResolution(segment_fraction);
     si->setup();
     result.stats["resolution"] = state_space->getLongestValidSegmentLength();
+    result.stats["segment_fraction"] = segment_fraction;
 
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<ob::RealVectorStateSpace> start(state_space);
