@@ -8,20 +8,6 @@
 
 #include "mortonplan/peers/ompl_rrt.hpp"
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdint>
-#include <exception>
-#include <limits>
-#include <memory>
-#include <mutex>
-#include <optional>
-#include <random>
-#include <string>
-#include <utility>
-#include <vector>
-
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -36,6 +22,20 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/Exception.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/error.hpp"
@@ -295,15 +295,29 @@ long long integer_param(const ParamSet& params, const char* name, long long fall
 
 std::vector<ParamSpec> ompl_rrt_params() {
   return {
-      {"step", "RRT range: longest tree edge in the (x, y, w*t) metric [map units]", ParamKind::Real, "1.0", 1e-6,
-       1e9, {}},
+      {"step",
+       "RRT range: longest tree edge in the (x, y, w*t) metric [map units]",
+       ParamKind::Real,
+       "1.0",
+       1e-6,
+       1e9,
+       {}},
       {"goal-bias", "probability of expanding towards a goal sample", ParamKind::Real, "0.05", 0.0, 1.0, {}},
-      {"time-weight", "w in the metric sqrt(dx^2 + dy^2 + (w*dt)^2) [map units per time step]", ParamKind::Real,
-       "1.0", 1e-6, 1e6, {}},
+      {"time-weight",
+       "w in the metric sqrt(dx^2 + dy^2 + (w*dt)^2) [map units per time step]",
+       ParamKind::Real,
+       "1.0",
+       1e-6,
+       1e6,
+       {}},
       {"segment-fraction",
        "OMPL longest valid segment fraction (states checked every fraction * maximum extent); 0 = auto, "
        "resolution = step / 20 (OMPL's default range-to-resolution ratio)",
-       ParamKind::Real, "0", 0.0, 1.0, {}},
+       ParamKind::Real,
+       "0",
+       0.0,
+       1.0,
+       {}},
   };
 }
 
@@ -337,8 +351,8 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
   const double goal_bias = real_param(params, "goal-bias", 0.05);
   const double w = real_param(params, "time-weight", 1.0);
   const double segment_fraction_param = real_param(params, "segment-fraction", 0.0);  // 0: auto
-  const double time_limit = real_param(params, "time-limit", 0.0);              // [s], <= 0: none
-  const long long max_iterations = integer_param(params, "max-iterations", 0);  // <= 0: none
+  const double time_limit = real_param(params, "time-limit", 0.0);                    // [s], <= 0: none
+  const long long max_iterations = integer_param(params, "max-iterations", 0);        // <= 0: none
 
   // OMPL's RRT never tests the start against the goal; a start already in the goal is a
   // one-waypoint path.
@@ -370,20 +384,18 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     bounds.setHigh(2, w * space.t_max());
     state_space->setBounds(bounds);
     const std::uint32_t sampler_seed = derive_seed32(request.seed, SeedStream::Sampler);
-    state_space->setStateSamplerAllocator(
-        [sampler_seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
-          return std::make_shared<SeededSampler>(s, sampler_seed);
-        });
+    state_space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+      return std::make_shared<SeededSampler>(s, sampler_seed);
+    });
 
     auto si = std::make_shared<ob::SpaceInformation>(state_space);
     auto checker = std::make_shared<StateChecker>(si.get(), space.validator(), w, counters);
     si->setStateValidityChecker(checker);
-    si->setMotionValidator(std::make_shared<SamplingMotionValidator>(si.get(), *checker, w,
-                                                                     space.constraints().max_speed, counters));
+    si->setMotionValidator(
+        std::make_shared<SamplingMotionValidator>(si.get(), *checker, w, space.constraints().max_speed, counters));
     const double extent = state_space->getMaximumExtent();
-    const double segment_fraction = segment_fraction_param > 0.0
-                                        ? segment_fraction_param
-                                        : std::min(1.0, step / (kChecksPerRange * extent));
+    const double segment_fraction =
+        segment_fraction_param > 0.0 ? segment_fraction_param : std::min(1.0, step / (kChecksPerRange * extent));
     si->setStateValidityCheckingResolution(segment_fraction);
     si->setup();
     result.stats["resolution"] = state_space->getLongestValidSegmentLength();
@@ -409,8 +421,8 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
         max_iterations > 0 ? static_cast<std::size_t>(max_iterations) : std::numeric_limits<std::size_t>::max();
     ob::PlannerTerminationCondition ptc([&counters, iteration_cap] { return counters.motion_checks >= iteration_cap; });
     if (time_limit > 0.0) {
-      ptc = ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(
-                                                       std::max(0.0, time_limit - elapsed_s())));
+      ptc = ob::plannerOrTerminationCondition(
+          ptc, ob::timedPlannerTerminationCondition(std::max(0.0, time_limit - elapsed_s())));
     }
     const ob::PlannerStatus status = rrt->solve(ptc);
 

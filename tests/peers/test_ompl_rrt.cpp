@@ -129,8 +129,7 @@ TEST(OmplRrt, SolvesSyntheticScenarioAndSolvedPathsAreExactlyValid) {
 
 TEST(OmplRrt, DeterministicForASeedWithinOneProcess) {
   const Scenario s = synthetic_scenario();
-  const std::vector<std::pair<std::string, std::string>> params = {{"max-iterations", "200000"},
-                                                                    {"time-limit", "120"}};
+  const std::vector<std::pair<std::string, std::string>> params = {{"max-iterations", "200000"}, {"time-limit", "120"}};
   const PlanResult a = plan(s, 5, road_constraints(), params);
   const PlanResult other = plan(s, 6, road_constraints(), params);
   const PlanResult b = plan(s, 5, road_constraints(), params);
