@@ -1,6 +1,10 @@
 #pragma once
-// CommonRoad XML reader for format versions 2020a and 2018b.
-// Errors: throws InputError with one line "FILE:LINE: <element path>: <what was expected>".
+// CommonRoad XML reader for format versions 2020a and 2018b (docs/commonroad.md describes the
+// mapping of every element, what is tolerated and how uncertain values are made conservative).
+//
+// Errors: throws InputError with one line "FILE:LINE: <element path>: <what was expected>", e.g.
+//   "s.xml:120: dynamicObstacle[id=438]/trajectory/state[3]/time: expected time 4 (one step after the previous state)"
+// Thread safety: the functions are reentrant (no shared state).
 
 #include <filesystem>
 #include <string_view>
@@ -11,9 +15,10 @@ namespace mortonplan {
 
 /// Reads a CommonRoad file. Throws InputError on an unreadable/malformed file, unknown
 /// commonRoadVersion, a missing required field, a non-numeric/NaN/infinite value, or time steps
-/// that do not increase by one.
+/// that do not increase by one. Scenario::source_file is set to `file`.
 Scenario read_commonroad(const std::filesystem::path& file);
-/// Same, from text in memory; `name` is used in error messages in place of the file name.
+/// Same, from text in memory; `name` is used in error messages in place of the file name and
+/// stored in Scenario::source_file.
 Scenario read_commonroad_string(std::string_view xml, std::string_view name);
 
 }  // namespace mortonplan

@@ -1,0 +1,415 @@
+// CommonRoad 2020a writer. See docs/commonroad.md ("What the writer emits").
+
+#include "mortonplan/io/commonroad_writer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <string_view>
+#include <unordered_map>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/io/detail/decimal.hpp"
+
+namespace mortonplan {
+namespace {
+
+constexpr std::array<std::string_view, 4> kStaticTypes = {"unknown", "parkedVehicle", "constructionZone",
+                                                          "roadBoundary"};
+constexpr std::array<std::string_view, 10> kDynamicTypes = {"unknown", "car",        "truck",           "bus",
+                                                            "motorcycle", "bicycle", "pedestrian",
+                                                            "priorityVehicle", "train", "taxi"};
+constexpr std::array<std::string_view, 3> kEnvironmentTypes = {"building", "pillar", "median_strip"};
+constexpr std::array<std::string_view, 28> kTags = {
+    "interstate",      "highway",        "urban",         "comfort",         "critical",         "evasive",
+    "cut_in",          "illegal_cutin",  "intersection",  "lane_change",     "lane_following",   "merging_lanes",
+    "multi_lane",      "no_oncoming_traffic", "oncoming_traffic", "parallel_lanes", "race_track", "roundabout",
+    "rural",           "simulated",      "single_lane",   "slip_road",       "speed_limit",      "traffic_jam",
+    "turn_left",       "turn_right",     "two_lane",      "emergency_braking"};
+
+template <std::size_t N>
+bool among(const std::array<std::string_view, N>& list, std::string_view v) {
+  return std::find(list.begin(), list.end(), v) != list.end();
+}
+
+class Writer {
+ public:
+  explicit Writer(const Scenario& s) : s_(s) {
+    for (const Lanelet& l : s.lanelets) lanelets_.emplace(l.id, &l);
+  }
+
+  std::string write() {
+    out_.reserve(1 << 16);
+    out_ += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    out_ += "<commonRoad commonRoadVersion=\"2020a\"";
+    attr("benchmarkID", s_.info.benchmark_id);
+    attr("date", valid_date(s_.info.date) ? s_.info.date : std::string("1970-01-01"));
+    attr("author", s_.info.author);
+    attr("affiliation", s_.info.affiliation);
+    attr("source", s_.info.source);
+    out_ += " timeStepSize=\"";
+    num(s_.dt, "timeStepSize");
+    out_ += "\">\n";
+    // The scenario carries no location; -999 / 999 is CommonRoad's "unknown" convention.
+    out_ +=
+        "  <location>\n    <geoNameId>-999</geoNameId>\n    <gpsLatitude>999</gpsLatitude>\n"
+        "    <gpsLongitude>999</gpsLongitude>\n  </location>\n";
+    write_tags();
+    for (const Lanelet& l : s_.lanelets) write_lanelet(l);
+    // Schema order: staticObstacle*, dynamicObstacle*, environmentObstacle*.
+    for (const Obstacle& o : s_.obstacles)
+      if (o.motion == ObstacleMotion::Static && !is_environment(o)) write_static(o);
+    for (const Obstacle& o : s_.obstacles)
+      if (o.motion != ObstacleMotion::Static) write_dynamic(o);
+    for (const Obstacle& o : s_.obstacles)
+      if (o.motion == ObstacleMotion::Static && is_environment(o)) write_environment(o);
+    for (const PlanningProblem& p : s_.problems) write_problem(p);
+    out_ += "</commonRoad>\n";
+    return std::move(out_);
+  }
+
+ private:
+  static bool valid_date(const std::string& d) {
+    if (d.size() != 10 || d[4] != '-' || d[7] != '-') return false;
+    for (std::size_t i : {0, 1, 2, 3, 5, 6, 8, 9})
+      if (d[i] < '0' || d[i] > '9') return false;
+    return true;
+  }
+  static bool is_environment(const Obstacle& o) {
+    return among(kEnvironmentTypes, o.type) && o.static_pose == Pose{};
+  }
+
+  // ---- text helpers ----------------------------------------------------------------------------
+
+  void escaped(std::string_view v) {
+    for (const char c : v) {
+      switch (c) {
+        case '&': out_ += "&amp;"; break;
+        case '<': out_ += "&lt;"; break;
+        case '>': out_ += "&gt;"; break;
+        case '"': out_ += "&quot;"; break;
+        case '\n': out_ += "&#10;"; break;
+        case '\r': out_ += "&#13;"; break;
+        case '\t': out_ += "&#9;"; break;
+        default: out_ += c;
+      }
+    }
+  }
+  void attr(std::string_view name, std::string_view value) {
+    out_ += ' ';
+    out_ += name;
+    out_ += "=\"";
+    escaped(value);
+    out_ += '"';
+  }
+  void num(double v, std::string_view what) {
+    if (!std::isfinite(v))
+      throw InputError("write_commonroad: " + std::string(what) + ": cannot write a non-finite number");
+    detail::append_decimal(out_, v);
+  }
+  void indent(int level) { out_.append(static_cast<std::size_t>(2 * level), ' '); }
+  void open(int level, std::string_view tag) {
+    indent(level);
+    out_ += '<';
+    out_ += tag;
+    out_ += ">\n";
+  }
+  void close(int level, std::string_view tag) {
+    indent(level);
+    out_ += "</";
+    out_ += tag;
+    out_ += ">\n";
+  }
+  void element(int level, std::string_view tag, double v, std::string_view what) {
+    indent(level);
+    out_ += '<';
+    out_ += tag;
+    out_ += '>';
+    num(v, what);
+    out_ += "</";
+    out_ += tag;
+    out_ += ">\n";
+  }
+  void text_element(int level, std::string_view tag, std::string_view v) {
+    indent(level);
+    out_ += '<';
+    out_ += tag;
+    out_ += '>';
+    escaped(v);
+    out_ += "</";
+    out_ += tag;
+    out_ += ">\n";
+  }
+  void integer_element(int level, std::string_view tag, long long v) {
+    indent(level);
+    out_ += '<';
+    out_ += tag;
+    out_ += '>';
+    out_ += std::to_string(v);
+    out_ += "</";
+    out_ += tag;
+    out_ += ">\n";
+  }
+  void ref(int level, std::string_view tag, std::int64_t id) {
+    indent(level);
+    out_ += '<';
+    out_ += tag;
+    out_ += " ref=\"";
+    out_ += std::to_string(id);
+    out_ += "\"/>\n";
+  }
+  static long long whole_step(double t, std::string_view what) {
+    if (!std::isfinite(t) || t != std::floor(t) || std::abs(t) > 9e15)
+      throw InputError("write_commonroad: " + std::string(what) + ": expected a whole time step, found " +
+                       (std::isfinite(t) ? detail::format_decimal(t) : std::string("a non-finite value")));
+    return static_cast<long long>(t);
+  }
+
+  // ---- elements --------------------------------------------------------------------------------
+
+  void write_tags() {
+    std::vector<std::string_view> seen;
+    std::string_view tags = s_.info.tags;
+    out_ += "  <scenarioTags>\n";
+    while (!tags.empty()) {
+      const std::size_t b = tags.find_first_not_of(" \t\n\r,");
+      if (b == std::string_view::npos) break;
+      tags.remove_prefix(b);
+      const std::size_t e = std::min(tags.find_first_of(" \t\n\r,"), tags.size());
+      const std::string_view tag = tags.substr(0, e);
+      tags.remove_prefix(e);
+      if (!among(kTags, tag) || std::find(seen.begin(), seen.end(), tag) != seen.end()) continue;
+      seen.push_back(tag);
+      indent(2);
+      out_ += '<';
+      out_ += tag;
+      out_ += "/>\n";
+    }
+    out_ += "  </scenarioTags>\n";
+  }
+
+  void point(int level, Vec2 p, std::string_view tag = "point") {
+    open(level, tag);
+    element(level + 1, "x", p.x, "point x");
+    element(level + 1, "y", p.y, "point y");
+    close(level, tag);
+  }
+
+  void write_lanelet(const Lanelet& l) {
+    indent(1);
+    out_ += "<lanelet id=\"" + std::to_string(l.id) + "\">\n";
+    open(2, "leftBound");
+    for (Vec2 p : l.left_bound) point(3, p);
+    close(2, "leftBound");
+    open(2, "rightBound");
+    for (Vec2 p : l.right_bound) point(3, p);
+    close(2, "rightBound");
+    for (std::int64_t id : l.predecessors) ref(2, "predecessor", id);
+    for (std::int64_t id : l.successors) ref(2, "successor", id);
+    text_element(2, "laneletType", "unknown");
+    close(1, "lanelet");
+  }
+
+  void shape(int level, const Shape& sh) {
+    if (const auto* r = std::get_if<Rectangle>(&sh)) {
+      open(level, "rectangle");
+      element(level + 1, "length", r->length, "rectangle length");
+      element(level + 1, "width", r->width, "rectangle width");
+      element(level + 1, "orientation", r->orientation, "rectangle orientation");
+      point(level + 1, r->center, "center");
+      close(level, "rectangle");
+    } else if (const auto* c = std::get_if<Circle>(&sh)) {
+      open(level, "circle");
+      element(level + 1, "radius", c->radius, "circle radius");
+      point(level + 1, c->center, "center");
+      close(level, "circle");
+    } else {
+      open(level, "polygon");
+      for (Vec2 p : std::get<Polygon>(sh).vertices) point(level + 1, p);
+      close(level, "polygon");
+    }
+  }
+  void shape_set(int level, const ShapeSet& set) {
+    open(level, "shape");
+    for (const Shape& sh : set) shape(level + 1, sh);
+    close(level, "shape");
+  }
+
+  void exact(int level, std::string_view tag, double v) {
+    open(level, tag);
+    element(level + 1, "exact", v, tag);
+    close(level, tag);
+  }
+  void exact_int(int level, std::string_view tag, long long v) {
+    open(level, tag);
+    integer_element(level + 1, "exact", v);
+    close(level, tag);
+  }
+  void interval(int level, std::string_view tag, Interval v) {
+    open(level, tag);
+    element(level + 1, "intervalStart", v.lo, tag);
+    element(level + 1, "intervalEnd", v.hi, tag);
+    close(level, tag);
+  }
+
+  /// <initialState> or trajectory <state>: point position, exact orientation and time.
+  void state(int level, std::string_view tag, const Pose& pose, long long time) {
+    open(level, tag);
+    open(level + 1, "position");
+    point(level + 2, pose.position);
+    close(level + 1, "position");
+    exact(level + 1, "orientation", pose.orientation);
+    exact_int(level + 1, "time", time);
+    close(level, tag);
+  }
+
+  void obstacle_head(std::string_view tag, const Obstacle& o, std::string_view type) {
+    indent(1);
+    out_ += '<';
+    out_ += tag;
+    out_ += " id=\"" + std::to_string(o.id) + "\">\n";
+    text_element(2, "type", type);
+  }
+
+  void write_static(const Obstacle& o) {
+    obstacle_head("staticObstacle", o, among(kStaticTypes, o.type) ? std::string_view(o.type) : "unknown");
+    shape_set(2, o.shape);
+    state(2, "initialState", o.static_pose, 0);
+    close(1, "staticObstacle");
+  }
+
+  void write_environment(const Obstacle& o) {
+    obstacle_head("environmentObstacle", o, o.type);
+    shape_set(2, o.shape);
+    close(1, "environmentObstacle");
+  }
+
+  void write_dynamic(const Obstacle& o) {
+    obstacle_head("dynamicObstacle", o, among(kDynamicTypes, o.type) ? std::string_view(o.type) : "unknown");
+    if (o.motion == ObstacleMotion::Trajectory) {
+      if (o.poses.empty())
+        throw InputError("write_commonroad: dynamicObstacle[id=" + std::to_string(o.id) + "]: trajectory has no poses");
+      shape_set(2, o.shape);
+      state(2, "initialState", o.poses.front(), o.first_step);
+      if (o.poses.size() > 1) {
+        open(2, "trajectory");
+        for (std::size_t i = 1; i < o.poses.size(); ++i)
+          state(3, "state", o.poses[i], o.first_step + static_cast<long long>(i));
+        close(2, "trajectory");
+      }
+    } else {
+      if (o.occupancies.empty())
+        throw InputError("write_commonroad: dynamicObstacle[id=" + std::to_string(o.id) + "]: occupancy set is empty");
+      // The first step's set is written as the body shape at the identity pose, so it reads back
+      // identically; later steps are <occupancy> elements.
+      shape_set(2, o.occupancies.front());
+      state(2, "initialState", Pose{}, o.first_step);
+      if (o.occupancies.size() > 1) {
+        open(2, "occupancySet");
+        for (std::size_t i = 1; i < o.occupancies.size(); ++i) {
+          open(3, "occupancy");
+          shape_set(4, o.occupancies[i]);
+          exact_int(4, "time", o.first_step + static_cast<long long>(i));
+          close(3, "occupancy");
+        }
+        close(2, "occupancySet");
+      }
+    }
+    close(1, "dynamicObstacle");
+  }
+
+  /// Number of trailing `position` shapes that are the polygons of g.lanelet_ids (as the reader
+  /// appends them); 0 when they do not match.
+  std::size_t lanelet_tail(const GoalState& g) const {
+    const std::size_t k = g.lanelet_ids.size();
+    if (k == 0 || g.position.size() < k) return 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      const auto it = lanelets_.find(g.lanelet_ids[i]);
+      if (it == lanelets_.end()) return 0;
+      const auto* poly = std::get_if<Polygon>(&g.position[g.position.size() - k + i]);
+      if (poly == nullptr || !(*poly == it->second->polygon())) return 0;
+    }
+    return k;
+  }
+
+  void goal(const GoalState& g, const std::vector<const Shape*>* shapes, const std::vector<std::int64_t>* refs,
+            std::int64_t problem_id) {
+    open(2, "goalState");
+    const std::string what = "planningProblem[id=" + std::to_string(problem_id) + "]/goalState/time";
+    open(3, "time");
+    integer_element(4, "intervalStart", whole_step(g.time.lo, what));
+    integer_element(4, "intervalEnd", whole_step(g.time.hi, what));
+    close(3, "time");
+    if ((shapes != nullptr && !shapes->empty()) || (refs != nullptr && !refs->empty())) {
+      open(3, "position");
+      if (shapes != nullptr)
+        for (const Shape* sh : *shapes) shape(4, *sh);
+      if (refs != nullptr)
+        for (std::int64_t id : *refs) ref(4, "lanelet", id);
+      close(3, "position");
+    }
+    if (g.orientation) interval(3, "orientation", *g.orientation);
+    if (g.velocity) interval(3, "velocity", *g.velocity);
+    close(2, "goalState");
+  }
+
+  void write_problem(const PlanningProblem& p) {
+    indent(1);
+    out_ += "<planningProblem id=\"" + std::to_string(p.id) + "\">\n";
+    open(2, "initialState");
+    open(3, "position");
+    point(4, p.initial.xy());
+    close(3, "position");
+    // The schema requires velocity, orientation, yawRate and slipAngle; absent values are written as 0.
+    exact(3, "velocity", p.initial_velocity.value_or(0.0));
+    exact(3, "orientation", p.initial_orientation.value_or(0.0));
+    exact(3, "yawRate", 0.0);
+    exact(3, "slipAngle", 0.0);
+    exact_int(3, "time", whole_step(p.initial.t, "planningProblem[id=" + std::to_string(p.id) + "]/initialState/time"));
+    close(2, "initialState");
+    for (const GoalState& g : p.goals) {
+      // A schema <position> holds one kind of element: several kinds become alternative goal states
+      // with the same time / velocity / orientation (the same set of accepted end states).
+      const std::size_t tail = lanelet_tail(g);
+      std::vector<const Shape*> rects, circles, polys;
+      std::vector<std::int64_t> refs = tail ? g.lanelet_ids : std::vector<std::int64_t>{};
+      for (std::size_t i = 0; i + tail < g.position.size(); ++i) {
+        const Shape& sh = g.position[i];
+        (std::holds_alternative<Rectangle>(sh) ? rects : std::holds_alternative<Circle>(sh) ? circles : polys)
+            .push_back(&sh);
+      }
+      if (tail == 0 && !g.lanelet_ids.empty()) refs = g.lanelet_ids;  // ids without stored polygons
+      const int kinds = !rects.empty() + !circles.empty() + !polys.empty() + !refs.empty();
+      if (kinds <= 1) {
+        std::vector<const Shape*> all;
+        for (auto* v : {&rects, &circles, &polys}) all.insert(all.end(), v->begin(), v->end());
+        goal(g, &all, &refs, p.id);
+      } else {
+        for (auto* v : {&rects, &circles, &polys})
+          if (!v->empty()) goal(g, v, nullptr, p.id);
+        if (!refs.empty()) goal(g, nullptr, &refs, p.id);
+      }
+    }
+    close(1, "planningProblem");
+  }
+
+  const Scenario& s_;
+  std::string out_;
+  std::unordered_map<std::int64_t, const Lanelet*> lanelets_;
+};
+
+}  // namespace
+
+std::string write_commonroad_string(const Scenario& scenario) { return Writer(scenario).write(); }
+
+void write_commonroad(const Scenario& scenario, const std::filesystem::path& file) {
+  const std::string text = write_commonroad_string(scenario);
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(file.string() + ": cannot be opened for writing");
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out) throw InputError(file.string() + ": write failed");
+}
+
+}  // namespace mortonplan

@@ -1,0 +1,510 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include "io_test_util.hpp"
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
+
+namespace mortonplan {
+namespace {
+
+using test::fixture;
+using test::slurp;
+
+const Obstacle& by_id(const Scenario& s, std::int64_t id) {
+  const auto it = std::find_if(s.obstacles.begin(), s.obstacles.end(), [&](const Obstacle& o) { return o.id == id; });
+  if (it == s.obstacles.end()) throw std::runtime_error("no obstacle " + std::to_string(id));
+  return *it;
+}
+
+TEST(Reader, Minimal2020aFixture) {
+  const Scenario s = read_commonroad(fixture("io_minimal_2020a.xml"));
+  EXPECT_EQ(s.info.version, "2020a");
+  EXPECT_EQ(s.info.benchmark_id, "ZAM_Test-1_1_T-1");
+  EXPECT_EQ(s.info.author, "mortonplan tests");
+  EXPECT_EQ(s.info.affiliation, "none");
+  EXPECT_EQ(s.info.source, "hand-written");
+  EXPECT_EQ(s.info.date, "2020-01-01");
+  EXPECT_EQ(s.info.tags, "highway critical");
+  EXPECT_EQ(s.dt, 0.1);
+  EXPECT_FALSE(s.bounds.has_value());
+  EXPECT_EQ(s.source_file, fixture("io_minimal_2020a.xml").string());
+
+  ASSERT_EQ(s.lanelets.size(), 2u);
+  EXPECT_EQ(s.lanelets[0].id, 10);
+  EXPECT_EQ(s.lanelets[0].left_bound, (std::vector<Vec2>{{0, 4}, {50, 4}}));
+  EXPECT_EQ(s.lanelets[0].right_bound, (std::vector<Vec2>{{0, 0}, {50, 0}}));
+  EXPECT_EQ(s.lanelets[0].successors, (std::vector<std::int64_t>{11}));
+  EXPECT_TRUE(s.lanelets[0].predecessors.empty());
+  EXPECT_EQ(s.lanelets[1].predecessors, (std::vector<std::int64_t>{10}));
+
+  ASSERT_EQ(s.obstacles.size(), 3u);
+  const Obstacle& st = by_id(s, 20);
+  EXPECT_EQ(st.motion, ObstacleMotion::Static);
+  EXPECT_EQ(st.type, "parkedVehicle");
+  EXPECT_EQ(st.static_pose, (Pose{{30, 2}, 0.5}));
+  ASSERT_EQ(st.shape.size(), 1u);
+  EXPECT_EQ(std::get<Polygon>(st.shape[0]).vertices, (std::vector<Vec2>{{0, 0}, {2, 0}, {1, 1}}));
+
+  const Obstacle& car = by_id(s, 21);
+  EXPECT_EQ(car.motion, ObstacleMotion::Trajectory);
+  EXPECT_EQ(car.type, "car");
+  EXPECT_EQ(car.first_step, 0);
+  EXPECT_EQ(car.last_step(), 2);
+  ASSERT_EQ(car.shape.size(), 1u);
+  EXPECT_EQ(std::get<Rectangle>(car.shape[0]), (Rectangle{4.5, 2.0, {0, 0}, 0.0}));
+  EXPECT_EQ(car.poses, (std::vector<Pose>{{{1, 2}, 0.0}, {{2, 2}, 0.1}, {{3, 2}, 0.2}}));
+
+  const Obstacle& ped = by_id(s, 22);
+  EXPECT_EQ(ped.motion, ObstacleMotion::OccupancySet);
+  EXPECT_EQ(ped.first_step, 0);
+  ASSERT_EQ(ped.occupancies.size(), 3u);
+  // Step 0: the body shape at the initial pose.
+  EXPECT_EQ(ped.occupancies[0], (ShapeSet{Circle{0.5, {60, 3}}}));
+  EXPECT_EQ(ped.occupancies[1], (ShapeSet{Circle{0.6, {60, 2.5}}}));
+  EXPECT_EQ(ped.occupancies[2], (ShapeSet{Rectangle{2, 1, {60, 2}, 0.3}, Circle{0.5, {61, 2}}}));
+
+  ASSERT_EQ(s.problems.size(), 1u);
+  const PlanningProblem& p = s.problems[0];
+  EXPECT_EQ(p.id, 30);
+  EXPECT_EQ(p.initial, (StateXYT{5, 1, 0}));
+  EXPECT_EQ(p.initial_velocity, 8.0);
+  EXPECT_EQ(p.initial_orientation, 0.0);
+  ASSERT_EQ(p.goals.size(), 2u);
+  EXPECT_EQ(p.goals[0].time, (Interval{10, 20}));
+  EXPECT_EQ(p.goals[0].lanelet_ids, (std::vector<std::int64_t>{11}));
+  ASSERT_EQ(p.goals[0].position.size(), 1u);
+  EXPECT_EQ(std::get<Polygon>(p.goals[0].position[0]), s.lanelets[1].polygon());
+  EXPECT_EQ(p.goals[0].velocity, (Interval{0, 15}));
+  EXPECT_FALSE(p.goals[0].orientation.has_value());
+  EXPECT_EQ(p.goals[1].time, (Interval{5, 25}));
+  EXPECT_EQ(p.goals[1].position, (ShapeSet{Rectangle{10, 4, {90, 2}, 0}}));
+  EXPECT_EQ(p.goals[1].orientation, (Interval{-0.2, 0.2}));
+  EXPECT_TRUE(p.goals[1].lanelet_ids.empty());
+  // Goal membership through the core semantics.
+  EXPECT_TRUE(p.goals[0].reached({75, 2, 15}));
+  EXPECT_FALSE(p.goals[0].reached({75, 2, 25}));
+  EXPECT_TRUE(p.goals[1].reached({94, 3.9, 25}));
+}
+
+TEST(Reader, Uncertain2018bFixtureIsConservative) {
+  const Scenario s = read_commonroad(fixture("io_uncertain_2018b.xml"));
+  EXPECT_EQ(s.info.version, "2018b");
+  EXPECT_EQ(s.info.tags, "highway multi_lane");
+  EXPECT_EQ(s.dt, 0.2);
+  ASSERT_EQ(s.obstacles.size(), 4u);
+
+  const Obstacle& st = by_id(s, 2);
+  EXPECT_EQ(st.motion, ObstacleMotion::Static);
+  EXPECT_EQ(st.static_pose, (Pose{{20, 1}, 0}));
+
+  // Obstacle 3: region positions and an orientation interval -> a circle body.
+  const Obstacle& o = by_id(s, 3);
+  EXPECT_EQ(o.motion, ObstacleMotion::Trajectory);
+  ASSERT_EQ(o.poses.size(), 3u);
+  EXPECT_EQ(o.poses[0].position, (Vec2{10, 2}));
+  EXPECT_EQ(o.poses[1].position, (Vec2{12, 2}));  // rectangle region centre
+  EXPECT_EQ(o.poses[1].orientation, 0.0);         // interval midpoint
+  EXPECT_EQ(o.poses[2].position, (Vec2{14, 2}));
+  ASSERT_EQ(o.shape.size(), 1u);
+  const Circle body = std::get<Circle>(o.shape[0]);
+  EXPECT_EQ(body.center, (Vec2{0, 0}));
+  // body half-diagonal sqrt(2^2 + 1^2) + largest region radius (circle 1.5 > rect half-diagonal 1.118).
+  EXPECT_NEAR(body.radius, std::sqrt(5.0) + 1.5, 1e-12);
+  // Every placement: original rectangle at any point of the step-1 region and any orientation in
+  // [-0.1, 0.1] lies inside the conservative footprint.
+  const ShapeSet fp1 = o.footprint_at(1.0);
+  for (double px : {11.0, 12.0, 13.0})
+    for (double py : {1.5, 2.0, 2.5})
+      for (double th : {-0.1, 0.0, 0.1})
+        for (Vec2 c : corners(Rectangle{4, 2, {0, 0}, 0}))
+          EXPECT_TRUE(contains(fp1, to_world(Pose{{px, py}, th}, c))) << px << " " << py << " " << th;
+
+  // Obstacle 4: dynamic without trajectory -> a trajectory of one pose.
+  const Obstacle& b = by_id(s, 4);
+  EXPECT_EQ(b.motion, ObstacleMotion::Trajectory);
+  EXPECT_EQ(b.poses, (std::vector<Pose>{{{50, 2}, 3.14}}));
+  EXPECT_EQ(b.first_step, 0);
+  EXPECT_EQ(b.last_step(), 0);
+
+  // Obstacle 5: an occupancy over the interval [1, 3] is repeated at steps 1, 2, 3; the closed
+  // polygon ring is stored open.
+  const Obstacle& occ = by_id(s, 5);
+  EXPECT_EQ(occ.motion, ObstacleMotion::OccupancySet);
+  ASSERT_EQ(occ.occupancies.size(), 5u);
+  EXPECT_EQ(occ.occupancies[0], (ShapeSet{Rectangle{4, 2, {70, 2}, 0}}));
+  for (int k = 1; k <= 3; ++k) EXPECT_EQ(occ.occupancies[k], (ShapeSet{Rectangle{6, 2, {72, 2}, 0}}));
+  EXPECT_EQ(std::get<Polygon>(occ.occupancies[4][0]).vertices, (std::vector<Vec2>{{74, 0}, {80, 0}, {80, 4}, {74, 4}}));
+  EXPECT_EQ(occ.last_step(), 4);
+
+  ASSERT_EQ(s.problems.size(), 1u);
+  EXPECT_EQ(s.problems[0].goals[0].position.size(), 2u);
+}
+
+TEST(Reader, AcceptsLenientNumbersAndWhitespace) {
+  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const auto pos = xml.find(a);
+    ASSERT_NE(pos, std::string::npos) << a;
+    xml.replace(pos, a.size(), b);
+  };
+  replace("<length>4.5</length>", "<length>\n  4.5e0 </length>");
+  replace("<width>2</width>", "<width>+2</width>");
+  replace("<x>30</x>", "<x>3.0E1</x>");
+  const Scenario s = read_commonroad_string(xml, "lenient.xml");
+  EXPECT_EQ(std::get<Rectangle>(by_id(s, 21).shape[0]).length, 4.5);
+  EXPECT_EQ(std::get<Rectangle>(by_id(s, 21).shape[0]).width, 2.0);
+  EXPECT_EQ(by_id(s, 20).static_pose.position.x, 30.0);
+}
+
+TEST(Reader, ToleratesUnneededElements) {
+  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
+  const std::string extra =
+      "  <trafficSign id=\"90\"><trafficSignElement><trafficSignID>274</trafficSignID>"
+      "<additionalValue>30</additionalValue></trafficSignElement></trafficSign>\n"
+      "  <trafficLight id=\"91\"><cycle><cycleElement><duration>5</duration><color>red</color></cycleElement>"
+      "</cycle></trafficLight>\n"
+      "  <intersection id=\"92\"><incoming id=\"93\"><incomingLanelet ref=\"10\"/></incoming></intersection>\n"
+      "  <phantomObstacle id=\"94\"><occupancySet><occupancy><shape><circle><radius>1</radius></circle></shape>"
+      "<time><exact>1</exact></time></occupancy></occupancySet></phantomObstacle>\n"
+      "  <unknownFutureElement foo=\"bar\"><child/></unknownFutureElement>\n";
+  xml.insert(xml.find("  <staticObstacle"), extra);
+  const Scenario s = read_commonroad_string(xml, "extra.xml");
+  EXPECT_EQ(s.obstacles.size(), 3u);  // phantom obstacles are ignored
+}
+
+TEST(Reader, EnvironmentObstacleIsStatic) {
+  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
+  xml.insert(xml.find("  <planningProblem"),
+             "  <environmentObstacle id=\"95\"><type>building</type><shape><rectangle><length>10</length>"
+             "<width>10</width><center><x>50</x><y>50</y></center></rectangle></shape></environmentObstacle>\n");
+  const Scenario s = read_commonroad_string(xml, "env.xml");
+  const Obstacle& b = by_id(s, 95);
+  EXPECT_EQ(b.motion, ObstacleMotion::Static);
+  EXPECT_EQ(b.type, "building");
+  EXPECT_EQ(b.static_pose, Pose{});
+  EXPECT_TRUE(contains(b.footprint_at(3.0), Vec2{54, 54}));
+}
+
+TEST(Reader, MissingFileIsInputError) {
+  try {
+    read_commonroad("/nonexistent/dir/none.xml");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/none.xml:0: file: cannot be opened"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(read_commonroad(MORTONPLAN_FIXTURES), InputError);  // a directory
+}
+
+// ---- real CommonRoad data -------------------------------------------------------------------
+
+class RealScenario : public ::testing::TestWithParam<std::string> {};
+
+void check_sane(const Scenario& s) {
+  EXPECT_GT(s.dt, 0.0);
+  EXPECT_FALSE(s.info.benchmark_id.empty());
+  EXPECT_FALSE(s.lanelets.empty());
+  ASSERT_FALSE(s.problems.empty());
+  for (const Lanelet& l : s.lanelets) {
+    EXPECT_GE(l.left_bound.size(), 2u);
+    EXPECT_GE(l.right_bound.size(), 2u);
+  }
+  for (const Obstacle& o : s.obstacles) {
+    if (o.motion == ObstacleMotion::Static) {
+      EXPECT_FALSE(o.shape.empty());
+    } else if (o.motion == ObstacleMotion::Trajectory) {
+      EXPECT_FALSE(o.shape.empty());
+      EXPECT_FALSE(o.poses.empty());
+    } else {
+      EXPECT_GE(o.occupancies.size(), 2u);
+    }
+    EXPECT_GE(o.first_step, 0);
+  }
+  for (const PlanningProblem& p : s.problems) {
+    EXPECT_FALSE(p.goals.empty());
+    for (const GoalState& g : p.goals) EXPECT_LE(g.time.lo, g.time.hi);
+  }
+}
+
+TEST(RealData, EveryScenarioLoads) {
+  const auto files2020 = test::shared_scenarios("2020a");
+  const auto files2018 = test::shared_scenarios("2018b");
+  if (files2020.empty() && files2018.empty()) GTEST_SKIP() << "no shared CommonRoad data at " << MORTONPLAN_SHARED_DATA;
+  for (const auto& f : files2020) {
+    SCOPED_TRACE(f.string());
+    Scenario s;
+    ASSERT_NO_THROW(s = read_commonroad(f));
+    EXPECT_EQ(s.info.version, "2020a");
+    EXPECT_EQ(s.info.benchmark_id, f.stem().string());
+    check_sane(s);
+  }
+  for (const auto& f : files2018) {
+    SCOPED_TRACE(f.string());
+    Scenario s;
+    ASSERT_NO_THROW(s = read_commonroad(f));
+    EXPECT_EQ(s.info.version, "2018b");
+    check_sane(s);
+  }
+}
+
+TEST(RealData, KnownContents) {
+  const auto dir = test::shared_commonroad() / "scenarios";
+  if (!std::filesystem::exists(dir / "2020a" / "USA_US101-1_1_S-1.xml")) GTEST_SKIP() << "no shared data";
+  {
+    const Scenario s = read_commonroad(dir / "2020a" / "USA_US101-1_1_S-1.xml");
+    EXPECT_EQ(s.lanelets.size(), 6u);
+    ASSERT_EQ(s.obstacles.size(), 2u);
+    for (const Obstacle& o : s.obstacles) {
+      EXPECT_EQ(o.motion, ObstacleMotion::OccupancySet);
+      EXPECT_EQ(o.occupancies.size(), 11u);  // initial step + 10 occupancies
+    }
+    EXPECT_FALSE(s.problems[0].goals[0].lanelet_ids.empty());
+  }
+  if (std::filesystem::exists(dir / "2020a" / "DEU_Muc-2_1_T-1.xml")) {
+    const Scenario s = read_commonroad(dir / "2020a" / "DEU_Muc-2_1_T-1.xml");
+    EXPECT_EQ(std::count_if(s.obstacles.begin(), s.obstacles.end(),
+                            [](const Obstacle& o) { return o.motion == ObstacleMotion::Static; }),
+              1);
+  }
+  if (std::filesystem::exists(dir / "2018b" / "USA_US101-20_1_T-1.xml")) {
+    const Scenario a = read_commonroad(dir / "2018b" / "USA_US101-20_1_T-1.xml");
+    EXPECT_EQ(a.obstacles.size(), 39u);
+    EXPECT_EQ(a.lanelets.size(), 12u);
+    EXPECT_EQ(a.info.tags, "highway multi_lane no_oncoming_traffic parallel_lanes slip_road lane_change comfort");
+  }
+}
+
+// ---- bad inputs -----------------------------------------------------------------------------
+
+struct BadCase {
+  const char* name;
+  const char* find;      ///< text of the fixture to replace (first occurrence)
+  const char* replace;   ///< replacement
+  const char* expected;  ///< substring of the message
+  const char* anchor;    ///< text in the mutated XML whose line must be the reported line ("" = no check)
+  const char* find2 = nullptr;  ///< optional second replacement (to keep the XML well-formed)
+  const char* replace2 = nullptr;
+};
+
+// Mutations of io_minimal_2020a.xml. docs/bad-inputs-io.md is generated from this table
+// (MORTONPLAN_BAD_INPUTS_MD=<file> ./test_io --gtest_filter=BadInputs.*).
+const BadCase kBadCases[] = {
+    {"malformed XML (unclosed root)", "</commonRoad>", "", "document: malformed XML", ""},
+    {"mismatched tag", "<width>2</width>", "<width>2</wdth>", "malformed XML: Start-end tags mismatch", ""},
+    {"text before the root element", "<commonRoad commonRoadVersion", "garbage<commonRoad commonRoadVersion",
+     "document: malformed XML: text outside the root element", ""},
+    {"text after the root element", "</commonRoad>", "</commonRoad>\ntrailing words", "text outside the root element",
+     ""},
+    {"two root elements", "</commonRoad>", "</commonRoad><commonRoad/>", "malformed XML: more than one root element",
+     ""},
+    {"empty document", "<commonRoad commonRoadVersion", "<!--<commonRoad commonRoadVersion", "malformed XML", "",
+     "</commonRoad>", "</commonRoad>-->"},
+    {"wrong root element", "<commonRoad commonRoadVersion", "<commonroad commonRoadVersion",
+     "expected the root element <commonRoad>", "", "</commonRoad>", "</commonroad>"},
+    {"missing commonRoadVersion", "commonRoadVersion=\"2020a\" ", "",
+     "commonRoad: missing attribute commonRoadVersion (expected 2020a or 2018b)", "<commonRoad "},
+    {"unknown commonRoadVersion", "commonRoadVersion=\"2020a\"", "commonRoadVersion=\"2017a\"",
+     "commonRoadVersion=\"2017a\": expected 2020a or 2018b", "<commonRoad "},
+    {"missing benchmarkID", "benchmarkID=\"ZAM_Test-1_1_T-1\" ", "", "missing attribute benchmarkID", ""},
+    {"missing timeStepSize", " timeStepSize=\"0.1\"", "", "missing attribute timeStepSize", ""},
+    {"non-numeric timeStepSize", "timeStepSize=\"0.1\"", "timeStepSize=\"fast\"",
+     "timeStepSize=\"fast\": expected a positive finite number", ""},
+    {"zero timeStepSize", "timeStepSize=\"0.1\"", "timeStepSize=\"0\"", "expected a positive finite number", ""},
+    {"lanelet bound with 1 point", "      <point><x>50</x><y>4</y></point>\n    </leftBound>", "    </leftBound>",
+     "lanelet[id=10]/leftBound: expected at least 2 <point>s, found 1", "<leftBound>"},
+    {"lanelet without rightBound", "<rightBound>\n      <point><x>0</x>", "<rightBoundX>\n      <point><x>0</x>",
+     "lanelet[id=10]/rightBound: missing", "", "</rightBound>", "</rightBoundX>"},
+    {"dangling successor ref", "<successor ref=\"11\"/>", "<successor ref=\"12\"/>",
+     "lanelet[id=10]/successor: ref=12: no lanelet with that id", "<successor ref=\"12\"/>"},
+    {"non-integer lanelet id", "<lanelet id=\"10\">", "<lanelet id=\"ten\">", "id=\"ten\": expected an integer", ""},
+    {"missing point x", "<point><x>1</x><y>2</y></point>", "<point><y>2</y></point>",
+     "dynamicObstacle[id=21]/initialState/position/point/x: missing; expected a number", "<point><y>2</y>"},
+    {"non-numeric orientation", "<exact>0.1</exact>", "<exact>abc</exact>",
+     "dynamicObstacle[id=21]/trajectory/state[1]/orientation/exact: expected a finite number, found \"abc\"",
+     "<exact>abc</exact>"},
+    {"empty number", "<exact>0.2</exact>", "<exact></exact>",
+     "dynamicObstacle[id=21]/trajectory/state[2]/orientation/exact: expected a finite number, found \"\"", ""},
+    {"NaN length", "<length>4.5</length>", "<length>nan</length>",
+     "dynamicObstacle[id=21]/shape/rectangle/length: expected a finite number, found \"nan\"", "<length>nan"},
+    {"infinite radius", "<radius>0.5</radius>", "<radius>inf</radius>", "expected a finite number, found \"inf\"", ""},
+    {"huge value (out of double range)", "<x>60</x><y>3</y>", "<x>1e999</x><y>3</y>",
+     "expected a finite number, found \"1e999\"", ""},
+    {"trailing junk in number", "<x>2</x><y>2</y>", "<x>2m</x><y>2</y>", "expected a finite number, found \"2m\"",
+     ""},
+    {"negative length", "<length>4.5</length>", "<length>-4.5</length>",
+     "dynamicObstacle[id=21]/shape/rectangle/length: expected a positive number, found \"-4.5\"", ""},
+    {"zero radius", "<radius>0.5</radius>", "<radius>0</radius>",
+     "dynamicObstacle[id=22]/shape/circle/radius: expected a positive number", ""},
+    {"zero width", "<width>1</width>", "<width>0.0</width>", "expected a positive number, found \"0.0\"", ""},
+    {"polygon with 2 points", "        <point><x>1</x><y>1</y></point>\n", "",
+     "staticObstacle[id=20]/shape/polygon: expected a polygon of at least 3 distinct <point>s, found 2", ""},
+    {"unknown shape element", "<circle><radius>0.5</radius></circle>", "<ellipse><a>1</a></ellipse>",
+     "dynamicObstacle[id=22]/shape/ellipse: unexpected element; expected <rectangle>, <circle> or <polygon>", ""},
+    {"empty shape", "<rectangle><length>4.5</length><width>2</width></rectangle>", "",
+     "dynamicObstacle[id=21]/shape: expected at least one <rectangle>, <circle> or <polygon>", ""},
+    {"missing obstacle shape", "<shape>\n      <rectangle><length>4.5</length><width>2</width></rectangle>\n    </shape>",
+     "", "dynamicObstacle[id=21]/shape: missing", ""},
+    {"missing obstacle id", "<dynamicObstacle id=\"21\">", "<dynamicObstacle>", "missing attribute id",
+     "<dynamicObstacle>"},
+    {"missing obstacle type", "<type>car</type>", "", "dynamicObstacle[id=21]/type: missing", ""},
+    {"missing state orientation", "<orientation><exact>0.1</exact></orientation>", "",
+     "dynamicObstacle[id=21]/trajectory/state[1]/orientation: missing", ""},
+    {"orientation without exact or interval", "<orientation><exact>0.1</exact></orientation>",
+     "<orientation></orientation>", "expected <exact> or <intervalStart> and <intervalEnd>", ""},
+    {"interval without end", "<orientation><exact>0.1</exact></orientation>",
+     "<orientation><intervalStart>0</intervalStart></orientation>", "orientation/intervalEnd: missing", ""},
+    {"missing state time", "<time><exact>1</exact></time>\n      </state>", "</state>",
+     "dynamicObstacle[id=21]/trajectory/state[1]/time: missing", ""},
+    {"time step skipped", "<time><exact>2</exact></time>\n      </state>", "<time><exact>3</exact></time>\n</state>",
+     "dynamicObstacle[id=21]/trajectory/state[2]/time: expected time 2 (one step after the previous state), found 3",
+     "<exact>3</exact>"},
+    {"trajectory repeats the initial time", "<time><exact>1</exact></time>\n      </state>",
+     "<time><exact>0</exact></time>\n      </state>", "state[1]/time: expected time 1", ""},
+    {"non-integer time", "<time><exact>1</exact></time>\n      </state>", "<time><exact>1.5</exact></time></state>",
+     "state[1]/time/exact: expected an integer, found \"1.5\"", ""},
+    {"trajectory state with time interval", "<time><exact>1</exact></time>\n      </state>",
+     "<time><intervalStart>1</intervalStart><intervalEnd>2</intervalEnd></time></state>",
+     "state[1]/time: expected an exact time (<exact>); time intervals are only supported in occupancy sets", ""},
+    {"negative initial time", "<time><exact>0</exact></time>\n      <velocity>", "<time><exact>-1</exact></time><velocity>",
+     "dynamicObstacle[id=21]/initialState/time/exact: expected a time step >= 0", ""},
+    {"empty trajectory", "<trajectory>", "<trajectory/><oldTrajectory>",
+     "dynamicObstacle[id=21]/trajectory: expected at least one <state>", "", "</trajectory>", "</oldTrajectory>"},
+    {"occupancy time skipped", "<time><exact>2</exact></time>\n      </occupancy>", "<time><exact>5</exact></time></occupancy>",
+     "dynamicObstacle[id=22]/occupancySet/occupancy[2]/time: expected time 2", ""},
+    {"occupancy interval reversed", "<time><exact>1</exact></time>\n      </occupancy>",
+     "<time><intervalStart>2</intervalStart><intervalEnd>1</intervalEnd></time></occupancy>",
+     "occupancy[1]/time: interval start 2 > end 1", ""},
+    {"position without point or region", "<position><point><x>2</x><y>2</y></point></position>", "<position/>",
+     "state[1]/position: expected <point>, <rectangle>, <circle>, <polygon> or <lanelet>", ""},
+    {"state position with dangling lanelet", "<position><point><x>2</x><y>2</y></point></position>",
+     "<position><lanelet ref=\"77\"/></position>", "state[1]/position/lanelet: ref=77: no lanelet with that id", ""},
+    {"planning problem initial position is a region", "<position><point><x>5</x><y>1</y></point></position>",
+     "<position><circle><radius>1</radius></circle></position>",
+     "planningProblem[id=30]/initialState/position: expected an exact <point>: planning-problem initial states must be "
+     "exact",
+     ""},
+    {"planning problem velocity interval", "<velocity><exact>8</exact></velocity>",
+     "<velocity><intervalStart>7</intervalStart><intervalEnd>9</intervalEnd></velocity>",
+     "planningProblem[id=30]/initialState/velocity: expected an exact value", ""},
+    {"planning problem time interval", "<time><exact>0</exact></time>\n    </initialState>\n    <goalState>",
+     "<time><intervalStart>0</intervalStart><intervalEnd>1</intervalEnd></time></initialState><goalState>",
+     "planningProblem[id=30]/initialState/time: expected an exact time", ""},
+    {"planning problem without initial state", "<initialState>\n      <position><point><x>5</x>",
+     "<initialStateX>\n      <position><point><x>5</x>", "planningProblem[id=30]/initialState: missing", "",
+     "</initialState>\n    <goalState>", "</initialStateX>\n    <goalState>"},
+    {"planning problem without goal", "<goalState>", "<goalStateX>", "", ""},  // filled below: all goals renamed
+    {"goal time interval start > end", "<intervalStart>10</intervalStart>", "<intervalStart>30</intervalStart>",
+     "planningProblem[id=30]/goalState[1]/time: interval start 30 > end 20", "<intervalStart>30"},
+    {"goal without time", "<time><intervalStart>10</intervalStart><intervalEnd>20</intervalEnd></time>", "",
+     "planningProblem[id=30]/goalState[1]/time: missing", ""},
+    {"non-integer goal time", "<intervalEnd>20</intervalEnd>", "<intervalEnd>20.5</intervalEnd>",
+     "goalState[1]/time/intervalEnd: expected an integer, found \"20.5\"", ""},
+    {"dangling goal lanelet ref", "<lanelet ref=\"11\"/>", "<lanelet ref=\"99\"/>",
+     "planningProblem[id=30]/goalState[1]/position/lanelet: ref=99: no lanelet with that id", "<lanelet ref=\"99\"/>"},
+    {"goal position point", "<position><lanelet ref=\"11\"/></position>",
+     "<position><point><x>1</x><y>1</y></point></position>",
+     "goalState[1]/position/point: unexpected element; expected <rectangle>, <circle>, <polygon> or <lanelet>", ""},
+    {"empty goal position", "<position><lanelet ref=\"11\"/></position>", "<position></position>",
+     "goalState[1]/position: expected <rectangle>, <circle>, <polygon> or <lanelet>", ""},
+};
+
+std::string mutate(std::string xml, const BadCase& c) {
+  if (std::string(c.name) == "planning problem without goal") {
+    for (std::size_t pos; (pos = xml.find("<goalState>")) != std::string::npos;) xml.replace(pos, 11, "<goalStateX>");
+    for (std::size_t pos; (pos = xml.find("</goalState>")) != std::string::npos;) xml.replace(pos, 12, "</goalStateX>");
+    return xml;
+  }
+  const std::size_t pos = xml.find(c.find);
+  if (pos == std::string::npos) throw std::runtime_error(std::string("fixture lacks: ") + c.find);
+  xml.replace(pos, std::strlen(c.find), c.replace);
+  if (c.find2 != nullptr) {
+    const std::size_t pos2 = xml.find(c.find2);
+    if (pos2 == std::string::npos) throw std::runtime_error(std::string("fixture lacks: ") + c.find2);
+    xml.replace(pos2, std::strlen(c.find2), c.replace2);
+  }
+  return xml;
+}
+
+int line_of(const std::string& xml, const std::string& anchor) {
+  const std::size_t pos = xml.find(anchor);
+  if (pos == std::string::npos) return -1;
+  return 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+}
+
+std::string escape_md(std::string s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += "\\n";
+    else out += c;
+  }
+  return out;
+}
+
+TEST(BadInputs, EachIsRejectedWithALocatedOneLineMessage) {
+  const std::string base = slurp(fixture("io_minimal_2020a.xml"));
+  ASSERT_NO_THROW(read_commonroad_string(base, "base.xml"));
+  std::string table;
+  for (const BadCase& c : kBadCases) {
+    SCOPED_TRACE(c.name);
+    const std::string xml = mutate(base, c);
+    std::string msg;
+    try {
+      read_commonroad_string(xml, "bad.xml");
+    } catch (const InputError& e) {
+      msg = e.what();
+    }
+    ASSERT_FALSE(msg.empty()) << "accepted: " << c.name;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    EXPECT_EQ(msg.rfind("bad.xml:", 0), 0u) << msg;
+    const std::string expected = std::string(c.name) == "planning problem without goal"
+                                     ? "planningProblem[id=30]/goalState: missing; expected at least one <goalState>"
+                                     : c.expected;
+    EXPECT_NE(msg.find(expected), std::string::npos) << "message: " << msg << "\nexpected: " << expected;
+    // "bad.xml:LINE: ..." with LINE >= 1.
+    const int line = std::atoi(msg.c_str() + 8);
+    EXPECT_GE(line, 1) << msg;
+    if (*c.anchor) {
+      EXPECT_EQ(line, line_of(xml, c.anchor)) << msg;
+    }
+    std::string input = std::string("`") + c.find + "` -> `" + c.replace + "`";
+    if (c.find2 != nullptr) input += std::string(" and `") + c.find2 + "` -> `" + c.replace2 + "`";
+    if (std::string(c.name) == "planning problem without goal") input = "every `<goalState>` renamed";
+    table += "| " + escape_md(c.name) + " | " + escape_md(input) + " | `" + escape_md(msg) + "` |\n";
+  }
+  if (const char* md = std::getenv("MORTONPLAN_BAD_INPUTS_MD")) {
+    std::ofstream out(md);
+    out << table;
+  }
+}
+
+TEST(BadInputs, Uncertain2018bIsAcceptedButBadRoleIsNot) {
+  std::string xml = slurp(fixture("io_uncertain_2018b.xml"));
+  ASSERT_NO_THROW(read_commonroad_string(xml, "u.xml"));
+  xml.replace(xml.find("<role>static</role>"), 19, "<role>parked</role>");
+  try {
+    read_commonroad_string(xml, "u.xml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacle[id=2]/role: role \"parked\": expected static or dynamic"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(BadInputs, EveryTruncationIsRejectedOrConsistent) {
+  // Cutting the fixture anywhere must give InputError (never a crash or another exception type).
+  const std::string base = slurp(fixture("io_minimal_2020a.xml"));
+  for (std::size_t n = 0; n < base.size(); n += 7) {
+    EXPECT_THROW(read_commonroad_string(base.substr(0, n), "cut.xml"), InputError) << n;
+  }
+}
+
+}  // namespace
+}  // namespace mortonplan
