@@ -71,11 +71,12 @@ struct DrivableArea::Impl {
         params.push_back(s);
     }
     std::sort(params.begin(), params.end());
+    const std::size_t first = out.size();  // merge only this polygon's adjacent spans
     for (std::size_t i = 0; i + 1 < params.size(); ++i) {
       const double lo = params[i], hi = params[i + 1];
       if (hi <= lo) continue;
       if (poly_contains(p, lerp(a, b, 0.5 * (lo + hi)))) {
-        if (!out.empty() && out.back().hi >= lo) {
+        if (out.size() > first && out.back().hi >= lo) {
           out.back().hi = std::max(out.back().hi, hi);
         } else {
           out.push_back({lo, hi});

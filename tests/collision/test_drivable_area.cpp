@@ -1,0 +1,167 @@
+// DrivableArea against a dense-sampling oracle over random unions of lanelet polygons.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "collision/oracle.hpp"
+#include "mortonplan/collision/drivable_area.hpp"
+
+namespace mortonplan {
+namespace {
+
+/// Lanelet whose polygon is exactly `poly` (split into a right bound and a reversed left bound).
+Lanelet lanelet_of(std::int64_t id, const std::vector<Vec2>& poly) {
+  Lanelet l;
+  l.id = id;
+  const std::size_t k = poly.size() / 2;
+  l.right_bound.assign(poly.begin(), poly.begin() + static_cast<std::ptrdiff_t>(k));
+  for (std::size_t i = poly.size(); i-- > k;) l.left_bound.push_back(poly[i]);
+  return l;
+}
+
+Lanelet square(std::int64_t id, double x0, double y0, double x1, double y1) {
+  return lanelet_of(id, {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}});
+}
+
+double union_distance(const std::vector<Shape>& polys, Vec2 p) {
+  double d = 1e300;
+  for (const Shape& s : polys) d = std::min(d, distance(s, p));
+  return d;
+}
+
+std::vector<Shape> polygons_of(const std::vector<Lanelet>& ls) {
+  std::vector<Shape> out;
+  for (const Lanelet& l : ls) out.push_back(l.polygon());
+  return out;
+}
+
+TEST(DrivableArea, LaneletPolygonHelperRoundTrips) {
+  const std::vector<Vec2> poly{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  EXPECT_EQ(lanelet_of(1, poly).polygon().vertices, poly);
+}
+
+TEST(DrivableArea, PointsAndSimpleSegments) {
+  const std::vector<Lanelet> ls{square(1, 0, 0, 1, 1), square(2, 1, 0, 2, 1),
+                                lanelet_of(3, {{0, 1}, {1, 1}, {1, 3}, {3, 3}, {3, 4}, {0, 4}})};  // L-shape
+  const DrivableArea area(ls);
+  EXPECT_FALSE(area.empty());
+  EXPECT_EQ(area.bounds(), (Aabb2{{0, 0}, {3, 4}}));
+  EXPECT_TRUE(area.contains({0.5, 0.5}));
+  EXPECT_TRUE(area.contains({1.0, 0.5}));  // shared edge
+  EXPECT_TRUE(area.contains({2.0, 1.0}));  // corner, closed
+  EXPECT_FALSE(area.contains({2.0001, 1.0}));
+  EXPECT_FALSE(area.contains({2, 2}));     // in the L's notch
+  EXPECT_TRUE(area.contains_segment({0.1, 0.5}, {1.9, 0.5}));  // across the shared edge
+  EXPECT_TRUE(area.contains_segment({0, 0}, {2, 0}));          // along the boundary
+  EXPECT_TRUE(area.contains_segment({1, 0}, {1, 1}));          // along the shared edge
+  EXPECT_TRUE(area.contains_segment({0.5, 0.5}, {0.5, 3.5}));
+  EXPECT_TRUE(area.contains_segment({0.5, 3.5}, {2.9, 3.1}));
+  EXPECT_FALSE(area.contains_segment({0.9, 2.5}, {2.5, 3.5}));  // both ends inside the L, cuts the notch
+  EXPECT_FALSE(area.contains_segment({1.5, 0.5}, {1.5, 1.5}));  // leaves through the top
+  EXPECT_TRUE(area.contains_segment({0.5, 0.5}, {0.5, 0.5}));
+  EXPECT_FALSE(area.contains_segment({2.5, 0.5}, {2.5, 0.5}));
+  const DrivableArea none(std::span<const Lanelet>{});
+  EXPECT_TRUE(none.empty());
+  EXPECT_FALSE(none.contains({0, 0}));
+}
+
+TEST(DrivableArea, SubMicrometreGapsAndOverlapsAreClosed) {
+  const std::vector<Lanelet> gap{square(1, 0, 0, 1, 1), square(2, 1.0 + 4e-7, 0, 2, 1)};
+  EXPECT_TRUE(DrivableArea(gap).contains_segment({0.5, 0.5}, {1.5, 0.5}));
+  const std::vector<Lanelet> wide{square(1, 0, 0, 1, 1), square(2, 1.0 + 1e-5, 0, 2, 1)};
+  EXPECT_FALSE(DrivableArea(wide).contains_segment({0.5, 0.5}, {1.5, 0.5}));
+  const std::vector<Lanelet> overlap{square(1, 0, 0, 1, 1), square(2, 1.0 - 3e-7, 0, 2, 1)};
+  EXPECT_TRUE(DrivableArea(overlap).contains_segment({0.5, 0.5}, {1.5, 0.5}));
+}
+
+TEST(DrivableAreaOracle, RandomUnionsOfSquaresAndLShapes) {
+  std::mt19937_64 g(41);
+  int inside = 0, outside = 0, unconfirmed_false = 0, n = 0;
+  for (int scene = 0; scene < 60; ++scene) {
+    // A random subset of a 5 x 5 grid of unit cells; some cells are L-shaped lanelets covering a
+    // 2 x 2 block minus one cell; neighbouring cells are shifted by sub-micrometre gaps/overlaps.
+    std::vector<Lanelet> ls;
+    std::int64_t id = 1;
+    for (int i = 0; i < 5; ++i) {
+      for (int j = 0; j < 5; ++j) {
+        const int kind = testing::uni_int(g, 0, 9);
+        const double e = testing::uni(g, -4e-7, 4e-7);
+        const double x0 = i + e, y0 = j, x1 = i + 1.0, y1 = j + 1.0;
+        if (kind < 5) {
+          ls.push_back(square(id++, x0, y0, x1, y1));
+        } else if (kind == 5 && i < 4 && j < 4) {
+          ls.push_back(lanelet_of(id++, {{x0, y0}, {x1 + 1, y0}, {x1 + 1, y1}, {x1, y1}, {x1, y1 + 1}, {x0, y1 + 1}}));
+        }
+      }
+    }
+    const DrivableArea area(ls);
+    const std::vector<Shape> polys = polygons_of(ls);
+    for (int m = 0; m < 40; ++m, ++n) {
+      const Vec2 a{testing::uni(g, 0, 5), testing::uni(g, 0, 5)};
+      const double ang = testing::uni(g, 0, 6.3), len = testing::uni(g, 0, 3);
+      Vec2 b = a + Vec2{len * std::cos(ang), len * std::sin(ang)};
+      if (m % 5 == 0) b = {std::round(b.x), b.y};  // axis-aligned runs along shared edges
+      if (m % 7 == 0) b = {a.x, b.y};
+      const bool got = area.contains_segment(a, b);
+      double worst = 0.0;
+      for (int i = 0; i <= 2000; ++i) worst = std::max(worst, union_distance(polys, lerp(a, b, i / 2000.0)));
+      if (got) {
+        ++inside;
+        EXPECT_LE(worst, 1e-6) << "segment accepted but leaves the area by " << worst;
+      } else {
+        ++outside;
+        if (worst <= 1e-6) ++unconfirmed_false;  // the 2000-sample oracle may miss a short excursion
+      }
+      // Point queries agree with the closed union (sub-micrometre seams aside).
+      const double da = union_distance(polys, a);
+      if (da == 0.0) {
+        EXPECT_TRUE(area.contains(a));
+      }
+      if (da > 1e-6) {
+        EXPECT_FALSE(area.contains(a));
+      }
+    }
+  }
+  EXPECT_GT(inside, n / 10);
+  EXPECT_GT(outside, n / 10);
+  EXPECT_LE(unconfirmed_false, n / 200);
+}
+
+TEST(DrivableAreaOracle, RandomNonConvexPolygons) {
+  std::mt19937_64 g(42);
+  int n = 0, accepted = 0;
+  for (int scene = 0; scene < 100; ++scene) {
+    std::vector<Lanelet> ls;
+    for (int k = 0; k < 4; ++k) {
+      const Shape s = testing::random_shape(g, 3.0);
+      if (!std::holds_alternative<Polygon>(s)) continue;
+      Polygon p = std::get<Polygon>(s);
+      const Vec2 off{testing::uni(g, 0, 4), testing::uni(g, 0, 4)};
+      for (Vec2& v : p.vertices) v += off;
+      ls.push_back(lanelet_of(k, p.vertices));
+    }
+    if (ls.empty()) continue;
+    const DrivableArea area(ls);
+    const std::vector<Shape> polys = polygons_of(ls);
+    for (int m = 0; m < 40; ++m, ++n) {
+      const Vec2 a{testing::uni(g, 0, 5), testing::uni(g, 0, 5)};
+      const Vec2 b = a + Vec2{testing::uni(g, -2, 2), testing::uni(g, -2, 2)};
+      double worst = 0.0;
+      for (int i = 0; i <= 2000; ++i) worst = std::max(worst, union_distance(polys, lerp(a, b, i / 2000.0)));
+      if (area.contains_segment(a, b)) {
+        ++accepted;
+        EXPECT_LE(worst, 1e-6);
+      } else {
+        // Rejected: find a witness point outside with a much denser sweep.
+        double w2 = worst;
+        for (int i = 0; i <= 200000 && w2 == 0.0; ++i) w2 = std::max(w2, union_distance(polys, lerp(a, b, i / 200000.0)));
+        EXPECT_GT(w2, 0.0) << "rejected (" << a.x << ", " << a.y << ") -> (" << b.x << ", " << b.y << ")";
+      }
+    }
+  }
+  EXPECT_GT(accepted, n / 20);
+}
+
+}  // namespace
+}  // namespace mortonplan
