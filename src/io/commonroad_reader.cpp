@@ -2,14 +2,13 @@
 
 #include "mortonplan/io/commonroad_reader.hpp"
 
-#include <pugixml.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <pugixml.hpp>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -65,7 +64,8 @@ class Reader {
     const pugi::xml_node root = doc_.document_element();
     if (root) check_prolog_and_tail(root.offset_debug());
     if (!root || std::strcmp(root.name(), "commonRoad") != 0)
-      fail_at(root ? root.offset_debug() : 0, root ? root.name() : "document", "expected the root element <commonRoad>");
+      fail_at(root ? root.offset_debug() : 0, root ? root.name() : "document",
+              "expected the root element <commonRoad>");
     root_ = root;
 
     Scenario s;
@@ -199,9 +199,7 @@ class Reader {
     std::replace(msg.begin(), msg.end(), '\n', ' ');
     throw InputError(msg);
   }
-  [[noreturn]] void fail(pugi::xml_node n, std::string_view what) const {
-    fail_at(n.offset_debug(), path_of(n), what);
-  }
+  [[noreturn]] void fail(pugi::xml_node n, std::string_view what) const { fail_at(n.offset_debug(), path_of(n), what); }
   /// Error about a missing child `child` of `n`.
   [[noreturn]] void fail_missing(pugi::xml_node n, std::string_view child, std::string_view expected) const {
     const std::string path = n == root_ ? std::string(child) : path_of(n) + "/" + std::string(child);
@@ -260,9 +258,7 @@ class Reader {
     if (!v) fail(n, "expected a finite number, found " + quoted(text));
     return *v;
   }
-  double number_child(pugi::xml_node n, const char* name) const {
-    return number(required_child(n, name, "a number"));
-  }
+  double number_child(pugi::xml_node n, const char* name) const { return number(required_child(n, name, "a number")); }
   double positive_child(pugi::xml_node n, const char* name) const {
     const pugi::xml_node c = required_child(n, name, "a positive number");
     const double v = number(c);
@@ -431,8 +427,8 @@ class Reader {
     const Value ov = value(o, false);
     s.pose.orientation = ov.mid();
     if (!ov.exact) s.uncertain = true;
-    s.time = exact_time(n, initial ? "an initial state happens at one step"
-                                   : "time intervals are only supported in occupancy sets");
+    s.time = exact_time(
+        n, initial ? "an initial state happens at one step" : "time intervals are only supported in occupancy sets");
     return s;
   }
 
@@ -593,7 +589,8 @@ Scenario read_commonroad_string(std::string_view xml, std::string_view name) { r
 
 Scenario read_commonroad(const std::filesystem::path& file) {
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file.string() + ":0: file: is a directory, expected a CommonRoad XML file");
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file.string() + ":0: file: is a directory, expected a CommonRoad XML file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ":0: file: cannot be opened for reading");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

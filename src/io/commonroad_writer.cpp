@@ -17,16 +17,37 @@ namespace {
 
 constexpr std::array<std::string_view, 4> kStaticTypes = {"unknown", "parkedVehicle", "constructionZone",
                                                           "roadBoundary"};
-constexpr std::array<std::string_view, 10> kDynamicTypes = {"unknown", "car",        "truck",           "bus",
-                                                            "motorcycle", "bicycle", "pedestrian",
-                                                            "priorityVehicle", "train", "taxi"};
+constexpr std::array<std::string_view, 10> kDynamicTypes = {
+    "unknown", "car", "truck", "bus", "motorcycle", "bicycle", "pedestrian", "priorityVehicle", "train", "taxi"};
 constexpr std::array<std::string_view, 3> kEnvironmentTypes = {"building", "pillar", "median_strip"};
-constexpr std::array<std::string_view, 28> kTags = {
-    "interstate",      "highway",        "urban",         "comfort",         "critical",         "evasive",
-    "cut_in",          "illegal_cutin",  "intersection",  "lane_change",     "lane_following",   "merging_lanes",
-    "multi_lane",      "no_oncoming_traffic", "oncoming_traffic", "parallel_lanes", "race_track", "roundabout",
-    "rural",           "simulated",      "single_lane",   "slip_road",       "speed_limit",      "traffic_jam",
-    "turn_left",       "turn_right",     "two_lane",      "emergency_braking"};
+constexpr std::array<std::string_view, 28> kTags = {"interstate",
+                                                    "highway",
+                                                    "urban",
+                                                    "comfort",
+                                                    "critical",
+                                                    "evasive",
+                                                    "cut_in",
+                                                    "illegal_cutin",
+                                                    "intersection",
+                                                    "lane_change",
+                                                    "lane_following",
+                                                    "merging_lanes",
+                                                    "multi_lane",
+                                                    "no_oncoming_traffic",
+                                                    "oncoming_traffic",
+                                                    "parallel_lanes",
+                                                    "race_track",
+                                                    "roundabout",
+                                                    "rural",
+                                                    "simulated",
+                                                    "single_lane",
+                                                    "slip_road",
+                                                    "speed_limit",
+                                                    "traffic_jam",
+                                                    "turn_left",
+                                                    "turn_right",
+                                                    "two_lane",
+                                                    "emergency_braking"};
 
 template <std::size_t N>
 bool among(const std::array<std::string_view, N>& list, std::string_view v) {
@@ -76,23 +97,36 @@ class Writer {
       if (d[i] < '0' || d[i] > '9') return false;
     return true;
   }
-  static bool is_environment(const Obstacle& o) {
-    return among(kEnvironmentTypes, o.type) && o.static_pose == Pose{};
-  }
+  static bool is_environment(const Obstacle& o) { return among(kEnvironmentTypes, o.type) && o.static_pose == Pose{}; }
 
   // ---- text helpers ----------------------------------------------------------------------------
 
   void escaped(std::string_view v) {
     for (const char c : v) {
       switch (c) {
-        case '&': out_ += "&amp;"; break;
-        case '<': out_ += "&lt;"; break;
-        case '>': out_ += "&gt;"; break;
-        case '"': out_ += "&quot;"; break;
-        case '\n': out_ += "&#10;"; break;
-        case '\r': out_ += "&#13;"; break;
-        case '\t': out_ += "&#9;"; break;
-        default: out_ += c;
+        case '&':
+          out_ += "&amp;";
+          break;
+        case '<':
+          out_ += "&lt;";
+          break;
+        case '>':
+          out_ += "&gt;";
+          break;
+        case '"':
+          out_ += "&quot;";
+          break;
+        case '\n':
+          out_ += "&#10;";
+          break;
+        case '\r':
+          out_ += "&#13;";
+          break;
+        case '\t':
+          out_ += "&#9;";
+          break;
+        default:
+          out_ += c;
       }
     }
   }
@@ -376,7 +410,9 @@ class Writer {
       std::vector<std::int64_t> refs = tail ? g.lanelet_ids : std::vector<std::int64_t>{};
       for (std::size_t i = 0; i + tail < g.position.size(); ++i) {
         const Shape& sh = g.position[i];
-        (std::holds_alternative<Rectangle>(sh) ? rects : std::holds_alternative<Circle>(sh) ? circles : polys)
+        (std::holds_alternative<Rectangle>(sh) ? rects
+         : std::holds_alternative<Circle>(sh)  ? circles
+                                               : polys)
             .push_back(&sh);
       }
       if (tail == 0 && !g.lanelet_ids.empty()) refs = g.lanelet_ids;  // ids without stored polygons

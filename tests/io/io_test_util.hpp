@@ -13,7 +13,9 @@
 
 namespace mortonplan::test {
 
-inline std::filesystem::path fixture(const std::string& name) { return std::filesystem::path(MORTONPLAN_FIXTURES) / name; }
+inline std::filesystem::path fixture(const std::string& name) {
+  return std::filesystem::path(MORTONPLAN_FIXTURES) / name;
+}
 
 inline std::filesystem::path shared_commonroad() {
   return std::filesystem::path(MORTONPLAN_SHARED_DATA) / "commonroad";
@@ -52,8 +54,8 @@ inline bool have_xmllint() { return std::system("command -v xmllint >/dev/null 2
 /// Runs xmllint --schema; returns "" when the file validates, else xmllint's output.
 inline std::string xmllint_errors(const std::filesystem::path& file, const std::filesystem::path& schema) {
   const auto log = temp_file("xmllint_log");
-  const std::string cmd = "xmllint --noout --schema '" + schema.string() + "' '" + file.string() + "' >'" +
-                          log.string() + "' 2>&1";
+  const std::string cmd =
+      "xmllint --noout --schema '" + schema.string() + "' '" + file.string() + "' >'" + log.string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   std::string out = slurp(log);
   std::filesystem::remove(log);

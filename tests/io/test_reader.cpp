@@ -233,24 +233,21 @@ void check_sane(const Scenario& s) {
 }
 
 TEST(RealData, EveryScenarioLoads) {
-  const auto files2020 = test::shared_scenarios("2020a");
-  const auto files2018 = test::shared_scenarios("2018b");
-  if (files2020.empty() && files2018.empty()) GTEST_SKIP() << "no shared CommonRoad data at " << MORTONPLAN_SHARED_DATA;
-  for (const auto& f : files2020) {
+  // Every *.xml under shared/data/commonroad/scenarios, whatever the subfolder.
+  const auto files = test::shared_scenarios("");
+  if (files.empty()) GTEST_SKIP() << "no shared CommonRoad data at " << MORTONPLAN_SHARED_DATA;
+  int n2020 = 0, n2018 = 0;
+  for (const auto& f : files) {
     SCOPED_TRACE(f.string());
     Scenario s;
     ASSERT_NO_THROW(s = read_commonroad(f));
-    EXPECT_EQ(s.info.version, "2020a");
+    EXPECT_TRUE(s.info.version == "2020a" || s.info.version == "2018b") << s.info.version;
+    (s.info.version == "2020a" ? n2020 : n2018)++;
     EXPECT_EQ(s.info.benchmark_id, f.stem().string());
     check_sane(s);
   }
-  for (const auto& f : files2018) {
-    SCOPED_TRACE(f.string());
-    Scenario s;
-    ASSERT_NO_THROW(s = read_commonroad(f));
-    EXPECT_EQ(s.info.version, "2018b");
-    check_sane(s);
-  }
+  EXPECT_EQ(static_cast<std::size_t>(n2020), test::shared_scenarios("2020a").size());
+  EXPECT_EQ(static_cast<std::size_t>(n2018), test::shared_scenarios("2018b").size());
 }
 
 TEST(RealData, KnownContents) {
@@ -284,10 +281,10 @@ TEST(RealData, KnownContents) {
 
 struct BadCase {
   const char* name;
-  const char* find;      ///< text of the fixture to replace (first occurrence)
-  const char* replace;   ///< replacement
-  const char* expected;  ///< substring of the message
-  const char* anchor;    ///< text in the mutated XML whose line must be the reported line ("" = no check)
+  const char* find;             ///< text of the fixture to replace (first occurrence)
+  const char* replace;          ///< replacement
+  const char* expected;         ///< substring of the message
+  const char* anchor;           ///< text in the mutated XML whose line must be the reported line ("" = no check)
   const char* find2 = nullptr;  ///< optional second replacement (to keep the XML well-formed)
   const char* replace2 = nullptr;
 };
@@ -335,8 +332,7 @@ const BadCase kBadCases[] = {
     {"infinite radius", "<radius>0.5</radius>", "<radius>inf</radius>", "expected a finite number, found \"inf\"", ""},
     {"huge value (out of double range)", "<x>60</x><y>3</y>", "<x>1e999</x><y>3</y>",
      "expected a finite number, found \"1e999\"", ""},
-    {"trailing junk in number", "<x>2</x><y>2</y>", "<x>2m</x><y>2</y>", "expected a finite number, found \"2m\"",
-     ""},
+    {"trailing junk in number", "<x>2</x><y>2</y>", "<x>2m</x><y>2</y>", "expected a finite number, found \"2m\"", ""},
     {"negative length", "<length>4.5</length>", "<length>-4.5</length>",
      "dynamicObstacle[id=21]/shape/rectangle/length: expected a positive number, found \"-4.5\"", ""},
     {"zero radius", "<radius>0.5</radius>", "<radius>0</radius>",
@@ -348,8 +344,9 @@ const BadCase kBadCases[] = {
      "dynamicObstacle[id=22]/shape/ellipse: unexpected element; expected <rectangle>, <circle> or <polygon>", ""},
     {"empty shape", "<rectangle><length>4.5</length><width>2</width></rectangle>", "",
      "dynamicObstacle[id=21]/shape: expected at least one <rectangle>, <circle> or <polygon>", ""},
-    {"missing obstacle shape", "<shape>\n      <rectangle><length>4.5</length><width>2</width></rectangle>\n    </shape>",
-     "", "dynamicObstacle[id=21]/shape: missing", ""},
+    {"missing obstacle shape",
+     "<shape>\n      <rectangle><length>4.5</length><width>2</width></rectangle>\n    </shape>", "",
+     "dynamicObstacle[id=21]/shape: missing", ""},
     {"missing obstacle id", "<dynamicObstacle id=\"21\">", "<dynamicObstacle>", "missing attribute id",
      "<dynamicObstacle>"},
     {"missing obstacle type", "<type>car</type>", "", "dynamicObstacle[id=21]/type: missing", ""},
@@ -371,11 +368,13 @@ const BadCase kBadCases[] = {
     {"trajectory state with time interval", "<time><exact>1</exact></time>\n      </state>",
      "<time><intervalStart>1</intervalStart><intervalEnd>2</intervalEnd></time></state>",
      "state[1]/time: expected an exact time (<exact>); time intervals are only supported in occupancy sets", ""},
-    {"negative initial time", "<time><exact>0</exact></time>\n      <velocity>", "<time><exact>-1</exact></time><velocity>",
+    {"negative initial time", "<time><exact>0</exact></time>\n      <velocity>",
+     "<time><exact>-1</exact></time><velocity>",
      "dynamicObstacle[id=21]/initialState/time/exact: expected a time step >= 0", ""},
     {"empty trajectory", "<trajectory>", "<trajectory/><oldTrajectory>",
      "dynamicObstacle[id=21]/trajectory: expected at least one <state>", "", "</trajectory>", "</oldTrajectory>"},
-    {"occupancy time skipped", "<time><exact>2</exact></time>\n      </occupancy>", "<time><exact>5</exact></time></occupancy>",
+    {"occupancy time skipped", "<time><exact>2</exact></time>\n      </occupancy>",
+     "<time><exact>5</exact></time></occupancy>",
      "dynamicObstacle[id=22]/occupancySet/occupancy[2]/time: expected time 2", ""},
     {"occupancy interval reversed", "<time><exact>1</exact></time>\n      </occupancy>",
      "<time><intervalStart>2</intervalStart><intervalEnd>1</intervalEnd></time></occupancy>",
@@ -440,9 +439,12 @@ int line_of(const std::string& xml, const std::string& anchor) {
 std::string escape_md(std::string s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n') out += "\\n";
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n')
+      out += "\\n";
+    else
+      out += c;
   }
   return out;
 }

@@ -229,9 +229,8 @@ TEST(Writer, FixturesRoundTripAndValidate) {
     // A dynamic obstacle with only an initial state (2018b obstacle 4) has no 2020a schema form
     // (docs/commonroad.md); validate the scenario without it.
     Scenario without_single = s;
-    std::erase_if(without_single.obstacles, [](const Obstacle& o) {
-      return o.motion == ObstacleMotion::Trajectory && o.poses.size() == 1;
-    });
+    std::erase_if(without_single.obstacles,
+                  [](const Obstacle& o) { return o.motion == ObstacleMotion::Trajectory && o.poses.size() == 1; });
     expect_valid(write_commonroad_string(without_single), "fixture");
     Scenario back = read_commonroad_string(xml, "back.xml");
     if (s.info.version == "2020a") {

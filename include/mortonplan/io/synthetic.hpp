@@ -12,9 +12,9 @@
 namespace mortonplan {
 
 struct SyntheticConfig {
-  double map_size = 100.0;   ///< l [map units]
-  int time_steps = 10;       ///< T [time steps]
-  int obstacles = 5;         ///< N
+  double map_size = 100.0;  ///< l [map units]
+  int time_steps = 10;      ///< T [time steps]
+  int obstacles = 5;        ///< N
   std::uint64_t seed = 1;
 };
 
