@@ -1,0 +1,110 @@
+// Collision query cost vs number of obstacles: BVH broad phase vs brute force (every piece).
+// Synthetic map of edge 100, T = 100 steps, N moving axis-aligned boxes (sides in [5, 10]) on
+// straight lines from a random start to a random end; motions of planar length ~1 map unit and
+// duration ~1 step, as RRT steps are. Built in code (no io dependency).
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "mortonplan/collision/collision_world.hpp"
+
+namespace {
+
+using namespace mortonplan;
+
+constexpr double kMap = 100.0;
+constexpr int kSteps = 100;
+
+Scenario make_map(int n, std::uint64_t seed) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> pos(0.0, kMap), side(kMap / 20, kMap / 10);
+  Scenario sc;
+  for (int i = 0; i < n; ++i) {
+    Obstacle o;
+    o.id = i;
+    o.motion = ObstacleMotion::Trajectory;
+    o.shape = {Rectangle{side(g), side(g), {0, 0}, 0.0}};
+    const Vec2 a{pos(g), pos(g)}, b{pos(g), pos(g)};
+    for (int k = 0; k <= kSteps; ++k) o.poses.push_back({lerp(a, b, double(k) / kSteps), 0.0});
+    sc.obstacles.push_back(std::move(o));
+  }
+  return sc;
+}
+
+struct Queries {
+  std::vector<StateXYT> from, to;
+};
+
+Queries make_queries(std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> pos(0.0, kMap), t(0.0, kSteps - 1.0), ang(0.0, 6.283185307179586);
+  Queries q;
+  for (std::size_t i = 0; i < n; ++i) {
+    const StateXYT a{pos(g), pos(g), t(g)};
+    const double th = ang(g);
+    q.from.push_back(a);
+    q.to.push_back({a.x + std::cos(th), a.y + std::sin(th), a.t + 1.0});
+  }
+  return q;
+}
+
+template <class F>
+void run(benchmark::State& state, F&& query) {
+  const int n = static_cast<int>(state.range(0));
+  const Scenario sc = make_map(n, 7);
+  const CollisionWorld world(sc, 0.5);
+  const Queries q = make_queries(4096, 9);
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    const bool hit = query(world, q.from[i], q.to[i]);
+    hits += hit;
+    benchmark::DoNotOptimize(hit);
+    i = (i + 1) & 4095;
+  }
+  state.counters["pieces"] = static_cast<double>(world.piece_count());
+  state.counters["hit_rate"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+}
+
+void BM_PointCheck(benchmark::State& s) {
+  run(s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT&) { return w.check_state(a).has_value(); });
+}
+void BM_PointCheckBruteForce(benchmark::State& s) {
+  run(s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT&) {
+    return w.check_state_brute_force(a).has_value();
+  });
+}
+void BM_MotionCheck(benchmark::State& s) {
+  run(s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT& b) { return w.check_motion(a, b).has_value(); });
+}
+void BM_MotionEarliest(benchmark::State& s) {
+  run(s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT& b) {
+    return w.earliest_contact(a, b).has_value();
+  });
+}
+void BM_MotionCheckBruteForce(benchmark::State& s) {
+  run(s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT& b) {
+    return w.earliest_contact_brute_force(a, b).has_value();
+  });
+}
+
+void BM_BuildWorld(benchmark::State& state) {
+  const Scenario sc = make_map(static_cast<int>(state.range(0)), 7);
+  for (auto _ : state) {
+    CollisionWorld w(sc, 0.5);
+    benchmark::DoNotOptimize(w.piece_count());
+  }
+}
+
+#define OBSTACLE_COUNTS ->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)
+BENCHMARK(BM_PointCheck) OBSTACLE_COUNTS;
+BENCHMARK(BM_PointCheckBruteForce) OBSTACLE_COUNTS;
+BENCHMARK(BM_MotionCheck) OBSTACLE_COUNTS;
+BENCHMARK(BM_MotionEarliest) OBSTACLE_COUNTS;
+BENCHMARK(BM_MotionCheckBruteForce) OBSTACLE_COUNTS;
+BENCHMARK(BM_BuildWorld) OBSTACLE_COUNTS->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
