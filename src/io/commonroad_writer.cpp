@@ -139,7 +139,7 @@ class Writer {
   }
   void num(double v, std::string_view what) {
     if (!std::isfinite(v))
-      throw InputError("write_commonroad: " + std::string(what) + ": cannot write a non-finite number");
+      throw InputError("write_commonroad: " + ctx_ + std::string(what) + ": cannot write a non-finite number");
     detail::append_decimal(out_, v);
   }
   void indent(int level) { out_.append(static_cast<std::size_t>(2 * level), ' '); }
@@ -231,6 +231,7 @@ class Writer {
   }
 
   void write_lanelet(const Lanelet& l) {
+    ctx_ = "lanelet[id=" + std::to_string(l.id) + "]/";
     indent(1);
     out_ += "<lanelet id=\"" + std::to_string(l.id) + "\">\n";
     open(2, "leftBound");
@@ -299,6 +300,7 @@ class Writer {
   }
 
   void obstacle_head(std::string_view tag, const Obstacle& o, std::string_view type) {
+    ctx_ = std::string(tag) + "[id=" + std::to_string(o.id) + "]/";
     indent(1);
     out_ += '<';
     out_ += tag;
@@ -389,6 +391,7 @@ class Writer {
   }
 
   void write_problem(const PlanningProblem& p) {
+    ctx_ = "planningProblem[id=" + std::to_string(p.id) + "]/";
     indent(1);
     out_ += "<planningProblem id=\"" + std::to_string(p.id) + "\">\n";
     open(2, "initialState");
@@ -432,6 +435,7 @@ class Writer {
 
   const Scenario& s_;
   std::string out_;
+  std::string ctx_;  ///< "dynamicObstacle[id=11]/" etc., for error messages
   std::unordered_map<std::int64_t, const Lanelet*> lanelets_;
 };
 

@@ -214,7 +214,12 @@ TEST(Writer, RejectsUnwritableValues) {
   EXPECT_THROW(write_commonroad_string(s), InputError);
   s = all_shapes_scenario();
   s.obstacles[0].static_pose.position.x = std::nan("");
-  EXPECT_THROW(write_commonroad_string(s), InputError);
+  try {
+    write_commonroad_string(s);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "write_commonroad: staticObstacle[id=10]/point x: cannot write a non-finite number");
+  }
   s = all_shapes_scenario();
   s.dt = std::numeric_limits<double>::infinity();
   EXPECT_THROW(write_commonroad_string(s), InputError);
