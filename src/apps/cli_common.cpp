@@ -175,23 +175,45 @@ void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& o
     std::ofstream f(data, std::ios::binary);
     if (!f || !(f << plot_data.dump()) || !f.flush()) throw InputError("plot: cannot write temporary file " + data.string());
   }
-  std::string python = "python3";
-  if (const char* env = std::getenv("MORTONPLAN_PYTHON"); env && *env) python = env;
-  const std::string cmd = shell_quote(python) + " " + shell_quote(script->string()) + " " + shell_quote(data.string()) +
-                          " " + shell_quote(out.string()) + " </dev/null >/dev/null 2>" + shell_quote(err.string());
-  const int status = std::system(cmd.c_str());
-  std::string msg = last_line_of(err);
+  // MORTONPLAN_PYTHON, else python3 from PATH, then the system /usr/bin/python3 (where Debian's
+  // python3-matplotlib lives) when the first lacks matplotlib (plot.py exit 3) or is missing (127).
+  std::vector<std::string> pythons;
+  if (const char* env = std::getenv("MORTONPLAN_PYTHON"); env && *env)
+    pythons.emplace_back(env);
+  else
+    pythons = {"python3", "/usr/bin/python3"};
+  std::string error;
+  bool ok = false;
+  for (const std::string& python : pythons) {
+    const std::string cmd = shell_quote(python) + " " + shell_quote(script->string()) + " " +
+                            shell_quote(data.string()) + " " + shell_quote(out.string()) + " </dev/null >/dev/null 2>" +
+                            shell_quote(err.string());
+    const int status = std::system(cmd.c_str());
+    const std::string msg = last_line_of(err);
+    if (status == -1) {
+      error = "cannot start " + python;
+      continue;
+    }
+    if (!WIFEXITED(status)) {
+      error = python + " was killed";
+      break;
+    }
+    const int code = WEXITSTATUS(status);
+    if (code == 0) {
+      ok = true;
+      break;
+    }
+    if (code == 127) {
+      if (error.empty()) error = python + " not found (install python3 and python3-matplotlib)";
+      continue;
+    }
+    error = msg.empty() ? python + " " + script->string() + " exited with status " + std::to_string(code) : msg;
+    if (code != 3) break;  // only a missing matplotlib is worth another interpreter
+  }
   std::error_code ec;
   std::filesystem::remove(data, ec);
   std::filesystem::remove(err, ec);
-  if (status == -1) throw InputError("plot: cannot start " + python);
-  if (!WIFEXITED(status)) throw InputError("plot: " + python + " was killed");
-  const int code = WEXITSTATUS(status);
-  if (code == 127) throw InputError("plot: " + python + " not found (install python3 and python3-matplotlib)");
-  if (code != 0) {
-    if (msg.empty()) msg = python + " " + script->string() + " exited with status " + std::to_string(code);
-    throw InputError("plot: " + msg);
-  }
+  if (!ok) throw InputError("plot: " + error);
 }
 
 std::string summary_text(const nlohmann::json& run) {

@@ -31,7 +31,10 @@ class BenchCommand : public Command {
   void add_to(CLI::App& app) override {
     sub = app.add_subcommand("bench", "run scenarios x planners x seeds 1..R on a thread pool; summary table");
     sub->add_option("inputs", inputs_, "scenario files and/or directories (all *.xml inside, sorted)")->required();
-    sub->add_option("--planners", planners_, "comma-separated planner names; the first is the baseline (default rrt)");
+    std::string names;
+    for (const PlannerInfo& info : planner_table()) names += (names.empty() ? "" : ", ") + info.name;
+    sub->add_option("--planners", planners_,
+                    "comma-separated planner names (" + names + "); the first is the baseline (default rrt)");
     seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and planner, 1..1000000 (default 1)");
     threads_opt_ = sub->add_option("--threads", threads_, "worker threads, 1..1024 (default: all cores)");
     sub->add_option("--json", json_, "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");

@@ -15,7 +15,9 @@ class PlanCommand : public Command {
   void add_to(CLI::App& app) override {
     sub = app.add_subcommand("plan", "plan a path for one planning problem of a CommonRoad scenario");
     sub->add_option("scenario", scenario_, "CommonRoad XML file")->required();
-    sub->add_option("--planner", planner_, "planner name (see `mortonplan plan --help`; default rrt)");
+    std::string names;
+    for (const PlannerInfo& info : planner_table()) names += (names.empty() ? "" : ", ") + info.name;
+    sub->add_option("--planner", planner_, "planner name: " + names + " (default rrt)");
     seed_opt_ = sub->add_option("--seed", seed_, "random seed, integer >= 0 (default 1)");
     sub->add_option("--json", json_, "write the result as one JSON object to FILE ('-' = stdout, no summary)");
     problem_.add_to(*sub);

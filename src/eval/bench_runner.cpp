@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -37,6 +38,33 @@ struct ScenarioJob {
   Constraints constraints;
   std::unique_ptr<MotionValidator> validator;
 };
+
+/// "l100_T10_N5" < "l100_T100_N5" < "l200_T10_N5": digit runs compare as numbers.
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])) != 0;
+    const bool db = std::isdigit(static_cast<unsigned char>(b[j])) != 0;
+    if (da && db) {
+      std::size_t ei = i, ej = j;
+      while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei]))) ++ei;
+      while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej]))) ++ej;
+      std::string na = a.substr(i, ei - i), nb = b.substr(j, ej - j);
+      na.erase(0, std::min(na.find_first_not_of('0'), na.size()));
+      nb.erase(0, std::min(nb.find_first_not_of('0'), nb.size()));
+      if (na.size() != nb.size()) return na.size() < nb.size();
+      if (na != nb) return na < nb;
+      i = ei;
+      j = ej;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  if ((a.size() - i) != (b.size() - j)) return a.size() - i < b.size() - j;
+  return a < b;
+}
 
 std::string fmt(double v, int precision) {
   if (!std::isfinite(v)) return "-";
@@ -88,6 +116,7 @@ BenchSummary summarize(std::span<const BenchRow> rows, const std::vector<std::st
   s.planners = planners;
   for (const BenchRow& r : rows)
     if (std::find(s.configs.begin(), s.configs.end(), r.config) == s.configs.end()) s.configs.push_back(r.config);
+  std::sort(s.configs.begin(), s.configs.end(), natural_less);
   const std::size_t np = planners.size();
   for (const std::string& c : s.configs) {
     for (const std::string& p : planners) {

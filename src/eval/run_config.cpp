@@ -58,9 +58,10 @@ ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& o
 double time_weight_of(const ParamSet& params) { return params.has("time-weight") ? params.real("time-weight") : 1.0; }
 
 std::string config_key(const std::string& benchmark_id, const std::string& fallback) {
-  static const std::regex synthetic(R"(^synthetic_(l[0-9.]+_T[0-9]+_N[0-9]+)_s[0-9]+$)");
+  // "ZAM_Synthetic-l100_T10_N5_s3" (io/synthetic.hpp synthetic_name) and "synthetic_l100_T10_N5_s3".
+  static const std::regex synthetic(R"((?:^|[-_])(l[0-9.]+_T[0-9]+_N[0-9]+)_s[0-9]+$)", std::regex::icase);
   std::smatch m;
-  if (std::regex_match(benchmark_id, m, synthetic)) return m[1].str();
+  if (std::regex_search(benchmark_id, m, synthetic)) return m[1].str();
   return benchmark_id.empty() ? fallback : benchmark_id;
 }
 

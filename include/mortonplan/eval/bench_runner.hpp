@@ -67,7 +67,7 @@ struct BenchCell {
 
 struct BenchSummary {
   std::vector<std::string> planners;
-  std::vector<std::string> configs;  ///< in order of first appearance in the rows
+  std::vector<std::string> configs;  ///< natural order (digit runs as numbers): l100_T10_N5, l100_T10_N10, ...
   std::vector<BenchCell> cells;      ///< configs x planners, config-major
   /// ratio[c][p] = median_time(planner p) / median_time(planner 0) in config c (1 for p = 0); NaN
   /// when undefined. > 1 means the first planner is faster.

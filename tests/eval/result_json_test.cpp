@@ -1,0 +1,161 @@
+// Result JSON round trips and malformed result files; plot data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <unistd.h>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/eval/plot_data.hpp"
+#include "mortonplan/eval/result_json.hpp"
+#include "mortonplan/eval/run_config.hpp"
+#include "mortonplan/io/synthetic.hpp"
+#include "mortonplan/planner/planner.hpp"
+
+namespace mortonplan {
+namespace {
+
+std::filesystem::path temp_file(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("mortonplan-eval-test-" + std::to_string(::getpid()) + "-" + name);
+}
+
+void write(const std::filesystem::path& f, const std::string& text) {
+  std::ofstream(f, std::ios::binary) << text;
+}
+
+TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  const auto file = temp_file("roundtrip.json");
+  for (int trial = 0; trial < 200; ++trial) {
+    PlanResult r;
+    r.status = trial % 2 ? PlanStatus::Solved : PlanStatus::Failed;
+    const int n = static_cast<int>(rng() % 20);
+    double t = u(rng);
+    for (int i = 0; i < n; ++i) r.path.push_back({u(rng), u(rng), t += std::abs(u(rng)) * 1e-7 + 1e-300});
+    r.stats["x"] = u(rng);
+    RunRecord rec;
+    rec.scenario = "s.xml";
+    rec.planner = "rrt";
+    rec.seed = rng();
+    rec.planning_problem = static_cast<std::int64_t>(rng() % 1000) - 500;
+    rec.dt = 0.1;
+    rec.constraints = {std::abs(u(rng)), std::abs(u(rng)), trial % 3 == 0, trial % 5 == 0};
+    rec.params = default_params(find_planner("rrt"));
+    write(file, run_to_json(r, rec).dump());
+    const ResultFile back = read_result_file(file);
+    ASSERT_EQ(back.path, r.path);
+    ASSERT_TRUE(back.constraints);
+    EXPECT_EQ(back.constraints->radius, rec.constraints.radius);
+    EXPECT_EQ(back.constraints->max_speed, rec.constraints.max_speed);
+    EXPECT_EQ(back.constraints->road_keeping, rec.constraints.road_keeping);
+    EXPECT_EQ(back.constraints->keep_in_bounds, rec.constraints.keep_in_bounds);
+    EXPECT_EQ(back.planning_problem, rec.planning_problem);
+    EXPECT_EQ(back.status, trial % 2 ? "solved" : "failed");
+    EXPECT_EQ(read_result_path(file), r.path);
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(ResultJson, CoreFieldsAndLengths) {
+  PlanResult r;
+  r.status = PlanStatus::Solved;
+  r.path = {{0, 0, 0}, {3, 4, 1}};
+  r.time_ms = 1.5;
+  r.iterations = 10;
+  r.tree_nodes = 5;
+  r.stats["nan"] = std::nan("");
+  const nlohmann::json j = result_to_json(r, "a.xml", "rrt", 3, 2.0);
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_DOUBLE_EQ(j["length_xy"].get<double>(), 5.0);
+  EXPECT_DOUBLE_EQ(j["length_xyt"].get<double>(), std::sqrt(25.0 + 4.0));
+  EXPECT_TRUE(j["stats"]["nan"].is_null());
+  EXPECT_EQ(j["seed"], 3);
+  EXPECT_EQ(j["path"].size(), 2u);
+}
+
+TEST(ResultJson, MalformedFilesNameTheFile) {
+  const auto file = temp_file("bad.json");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{", "malformed JSON"},
+      {"[1, 2]", "object"},
+      {"{}", "missing \"path\""},
+      {R"({"path": 3})", "\"path\""},
+      {R"({"path": [[0, 0]]})", "path[0]"},
+      {R"({"path": [[0, 0, 0], [1, "x", 2]]})", "path[1]"},
+      {R"({"path": [[0, 0, 0], [NaN, 1, 2]]})", "malformed JSON"},
+      {R"({"path": [[0, 0, 0], [null, 1, 2]]})", "path[1]"},
+      {R"({"path": [[0, 0, 1e999]]})", "bad.json"},
+      {R"({"path": [], "constraints": {"radius": -1}})", "constraints.radius"},
+      {R"({"path": [], "constraints": {"road_keeping": 1}})", "constraints.road_keeping"},
+      {R"({"path": [], "constraints": 5})", "constraints"},
+      {R"({"path": [], "planning_problem": "x"})", "planning_problem"},
+  };
+  for (const auto& [text, needle] : cases) {
+    write(file, text);
+    try {
+      read_result_file(file);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file.filename().string()), std::string::npos) << what;
+      EXPECT_NE(what.find(needle), std::string::npos) << text << " -> " << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+  std::filesystem::remove(file);
+  EXPECT_THROW(read_result_file(file), InputError);  // missing file
+}
+
+TEST(RunConfig, ConstraintsFromOptions) {
+  Scenario s = generate_synthetic({100.0, 10, 5, 1});
+  s.dt = 0.25;
+  Constraints c = default_constraints(s);
+  EXPECT_TRUE(c.road_keeping);
+  c = apply_constraint_options(c, s, {1.5, 8.0, true});
+  EXPECT_EQ(c.radius, 1.5);
+  EXPECT_EQ(c.max_speed, 2.0);
+  EXPECT_FALSE(c.road_keeping);
+  EXPECT_THROW(apply_constraint_options(c, s, {std::nan(""), {}, false}), InputError);
+  EXPECT_THROW(apply_constraint_options(c, s, {{}, -1.0, false}), InputError);
+  const PlannerInfo& rrt = find_planner("rrt");
+  EXPECT_EQ(planner_params(rrt, {{"step", "2.5"}}).real("step"), 2.5);
+  EXPECT_THROW(planner_params(rrt, {{"nope", "1"}}), InputError);
+  EXPECT_THROW(planner_params(rrt, {{"step", "-1"}}), InputError);
+  EXPECT_NO_THROW(planner_params_lenient(rrt, {{"nope", "1"}}));
+}
+
+TEST(PlotData, OutlinesAndFrames) {
+  const std::vector<Vec2> circle = outline(Circle{2.0, {1, 1}}, 32);
+  ASSERT_EQ(circle.size(), 32u);
+  for (Vec2 p : circle) EXPECT_NEAR(norm(p - Vec2{1, 1}), 2.0, 1e-12);
+  EXPECT_EQ(outline(Rectangle{4, 2, {0, 0}, 0}).size(), 4u);
+
+  const Scenario s = generate_synthetic({100.0, 10, 5, 3});
+  const Path path = {{0, 0, 0}, {50, 50, 5}, {100, 100, 10}};
+  const nlohmann::json d = make_plot_data(s, 0, path, 0.5, "title");
+  EXPECT_EQ(d["title"], "title");
+  EXPECT_EQ(d["lanelets"].size(), 1u);
+  EXPECT_EQ(d["path"].size(), 3u);
+  EXPECT_EQ(d["goals"].size(), 1u);
+  EXPECT_EQ(d["t_range"][0], 0);
+  EXPECT_EQ(d["t_range"][1], 10);
+  // 5 trajectory obstacles existing on steps 0..10: one frame each per step.
+  EXPECT_EQ(d["obstacles"].size(), 5u * 11u);
+  for (const auto& o : d["obstacles"]) {
+    const int t = o["t"].get<int>();
+    EXPECT_GE(t, 0);
+    EXPECT_LE(t, 10);
+    ASSERT_EQ(o["polygons"].size(), 1u);
+    EXPECT_EQ(o["polygons"][0].size(), 4u);
+  }
+  const nlohmann::json few = make_plot_data(s, 0, path, 0.5, "t", 4);
+  EXPECT_LE(few["obstacles"].size(), 5u * 4u);
+  EXPECT_EQ(few["frame_stride"], 3);
+}
+
+}  // namespace
+}  // namespace mortonplan
