@@ -167,6 +167,29 @@ TEST(BenchRunner, SummaryMatchesHandComputedValues) {
   EXPECT_DOUBLE_EQ(j["constraints"]["max_speed"].get<double>(), 0.0);
 }
 
+TEST(BenchRunner, ParameterOfAnotherPlannerIsRejectedByName) {
+  register_fakes();
+  try {
+    planner_params(find_planner("test-fake"), {{"step", "1"}});
+    ADD_FAILURE() << "accepted --step for test-fake";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--step: not a parameter of planner 'test-fake'"), std::string::npos)
+        << e.what();
+  }
+  // In a bench, a parameter is set on the planners that have it and skipped for the others.
+  std::vector<Scenario> sc = {empty_world("A")};
+  BenchRequest req;
+  req.scenarios = sc;
+  req.planners = {"test-fake", "rrt"};
+  req.params = {{"step", "2"}, {"max-iterations", "5"}};
+  const BenchOutcome out = run_bench(req);
+  ASSERT_EQ(out.rows.size(), 2u);
+  EXPECT_FALSE(out.rows[0].record.params.has("step"));
+  EXPECT_EQ(out.rows[0].record.params.integer("max-iterations"), 5);
+  EXPECT_EQ(out.rows[1].record.params.real("step"), 2.0);
+  EXPECT_EQ(out.rows[1].record.params.integer("max-iterations"), 5);
+}
+
 TEST(BenchRunner, PlannerExceptionsBecomeErrorRows) {
   register_fakes();
   std::vector<Scenario> sc = {empty_world("A")};

@@ -1,0 +1,328 @@
+// The `mortonplan` binary end to end: exit codes, JSON output, validation, bad inputs, bench
+// determinism, generate --suite, plot. Fixtures are generated at test time into a temp directory.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mortonplan/io/commonroad_reader.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int rc = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  static fs::path dir;
+
+  static void SetUpTestSuite() {
+    dir = fs::temp_directory_path() / ("mortonplan-cli-test-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    ASSERT_EQ(run("generate --map-size 100 --time-steps 10 --obstacles 5 --seed 1 -o " + p("a.xml")).rc, 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir); }
+
+  static std::string p(const std::string& name) { return (dir / name).string(); }
+
+  /// Runs the CLI with args (shell syntax) and captures stdout/stderr.
+  static CliRun run(const std::string& args, const std::string& env = "") {
+    static int counter = 0;
+    const fs::path out = dir / ("out" + std::to_string(counter) + ".txt");
+    const fs::path err = dir / ("err" + std::to_string(counter++) + ".txt");
+    const std::string cmd = env + " '" MORTONPLAN_CLI "' " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  static void write(const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+  }
+
+  /// Exit 2 and exactly one stderr line "mortonplan: ..." containing needle.
+  static void expect_bad(const std::string& args, const std::string& needle) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.rc, 2) << args << "\n" << r.err;
+    const auto l = lines(r.err);
+    ASSERT_EQ(l.size(), 1u) << args << "\n" << r.err;
+    EXPECT_EQ(l[0].rfind("mortonplan: ", 0), 0u) << l[0];
+    EXPECT_NE(l[0].find(needle), std::string::npos) << args << " -> " << l[0];
+  }
+};
+fs::path Cli::dir;
+
+TEST_F(Cli, PlanJsonToStdoutIsOneObjectAndValidates) {
+  const CliRun r = run("plan " + p("a.xml") + " --planner rrt --seed 3 --json -");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // throws on anything but one document
+  for (const char* k : {"scenario", "planner", "seed", "status", "path", "length_xy", "length_xyt", "time_ms",
+                        "iterations", "tree_nodes", "stats", "params", "constraints", "planning_problem", "message"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_EQ(j["seed"], 3);
+  EXPECT_EQ(j["planner"], "rrt");
+  EXPECT_EQ(j["constraints"]["road_keeping"], true);
+  EXPECT_GE(j["path"].size(), 2u);
+  EXPECT_GT(j["length_xy"].get<double>(), 100.0 * std::sqrt(2.0) - 2.0);
+  write("r3.json", r.out);
+  const CliRun v = run("validate " + p("a.xml") + " " + p("r3.json"));
+  EXPECT_EQ(v.rc, 0) << v.out << v.err;
+  EXPECT_NE(v.out.find("valid"), std::string::npos);
+}
+
+TEST_F(Cli, PlanIsDeterministicForASeed) {
+  const CliRun a = run("plan " + p("a.xml") + " --seed 5 --json -");
+  const CliRun b = run("plan " + p("a.xml") + " --seed 5 --json -");
+  ASSERT_EQ(a.rc, 0);
+  ASSERT_EQ(b.rc, 0);
+  EXPECT_EQ(nlohmann::json::parse(a.out)["path"], nlohmann::json::parse(b.out)["path"]);
+}
+
+TEST_F(Cli, HumanSummaryAndJsonFile) {
+  const CliRun r = run("plan " + p("a.xml") + " --json " + p("r1.json"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("status       solved"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("iterations"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "r1.json"))["status"], "solved");
+}
+
+TEST_F(Cli, NotSolvedExitsOne) {
+  const CliRun r = run("plan " + p("a.xml") + " --max-iterations 1 --json -");
+  EXPECT_EQ(r.rc, 1) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "failed");
+}
+
+TEST_F(Cli, MaxSpeedIsConvertedWithDt) {
+  const double dt = mortonplan::read_commonroad(p("a.xml")).dt;
+  const CliRun r = run("plan " + p("a.xml") + " --max-speed 40 --radius 0.5 --off-road --json -");
+  ASSERT_LE(r.rc, 1) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["constraints"]["max_speed"].get<double>(), 40 * dt);
+  EXPECT_DOUBLE_EQ(j["constraints"]["radius"].get<double>(), 0.5);
+  EXPECT_EQ(j["constraints"]["road_keeping"], false);
+  if (r.rc == 0) {
+    // The path respects the speed limit in map units per step.
+    const auto& path = j["path"];
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const double dx = path[i + 1][0].get<double>() - path[i][0].get<double>();
+      const double dy = path[i + 1][1].get<double>() - path[i][1].get<double>();
+      const double dtt = path[i + 1][2].get<double>() - path[i][2].get<double>();
+      EXPECT_LE(std::hypot(dx, dy), 40 * dt * dtt * (1 + 1e-9) + 1e-9);
+    }
+    write("rs.json", r.out);
+    EXPECT_EQ(run("validate " + p("a.xml") + " " + p("rs.json")).rc, 0);  // recorded constraints are used
+  }
+}
+
+TEST_F(Cli, ValidateCatchesATamperedPath) {
+  const CliRun r = run("plan " + p("a.xml") + " --seed 2 --json -");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  const mortonplan::Scenario s = mortonplan::read_commonroad(p("a.xml"));
+  // Move a middle waypoint onto the centre of an obstacle at the waypoint's time.
+  const std::size_t i = j["path"].size() / 2;
+  const double t = j["path"][i][2].get<double>();
+  bool moved = false;
+  for (const auto& o : s.obstacles) {
+    const auto pose = o.pose_at(t);
+    if (!pose) continue;
+    j["path"][i][0] = pose->position.x;
+    j["path"][i][1] = pose->position.y;
+    moved = true;
+    break;
+  }
+  ASSERT_TRUE(moved);
+  write("tampered.json", j.dump());
+  const CliRun v = run("validate " + p("a.xml") + " " + p("tampered.json"));
+  EXPECT_EQ(v.rc, 1) << v.out << v.err;
+  EXPECT_NE(v.out.find("waypoint"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("obstacle"), std::string::npos) << v.out;
+
+  // A path that does not start at the initial state.
+  j = nlohmann::json::parse(r.out);
+  j["path"][0][0] = 3.0;
+  write("badstart.json", j.dump());
+  const CliRun w = run("validate " + p("a.xml") + " " + p("badstart.json"));
+  EXPECT_EQ(w.rc, 1);
+  EXPECT_NE(w.out.find("waypoint 0"), std::string::npos) << w.out;
+
+  // A larger radius given on the command line overrides the recorded one.
+  write("r2.json", r.out);
+  const CliRun x = run("validate " + p("a.xml") + " " + p("r2.json") + " --radius 40");
+  EXPECT_EQ(x.rc, 1) << x.out;
+}
+
+TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
+  write("bad.xml", "<commonRoad");
+  write("bad.json", "{");
+  write("nan.json", R"({"path": [[0, 0, 0], [NaN, 1, 2]]})");
+  write("null.json", R"({"path": [[0, 0, 0], [null, 1, 2]]})");
+  write("nopath.json", R"({"status": "solved"})");
+  const std::string a = p("a.xml");
+  expect_bad("plan " + a + " --bogus", "--bogus");
+  expect_bad("plan " + a + " --seed abc", "--seed");
+  expect_bad("plan " + a + " --seed -3", "--seed");
+  expect_bad("plan " + a + " --step -1", "--step");
+  expect_bad("plan " + a + " --step nan", "--step");
+  expect_bad("plan " + a + " --step 1e400", "--step");
+  expect_bad("plan " + a + " --goal-bias 2", "--goal-bias");
+  expect_bad("plan " + a + " --max-iterations 1.5", "--max-iterations");
+  expect_bad("plan " + a + " --radius inf", "--radius");
+  expect_bad("plan " + a + " --radius -1", "--radius");
+  expect_bad("plan " + a + " --max-speed abc", "--max-speed");
+  expect_bad("plan " + a + " --planner nope", "nope");
+  expect_bad("plan " + a + " --planning-problem 999", "999");
+  expect_bad("plan " + a + " --step", "--step");
+  expect_bad("plan " + p("missing.xml"), "missing.xml");
+  expect_bad("plan " + p("bad.xml"), "bad.xml");
+  expect_bad("plan " + dir.string(), dir.string());
+  expect_bad("plan", "scenario");
+  expect_bad("", "subcommand");
+  expect_bad("frobnicate", "frobnicate");
+  expect_bad("validate " + a + " " + p("bad.json"), "bad.json");
+  expect_bad("validate " + a + " " + p("nan.json"), "nan.json");
+  expect_bad("validate " + a + " " + p("null.json"), "path[1]");
+  expect_bad("validate " + a + " " + p("nopath.json"), "path");
+  expect_bad("validate " + a + " " + p("missing.json"), "missing.json");
+  expect_bad("validate " + a, "result");
+  expect_bad("info " + p("bad.xml"), "bad.xml");
+  expect_bad("generate", "-o");
+  expect_bad("generate -o " + p("g.xml") + " --obstacles -1", "--obstacles");
+  expect_bad("generate -o " + p("g.xml") + " --map-size 0", "--map-size");
+  expect_bad("generate --suite " + p("suite") + " --seeds abc", "--seeds");
+  expect_bad("generate --suite " + p("suite") + " -o " + p("g.xml"), "--output");
+  expect_bad("plot " + a + " -o " + p("x.jpg"), "x.jpg");
+  expect_bad("bench " + a + " --planners rrt,rrt", "twice");
+  expect_bad("bench " + a + " --planners rrt,nope", "nope");
+  expect_bad("bench " + a + " --seeds 0", "--seeds");
+  expect_bad("bench " + a + " --threads x", "--threads");
+  expect_bad("bench " + p("nodir"), "nodir");
+  expect_bad("bench " + a + " --step nan", "--step");
+}
+
+TEST_F(Cli, PlanOptionNotOfTheChosenPlannerIsAnError) {
+  // Every planner parameter flag exists; one the chosen planner lacks must be rejected by name.
+  // Find a parameter in the help of `plan` that rrt lacks, if any planner registers one.
+  const CliRun help = run("plan --help");
+  ASSERT_EQ(help.rc, 0);
+  const CliRun rrt = run("plan " + p("a.xml") + " --max-iterations 1 --json -");
+  const auto params = nlohmann::json::parse(rrt.out)["params"];
+  for (const std::string& l : lines(help.out)) {
+    const auto pos = l.find("(planner parameter");
+    if (pos == std::string::npos) continue;
+    const auto b = l.find("--"), e = l.find(' ', l.find("--"));
+    const std::string name = l.substr(b + 2, e - b - 2);
+    if (params.contains(name)) continue;
+    expect_bad("plan " + p("a.xml") + " --" + name + " 1", "--" + name);
+  }
+}
+
+TEST_F(Cli, InfoDescribesTheScenario) {
+  const CliRun r = run("info " + p("a.xml"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (const char* k : {"benchmark id", "l100_T10_N5_s1", "dt", "lanelets       1", "obstacles      5",
+                        "planning problems 1", "goal 0", "circle r=1"})
+    EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
+}
+
+TEST_F(Cli, GenerateSuiteWritesTwelveTimesM) {
+  const CliRun r = run("generate --suite " + p("suite2") + " --seeds 2");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir / "suite2")) n += e.path().extension() == ".xml";
+  EXPECT_EQ(n, 24u);
+}
+
+TEST_F(Cli, BenchJsonlIsOrderedAndIndependentOfThreads) {
+  fs::create_directories(dir / "bench");
+  for (int s : {3, 1, 2})
+    ASSERT_EQ(run("generate --seed " + std::to_string(s) + " -o " + p("bench/s" + std::to_string(s) + ".xml")).rc, 0);
+  const std::string common = "bench " + p("bench") + " --planners rrt,rrt-linear --seeds 2 --max-iterations 20000 "
+                             "--time-limit 1000 --json ";
+  const CliRun one = run(common + p("b1.jsonl") + " --threads 1");
+  const CliRun two = run(common + p("b2.jsonl") + " --threads 2");
+  ASSERT_EQ(one.rc, 0) << one.err << one.out;
+  ASSERT_EQ(two.rc, 0) << two.err;
+  EXPECT_TRUE(one.err.empty()) << one.err;  // no progress bar when stderr is not a terminal
+  const auto l1 = lines(slurp(dir / "b1.jsonl")), l2 = lines(slurp(dir / "b2.jsonl"));
+  ASSERT_EQ(l1.size(), 3u * 2u * 2u);
+  ASSERT_EQ(l2.size(), l1.size());
+  std::vector<std::tuple<std::string, int, int>> keys;
+  for (std::size_t i = 0; i < l1.size(); ++i) {
+    nlohmann::json a = nlohmann::json::parse(l1[i]), b = nlohmann::json::parse(l2[i]);
+    EXPECT_EQ(a["valid"], a["status"] == "solved");
+    a.erase("time_ms");
+    b.erase("time_ms");
+    EXPECT_EQ(a, b) << i;
+    keys.emplace_back(a["scenario"], a["planner"] == "rrt" ? 0 : 1, a["seed"].get<int>());
+    EXPECT_EQ(a["config"], "l100_T10_N5");
+  }
+  EXPECT_TRUE(std::is_sorted(keys.begin(), keys.end()));
+  EXPECT_NE(one.out.find("l100_T10_N5"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("overall geometric-mean speedup of rrt over rrt-linear"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("invalid solved paths: 0"), std::string::npos) << one.out;
+}
+
+bool have_matplotlib() {
+  return std::system("python3 -c 'import matplotlib' >/dev/null 2>&1") == 0 ||
+         std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0;
+}
+
+TEST_F(Cli, PlotWritesANonEmptyPng) {
+  if (!have_matplotlib()) GTEST_SKIP() << "matplotlib not installed";
+  ASSERT_EQ(run("plan " + p("a.xml") + " --json " + p("rp.json")).rc, 0);
+  const CliRun r = run("plot " + p("a.xml") + " " + p("rp.json") + " -o " + p("p.png"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string png = slurp(dir / "p.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+TEST_F(Cli, PlotWithoutPythonIsOneLineExitTwo) {
+  const CliRun r = run("plot " + p("a.xml") + " -o " + p("q.png"), "MORTONPLAN_PYTHON=/nonexistent/python3");
+  EXPECT_EQ(r.rc, 2);
+  ASSERT_EQ(lines(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("python3"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, DemoWritesItsFolder) {
+  const CliRun r = run("demo --out " + p("demo") + " --seed 1");
+  ASSERT_EQ(r.rc, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find(p("demo")), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "demo" / "scenario.xml"));
+  EXPECT_TRUE(fs::exists(dir / "demo" / "result.json"));
+  if (have_matplotlib()) EXPECT_GT(fs::file_size(dir / "demo" / "path.png"), 1000u);
+  EXPECT_EQ(run("validate " + p("demo/scenario.xml") + " " + p("demo/result.json")).rc, 0);
+}
+
+}  // namespace
