@@ -51,7 +51,15 @@ class BenchCommand : public Command {
     req.params = params_.given();
     req.constraints = constraints_.options();
     req.planning_problem = problem_.id();
-    for (const std::string& p : req.planners) find_planner(p);  // unknown names before reading any file
+    for (const std::string& p : req.planners) {  // unknown names before reading any file
+      try {
+        find_planner(p);
+      } catch (const InputError& e) {
+        std::string what = e.what();
+        if (what.rfind("--planner: ", 0) == 0) what = what.substr(11);
+        throw InputError("--planners: " + what);
+      }
+    }
     std::vector<Scenario> scenarios;
     for (const auto& f : collect_scenario_files(inputs_)) scenarios.push_back(load_scenario(f.string()));
     req.scenarios = scenarios;
