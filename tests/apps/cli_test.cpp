@@ -326,3 +326,27 @@ TEST_F(Cli, DemoWritesItsFolder) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliSharedData, PlanValidateInfoOnARealScenario) {
+  const fs::path file = fs::path(MORTONPLAN_SHARED_DATA) / "commonroad/scenarios/2020a/USA_US101-3_5_T-1.xml";
+  if (!fs::exists(file)) GTEST_SKIP() << "shared CommonRoad data not present: " << file;
+  const fs::path dir = fs::temp_directory_path() / ("mortonplan-cli-shared-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cli = "'" MORTONPLAN_CLI "'";
+  const std::string res = (dir / "r.json").string();
+  EXPECT_EQ(std::system((cli + " info '" + file.string() + "' >/dev/null").c_str()), 0);
+  const int plan = std::system((cli + " plan '" + file.string() + "' --seed 1 --time-limit 30 --json " + res +
+                                " >/dev/null").c_str());
+  ASSERT_TRUE(WIFEXITED(plan));
+  ASSERT_EQ(WEXITSTATUS(plan), 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(res));
+  EXPECT_EQ(j["benchmark_id"], "USA_US101-3_5_T-1");
+  EXPECT_EQ(j["planning_problem"], 396);
+  EXPECT_EQ(j["constraints"]["road_keeping"], true);
+  EXPECT_EQ(std::system((cli + " validate '" + file.string() + "' " + res + " >/dev/null").c_str()), 0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
