@@ -65,14 +65,16 @@ std::string last_line_of(const std::filesystem::path& file) {
 
 double parse_real(const std::string& text, const std::string& flag, double min, double max) {
   const double v = parse_finite_double(text, flag);
-  if (v < min || v > max) throw InputError(flag + ": " + text + " is out of range [" + num(min) + ", " + num(max) + "]");
+  if (v < min || v > max)
+    throw InputError(flag + ": " + text + " is out of range [" + num(min) + ", " + num(max) + "]");
   return v;
 }
 
 long long parse_int(const std::string& text, const std::string& flag, long long min, long long max) {
   const long long v = parse_integer(text, flag);
   if (v < min || v > max)
-    throw InputError(flag + ": " + text + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    throw InputError(flag + ": " + text + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) +
+                     "]");
   return v;
 }
 
@@ -173,7 +175,8 @@ void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& o
   const std::filesystem::path err = tmp / (stem + ".err");
   {
     std::ofstream f(data, std::ios::binary);
-    if (!f || !(f << plot_data.dump()) || !f.flush()) throw InputError("plot: cannot write temporary file " + data.string());
+    if (!f || !(f << plot_data.dump()) || !f.flush())
+      throw InputError("plot: cannot write temporary file " + data.string());
   }
   // MORTONPLAN_PYTHON, else python3 from PATH, then the system /usr/bin/python3 (where Debian's
   // python3-matplotlib lives) when the first lacks matplotlib (plot.py exit 3) or is missing (127).

@@ -1,15 +1,14 @@
 #pragma once
 // Internals of the `mortonplan` command-line tool shared by its subcommands (not installed).
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "mortonplan/core/scenario.hpp"
 #include "mortonplan/eval/run_config.hpp"

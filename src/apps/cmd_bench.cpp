@@ -37,7 +37,8 @@ class BenchCommand : public Command {
                     "comma-separated planner names (" + names + "); the first is the baseline (default rrt)");
     seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and planner, 1..1000000 (default 1)");
     threads_opt_ = sub->add_option("--threads", threads_, "worker threads, 1..1024 (default: all cores)");
-    sub->add_option("--json", json_, "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");
+    sub->add_option("--json", json_,
+                    "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
     params_.add_to(*sub);

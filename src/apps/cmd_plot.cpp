@@ -21,8 +21,9 @@ class PlotCommand : public Command {
     sub->add_option("result", result_, "result JSON whose path to draw (optional)");
     sub->add_option("-o,--output", out_, "output image: .png, .svg or .pdf")->required();
     problem_.add_to(*sub);
-    radius_opt_ = sub->add_option("--radius", radius_, "vehicle radius drawn along the path [map units] (default: "
-                                                        "the result's, else 0)");
+    radius_opt_ = sub->add_option("--radius", radius_,
+                                  "vehicle radius drawn along the path [map units] (default: "
+                                  "the result's, else 0)");
   }
 
   int run() override {
@@ -84,8 +85,8 @@ class DemoCommand : public Command {
     req.seed = seed;
     req.params = default_params(info);
     const PlanResult result = info.make()->solve(req);
-    RunRecord rec{xml.string(), s.info.benchmark_id, info.name, seed, s.problems[req.problem_index].id, s.dt,
-                  req.constraints, req.params};
+    RunRecord rec{xml.string(), s.info.benchmark_id, info.name, seed, s.problems[req.problem_index].id,
+                  s.dt,         req.constraints,     req.params};
     const nlohmann::json doc = run_to_json(result, rec);
     write_json(doc, json.string(), "--out");
     std::cout << summary_text(doc);

@@ -40,8 +40,9 @@ int run(int argc, char** argv) {
   bool known = false;
   for (auto& c : commands) known = known || (argc >= 2 && c->sub->get_name() == argv[1]);
   if (argc >= 2 && argv[1][0] != '-' && !known)
-    return usage_error(std::string(argv[1]) + ": unknown subcommand (expected plan, validate, info, generate, plot, "
-                                              "demo or bench; see mortonplan --help)");
+    return usage_error(std::string(argv[1]) +
+                       ": unknown subcommand (expected plan, validate, info, generate, plot, "
+                       "demo or bench; see mortonplan --help)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version

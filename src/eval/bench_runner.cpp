@@ -194,7 +194,8 @@ BenchOutcome run_bench(const BenchRequest& request) {
     scen[i].scenario = &request.scenarios[i];
     scen[i].label = label_of(request.scenarios[i]);
   }
-  std::stable_sort(scen.begin(), scen.end(), [](const ScenarioJob& a, const ScenarioJob& b) { return a.label < b.label; });
+  std::stable_sort(scen.begin(), scen.end(),
+                   [](const ScenarioJob& a, const ScenarioJob& b) { return a.label < b.label; });
   for (ScenarioJob& sj : scen) {
     const Scenario& sc = *sj.scenario;
     if (sc.problems.empty()) throw InputError(sj.label + ": scenario has no planning problem");
@@ -291,8 +292,8 @@ std::string format_summary(const BenchSummary& s) {
                 "planner", "runs", "solved", "success", "median_ms", "geomean_ms", "median_len", "invalid", "errors");
   os << line;
   for (const BenchCell& c : s.cells) {
-    std::snprintf(line, sizeof line, "%-*s  %-*s %6zu %7zu %7s%% %11s %11s %11s %7zu %6zu\n", int(wc),
-                  c.config.c_str(), int(wp), c.planner.c_str(), c.runs, c.solved, fmt(100.0 * c.success_rate, 1).c_str(),
+    std::snprintf(line, sizeof line, "%-*s  %-*s %6zu %7zu %7s%% %11s %11s %11s %7zu %6zu\n", int(wc), c.config.c_str(),
+                  int(wp), c.planner.c_str(), c.runs, c.solved, fmt(100.0 * c.success_rate, 1).c_str(),
                   fmt(c.median_time_ms, 3).c_str(), fmt(c.geomean_time_ms, 3).c_str(),
                   fmt(c.median_length_xy, 2).c_str(), c.invalid, c.errors);
     os << line;

@@ -43,8 +43,7 @@ std::vector<Vec2> outline(const Shape& shape, int circle_segments) {
 }
 
 nlohmann::json make_plot_data(const Scenario& scenario, std::optional<std::size_t> problem,
-                              std::span<const StateXYT> path, double radius, const std::string& title,
-                              int max_frames) {
+                              std::span<const StateXYT> path, double radius, const std::string& title, int max_frames) {
   Aabb2 box;
   nlohmann::json j;
   j["title"] = title;

@@ -45,7 +45,8 @@ Path parse_path(const nlohmann::json& doc, const std::filesystem::path& file) {
     bool ok = w.is_array() && w.size() == 3;
     if (ok)
       for (const auto& v : w) ok = ok && v.is_number() && std::isfinite(v.get<double>());
-    if (!ok) fail(file, "path[" + std::to_string(i) + "]: expected [x, y, t] with three finite numbers, got " + w.dump());
+    if (!ok)
+      fail(file, "path[" + std::to_string(i) + "]: expected [x, y, t] with three finite numbers, got " + w.dump());
     path.push_back({w[0].get<double>(), w[1].get<double>(), w[2].get<double>()});
   }
   return path;
@@ -125,7 +126,8 @@ nlohmann::json params_to_json(const ParamSet& params) {
 }
 
 nlohmann::json run_to_json(const PlanResult& result, const RunRecord& record) {
-  nlohmann::json j = result_to_json(result, record.scenario, record.planner, record.seed, time_weight_of(record.params));
+  nlohmann::json j =
+      result_to_json(result, record.scenario, record.planner, record.seed, time_weight_of(record.params));
   j["benchmark_id"] = record.benchmark_id;
   j["planning_problem"] = record.planning_problem;
   j["constraints"] = constraints_to_json(record.constraints, record.dt);

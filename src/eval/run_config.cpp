@@ -41,8 +41,8 @@ ParamSet planner_params(const PlannerInfo& info, const ParamOverrides& overrides
   ParamSet p = default_params(info);
   for (const auto& [name, value] : overrides) {
     if (!p.has(name))
-      throw InputError("--" + name + ": not a parameter of planner '" + info.name + "' (its parameters: " +
-                       param_names(p) + ")");
+      throw InputError("--" + name + ": not a parameter of planner '" + info.name +
+                       "' (its parameters: " + param_names(p) + ")");
     p.set(name, value);
   }
   return p;

@@ -6,11 +6,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mortonplan/io/commonroad_reader.hpp"
 
@@ -56,7 +55,8 @@ class Cli : public ::testing::Test {
     static int counter = 0;
     const fs::path out = dir / ("out" + std::to_string(counter) + ".txt");
     const fs::path err = dir / ("err" + std::to_string(counter++) + ".txt");
-    const std::string cmd = env + " '" MORTONPLAN_CLI "' " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+    const std::string cmd =
+        env + " '" MORTONPLAN_CLI "' " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
     const int status = std::system(cmd.c_str());
     CliRun r;
     r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -267,7 +267,8 @@ TEST_F(Cli, BenchJsonlIsOrderedAndIndependentOfThreads) {
   fs::create_directories(dir / "bench");
   for (int s : {3, 1, 2})
     ASSERT_EQ(run("generate --seed " + std::to_string(s) + " -o " + p("bench/s" + std::to_string(s) + ".xml")).rc, 0);
-  const std::string common = "bench " + p("bench") + " --planners rrt,rrt-linear --seeds 2 --max-iterations 20000 "
+  const std::string common = "bench " + p("bench") +
+                             " --planners rrt,rrt-linear --seeds 2 --max-iterations 20000 "
                              "--time-limit 1000 --json ";
   const CliRun one = run(common + p("b1.jsonl") + " --threads 1");
   const CliRun two = run(common + p("b2.jsonl") + " --threads 2");
@@ -337,8 +338,8 @@ TEST(CliSharedData, PlanValidateInfoOnARealScenario) {
   const std::string cli = "'" MORTONPLAN_CLI "'";
   const std::string res = (dir / "r.json").string();
   EXPECT_EQ(std::system((cli + " info '" + file.string() + "' >/dev/null").c_str()), 0);
-  const int plan = std::system((cli + " plan '" + file.string() + "' --seed 1 --time-limit 30 --json " + res +
-                                " >/dev/null").c_str());
+  const int plan = std::system(
+      (cli + " plan '" + file.string() + "' --seed 1 --time-limit 30 --json " + res + " >/dev/null").c_str());
   ASSERT_TRUE(WIFEXITED(plan));
   ASSERT_EQ(WEXITSTATUS(plan), 0);
   const nlohmann::json j = nlohmann::json::parse(slurp(res));

@@ -1,5 +1,7 @@
 // Bench runner: summary statistics against brute-force oracles, determinism across thread counts,
 // ordering, validation counting, error rows, and request validation.
+#include "mortonplan/eval/bench_runner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 
 #include "mortonplan/core/error.hpp"
-#include "mortonplan/eval/bench_runner.hpp"
 #include "mortonplan/io/synthetic.hpp"
 
 namespace mortonplan {
@@ -63,9 +64,13 @@ class ThrowingPlanner : public Planner {
 void register_fakes() {
   static std::once_flag once;
   std::call_once(once, [] {
-    register_planner({"test-fake", "fake", {}, []() -> std::unique_ptr<Planner> { return std::make_unique<FakePlanner<1>>(); }});
-    register_planner({"test-fake2", "fake, twice as slow", {}, []() -> std::unique_ptr<Planner> { return std::make_unique<FakePlanner<2>>(); }});
-    register_planner({"test-throw", "throws", {}, []() -> std::unique_ptr<Planner> { return std::make_unique<ThrowingPlanner>(); }});
+    register_planner(
+        {"test-fake", "fake", {}, []() -> std::unique_ptr<Planner> { return std::make_unique<FakePlanner<1>>(); }});
+    register_planner({"test-fake2", "fake, twice as slow", {}, []() -> std::unique_ptr<Planner> {
+                        return std::make_unique<FakePlanner<2>>();
+                      }});
+    register_planner(
+        {"test-throw", "throws", {}, []() -> std::unique_ptr<Planner> { return std::make_unique<ThrowingPlanner>(); }});
   });
 }
 
@@ -80,7 +85,7 @@ TEST(Stats, MedianAndGeometricMeanMatchOracles) {
     std::vector<double> mids;
     for (double x : v) {
       std::size_t below = 0, above = 0;
-      for (double y : v) below += y < x, above += y > x;
+      for (double y : v) below += y<x, above += y> x;
       if (2 * below <= v.size() && 2 * above <= v.size()) mids.push_back(x);
     }
     double lo = *std::min_element(mids.begin(), mids.end()), hi = *std::max_element(mids.begin(), mids.end());
@@ -158,9 +163,9 @@ TEST(BenchRunner, SummaryMatchesHandComputedValues) {
       << table;
   // JSONL rows carry the schema fields.
   const nlohmann::json j = bench_row_to_json(out.rows[3]);
-  for (const char* k : {"scenario", "planner", "seed", "status", "path", "length_xy", "length_xyt", "time_ms",
-                        "iterations", "tree_nodes", "stats", "params", "constraints", "planning_problem", "config",
-                        "valid", "validation", "error"})
+  for (const char* k :
+       {"scenario", "planner", "seed", "status", "path", "length_xy", "length_xyt", "time_ms", "iterations",
+        "tree_nodes", "stats", "params", "constraints", "planning_problem", "config", "valid", "validation", "error"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["seed"], 4);
   EXPECT_EQ(j["valid"], false);

@@ -1,16 +1,16 @@
 // Result JSON round trips and malformed result files; plot data.
+#include "mortonplan/eval/result_json.hpp"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 
-#include <unistd.h>
-
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/eval/plot_data.hpp"
-#include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
@@ -22,9 +22,7 @@ std::filesystem::path temp_file(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("mortonplan-eval-test-" + std::to_string(::getpid()) + "-" + name);
 }
 
-void write(const std::filesystem::path& f, const std::string& text) {
-  std::ofstream(f, std::ios::binary) << text;
-}
+void write(const std::filesystem::path& f, const std::string& text) { std::ofstream(f, std::ios::binary) << text; }
 
 TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
   std::mt19937_64 rng(7);

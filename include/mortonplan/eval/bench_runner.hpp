@@ -10,12 +10,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/eval/run_config.hpp"
@@ -56,7 +55,7 @@ struct BenchCell {
   std::size_t runs = 0;
   std::size_t solved = 0;
   std::size_t errors = 0;
-  std::size_t invalid = 0;  ///< solved rows whose path validate_path() rejected (must be 0)
+  std::size_t invalid = 0;    ///< solved rows whose path validate_path() rejected (must be 0)
   double success_rate = 0.0;  ///< solved / runs
   /// Over all non-error runs (solved or failed) [ms]; NaN when none.
   double median_time_ms = 0.0;

@@ -2,11 +2,10 @@
 // The JSON that tools/plot.py draws (schema in docs/cli.md, "plot data").
 
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "mortonplan/core/scenario.hpp"
 #include "mortonplan/core/shape.hpp"

@@ -4,10 +4,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/params.hpp"
@@ -33,12 +32,12 @@ nlohmann::json params_to_json(const ParamSet& params);
 
 /// What one run was: everything besides the PlanResult that `plan --json` and bench JSONL record.
 struct RunRecord {
-  std::string scenario;       ///< the scenario file as given (or its benchmark id when read from memory)
+  std::string scenario;  ///< the scenario file as given (or its benchmark id when read from memory)
   std::string benchmark_id;
   std::string planner;
   std::uint64_t seed = 1;
   std::int64_t planning_problem = 0;
-  double dt = 0.1;            ///< [s per time step], to report max_speed_mps
+  double dt = 0.1;  ///< [s per time step], to report max_speed_mps
   Constraints constraints;
   ParamSet params;
 };

@@ -40,7 +40,8 @@ ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& o
 double time_weight_of(const ParamSet& params);
 
 /// The summary group of a scenario: "l100_T10_N5" for a synthetic benchmark id ending in
-/// "l100_T10_N5_s3" (e.g. "ZAM_Synthetic-l100_T10_N5_s3"), else the benchmark id itself (or `fallback` when the id is empty).
+/// "l100_T10_N5_s3" (e.g. "ZAM_Synthetic-l100_T10_N5_s3"), else the benchmark id itself (or `fallback` when the id is
+/// empty).
 std::string config_key(const std::string& benchmark_id, const std::string& fallback = "");
 
 }  // namespace mortonplan
