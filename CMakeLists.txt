@@ -66,7 +66,10 @@ endif()
 if(MORTONPLAN_HAVE_OMPL)
   add_library(mortonplan_ompl STATIC ${PROJECT_SOURCE_DIR}/src/peers/ompl_rrt.cpp)
   target_include_directories(mortonplan_ompl PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(mortonplan_ompl PUBLIC mortonplan_planner PRIVATE ${OMPL_LIBRARIES})
+  # Debian's omplConfig lists boost/ode dev links that are not installed; libompl itself pulls
+  # in its runtime dependencies, so link only it (the first entry).
+  list(GET OMPL_LIBRARIES 0 MORTONPLAN_OMPL_LIBRARY)
+  target_link_libraries(mortonplan_ompl PUBLIC mortonplan_planner PRIVATE ${MORTONPLAN_OMPL_LIBRARY})
   target_compile_definitions(mortonplan_planner PUBLIC MORTONPLAN_HAVE_OMPL=1)
   message(STATUS "mortonplan: OMPL ${OMPL_VERSION} found, building ompl-rrt")
 endif()

@@ -19,7 +19,28 @@ constexpr double kGapTol = 1e-6;
 struct Poly {
   std::uint32_t v0 = 0, nv = 0;
   Aabb2 box;
+  bool convex = false;  ///< convex and simple: a segment is inside iff both its endpoints are
 };
+
+// Convex and simple: every turn has the same sign (collinear vertices allowed) and the boundary
+// turns once in total (a pentagram turns twice).
+bool is_convex(const std::vector<Vec2>& v) {
+  const std::size_t n = v.size();
+  int sign = 0;
+  double turning = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 e0 = v[(i + 1) % n] - v[i], e1 = v[(i + 2) % n] - v[(i + 1) % n];
+    const double c = cross(e0, e1);
+    if (norm2(e0) == 0.0 || norm2(e1) == 0.0) return false;
+    if (c != 0.0) {
+      const int s = c > 0.0 ? 1 : -1;
+      if (sign != 0 && s != sign) return false;
+      sign = s;
+    }
+    turning += std::atan2(c, dot(e0, e1));
+  }
+  return sign != 0 && std::abs(std::abs(turning) - 2.0 * M_PI) < 1e-6;
+}
 
 struct Span {
   double lo, hi;
@@ -96,6 +117,7 @@ DrivableArea::DrivableArea(std::span<const Lanelet> lanelets) : impl_(std::make_
     Poly p;
     p.v0 = static_cast<std::uint32_t>(m.verts.size());
     p.nv = static_cast<std::uint32_t>(poly.vertices.size());
+    p.convex = is_convex(poly.vertices);
     for (Vec2 q : poly.vertices) {
       m.verts.push_back(q);
       p.box.expand(q);
@@ -130,12 +152,18 @@ bool DrivableArea::contains_segment(Vec2 a, Vec2 b) const {
   const Impl& m = *impl_;
   const double len = norm(b - a);
   if (len <= kGapTol) return contains(a) || contains(b) || contains(lerp(a, b, 0.5));
-  Scratch& sc = scratch();
-  sc.spans.clear();
   Aabb3 q;
   q.xy.expand(a);
   q.xy.expand(b);
   q.t0 = q.t1 = 0.0;
+  // Fast path: one convex polygon holding both endpoints holds the whole segment.
+  if (m.bvh.visit(q, [&](std::uint32_t slot) {
+        const Poly& p = m.polys[slot];
+        return p.convex && m.poly_contains(p, a) && m.poly_contains(p, b);
+      }))
+    return true;
+  Scratch& sc = scratch();
+  sc.spans.clear();
   m.bvh.visit(q, [&](std::uint32_t slot) {
     m.covered_spans(m.polys[slot], a, b, sc.params, sc.spans);
     return false;

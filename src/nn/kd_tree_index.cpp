@@ -2,21 +2,56 @@
 
 #include <array>
 #include <cassert>
+#include <limits>
 
 #include <nanoflann.hpp>
 
 namespace mortonplan {
 namespace {
 
-// nanoflann dataset adaptor over our own point store (x, y, w*t).
+// The tree's own coordinates are (x, y, s*t): s (the split scale) only shapes the partition,
+// since nanoflann cuts the dimension of widest spread. Distances are always computed in the
+// planners' metric (x, y, w*t).
 struct PointCloud {
-  std::vector<std::array<double, 3>> pts;
-  std::vector<double> t;  // unscaled time, for the filter
+  std::vector<std::array<double, 3>> pts;  // (x, y, s*t)
+  std::vector<double> t;                   // unscaled time [time steps]
+  std::vector<unsigned char> removed;      // 1 = removed, never returned
+  double w_over_s = 1.0;                   // maps a difference of stored time coordinates to w * dt
   std::size_t kdtree_get_point_count() const { return pts.size(); }
   double kdtree_get_pt(std::size_t idx, std::size_t dim) const { return pts[idx][dim]; }
   template <class Box>
   bool kdtree_get_bbox(Box&) const {
     return false;
+  }
+};
+
+// Penalty for a cut or box bound strictly later than the query in time: every point beyond it has
+// t >= bound > query t and can never be returned, so nanoflann prunes that branch. Finite, so sums
+// stay finite; far above any real squared distance and above kNoResult.
+constexpr double kLaterPenalty = 1e300;
+constexpr double kNoResult = 1e299;
+
+// Squared distance in (x, y, w*t), plus the forward-time pruning above. nanoflann uses
+// accum_dist(a, b, dim) only for the distance from the query coordinate `a` to a cut/bound `b`;
+// it must be a lower bound of the true distance to anything beyond b (underestimates are safe).
+struct ForwardTimeL2 {
+  using ElementType = double;
+  using DistanceType = double;
+  const PointCloud& data;
+  explicit ForwardTimeL2(const PointCloud& d) : data(d) {}
+  double evalMetric(const double* a, std::size_t b_idx, std::size_t) const {
+    const auto& p = data.pts[b_idx];
+    const double dx = a[0] - p[0], dy = a[1] - p[1], dt = (a[2] - p[2]) * data.w_over_s;
+    return dx * dx + dy * dy + dt * dt;
+  }
+  template <class U, class V>
+  double accum_dist(const U a, const V b, std::size_t dim) const {
+    if (dim == 2) {
+      if (b > a) return kLaterPenalty;
+      const double d = (a - b) * data.w_over_s;
+      return d * d;
+    }
+    return (a - b) * (a - b);
   }
 };
 
@@ -26,11 +61,11 @@ class ForwardTimeResult {
   using DistanceType = double;
   using IndexType = std::size_t;
 
-  ForwardTimeResult(const std::vector<double>& t, double t_query) : t_(t), tq_(t_query) {}
+  ForwardTimeResult(const PointCloud& c, double t_query) : t_(c.t), removed_(c.removed), tq_(t_query) {}
   bool full() const { return found_; }
   double worstDist() const { return best_; }
   bool addPoint(double dist, std::size_t index) {
-    if (dist < best_ && t_[index] < tq_) {
+    if (dist < best_ && t_[index] < tq_ && !removed_[index]) {
       best_ = dist;
       index_ = index;
       found_ = true;
@@ -42,51 +77,71 @@ class ForwardTimeResult {
 
  private:
   const std::vector<double>& t_;
+  const std::vector<unsigned char>& removed_;
   double tq_;
-  double best_ = std::numeric_limits<double>::infinity();
+  double best_ = kNoResult;
   std::size_t index_ = 0;
   bool found_ = false;
 };
 
-using Tree = nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud,
-                                                        3, std::size_t>;
+using Tree = nanoflann::KDTreeSingleIndexDynamicAdaptor<ForwardTimeL2, PointCloud, 3, std::size_t>;
 
 }  // namespace
 
+// Points are handed to nanoflann in batches of this size; the newest < kBatch are scanned.
+constexpr std::size_t kBatch = 32;
+
 struct KdTreeIndex::Impl {
   double w;
+  double s;
+  std::size_t flushed = 0;  // points [0, flushed) are in the tree
   PointCloud cloud;
   Tree tree;
-  explicit Impl(double time_weight)
-      : w(time_weight), tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10), std::size_t{1} << 26) {}
+  Impl(double time_weight, double split_scale)
+      : w(time_weight),
+        s(split_scale),
+        cloud{{}, {}, {}, time_weight / split_scale},
+        tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16), std::size_t{1} << 26) {}
 };
 
-KdTreeIndex::KdTreeIndex(double time_weight) : impl_(std::make_unique<Impl>(time_weight)) {}
+KdTreeIndex::KdTreeIndex(double time_weight, double time_split_scale)
+    : impl_(std::make_unique<Impl>(time_weight, time_split_scale > 0.0 ? time_split_scale : time_weight)) {}
 KdTreeIndex::~KdTreeIndex() = default;
 KdTreeIndex::KdTreeIndex(KdTreeIndex&&) noexcept = default;
 KdTreeIndex& KdTreeIndex::operator=(KdTreeIndex&&) noexcept = default;
 
 std::uint32_t KdTreeIndex::add(const StateXYT& s) {
-  const std::size_t i = impl_->cloud.pts.size();
-  impl_->cloud.pts.push_back({s.x, s.y, s.t * impl_->w});
-  impl_->cloud.t.push_back(s.t);
-  impl_->tree.addPoints(i, i);
+  PointCloud& c = impl_->cloud;
+  const std::size_t i = c.pts.size();
+  c.pts.push_back({s.x, s.y, s.t * impl_->s});
+  c.t.push_back(s.t);
+  c.removed.push_back(0);
+  // nanoflann rebuilds its sub-trees once per addPoints call: insert in aligned batches.
+  if (c.pts.size() - impl_->flushed == kBatch) {
+    impl_->tree.addPoints(impl_->flushed, c.pts.size() - 1);
+    impl_->flushed = c.pts.size();
+  }
   return static_cast<std::uint32_t>(i);
 }
 
 void KdTreeIndex::remove(std::uint32_t i) {
   assert(i < impl_->cloud.pts.size());
-  impl_->tree.removePoint(i);
+  impl_->cloud.removed[i] = 1;
 }
 
 std::size_t KdTreeIndex::size() const { return impl_->cloud.pts.size(); }
 
 std::optional<NearestResult> KdTreeIndex::nearest_before(const StateXYT& q) const {
-  const double query[3] = {q.x, q.y, q.t * impl_->w};
-  ForwardTimeResult result(impl_->cloud.t, q.t);
-  impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  const double query[3] = {q.x, q.y, q.t * impl_->s};
+  ForwardTimeResult result(impl_->cloud, q.t);
+  // The pending (most recent) points first: they are scanned linearly and usually lie on the
+  // tree's frontier, so they give the kd-tree search a tight initial bound.
+  const PointCloud& c = impl_->cloud;
+  for (std::size_t i = impl_->flushed; i < c.pts.size(); ++i)
+    result.addPoint(ForwardTimeL2(c).evalMetric(query, i, 3), i);
+  if (impl_->flushed > 0) impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
   if (!result.found()) return std::nullopt;
-  // Report the distance in the planners' metric (the tree's scaled coordinates round differently).
+  // Report the distance in the planners' metric (the scaled coordinates round differently).
   const auto& p = impl_->cloud.pts[result.index()];
   const StateXYT s{p[0], p[1], impl_->cloud.t[result.index()]};
   return NearestResult{static_cast<std::uint32_t>(result.index()), distance2_xyt(s, q, impl_->w)};

@@ -1,5 +1,6 @@
 #include "mortonplan/planner/rrt.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 
@@ -59,7 +60,9 @@ PlanResult RrtPlanner<NN>::solve(const PlanRequest& request) {
 
   std::vector<TreeNode> nodes;
   nodes.push_back({root, TreeNode::kNoParent});
-  NN index(params.time_weight);
+  // Let the kd-tree cut time about as often as space: map [t0, t_max] onto the box's extent.
+  const Vec2 extent = space.sampling_box().size();
+  NN index(params.time_weight, std::max(extent.x, extent.y) / (space.t_max() - space.t0()));
   index.add(root);
   std::mt19937_64 rng(request.seed);
 

@@ -17,7 +17,8 @@ StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p) {
     dt *= s;
   }
   if (p.max_speed > 0.0) {
-    const double limit = p.max_speed * dt;
+    // The time difference the validator will see, after rounding of from.t + dt.
+    const double limit = p.max_speed * ((from.t + dt) - from.t);
     const double n = norm(d);
     if (n > limit) d = d * (limit / n);
   }

@@ -13,7 +13,10 @@ namespace mortonplan {
 
 class KdTreeIndex {
  public:
-  explicit KdTreeIndex(double time_weight);
+  /// time_weight: w of the metric. time_split_scale: the tree stores s*t as its third coordinate,
+  /// which only changes how often nanoflann cuts along time (it cuts the widest dimension); pick
+  /// s so that the time range is about as wide as the map (<= 0: s = w). Distances are unaffected.
+  explicit KdTreeIndex(double time_weight, double time_split_scale = 0.0);
   ~KdTreeIndex();
   KdTreeIndex(KdTreeIndex&&) noexcept;
   KdTreeIndex& operator=(KdTreeIndex&&) noexcept;

@@ -10,7 +10,8 @@ namespace mortonplan {
 
 class LinearIndex {
  public:
-  explicit LinearIndex(double time_weight) : w_(time_weight) {}
+  /// The second argument (KdTreeIndex's split scale) has no meaning for a scan and is ignored.
+  explicit LinearIndex(double time_weight, double = 0.0) : w_(time_weight) {}
 
   std::uint32_t add(const StateXYT& s) {
     points_.push_back(s);
