@@ -14,7 +14,7 @@ namespace {
 /// Points within this distance of a polygon boundary count as on it [map units].
 constexpr double kBoundaryTol = 1e-9;
 /// Uncovered stretches of a segment shorter than this are closed [map units] (docs/collision.md).
-constexpr double kGapTol = 1e-6;
+constexpr double kGapTol = 1e-4;
 
 struct Poly {
   std::uint32_t v0 = 0, nv = 0;

@@ -66,10 +66,13 @@ TEST(DrivableArea, PointsAndSimpleSegments) {
   EXPECT_FALSE(none.contains({0, 0}));
 }
 
-TEST(DrivableArea, SubMicrometreGapsAndOverlapsAreClosed) {
+TEST(DrivableArea, GapsAndOverlapsBelowTheToleranceAreClosed) {
   const std::vector<Lanelet> gap{square(1, 0, 0, 1, 1), square(2, 1.0 + 4e-7, 0, 2, 1)};
   EXPECT_TRUE(DrivableArea(gap).contains_segment({0.5, 0.5}, {1.5, 0.5}));
-  const std::vector<Lanelet> wide{square(1, 0, 0, 1, 1), square(2, 1.0 + 1e-5, 0, 2, 1)};
+  // Real CommonRoad seams (USA_US101-20_1_T-1 has 4.5e-5 m) are closed; 1e-4 is the tolerance.
+  const std::vector<Lanelet> seam{square(1, 0, 0, 1, 1), square(2, 1.0 + 4.5e-5, 0, 2, 1)};
+  EXPECT_TRUE(DrivableArea(seam).contains_segment({0.5, 0.5}, {1.5, 0.5}));
+  const std::vector<Lanelet> wide{square(1, 0, 0, 1, 1), square(2, 1.0 + 3e-4, 0, 2, 1)};
   EXPECT_FALSE(DrivableArea(wide).contains_segment({0.5, 0.5}, {1.5, 0.5}));
   const std::vector<Lanelet> overlap{square(1, 0, 0, 1, 1), square(2, 1.0 - 3e-7, 0, 2, 1)};
   EXPECT_TRUE(DrivableArea(overlap).contains_segment({0.5, 0.5}, {1.5, 0.5}));
@@ -108,10 +111,10 @@ TEST(DrivableAreaOracle, RandomUnionsOfSquaresAndLShapes) {
       for (int i = 0; i <= 2000; ++i) worst = std::max(worst, union_distance(polys, lerp(a, b, i / 2000.0)));
       if (got) {
         ++inside;
-        EXPECT_LE(worst, 1e-6) << "segment accepted but leaves the area by " << worst;
+        EXPECT_LE(worst, 1e-4) << "segment accepted but leaves the area by " << worst;  // gap tolerance
       } else {
         ++outside;
-        if (worst <= 1e-6) ++unconfirmed_false;  // the 2000-sample oracle may miss a short excursion
+        if (worst <= 1e-4) ++unconfirmed_false;  // the 2000-sample oracle may miss a short excursion
       }
       // Point queries agree with the closed union (sub-micrometre seams aside).
       const double da = union_distance(polys, a);
@@ -151,7 +154,7 @@ TEST(DrivableAreaOracle, RandomNonConvexPolygons) {
       for (int i = 0; i <= 2000; ++i) worst = std::max(worst, union_distance(polys, lerp(a, b, i / 2000.0)));
       if (area.contains_segment(a, b)) {
         ++accepted;
-        EXPECT_LE(worst, 1e-6);
+        EXPECT_LE(worst, 1e-4);  // gap tolerance
       } else {
         // Rejected: find a witness point outside with a much denser sweep.
         double w2 = worst;

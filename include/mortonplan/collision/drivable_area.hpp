@@ -22,7 +22,7 @@ class DrivableArea {
   /// Point in the closed union of polygons.
   bool contains(Vec2 p) const;
   /// Every point of the segment a-b lies in the union (gaps between neighbouring lanelets
-  /// shorter than 1e-6 map units are closed; docs/semantics.md).
+  /// shorter than 1e-4 map units are closed; docs/semantics.md).
   bool contains_segment(Vec2 a, Vec2 b) const;
 
  private:
