@@ -1,5 +1,7 @@
 #include "mortonplan/core/shape.hpp"
 
+#include "mortonplan/core/detail/overloaded.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,12 +9,7 @@
 namespace mortonplan {
 namespace {
 
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
+using detail::Overloaded;
 
 double segment_point_distance(Vec2 a, Vec2 b, Vec2 p) {
   const Vec2 ab = b - a;
@@ -142,6 +139,38 @@ ShapeSet transformed(const ShapeSet& s, const Pose& pose) {
   out.reserve(s.size());
   for (const Shape& sh : s) out.push_back(transformed(sh, pose));
   return out;
+}
+
+Vec2 closest_point(const Shape& shape, Vec2 p) {
+  if (contains(shape, p)) return p;
+  return std::visit(Overloaded{[&](const Rectangle& r) {
+                                 const Vec2 q = rotate(p - r.center, -r.orientation);
+                                 const Vec2 c{std::clamp(q.x, -r.length * 0.5, r.length * 0.5),
+                                              std::clamp(q.y, -r.width * 0.5, r.width * 0.5)};
+                                 return r.center + rotate(c, r.orientation);
+                               },
+                               [&](const Circle& c) {
+                                 const Vec2 d = p - c.center;
+                                 const double n = norm(d);
+                                 return n > 0.0 ? c.center + d * (c.radius / n) : c.center;
+                               },
+                               [&](const Polygon& poly) {
+                                 const auto& v = poly.vertices;
+                                 Vec2 best = v.front();
+                                 double bd = std::numeric_limits<double>::infinity();
+                                 for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+                                   const Vec2 ab = v[i] - v[j];
+                                   const double l2 = norm2(ab);
+                                   const double t = l2 > 0.0 ? std::clamp(dot(p - v[j], ab) / l2, 0.0, 1.0) : 0.0;
+                                   const Vec2 c = v[j] + ab * t;
+                                   if (norm2(c - p) < bd) {
+                                     bd = norm2(c - p);
+                                     best = c;
+                                   }
+                                 }
+                                 return best;
+                               }},
+                    shape);
 }
 
 Vec2 center_of(const Shape& s) {

@@ -9,53 +9,6 @@
 #include "mortonplan/planner/steering.hpp"
 
 namespace mortonplan {
-namespace {
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-
-Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
-  const Vec2 ab = b - a;
-  const double l2 = norm2(ab);
-  const double s = l2 > 0.0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-  return a + ab * s;
-}
-
-// Closest point of a closed shape to p (p itself when inside).
-Vec2 closest_point(const Shape& shape, Vec2 p) {
-  if (contains(shape, p)) return p;
-  return std::visit(Overloaded{[&](const Rectangle& r) {
-                                 const Vec2 q = rotate(p - r.center, -r.orientation);
-                                 const Vec2 c{std::clamp(q.x, -r.length * 0.5, r.length * 0.5),
-                                              std::clamp(q.y, -r.width * 0.5, r.width * 0.5)};
-                                 return r.center + rotate(c, r.orientation);
-                               },
-                               [&](const Circle& c) {
-                                 const Vec2 d = p - c.center;
-                                 const double n = norm(d);
-                                 return n > 0.0 ? c.center + d * (c.radius / n) : c.center;
-                               },
-                               [&](const Polygon& poly) {
-                                 Vec2 best = poly.vertices.front();
-                                 double bd = std::numeric_limits<double>::infinity();
-                                 const auto& v = poly.vertices;
-                                 for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
-                                   const Vec2 c = closest_on_segment(v[j], v[i], p);
-                                   if (norm2(c - p) < bd) {
-                                     bd = norm2(c - p);
-                                     best = c;
-                                   }
-                                 }
-                                 return best;
-                               }},
-                    shape);
-}
-
-}  // namespace
 
 PlanningSpace::PlanningSpace(const PlanRequest& request)
     : scenario_(request.scenario),

@@ -51,6 +51,20 @@ TEST(Shape, PolygonContainsMatchesTriangleFanOnRandomPoints) {
   }
 }
 
+TEST(Shape, ClosestPointRealisesTheDistance) {
+  const ShapeSet shapes{Rectangle{4.0, 2.0, {1.0, 1.0}, 0.7}, Circle{1.5, {-2, 3}},
+                        Polygon{{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}}};
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-6, 6);
+  for (const Shape& s : shapes)
+    for (int i = 0; i < 3000; ++i) {
+      const Vec2 p{u(rng), u(rng)};
+      const Vec2 c = closest_point(s, p);
+      EXPECT_NEAR(norm(c - p), distance(s, p), 1e-9);
+      EXPECT_LE(distance(s, c), 1e-9);
+    }
+}
+
 TEST(Shape, TransformedMovesAllKinds) {
   const Pose pose{{10, 0}, kPi / 2};
   const Shape c = transformed(Shape{Circle{1, {1, 0}}}, pose);

@@ -53,6 +53,9 @@ double distance(const Shape& s, Vec2 p);
 /// The shape moved from the frame of `pose` to the world frame.
 Shape transformed(const Shape& s, const Pose& pose);
 ShapeSet transformed(const ShapeSet& s, const Pose& pose);
+/// The point of the closed shape nearest to p (p itself when inside). May lie a rounding error
+/// outside the shape.
+Vec2 closest_point(const Shape& s, Vec2 p);
 /// A representative interior point (the center, or the vertex centroid of a polygon).
 Vec2 center_of(const Shape& s);
 
