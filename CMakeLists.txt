@@ -25,7 +25,7 @@ find_package(CLI11 REQUIRED)
 set(MORTONPLAN_WARNINGS -Wall -Wextra -Wpedantic)
 
 # One static library per area; `mortonplan` links them all. Areas:
-#   core -> io, collision, nn, morton -> planner -> eval -> apps
+#   core -> io, collision, nn, morton, memo -> planner -> eval -> apps
 function(mortonplan_area name)
   cmake_parse_arguments(A "" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -52,7 +52,8 @@ mortonplan_area(io DEPS mortonplan_core pugixml::pugixml nlohmann_json::nlohmann
 mortonplan_area(collision DEPS mortonplan_core)
 mortonplan_area(nn DEPS mortonplan_core nanoflann::nanoflann)
 mortonplan_area(morton DEPS mortonplan_core)
-mortonplan_area(planner DEPS mortonplan_collision mortonplan_nn)
+mortonplan_area(memo DEPS mortonplan_core)
+mortonplan_area(planner DEPS mortonplan_collision mortonplan_nn mortonplan_morton mortonplan_memo)
 mortonplan_area(eval DEPS mortonplan_planner mortonplan_io Threads::Threads)
 
 # The OMPL peer planner lives in its own library so the core never depends on OMPL.

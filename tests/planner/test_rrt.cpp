@@ -41,7 +41,9 @@ TEST(Steering, RespectsStepForwardTimeAndSpeed) {
     EXPECT_GT(c.t, a.t);
     const double d = std::sqrt(norm2(c.xy() - a.xy()) + std::pow((c.t - a.t) * p.time_weight, 2));
     EXPECT_LE(d, p.step * (1 + 1e-12));
-    if (p.max_speed > 0) EXPECT_LE(norm(c.xy() - a.xy()), p.max_speed * (c.t - a.t) + 1e-9);  // validator's tolerance
+    if (p.max_speed > 0) {
+      EXPECT_LE(norm(c.xy() - a.xy()), p.max_speed * (c.t - a.t) + 1e-9);  // the validator's tolerance
+    }
   }
 }
 

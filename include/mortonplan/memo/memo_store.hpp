@@ -1,0 +1,75 @@
+#pragma once
+// The Morton store of Luo & Suh: a small, bounded memo from a Morton cell (a masked Morton code)
+// to recent tree nodes and their collision state. One interface, several implementations:
+//   LinearStore  - the paper's software store: a fixed array of lines scanned sequentially;
+//   HashedStore  - set-associative: constant-time lookup;
+//   (issue 4)    - the hardware content-addressable memory model, behind the same concept.
+// Planners are templates over the MemoStore concept (compile-time hot path); the store is picked
+// at run time by name through the planner's parameters.
+//
+// Line semantics (shared by every store, matching the paper's CAM):
+//  - a line's tag is a cell; it holds up to `entries_per_line` entries, each a node index with a
+//    collision state (kNoNode for a state recorded without a node);
+//  - nearest(cell): the most recently written node of the cell's line, or nullopt (miss, or a line
+//    with no node entries);
+//  - collision(cell): COLLISION if any entry says so, NO_COLLISION if all do, MISS on a miss;
+//  - update(cell, node, state): a write; a miss allocates a line, evicting one per the replacement
+//    policy when the store (or the set) is full; a full line replaces its oldest entry;
+//  - invalidate(cell): drops the line;
+//  - reads and writes both count as references for LRU; a read miss changes nothing.
+// Thread safety: none; one store per planning run.
+
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace mortonplan {
+
+enum class CollisionState : std::uint8_t { NoCollision = 0, Collision = 1, Miss = 2 };
+
+inline constexpr std::uint32_t kNoNode = 0xffffffffu;
+
+enum class Replacement : std::uint8_t { Lru, Fifo, Random };
+
+/// Parses "lru" | "fifo" | "random"; throws InputError naming `flag`.
+Replacement parse_replacement(std::string_view text, std::string_view flag);
+std::string_view to_string(Replacement r);
+
+struct MemoConfig {
+  std::size_t capacity_bytes = 32 * 1024;  ///< paper: 32 KB
+  std::size_t entries_per_line = 8;        ///< paper: eight 8-byte node addresses per 64-byte line
+  std::size_t entry_bytes = 8;             ///< bytes per node entry
+  std::size_t ways = 8;                    ///< HashedStore only: lines per set
+  Replacement replacement = Replacement::Lru;
+  std::uint64_t seed = 1;                  ///< Random replacement only
+
+  /// capacity_bytes / (entries_per_line * entry_bytes); paper: 512 lines.
+  std::size_t lines() const { return capacity_bytes / (entries_per_line * entry_bytes); }
+};
+
+struct MemoStats {
+  std::uint64_t nn_lookups = 0;    ///< nearest() calls
+  std::uint64_t nn_hits = 0;       ///< nearest() that returned a node
+  std::uint64_t col_lookups = 0;   ///< collision() calls
+  std::uint64_t col_hits = 0;      ///< collision() that did not return Miss
+  std::uint64_t updates = 0;
+  std::uint64_t evictions = 0;     ///< lines evicted to make room
+  std::uint64_t invalidations = 0; ///< lines dropped by invalidate()
+  std::size_t occupancy = 0;       ///< lines in use now
+  std::size_t capacity = 0;        ///< lines in all
+};
+
+template <class S>
+concept MemoStore = requires(S s, const S cs, std::uint64_t cell, std::uint32_t node, CollisionState st) {
+  { s.nearest(cell) } -> std::same_as<std::optional<std::uint32_t>>;
+  { s.collision(cell) } -> std::same_as<CollisionState>;
+  { s.update(cell, node, st) };
+  { s.invalidate(cell) };
+  { s.clear() };
+  { cs.stats() } -> std::same_as<MemoStats>;
+};
+
+}  // namespace mortonplan
