@@ -1,0 +1,185 @@
+#pragma once
+// The RRT loop shared by `rrt` and `rrt-morton`, templated on the nearest index and on a memo
+// policy (NoMemo for the baseline, MortonMemo for Algorithm 1 of Luo & Suh). Internal.
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/memo/memo_store.hpp"
+#include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/planner/rrt.hpp"
+#include "mortonplan/planner/steering.hpp"
+
+namespace mortonplan::detail {
+
+/// The baseline's memo policy: never hits, records nothing. Compiles away.
+struct NoMemo {
+  static constexpr bool enabled = false;
+  std::optional<std::uint32_t> nearest(const StateXYT&) { return std::nullopt; }
+  CollisionState collision(const StateXYT&) { return CollisionState::Miss; }
+  void record(const StateXYT&, std::uint32_t, CollisionState) {}
+  void mark_collision(const StateXYT&) {}
+  void add_stats(std::map<std::string, double>&) const {}
+};
+
+/// Runs RRT. With a memo policy: a memo nearest-neighbour hit that precedes the sample in time
+/// replaces the kd-tree query; a NO_COLLISION cell skips the exact motion check (the motion is
+/// marked unverified); when a goal is reached every unverified motion of the path is checked
+/// exactly, and a bad one removes that node's subtree, marks its cell COLLISION and the search
+/// goes on. A returned path has always passed validate_path.
+template <class NN, class Memo>
+PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, Memo& memo) {
+  using Clock = std::chrono::steady_clock;
+  const auto start_time = Clock::now();
+  const auto deadline =
+      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params.time_limit_s));
+  const PlanningSpace space(request);
+  const MotionValidator& validator = space.validator();
+  const PlanningProblem& problem = space.problem();
+  const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
+
+  PlanResult result;
+  std::size_t nn_queries = 0, memo_nn_hits = 0, exact_checks = 0, skipped_checks = 0, kinematic_rejects = 0,
+              collision_rejects = 0, goal_attempts = 0, final_checks = 0, final_failures = 0, removed_nodes = 0;
+  auto finish = [&](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    auto& st = result.stats;
+    st["nn_queries"] = double(nn_queries + memo_nn_hits);
+    st["kd_queries"] = double(nn_queries);
+    st["exact_checks"] = double(exact_checks);
+    st["motion_checks"] = double(exact_checks);
+    st["kinematic_rejects"] = double(kinematic_rejects);
+    st["collision_rejects"] = double(collision_rejects);
+    st["goal_attempts"] = double(goal_attempts);
+    if constexpr (Memo::enabled) {
+      st["memo_nn_hits"] = double(memo_nn_hits);
+      st["collision_memo_hits"] = double(skipped_checks);
+      st["final_checks"] = double(final_checks);
+      st["final_check_failures"] = double(final_failures);
+      st["removed_nodes"] = double(removed_nodes);
+      memo.add_stats(st);
+    }
+    result.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start_time).count();
+    return result;
+  };
+
+  const StateXYT root = problem.initial;
+  if (auto v = validator.check_state(root)) return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
+
+  std::vector<TreeNode> nodes;
+  // Per node: 1 = motion from the parent checked exactly, 0 = skipped by the collision memo,
+  // 2 = removed with its subtree after a failed final check.
+  std::vector<unsigned char> verified;
+  std::vector<unsigned char> alive;
+  nodes.push_back({root, TreeNode::kNoParent});
+  verified.push_back(1);
+  alive.push_back(1);
+  // Let the kd-tree cut time about as often as space: map [t0, t_max] onto the box's extent.
+  const Vec2 extent = space.sampling_box().size();
+  NN index(params.time_weight, std::max(extent.x, extent.y) / (space.t_max() - space.t0()));
+  index.add(root);
+  std::mt19937_64 rng(request.seed);
+
+  auto exact = [&](std::uint32_t parent, const StateXYT& to) {
+    ++exact_checks;
+    auto v = validator.check_motion(nodes[parent].state, to);
+    if (v) ++(v->kind == ViolationKind::Collision ? collision_rejects : kinematic_rejects);
+    return !v;
+  };
+  auto add_node = [&](std::uint32_t parent, const StateXYT& to, bool checked) {
+    nodes.push_back({to, parent});
+    verified.push_back(checked ? 1 : 0);
+    alive.push_back(1);
+    index.add(to);
+    return static_cast<std::uint32_t>(nodes.size() - 1);
+  };
+  // Checks the unverified motions from the root to `leaf`; on a bad one removes its subtree
+  // (children have larger indices than parents, so one forward pass finds it).
+  auto verify_branch = [&](std::uint32_t leaf) {
+    if constexpr (!Memo::enabled) return true;  // every motion was checked when it was added
+    std::vector<std::uint32_t> branch;
+    for (std::uint32_t i = leaf; i != TreeNode::kNoParent; i = nodes[i].parent) branch.push_back(i);
+    for (auto it = branch.rbegin(); it != branch.rend(); ++it) {
+      const std::uint32_t i = *it;
+      if (verified[i]) continue;
+      ++final_checks;
+      if (exact(nodes[i].parent, nodes[i].state)) {
+        verified[i] = 1;
+        continue;
+      }
+      ++final_failures;
+      memo.mark_collision(nodes[i].state);
+      alive[i] = 0;
+      for (std::size_t j = i + 1; j < nodes.size(); ++j)
+        if (alive[j] && !alive[nodes[j].parent]) alive[j] = 0;
+      for (std::size_t j = i; j < nodes.size(); ++j)
+        if (!alive[j] && verified[j] != 2) {
+          index.remove(static_cast<std::uint32_t>(j));
+          verified[j] = 2;
+          ++removed_nodes;
+        }
+      return false;
+    }
+    return true;
+  };
+
+  std::optional<std::uint32_t> goal_leaf;
+  if (problem.goal_reached(root)) goal_leaf = 0;
+  for (long long it = 0; !goal_leaf && it < params.max_iterations; ++it) {
+    if ((it & 63) == 0 && Clock::now() >= deadline) break;
+    ++result.iterations;
+    const StateXYT sample = unit_uniform(rng) < params.goal_bias ? space.sample_goal(rng) : space.sample_uniform(rng);
+    std::uint32_t near;
+    const auto hit = memo.nearest(sample);
+    if (hit && *hit < nodes.size() && alive[*hit] && nodes[*hit].state.t < sample.t) {
+      near = *hit;
+      ++memo_nn_hits;
+    } else {
+      ++nn_queries;
+      const auto found = index.nearest_before(sample);
+      if (!found) continue;
+      near = found->index;
+    }
+    const StateXYT target = steer(nodes[near].state, sample, steer_params);
+    bool checked = true;
+    if (memo.collision(target) == CollisionState::NoCollision) {
+      ++skipped_checks;
+      checked = false;
+    } else if (!exact(near, target)) {
+      memo.record(target, kNoNode, CollisionState::Collision);
+      continue;
+    }
+    const std::uint32_t added = add_node(near, target, checked);
+    memo.record(target, added, CollisionState::NoCollision);
+    std::optional<std::uint32_t> leaf;
+    if (problem.goal_reached(target)) {
+      leaf = added;
+    } else if (auto g = goal_connection(space, target, steer_params)) {
+      ++goal_attempts;
+      if (exact(added, *g)) leaf = add_node(added, *g, true);
+    }
+    if (leaf && verify_branch(*leaf)) goal_leaf = leaf;
+  }
+  result.tree_nodes = nodes.size() - removed_nodes;
+  if (!goal_leaf) {
+    const bool timed_out = Clock::now() >= deadline;
+    return finish(PlanStatus::Failed, timed_out ? "time limit reached" : "iteration limit reached");
+  }
+  result.path = extract_path(nodes, *goal_leaf);
+  const ValidationReport report = validate_path(validator, problem, result.path);
+  if (!report.valid) {
+    // Cannot happen unless planner and validator disagree; never return an invalid path.
+    result.path.clear();
+    return finish(PlanStatus::Failed, "internal error: planned path failed validation: " + report.reason);
+  }
+  return finish(PlanStatus::Solved, "");
+}
+
+}  // namespace mortonplan::detail
