@@ -1,0 +1,121 @@
+// Cost per operation of the software Morton stores by capacity [KB] (paper: 32 KB = 512 lines of
+// eight 8-byte entries): LinearStore scans every line's tag (O(lines)), HashedStore one set (O(ways)).
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "mortonplan/memo/hashed_store.hpp"
+#include "mortonplan/memo/linear_store.hpp"
+
+namespace {
+
+using namespace mortonplan;
+
+MemoConfig config_kb(std::int64_t kb, Replacement r = Replacement::Lru) {
+  MemoConfig c;
+  c.capacity_bytes = std::size_t(kb) * 1024;
+  c.replacement = r;
+  return c;
+}
+
+// Masked cells (paper: k = 18 low bits cleared).
+std::uint64_t cell(std::uint64_t i) { return (i + 1) << 18; }
+
+// Fills the store with one write per line; returns the cells that are present (all of them for
+// LinearStore, those that survived set conflicts for HashedStore).
+template <class Store>
+std::vector<std::uint64_t> fill(Store& s, std::size_t lines) {
+  for (std::uint64_t i = 0; i < lines; ++i) s.update(cell(i), std::uint32_t(i), CollisionState::NoCollision);
+  std::vector<std::uint64_t> present;
+  for (std::uint64_t i = 0; i < lines; ++i) {
+    if (s.collision(cell(i)) != CollisionState::Miss) present.push_back(cell(i));
+  }
+  return present;
+}
+
+template <class Store>
+void BM_NearestHit(benchmark::State& state) {
+  const MemoConfig c = config_kb(state.range(0));
+  Store s(c);
+  const auto present = fill(s, c.lines());
+  std::size_t q = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s.nearest(present[q]));
+    if (++q == present.size()) q = 0;
+  }
+}
+
+template <class Store>
+void BM_NearestMiss(benchmark::State& state) {
+  const MemoConfig c = config_kb(state.range(0));
+  Store s(c);
+  fill(s, c.lines());
+  std::uint64_t q = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s.nearest(cell(c.lines() + (q++ & 1023))));
+  }
+}
+
+template <class Store>
+void BM_CollisionHit(benchmark::State& state) {
+  const MemoConfig c = config_kb(state.range(0));
+  Store s(c);
+  const auto present = fill(s, c.lines());
+  std::size_t q = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s.collision(present[q]));
+    if (++q == present.size()) q = 0;
+  }
+}
+
+// A write to a line that is present (appends / overwrites an entry).
+template <class Store>
+void BM_UpdateHit(benchmark::State& state) {
+  const MemoConfig c = config_kb(state.range(0));
+  Store s(c);
+  const auto present = fill(s, c.lines());
+  std::size_t q = 0;
+  std::uint32_t node = 0;
+  for (auto _ : state) {
+    s.update(present[q], node++, CollisionState::NoCollision);
+    if (++q == present.size()) q = 0;
+  }
+  benchmark::DoNotOptimize(s.stats());
+}
+
+// Writes cycling over 4x the capacity in distinct cells: (nearly) every write misses and evicts.
+template <class Store, Replacement R>
+void BM_UpdateEvict(benchmark::State& state) {
+  const MemoConfig c = config_kb(state.range(0), R);
+  Store s(c);
+  const std::uint64_t pool = 4 * c.lines();
+  fill(s, c.lines());
+  std::uint64_t q = 0;
+  for (auto _ : state) {
+    s.update(cell(q), std::uint32_t(q), CollisionState::NoCollision);
+    if (++q == pool) q = 0;
+  }
+  state.counters["evictions/op"] = double(s.stats().evictions) / double(state.iterations() + c.lines());
+}
+
+#define MEMO_SIZES ->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64)
+
+BENCHMARK(BM_NearestHit<LinearStore>) MEMO_SIZES;
+BENCHMARK(BM_NearestHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_NearestMiss<LinearStore>) MEMO_SIZES;
+BENCHMARK(BM_NearestMiss<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_CollisionHit<LinearStore>) MEMO_SIZES;
+BENCHMARK(BM_CollisionHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_UpdateHit<LinearStore>) MEMO_SIZES;
+BENCHMARK(BM_UpdateHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Lru>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Fifo>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Random>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Lru>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Fifo>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Random>) MEMO_SIZES;
+
+}  // namespace
+
+BENCHMARK_MAIN();
