@@ -11,6 +11,8 @@ endif()
 
 option(MORTONPLAN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MORTONPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(MORTONPLAN_MORTON_IMPL "auto" CACHE STRING "Default Morton encoder of rrt-morton: auto (CPU detection), bmi2 or portable")
+set_property(CACHE MORTONPLAN_MORTON_IMPL PROPERTY STRINGS auto bmi2 portable)
 option(MORTONPLAN_WITH_OMPL "Build the OMPL peer planner (ompl-rrt) when OMPL is found" ON)
 
 include(GNUInstallDirs)
@@ -55,6 +57,8 @@ mortonplan_area(morton DEPS mortonplan_core)
 mortonplan_area(memo DEPS mortonplan_core)
 mortonplan_area(planner DEPS mortonplan_collision mortonplan_nn mortonplan_morton mortonplan_memo)
 mortonplan_area(eval DEPS mortonplan_planner mortonplan_io Threads::Threads)
+
+target_compile_definitions(mortonplan_planner PRIVATE MORTONPLAN_MORTON_DEFAULT="${MORTONPLAN_MORTON_IMPL}")
 
 # The OMPL peer planner lives in its own library so the core never depends on OMPL.
 set(MORTONPLAN_HAVE_OMPL OFF)

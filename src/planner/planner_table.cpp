@@ -6,6 +6,7 @@
 #include "mortonplan/nn/linear_index.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/rrt.hpp"
+#include "mortonplan/planner/rrt_morton.hpp"
 
 namespace mortonplan {
 namespace {
@@ -16,6 +17,8 @@ std::vector<PlannerInfo>& table() {
        []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<KdTreeIndex>>(); }},
       {"rrt-linear", "baseline RRT with a linear-scan nearest neighbour (oracle for testing)", RrtParams::specs(),
        []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<LinearIndex>>(); }},
+      {"rrt-morton", "RRT with the software Morton store (Luo & Suh, Algorithm 1); exact final check",
+       MortonParams::specs(), []() -> std::unique_ptr<Planner> { return std::make_unique<RrtMortonPlanner>(); }},
   };
   return planners;
 }

@@ -26,8 +26,8 @@ RrtParams RrtParams::from(const ParamSet& params) {
 
 template <NearestIndex NN>
 PlanResult RrtPlanner<NN>::solve(const PlanRequest& request) {
-  detail::NoMemo memo;
-  return detail::run_rrt<NN>(request, RrtParams::from(request.params), memo);
+  return detail::run_rrt<NN>(request, RrtParams::from(request.params),
+                             [](const PlanningSpace&) { return detail::NoMemo{}; });
 }
 
 template class RrtPlanner<KdTreeIndex>;

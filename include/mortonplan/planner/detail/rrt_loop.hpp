@@ -33,8 +33,9 @@ struct NoMemo {
 /// marked unverified); when a goal is reached every unverified motion of the path is checked
 /// exactly, and a bad one removes that node's subtree, marks its cell COLLISION and the search
 /// goes on. A returned path has always passed validate_path.
-template <class NN, class Memo>
-PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, Memo& memo) {
+/// make_memo(const PlanningSpace&) builds the memo policy once the space is known.
+template <class NN, class MakeMemo>
+PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
   using Clock = std::chrono::steady_clock;
   const auto start_time = Clock::now();
   const auto deadline =
@@ -43,6 +44,8 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, Memo& me
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();
   const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
+  auto memo = make_memo(space);
+  using Memo = decltype(memo);
 
   PlanResult result;
   std::size_t nn_queries = 0, memo_nn_hits = 0, exact_checks = 0, skipped_checks = 0, kinematic_rejects = 0,

@@ -1,0 +1,47 @@
+#pragma once
+// `rrt-morton`: the baseline RRT with the Morton store of Luo & Suh, "Accelerating Path Planning
+// for Autonomous Driving with Hardware-Assisted Memoization", Algorithm 1. Each sample's Morton
+// cell (quantized (x, y, t), bit-interleaved, k low bits masked) is looked up in a small store of
+// recent tree nodes and collision states: a stored node that precedes the sample in time replaces
+// the exact kd-tree search; a NO_COLLISION state for the new node's cell skips the exact motion
+// check. Safety: before a path is returned every skipped motion on it is checked exactly; a bad one
+// removes that node's subtree, marks the cell COLLISION, and the search goes on. Returned paths
+// are therefore always exactly valid (and re-validated with validate_path).
+//
+// The store (linear | hashed, later the hardware CAM) and the Morton encoder (BMI2 | portable)
+// are template parameters, picked at run time from the parameters `store` and `morton`.
+// Thread safety: one solve() at a time per instance.
+
+#include <vector>
+
+#include "mortonplan/memo/memo_store.hpp"
+#include "mortonplan/morton/quantizer.hpp"
+#include "mortonplan/planner/planner.hpp"
+
+namespace mortonplan {
+
+struct MortonParams {
+  std::string store = "hashed";    ///< linear | hashed
+  int mask_bits = 18;              ///< k: low Morton bits masked to form a cell (paper: 18)
+  std::size_t capacity = 32768;    ///< store capacity [bytes] (paper: 32 KB)
+  std::size_t entries = 8;         ///< node entries per line (paper: 8)
+  std::size_t ways = 8;            ///< hashed store associativity
+  Replacement replacement = Replacement::Lru;
+  double resolution = 1.0 / 32.0;  ///< quantum [map units]; the time quantum is resolution / time-weight
+  std::string morton = "auto";     ///< auto | bmi2 | portable
+
+  static std::vector<ParamSpec> specs();
+  static MortonParams from(const ParamSet& params);
+  MemoConfig memo_config(std::uint64_t seed) const;
+};
+
+class RrtMortonPlanner final : public Planner {
+ public:
+  PlanResult solve(const PlanRequest& request) override;
+};
+
+/// "bmi2" or "portable": what `morton=auto` picks on this CPU (BMI2 when the CPU has it, unless the
+/// build set MORTONPLAN_MORTON_IMPL=portable).
+std::string_view resolve_morton_impl(std::string_view requested);
+
+}  // namespace mortonplan

@@ -1,0 +1,126 @@
+#include "mortonplan/planner/rrt_morton.hpp"
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/memo/hashed_store.hpp"
+#include "mortonplan/memo/linear_store.hpp"
+#include "mortonplan/nn/kd_tree_index.hpp"
+#include "mortonplan/planner/detail/rrt_loop.hpp"
+
+#ifndef MORTONPLAN_MORTON_DEFAULT
+#define MORTONPLAN_MORTON_DEFAULT "auto"
+#endif
+
+namespace mortonplan {
+namespace {
+
+/// Algorithm 1's memo policy over a store S and an encoder E.
+template <MemoStore S, class E>
+class MortonMemo {
+ public:
+  static constexpr bool enabled = true;
+
+  MortonMemo(const MemoConfig& config, const Quantizer& q, int mask_bits) : store_(config), q_(q), k_(mask_bits) {}
+
+  std::optional<std::uint32_t> nearest(const StateXYT& s) { return store_.nearest(cell(s)); }
+  CollisionState collision(const StateXYT& s) { return store_.collision(cell(s)); }
+  void record(const StateXYT& s, std::uint32_t node, CollisionState st) { store_.update(cell(s), node, st); }
+  void mark_collision(const StateXYT& s) {
+    const std::uint64_t c = cell(s);
+    store_.invalidate(c);
+    store_.update(c, kNoNode, CollisionState::Collision);
+  }
+  void add_stats(std::map<std::string, double>& st) const {
+    const MemoStats m = store_.stats();
+    st["memo_nn_lookups"] = double(m.nn_lookups);
+    st["memo_col_lookups"] = double(m.col_lookups);
+    st["memo_col_hits"] = double(m.col_hits);
+    st["store_updates"] = double(m.updates);
+    st["store_evictions"] = double(m.evictions);
+    st["store_invalidations"] = double(m.invalidations);
+    st["store_occupancy"] = double(m.occupancy);
+    st["store_capacity"] = double(m.capacity);
+  }
+
+ private:
+  std::uint64_t cell(const StateXYT& s) const { return morton_cell(q_.encode<E>(s), k_); }
+  S store_;
+  Quantizer q_;
+  int k_;
+};
+
+template <MemoStore S, class E>
+PlanResult solve_with(const PlanRequest& request, const RrtParams& rrt, const MortonParams& mp) {
+  PlanResult r = detail::run_rrt<KdTreeIndex>(request, rrt, [&](const PlanningSpace& space) {
+    // Origin at the sampling box's corner and the initial time: every sample maps into range.
+    const Quantizer q{space.sampling_box().lo.x, space.sampling_box().lo.y, space.t0(),
+                      mp.resolution, mp.resolution, mp.resolution / rrt.time_weight};
+    return MortonMemo<S, E>(mp.memo_config(request.seed), q, mp.mask_bits);
+  });
+  r.stats["mask_bits"] = mp.mask_bits;
+  r.stats["cell_size_xy"] = mp.resolution * double(1u << (mp.mask_bits / 3));
+  return r;
+}
+
+template <MemoStore S>
+PlanResult solve_store(const PlanRequest& request, const RrtParams& rrt, const MortonParams& mp) {
+  if (resolve_morton_impl(mp.morton) == "bmi2") return solve_with<S, MortonBmi2>(request, rrt, mp);
+  return solve_with<S, MortonMagic>(request, rrt, mp);
+}
+
+}  // namespace
+
+std::string_view resolve_morton_impl(std::string_view requested) {
+  if (requested == "auto") requested = MORTONPLAN_MORTON_DEFAULT;
+  if (requested == "auto") return cpu_has_bmi2() ? "bmi2" : "portable";
+  if (requested == "bmi2" && !cpu_has_bmi2()) throw InputError("--morton: bmi2 requested but this CPU has no BMI2");
+  return requested == "bmi2" ? "bmi2" : "portable";
+}
+
+std::vector<ParamSpec> MortonParams::specs() {
+  std::vector<ParamSpec> s = RrtParams::specs();
+  s.push_back({"store", "Morton store: linear (the paper's sequential scan) or hashed (set-associative)",
+               ParamKind::Choice, "hashed", 0, 0, {"linear", "hashed"}});
+  s.push_back({"mask-bits", "k: low Morton-code bits masked to form a cell (3 per axis = a factor 2 per axis)",
+               ParamKind::Integer, "18", 0, 63, {}});
+  s.push_back({"store-capacity", "store capacity [bytes]", ParamKind::Integer, "32768", 64, 1 << 30, {}});
+  s.push_back({"store-entries", "node entries per store line", ParamKind::Integer, "8", 1, 64, {}});
+  s.push_back({"store-ways", "hashed store associativity [lines per set]", ParamKind::Integer, "8", 1, 4096, {}});
+  s.push_back({"replacement", "store replacement policy", ParamKind::Choice, "lru", 0, 0, {"lru", "fifo", "random"}});
+  s.push_back({"resolution", "Morton quantum [map units]; the time quantum is resolution / time-weight [steps]",
+               ParamKind::Real, "0.03125", 1e-9, 1e9, {}});
+  s.push_back({"morton", "Morton encoder: auto (BMI2 when the CPU has it), bmi2 or portable", ParamKind::Choice,
+               "auto", 0, 0, {"auto", "bmi2", "portable"}});
+  return s;
+}
+
+MortonParams MortonParams::from(const ParamSet& p) {
+  MortonParams m;
+  m.store = p.text("store");
+  m.mask_bits = int(p.integer("mask-bits"));
+  m.capacity = std::size_t(p.integer("store-capacity"));
+  m.entries = std::size_t(p.integer("store-entries"));
+  m.ways = std::size_t(p.integer("store-ways"));
+  m.replacement = parse_replacement(p.text("replacement"), "--replacement");
+  m.resolution = p.real("resolution");
+  m.morton = p.text("morton");
+  return m;
+}
+
+MemoConfig MortonParams::memo_config(std::uint64_t seed) const {
+  MemoConfig c;
+  c.capacity_bytes = capacity;
+  c.entries_per_line = entries;
+  c.ways = ways;
+  c.replacement = replacement;
+  c.seed = seed;
+  return c;
+}
+
+PlanResult RrtMortonPlanner::solve(const PlanRequest& request) {
+  const RrtParams rrt = RrtParams::from(request.params);
+  const MortonParams mp = MortonParams::from(request.params);
+  if (mp.store == "linear") return solve_store<LinearStore>(request, rrt, mp);
+  return solve_store<HashedStore>(request, rrt, mp);
+}
+
+}  // namespace mortonplan

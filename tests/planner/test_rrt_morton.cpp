@@ -1,0 +1,104 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/synthetic.hpp"
+#include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/rrt_morton.hpp"
+
+namespace mortonplan {
+namespace {
+
+PlanResult plan(const Scenario& s, const std::string& planner, std::uint64_t seed, const Constraints& c,
+                const std::vector<std::pair<std::string, std::string>>& params = {}) {
+  const PlannerInfo& info = find_planner(planner);
+  PlanRequest req;
+  req.scenario = &s;
+  req.constraints = c;
+  req.seed = seed;
+  req.params = default_params(info);
+  for (const auto& [k, v] : params) req.params.set(k, v);
+  return info.make()->solve(req);
+}
+
+// Safety by construction: with every store and with cells from tiny to huge (huge cells make the
+// collision memo skip most exact checks, so the final check and subtree repair run often), every
+// solved path is exactly valid.
+TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
+  int solved = 0, runs = 0, repaired = 0, memo_nn_hits = 0, skipped = 0;
+  for (std::uint64_t s = 1; s <= 60; ++s) {
+    const SyntheticConfig cfg{s % 2 ? 30.0 : 50.0, s % 3 ? 20 : 40, int(3 + s % 10), s};
+    const Scenario scenario = generate_synthetic(cfg);
+    Constraints c;
+    c.road_keeping = true;
+    const MotionValidator validator(scenario, c);
+    for (const char* store : {"linear", "hashed"}) {
+      for (const char* resolution : {"0.03125", "0.25", "1"}) {
+        ++runs;
+        const PlanResult r = plan(scenario, "rrt-morton", s, c,
+                                  {{"store", store}, {"resolution", resolution}, {"max-iterations", "20000"}});
+        repaired += r.stats.at("final_check_failures") > 0;
+        memo_nn_hits += int(r.stats.at("memo_nn_hits"));
+        skipped += int(r.stats.at("collision_memo_hits"));
+        if (r.status != PlanStatus::Solved) continue;
+        ++solved;
+        const ValidationReport v = validate_path(validator, scenario.problems[0], r.path);
+        EXPECT_TRUE(v.valid) << synthetic_name(cfg) << " " << store << " res " << resolution << ": " << v.reason;
+      }
+    }
+  }
+  EXPECT_GE(solved, runs * 8 / 10);
+  EXPECT_GT(repaired, 0) << "the final-check repair path was never exercised";
+  EXPECT_GT(memo_nn_hits, 0);
+  EXPECT_GT(skipped, 0);
+}
+
+TEST(RrtMorton, DeterministicForASeedAndEncoderIndependent) {
+  const Scenario s = generate_synthetic({100.0, 100, 10, 4});
+  Constraints c;
+  c.road_keeping = true;
+  const PlanResult a = plan(s, "rrt-morton", 5, c, {{"morton", "portable"}});
+  const PlanResult b = plan(s, "rrt-morton", 5, c, {{"morton", "portable"}});
+  ASSERT_EQ(a.status, PlanStatus::Solved);
+  EXPECT_EQ(a.path, b.path);
+  if (resolve_morton_impl("auto") == "bmi2") {
+    const PlanResult d = plan(s, "rrt-morton", 5, c, {{"morton", "bmi2"}});
+    EXPECT_EQ(a.path, d.path);  // both encoders give identical codes
+  }
+}
+
+TEST(RrtMorton, RejectsBadStoreParameters) {
+  const Scenario s = generate_synthetic({100.0, 10, 5, 1});
+  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"store", "cam2"}}), InputError);
+  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"mask-bits", "64"}}), InputError);
+  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"resolution", "0"}}), InputError);
+  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"replacement", "mru"}}), InputError);
+}
+
+// Every shared CommonRoad scenario the baseline solves: rrt-morton's solved paths are valid.
+TEST(RrtMorton, SharedScenariosGiveValidPaths) {
+  const std::filesystem::path dir = std::filesystem::path(MORTONPLAN_SHARED_DATA) / "commonroad/scenarios";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared data absent";
+  int checked = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.path().extension() != ".xml") continue;
+    const Scenario s = read_commonroad(e.path());
+    Constraints c;
+    c.road_keeping = !s.lanelets.empty();
+    if (plan(s, "rrt", 1, c, {{"time-limit", "5"}}).status != PlanStatus::Solved) continue;
+    const MotionValidator validator(s, c);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const PlanResult r = plan(s, "rrt-morton", seed, c, {{"time-limit", "5"}});
+      if (r.status != PlanStatus::Solved) continue;
+      ++checked;
+      EXPECT_TRUE(validate_path(validator, s.problems[0], r.path).valid) << e.path();
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
+}  // namespace
+}  // namespace mortonplan
