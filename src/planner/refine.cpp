@@ -186,8 +186,7 @@ void greedy_rounds(Refiner& r, Path& p, const RefineOptions& opt) {
 
 }  // namespace
 
-Path refine_path(const MotionValidator& validator, const Path& path, const RefineOptions& options,
-                 RefineStats* stats) {
+Path refine_path(const MotionValidator& validator, const Path& path, const RefineOptions& options, RefineStats* stats) {
   RefineStats local;
   RefineStats& st = stats ? *stats : local;
   st = RefineStats{};

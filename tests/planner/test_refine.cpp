@@ -1,5 +1,3 @@
-#include "mortonplan/planner/refine.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +10,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/refine.hpp"
 
 namespace mortonplan {
 namespace {
