@@ -12,8 +12,8 @@ std::size_t checked_sets(const MemoConfig& c) {
   const std::size_t lines = detail::checked_lines(c, "hashed");
   if (c.ways == 0) throw InputError("memo config (hashed): ways is 0 (expected 1..lines)");
   if (c.ways > lines) {
-    throw InputError("memo config (hashed): ways " + std::to_string(c.ways) + " exceeds the " +
-                     std::to_string(lines) + " lines (expected 1..lines)");
+    throw InputError("memo config (hashed): ways " + std::to_string(c.ways) + " exceeds the " + std::to_string(lines) +
+                     " lines (expected 1..lines)");
   }
   const std::size_t sets = lines / c.ways;
   if (sets > (std::size_t{1} << 32)) throw InputError("memo config (hashed): more than 2^32 sets");

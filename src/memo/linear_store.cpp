@@ -7,7 +7,9 @@ namespace mortonplan {
 LinearStore::LinearStore(const MemoConfig& config)
     : lines_(detail::checked_lines(config, "linear"), config.entries_per_line, config.replacement, config.seed) {}
 
-std::optional<std::uint32_t> LinearStore::nearest(std::uint64_t cell) { return lines_.nearest(cell, 0, lines_.slots()); }
+std::optional<std::uint32_t> LinearStore::nearest(std::uint64_t cell) {
+  return lines_.nearest(cell, 0, lines_.slots());
+}
 
 CollisionState LinearStore::collision(std::uint64_t cell) { return lines_.collision(cell, 0, lines_.slots()); }
 

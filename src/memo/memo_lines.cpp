@@ -65,8 +65,8 @@ std::size_t MemoLines::victim(std::size_t b, std::size_t e) {
       return std::size_t(std::min_element(ref_.begin() + std::ptrdiff_t(b), ref_.begin() + std::ptrdiff_t(e)) -
                          ref_.begin());
     case Replacement::Fifo:
-      return std::size_t(
-          std::min_element(alloc_.begin() + std::ptrdiff_t(b), alloc_.begin() + std::ptrdiff_t(e)) - alloc_.begin());
+      return std::size_t(std::min_element(alloc_.begin() + std::ptrdiff_t(b), alloc_.begin() + std::ptrdiff_t(e)) -
+                         alloc_.begin());
     case Replacement::Random:
       break;
   }
@@ -77,8 +77,7 @@ void MemoLines::update(std::uint64_t cell, std::uint32_t node, CollisionState st
   ++stats_.updates;
   std::size_t s = find(cell, b, e);
   if (s == kNoSlot) {
-    s = std::size_t(std::find(used_.begin() + std::ptrdiff_t(b), used_.begin() + std::ptrdiff_t(e), 0) -
-                    used_.begin());
+    s = std::size_t(std::find(used_.begin() + std::ptrdiff_t(b), used_.begin() + std::ptrdiff_t(e), 0) - used_.begin());
     if (s == e) {
       s = victim(b, e);
       ++stats_.evictions;

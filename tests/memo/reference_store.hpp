@@ -22,7 +22,12 @@ class ReferenceStore {
  public:
   ReferenceStore(std::size_t sets, std::size_t ways, std::size_t entries, Replacement policy, std::uint64_t seed,
                  std::function<std::size_t(std::uint64_t)> set_of)
-      : ways_(ways), entries_(entries), policy_(policy), seed_(seed), rng_(seed), set_of_(std::move(set_of)),
+      : ways_(ways),
+        entries_(entries),
+        policy_(policy),
+        seed_(seed),
+        rng_(seed),
+        set_of_(std::move(set_of)),
         sets_(sets) {
     for (auto& s : sets_) s.slots.resize(ways);
   }
@@ -111,8 +116,9 @@ class ReferenceStore {
     MemoStats st = stats_;
     st.capacity = sets_.size() * ways_;
     st.occupancy = 0;
-    for (const auto& s : sets_) st.occupancy += std::size_t(std::count_if(s.slots.begin(), s.slots.end(),
-                                                                          [](const auto& l) { return l.has_value(); }));
+    for (const auto& s : sets_)
+      st.occupancy +=
+          std::size_t(std::count_if(s.slots.begin(), s.slots.end(), [](const auto& l) { return l.has_value(); }));
     return st;
   }
 

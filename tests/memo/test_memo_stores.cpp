@@ -183,7 +183,8 @@ TEST(HashedStoreRandom, SeveralSetsMatchPerSetReference) {
 TEST(HashedStoreRandom, WrongSetFunctionIsDetected) {
   const MemoConfig c = config(8, 2, Replacement::Lru, 2, 1);
   HashedStore store(c);
-  test::ReferenceStore ref(4, 2, 2, Replacement::Lru, 1, [](std::uint64_t cell) { return std::size_t(cell >> 18) % 4; });
+  test::ReferenceStore ref(4, 2, 2, Replacement::Lru, 1,
+                           [](std::uint64_t cell) { return std::size_t(cell >> 18) % 4; });
   bool differs = false;
   std::mt19937_64 rng(5);
   for (int i = 0; i < 20000 && !differs; ++i) {
