@@ -38,8 +38,7 @@ class PlanCommand : public Command {
     req.constraints = apply_constraint_options(default_constraints(scenario), scenario, copt);
     req.seed = seed;
     req.params = params;
-    std::unique_ptr<Planner> planner = info.make();
-    const PlanResult result = planner->solve(req);
+    const PlanResult result = run_planner(info, req);
 
     RunRecord rec;
     rec.scenario = scenario_;

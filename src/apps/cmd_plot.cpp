@@ -84,7 +84,7 @@ class DemoCommand : public Command {
     req.constraints = default_constraints(s);
     req.seed = seed;
     req.params = default_params(info);
-    const PlanResult result = info.make()->solve(req);
+    const PlanResult result = run_planner(info, req);
     RunRecord rec{xml.string(), s.info.benchmark_id, info.name, seed, s.problems[req.problem_index].id,
                   s.dt,         req.constraints,     req.params};
     const nlohmann::json doc = run_to_json(result, rec);

@@ -231,8 +231,7 @@ BenchOutcome run_bench(const BenchRequest& request) {
       req.constraints = sj.constraints;
       req.seed = seed;
       req.params = params[p];
-      std::unique_ptr<Planner> planner = infos[p]->make();
-      row.result = planner->solve(req);
+      row.result = run_planner(*infos[p], req);
       if (row.result.status == PlanStatus::Solved) {
         const ValidationReport rep =
             validate_path(*sj.validator, sj.scenario->problems[sj.problem_index], row.result.path);

@@ -1,10 +1,12 @@
 #include <algorithm>
+#include <chrono>
 #include <string>
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/nn/kd_tree_index.hpp"
 #include "mortonplan/nn/linear_index.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/refine.hpp"
 #include "mortonplan/planner/rrt.hpp"
 #include "mortonplan/planner/rrt_morton.hpp"
 
@@ -46,8 +48,29 @@ const std::vector<ParamSpec>& common_planner_params() {
   static const std::vector<ParamSpec> specs = {
       {"time-limit", "wall-clock limit per planning run [s]", ParamKind::Real, "10", 1e-3, 86400.0, {}},
       {"max-iterations", "maximum number of samples", ParamKind::Integer, "200000", 1.0, 1e12, {}},
+      {"refine", "shortcut the solved path (docs/refine.md); any planner", ParamKind::Bool, "false", 0, 0, {}},
   };
   return specs;
+}
+
+PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
+  PlanResult result = info.make()->solve(request);
+  if (result.status != PlanStatus::Solved || !request.params.has("refine") || !request.params.boolean("refine"))
+    return result;
+  const auto start = std::chrono::steady_clock::now();
+  const MotionValidator validator(*request.scenario, request.constraints);
+  RefineOptions options;
+  options.seed = request.seed;
+  if (request.params.has("time-weight")) options.time_weight = request.params.real("time-weight");
+  RefineStats rs;
+  result.path = refine_path(validator, result.path, options, &rs);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.time_ms += ms;
+  result.stats["refine_ms"] = ms;
+  result.stats["refine_checks"] = double(rs.checks);
+  result.stats["length_xy_unrefined"] = rs.length_xy_before;
+  result.stats["length_xyt_unrefined"] = rs.length_xyt_before;
+  return result;
 }
 
 ParamSet default_params(const PlannerInfo& info) {

@@ -63,6 +63,11 @@ void register_planner(PlannerInfo info);
 const PlannerInfo& find_planner(std::string_view name);
 /// Parameters shared by every planner: time-limit, max-iterations, ...
 const std::vector<ParamSpec>& common_planner_params();
+/// Makes the planner, solves, and applies the common post-processing: with `refine` on, the solved
+/// path is shortcut (refine_path, exact: the result stays valid); the unrefined lengths go into
+/// stats (length_xy_unrefined, length_xyt_unrefined) and the refinement time into time_ms and
+/// stats.refine_ms. Every caller (CLI, bench) plans through this.
+PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request);
 /// A ParamSet with common params plus the planner's own, all at their defaults.
 ParamSet default_params(const PlannerInfo& info);
 
