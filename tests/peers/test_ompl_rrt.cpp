@@ -13,6 +13,7 @@
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/peers/ompl_rrt.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "support/plan.hpp"
 
 namespace mortonplan {
 namespace {
@@ -63,17 +64,9 @@ Constraints road_constraints() {
   return c;
 }
 
-PlanResult plan(const Scenario& s, std::uint64_t seed, Constraints c,
-                std::vector<std::pair<std::string, std::string>> params = {}) {
+PlanResult plan(const Scenario& s, std::uint64_t seed, Constraints c, const testing::ParamOverrides& params = {}) {
   register_ompl_planners();
-  const PlannerInfo& info = find_planner("ompl-rrt");
-  PlanRequest req;
-  req.scenario = &s;
-  req.constraints = c;
-  req.seed = seed;
-  req.params = default_params(info);
-  for (auto& [k, v] : params) req.params.set(k, v);
-  return info.make()->solve(req);
+  return testing::plan(s, "ompl-rrt", seed, c, params);
 }
 
 double stat(const PlanResult& r, const std::string& name) {

@@ -11,6 +11,7 @@
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/refine.hpp"
+#include "support/plan.hpp"
 
 namespace mortonplan {
 namespace {
@@ -24,14 +25,7 @@ Constraints road_constraints(double radius = 0.0, double max_speed = 0.0) {
 }
 
 PlanResult plan_rrt(const Scenario& s, const Constraints& c, std::uint64_t seed) {
-  const PlannerInfo& info = find_planner("rrt");
-  PlanRequest req;
-  req.scenario = &s;
-  req.constraints = c;
-  req.seed = seed;
-  req.params = default_params(info);
-  req.params.set("max-iterations", "20000");
-  return info.make()->solve(req);
+  return testing::plan(s, "rrt", seed, c, {{"max-iterations", "20000"}});
 }
 
 bool strictly_increasing_t(const Path& p) {

@@ -9,21 +9,12 @@
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
 #include "mortonplan/planner/steering.hpp"
+#include "support/plan.hpp"
 
 namespace mortonplan {
 namespace {
 
-PlanResult plan(const Scenario& s, const std::string& planner, std::uint64_t seed, Constraints c = {},
-                std::vector<std::pair<std::string, std::string>> params = {}) {
-  const PlannerInfo& info = find_planner(planner);
-  PlanRequest req;
-  req.scenario = &s;
-  req.constraints = c;
-  req.seed = seed;
-  req.params = default_params(info);
-  for (auto& [k, v] : params) req.params.set(k, v);
-  return info.make()->solve(req);
-}
+using testing::plan;
 
 Constraints synthetic_constraints() {
   Constraints c;

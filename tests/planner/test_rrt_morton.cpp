@@ -8,21 +8,12 @@
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/rrt_morton.hpp"
+#include "support/plan.hpp"
 
 namespace mortonplan {
 namespace {
 
-PlanResult plan(const Scenario& s, const std::string& planner, std::uint64_t seed, const Constraints& c,
-                const std::vector<std::pair<std::string, std::string>>& params = {}) {
-  const PlannerInfo& info = find_planner(planner);
-  PlanRequest req;
-  req.scenario = &s;
-  req.constraints = c;
-  req.seed = seed;
-  req.params = default_params(info);
-  for (const auto& [k, v] : params) req.params.set(k, v);
-  return info.make()->solve(req);
-}
+using testing::plan;
 
 // Safety by construction: with every store and with cells from tiny to huge (huge cells make the
 // collision memo skip most exact checks, so the final check and subtree repair run often), every
