@@ -138,7 +138,9 @@ TEST(BenchRunner, SummaryMatchesHandComputedValues) {
     const bool solved = r.record.seed % 4 != 2;
     EXPECT_EQ(r.result.status == PlanStatus::Solved, solved);
     EXPECT_EQ(r.valid, solved && r.record.seed % 4 != 0) << r.validation;
-    if (solved && !r.valid) EXPECT_NE(r.validation.find("goal"), std::string::npos) << r.validation;
+    if (solved && !r.valid) {
+      EXPECT_NE(r.validation.find("goal"), std::string::npos) << r.validation;
+    }
   }
   const BenchSummary& s = out.summary;
   ASSERT_EQ(s.configs, (std::vector<std::string>{"A", "B"}));
