@@ -32,6 +32,11 @@ std::optional<std::uint32_t> HashedStore::nearest(std::uint64_t cell) {
   return lines_.nearest(cell, b, b + ways_);
 }
 
+std::size_t HashedStore::nodes(std::uint64_t cell, std::span<std::uint32_t> out) {
+  const std::size_t b = detail::memo_set_index(cell, sets_) * ways_;
+  return lines_.nodes(cell, b, b + ways_, out);
+}
+
 CollisionState HashedStore::collision(std::uint64_t cell) {
   const std::size_t b = detail::memo_set_index(cell, sets_) * ways_;
   return lines_.collision(cell, b, b + ways_);

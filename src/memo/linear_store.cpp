@@ -11,6 +11,10 @@ std::optional<std::uint32_t> LinearStore::nearest(std::uint64_t cell) {
   return lines_.nearest(cell, 0, lines_.slots());
 }
 
+std::size_t LinearStore::nodes(std::uint64_t cell, std::span<std::uint32_t> out) {
+  return lines_.nodes(cell, 0, lines_.slots(), out);
+}
+
 CollisionState LinearStore::collision(std::uint64_t cell) { return lines_.collision(cell, 0, lines_.slots()); }
 
 void LinearStore::update(std::uint64_t cell, std::uint32_t node, CollisionState state) {

@@ -38,6 +38,21 @@ std::optional<std::uint32_t> MemoLines::nearest(std::uint64_t cell, std::size_t 
   return std::nullopt;
 }
 
+std::size_t MemoLines::nodes(std::uint64_t cell, std::size_t b, std::size_t e, std::span<std::uint32_t> out) {
+  ++stats_.nn_lookups;
+  const std::size_t s = find(cell, b, e);
+  if (s == kNoSlot) return 0;
+  ref_[s] = ++clock_;
+  const std::uint32_t* nodes = nodes_.data() + s * entries_;
+  std::size_t n = 0;
+  for (std::uint32_t k = count_[s]; k > 0 && n < out.size(); --k) {
+    const std::uint32_t node = nodes[(start_[s] + k - 1) % entries_];
+    if (node != kNoNode) out[n++] = node;
+  }
+  if (n > 0) ++stats_.nn_hits;
+  return n;
+}
+
 CollisionState MemoLines::collision(std::uint64_t cell, std::size_t b, std::size_t e) {
   ++stats_.col_lookups;
   const std::size_t s = find(cell, b, e);

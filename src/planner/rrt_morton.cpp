@@ -1,5 +1,7 @@
 #include "mortonplan/planner/rrt_morton.hpp"
 
+#include <limits>
+
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/memo/hashed_store.hpp"
 #include "mortonplan/memo/linear_store.hpp"
@@ -19,13 +21,43 @@ class MortonMemo {
  public:
   static constexpr bool enabled = true;
 
-  MortonMemo(const MemoConfig& config, const Quantizer& q, int mask_bits) : store_(config), q_(q), k_(mask_bits) {}
+  /// col_mask_bits < 0: collision states use the same cells as nodes (the paper). Otherwise they
+  /// are kept in cells of their own (bit 63, never set in a Morton code, tells them apart).
+  MortonMemo(const MemoConfig& config, const Quantizer& q, int mask_bits, int col_mask_bits, bool best_of_line)
+      : store_(config), q_(q), k_(mask_bits), kc_(col_mask_bits), best_(best_of_line), buf_(config.entries_per_line) {}
 
-  std::optional<std::uint32_t> nearest(const StateXYT& s) { return store_.nearest(cell(s)); }
-  CollisionState collision(const StateXYT& s) { return store_.collision(cell(s)); }
-  void record(const StateXYT& s, std::uint32_t node, CollisionState st) { store_.update(cell(s), node, st); }
+  /// The paper's morton_nn (the line's newest node) or, with best_of_line, the line's node of
+  /// lowest finite score; nullopt when the candidate(s) score infinity (unusable).
+  template <class Score>
+  std::optional<std::uint32_t> nearest(const StateXYT& s, Score&& score) {
+    if (!best_) {
+      const auto n = store_.nearest(cell(s));
+      if (n && score(*n) < std::numeric_limits<double>::infinity()) return n;
+      return std::nullopt;
+    }
+    const std::size_t count = store_.nodes(cell(s), buf_);
+    std::optional<std::uint32_t> best;
+    double best_score = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < count; ++i) {
+      const double d = score(buf_[i]);
+      if (d < best_score) {
+        best_score = d;
+        best = buf_[i];
+      }
+    }
+    return best;
+  }
+  CollisionState collision(const StateXYT& s) { return store_.collision(col_cell(s)); }
+  void record(const StateXYT& s, std::uint32_t node, CollisionState st) {
+    if (kc_ < 0) {
+      store_.update(cell(s), node, st);
+      return;
+    }
+    if (node != kNoNode) store_.update(cell(s), node, CollisionState::Miss);
+    store_.update(col_cell(s), kNoNode, st);
+  }
   void mark_collision(const StateXYT& s) {
-    const std::uint64_t c = cell(s);
+    const std::uint64_t c = col_cell(s);
     store_.invalidate(c);
     store_.update(c, kNoNode, CollisionState::Collision);
   }
@@ -43,9 +75,15 @@ class MortonMemo {
 
  private:
   std::uint64_t cell(const StateXYT& s) const { return morton_cell(q_.encode<E>(s), k_); }
+  std::uint64_t col_cell(const StateXYT& s) const {
+    return kc_ < 0 ? cell(s) : (morton_cell(q_.encode<E>(s), kc_) | (std::uint64_t{1} << 63));
+  }
   S store_;
   Quantizer q_;
   int k_;
+  int kc_;
+  bool best_;
+  std::vector<std::uint32_t> buf_;
 };
 
 template <MemoStore S, class E>
@@ -54,7 +92,7 @@ PlanResult solve_with(const PlanRequest& request, const RrtParams& rrt, const Mo
     // Origin at the sampling box's corner and the initial time: every sample maps into range.
     const Quantizer q{space.sampling_box().lo.x, space.sampling_box().lo.y, space.t0(),
                       mp.resolution, mp.resolution, mp.resolution / rrt.time_weight};
-    return MortonMemo<S, E>(mp.memo_config(request.seed), q, mp.mask_bits);
+    return MortonMemo<S, E>(mp.memo_config(request.seed), q, mp.mask_bits, mp.col_mask_bits, mp.memo_nn == "best");
   });
   r.stats["mask_bits"] = mp.mask_bits;
   r.stats["cell_size_xy"] = mp.resolution * double(1u << (mp.mask_bits / 3));
@@ -82,12 +120,17 @@ std::vector<ParamSpec> MortonParams::specs() {
                ParamKind::Choice, "hashed", 0, 0, {"linear", "hashed"}});
   s.push_back({"mask-bits", "k: low Morton-code bits masked to form a cell (3 per axis = a factor 2 per axis)",
                ParamKind::Integer, "18", 0, 63, {}});
+  s.push_back({"col-mask-bits", "mask bits of the cells that hold collision states; -1 = the same cells as nodes "
+               "(the paper)", ParamKind::Integer, "-1", -1, 63, {}});
   s.push_back({"store-capacity", "store capacity [bytes]", ParamKind::Integer, "32768", 64, 1 << 30, {}});
   s.push_back({"store-entries", "node entries per store line", ParamKind::Integer, "8", 1, 64, {}});
   s.push_back({"store-ways", "hashed store associativity [lines per set]", ParamKind::Integer, "8", 1, 4096, {}});
   s.push_back({"replacement", "store replacement policy", ParamKind::Choice, "lru", 0, 0, {"lru", "fifo", "random"}});
   s.push_back({"resolution", "Morton quantum [map units]; the time quantum is resolution / time-weight [steps]",
                ParamKind::Real, "0.03125", 1e-9, 1e9, {}});
+  s.push_back({"memo-nn", "which node of the sample's store line serves as nearest: newest (the paper's morton_nn) or "
+               "best (the nearest earlier one among the line's entries)",
+               ParamKind::Choice, "best", 0, 0, {"newest", "best"}});
   s.push_back({"morton", "Morton encoder: auto (BMI2 when the CPU has it), bmi2 or portable", ParamKind::Choice,
                "auto", 0, 0, {"auto", "bmi2", "portable"}});
   return s;
@@ -97,12 +140,14 @@ MortonParams MortonParams::from(const ParamSet& p) {
   MortonParams m;
   m.store = p.text("store");
   m.mask_bits = int(p.integer("mask-bits"));
+  m.col_mask_bits = int(p.integer("col-mask-bits"));
   m.capacity = std::size_t(p.integer("store-capacity"));
   m.entries = std::size_t(p.integer("store-entries"));
   m.ways = std::size_t(p.integer("store-ways"));
   m.replacement = parse_replacement(p.text("replacement"), "--replacement");
   m.resolution = p.real("resolution");
   m.morton = p.text("morton");
+  m.memo_nn = p.text("memo-nn");
   return m;
 }
 

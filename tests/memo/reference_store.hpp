@@ -10,6 +10,7 @@
 #include <functional>
 #include <list>
 #include <optional>
+#include <span>
 #include <random>
 #include <utility>
 #include <vector>
@@ -45,6 +46,19 @@ class ReferenceStore {
       }
     }
     return std::nullopt;
+  }
+
+  std::size_t nodes(std::uint64_t cell, std::span<std::uint32_t> out) {
+    ++stats_.nn_lookups;
+    Set& s = set(cell);
+    Line* line = find(s, cell);
+    if (!line) return 0;
+    touch(s, cell);
+    std::size_t n = 0;
+    for (auto it = line->entries.rbegin(); it != line->entries.rend() && n < out.size(); ++it)
+      if (it->first != kNoNode) out[n++] = it->first;
+    if (n > 0) ++stats_.nn_hits;
+    return n;
   }
 
   CollisionState collision(std::uint64_t cell) {

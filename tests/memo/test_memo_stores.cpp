@@ -75,9 +75,16 @@ void run_random(Store& store, test::ReferenceStore& ref, std::size_t capacity_li
       const CollisionState st = s < 6 ? kFree : (s < 9 ? kHit : kMiss);
       store.update(cell, node, st);
       ref.update(cell, node, st);
-    } else if (op < 6500) {
+    } else if (op < 5500) {
       const auto a = store.nearest(cell);
       const auto b = ref.nearest(cell);
+      ASSERT_EQ(a, b) << where;
+    } else if (op < 6500) {
+      std::vector<std::uint32_t> a(1 + pick(4)), b(a.size());
+      const std::size_t na = store.nodes(cell, a), nb = ref.nodes(cell, b);
+      ASSERT_EQ(na, nb) << where;
+      a.resize(na);
+      b.resize(nb);
       ASSERT_EQ(a, b) << where;
     } else if (op < 9000) {
       ASSERT_EQ(store.collision(cell), ref.collision(cell)) << where;
@@ -280,6 +287,29 @@ TYPED_TEST(StoreTest, NoNodeEntriesRecordOnlyAState) {
   const MemoStats st = s.stats();
   EXPECT_EQ(st.nn_lookups, 3u);
   EXPECT_EQ(st.nn_hits, 2u);
+}
+
+TYPED_TEST(StoreTest, NodesListsTheLineNewestFirst) {
+  auto s = TestFixture::make(4, 3);
+  std::vector<std::uint32_t> out(8, 0);
+  EXPECT_EQ(s.nodes(A, out), 0u);  // miss
+  s.update(A, 1, kFree);
+  s.update(A, kNoNode, kHit);
+  s.update(A, 2, kFree);
+  ASSERT_EQ(s.nodes(A, out), 2u);  // the state-only entry is skipped
+  EXPECT_EQ(out[0], 2u);
+  EXPECT_EQ(out[1], 1u);
+  s.update(A, 3, kFree);  // full line (3 entries): replaces the oldest, node 1
+  ASSERT_EQ(s.nodes(A, out), 2u);
+  EXPECT_EQ(out[0], 3u);
+  EXPECT_EQ(out[1], 2u);
+  std::vector<std::uint32_t> one(1, 0);
+  ASSERT_EQ(s.nodes(A, one), 1u);  // bounded by the output size
+  EXPECT_EQ(one[0], 3u);
+  EXPECT_EQ(s.nearest(A), std::optional<std::uint32_t>(out[0]));  // nearest() is the newest of nodes()
+  const MemoStats st = s.stats();
+  EXPECT_EQ(st.nn_lookups, 5u);
+  EXPECT_EQ(st.nn_hits, 4u);
 }
 
 TYPED_TEST(StoreTest, ReadMissChangesNothing) {

@@ -7,6 +7,7 @@
 // the whole store. Semantics: memo_store.hpp. Allocation-free after construction. Thread safety: none.
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "mortonplan/memo/detail/memo_lines.hpp"
@@ -20,6 +21,8 @@ class HashedStore {
   /// ways == 0 or ways > lines.
   explicit HashedStore(const MemoConfig& config);
   std::optional<std::uint32_t> nearest(std::uint64_t cell);
+  /// All node entries of the cell's line, newest first (see MemoStore).
+  std::size_t nodes(std::uint64_t cell, std::span<std::uint32_t> out);
   CollisionState collision(std::uint64_t cell);
   void update(std::uint64_t cell, std::uint32_t node, CollisionState state);
   void invalidate(std::uint64_t cell);

@@ -6,6 +6,7 @@
 // Semantics: memo_store.hpp. Allocation-free after construction. Thread safety: none.
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "mortonplan/memo/detail/memo_lines.hpp"
@@ -18,6 +19,8 @@ class LinearStore {
   /// Throws InputError when entries_per_line or entry_bytes is 0 or the config gives 0 lines.
   explicit LinearStore(const MemoConfig& config);
   std::optional<std::uint32_t> nearest(std::uint64_t cell);
+  /// All node entries of the cell's line, newest first (see MemoStore).
+  std::size_t nodes(std::uint64_t cell, std::span<std::uint32_t> out);
   CollisionState collision(std::uint64_t cell);
   void update(std::uint64_t cell, std::uint32_t node, CollisionState state);
   void invalidate(std::uint64_t cell);

@@ -12,6 +12,8 @@
 //    collision state (kNoNode for a state recorded without a node);
 //  - nearest(cell): the most recently written node of the cell's line, or nullopt (miss, or a line
 //    with no node entries);
+//  - nodes(cell, out): every node entry of the line, newest first, into out (the planner then
+//    picks the best one); counted as an NN lookup like nearest();
 //  - collision(cell): COLLISION if any entry says so, NO_COLLISION if all do, MISS on a miss;
 //  - update(cell, node, state): a write; a miss allocates a line, evicting one per the replacement
 //    policy when the store (or the set) is full; a full line replaces its oldest entry;
@@ -23,6 +25,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -63,8 +66,10 @@ struct MemoStats {
 };
 
 template <class S>
-concept MemoStore = requires(S s, const S cs, std::uint64_t cell, std::uint32_t node, CollisionState st) {
+concept MemoStore = requires(S s, const S cs, std::uint64_t cell, std::uint32_t node, CollisionState st,
+                             std::span<std::uint32_t> out) {
   { s.nearest(cell) } -> std::same_as<std::optional<std::uint32_t>>;
+  { s.nodes(cell, out) } -> std::same_as<std::size_t>;
   { s.collision(cell) } -> std::same_as<CollisionState>;
   { s.update(cell, node, st) };
   { s.invalidate(cell) };

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <random>
 #include <vector>
 
@@ -63,6 +64,9 @@ class MemoLines {
   }
 
   std::optional<std::uint32_t> nearest(std::uint64_t cell, std::size_t b, std::size_t e);
+  /// The line's node entries, newest first (kNoNode entries skipped), copied into `out` (at most
+  /// out.size()); counted like nearest(): a lookup, and a hit when at least one node is returned.
+  std::size_t nodes(std::uint64_t cell, std::size_t b, std::size_t e, std::span<std::uint32_t> out);
   CollisionState collision(std::uint64_t cell, std::size_t b, std::size_t e);
   void update(std::uint64_t cell, std::uint32_t node, CollisionState state, std::size_t b, std::size_t e);
   void invalidate(std::uint64_t cell, std::size_t b, std::size_t e);

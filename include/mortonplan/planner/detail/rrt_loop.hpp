@@ -3,6 +3,7 @@
 // policy (NoMemo for the baseline, MortonMemo for Algorithm 1 of Luo & Suh). Internal.
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <map>
 #include <random>
@@ -11,6 +12,7 @@
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/memo/memo_store.hpp"
+#include "mortonplan/nn/nearest_index.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
 #include "mortonplan/planner/rrt.hpp"
@@ -21,7 +23,10 @@ namespace mortonplan::detail {
 /// The baseline's memo policy: never hits, records nothing. Compiles away.
 struct NoMemo {
   static constexpr bool enabled = false;
-  std::optional<std::uint32_t> nearest(const StateXYT&) { return std::nullopt; }
+  template <class Score>
+  std::optional<std::uint32_t> nearest(const StateXYT&, Score&&) {
+    return std::nullopt;
+  }
   CollisionState collision(const StateXYT&) { return CollisionState::Miss; }
   void record(const StateXYT&, std::uint32_t, CollisionState) {}
   void mark_collision(const StateXYT&) {}
@@ -140,8 +145,13 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     ++result.iterations;
     const StateXYT sample = unit_uniform(rng) < params.goal_bias ? space.sample_goal(rng) : space.sample_uniform(rng);
     std::uint32_t near;
-    const auto hit = memo.nearest(sample);
-    if (hit && *hit < nodes.size() && alive[*hit] && nodes[*hit].state.t < sample.t) {
+    // The memo's candidates are scored by distance; dead or not-earlier nodes are unusable.
+    const auto hit = memo.nearest(sample, [&](std::uint32_t n) {
+      return n < nodes.size() && alive[n] && nodes[n].state.t < sample.t
+                 ? distance2_xyt(nodes[n].state, sample, params.time_weight)
+                 : std::numeric_limits<double>::infinity();
+    });
+    if (hit) {
       near = *hit;
       ++memo_nn_hits;
     } else {
