@@ -67,6 +67,8 @@ def main(argv):
     path = d.get("path", [])
     if len(path) >= 2:
         segs = [[path[i][:2], path[i + 1][:2]] for i in range(len(path) - 1)]
+        # A dark casing keeps the time-coloured path visible over obstacles drawn in the same colours.
+        ax.add_collection(LineCollection(segs, colors="black", linewidths=4.0, zorder=5.5))
         lc = LineCollection(segs, cmap=cmap, norm=norm, linewidths=2.0, zorder=6)
         lc.set_array([0.5 * (path[i][2] + path[i + 1][2]) for i in range(len(path) - 1)])
         ax.add_collection(lc)

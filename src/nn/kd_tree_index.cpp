@@ -101,7 +101,7 @@ struct KdTreeIndex::Impl {
       : w(time_weight),
         s(split_scale),
         cloud{{}, {}, {}, time_weight / split_scale},
-        tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16), std::size_t{1} << 26) {}
+        tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(8), std::size_t{1} << 26) {}
 };
 
 KdTreeIndex::KdTreeIndex(double time_weight, double time_split_scale)
