@@ -23,8 +23,15 @@ class MortonMemo {
 
   /// col_mask_bits < 0: collision states use the same cells as nodes (the paper). Otherwise they
   /// are kept in cells of their own (bit 63, never set in a Morton code, tells them apart).
-  MortonMemo(const MemoConfig& config, const Quantizer& q, int mask_bits, int col_mask_bits, bool best_of_line)
-      : store_(config), q_(q), k_(mask_bits), kc_(col_mask_bits), best_(best_of_line), buf_(config.entries_per_line) {}
+  MortonMemo(const MemoConfig& config, const Quantizer& q, int mask_bits, int col_mask_bits, bool best_of_line,
+             bool key_sample)
+      : store_(config),
+        q_(q),
+        k_(mask_bits),
+        kc_(col_mask_bits),
+        best_(best_of_line),
+        key_sample_(key_sample),
+        buf_(config.entries_per_line) {}
 
   /// The paper's morton_nn (the line's newest node) or, with best_of_line, the line's node of
   /// lowest finite score; nullopt when the candidate(s) score infinity (unusable).
@@ -48,13 +55,19 @@ class MortonMemo {
     return best;
   }
   CollisionState collision(const StateXYT& s) { return store_.collision(col_cell(s)); }
-  void record(const StateXYT& s, std::uint32_t node, CollisionState st) {
-    if (kc_ < 0) {
-      store_.update(cell(s), node, st);
+  /// A motion to `target` failed its exact check.
+  void record_collision(const StateXYT& target) { store_.update(col_cell(target), kNoNode, CollisionState::Collision); }
+  /// Node `node` at `target` was added, steered toward `sample`. The paper writes the node and
+  /// NO_COLLISION into the node's cell; with key_sample the node goes to the sample's cell instead
+  /// (it is the tree's latest answer to samples there), and with separate collision cells the state
+  /// goes to the target's collision cell. Node entries written apart from their state say Miss.
+  void record_node(const StateXYT& sample, const StateXYT& target, std::uint32_t node) {
+    if (kc_ < 0 && !key_sample_) {
+      store_.update(cell(target), node, CollisionState::NoCollision);
       return;
     }
-    if (node != kNoNode) store_.update(cell(s), node, CollisionState::Miss);
-    store_.update(col_cell(s), kNoNode, st);
+    store_.update(cell(key_sample_ ? sample : target), node, CollisionState::Miss);
+    store_.update(col_cell(target), kNoNode, CollisionState::NoCollision);
   }
   void mark_collision(const StateXYT& s) {
     const std::uint64_t c = col_cell(s);
@@ -83,6 +96,7 @@ class MortonMemo {
   int k_;
   int kc_;
   bool best_;
+  bool key_sample_;
   std::vector<std::uint32_t> buf_;
 };
 
@@ -92,7 +106,8 @@ PlanResult solve_with(const PlanRequest& request, const RrtParams& rrt, const Mo
     // Origin at the sampling box's corner and the initial time: every sample maps into range.
     const Quantizer q{space.sampling_box().lo.x, space.sampling_box().lo.y, space.t0(),
                       mp.resolution, mp.resolution, mp.resolution / rrt.time_weight};
-    return MortonMemo<S, E>(mp.memo_config(request.seed), q, mp.mask_bits, mp.col_mask_bits, mp.memo_nn == "best");
+    return MortonMemo<S, E>(mp.memo_config(request.seed), q, mp.mask_bits, mp.col_mask_bits, mp.memo_nn == "best",
+                            mp.memo_key == "sample");
   });
   r.stats["mask_bits"] = mp.mask_bits;
   r.stats["cell_size_xy"] = mp.resolution * double(1u << (mp.mask_bits / 3));
@@ -131,6 +146,9 @@ std::vector<ParamSpec> MortonParams::specs() {
   s.push_back({"memo-nn", "which node of the sample's store line serves as nearest: newest (the paper's morton_nn) or "
                "best (the nearest earlier one among the line's entries)",
                ParamKind::Choice, "best", 0, 0, {"newest", "best"}});
+  s.push_back({"memo-key", "the cell a new node is stored under: node (its own cell, the paper) or sample (the cell of "
+               "the sample it was steered toward)",
+               ParamKind::Choice, "node", 0, 0, {"node", "sample"}});
   s.push_back({"morton", "Morton encoder: auto (BMI2 when the CPU has it), bmi2 or portable", ParamKind::Choice,
                "auto", 0, 0, {"auto", "bmi2", "portable"}});
   return s;
@@ -148,6 +166,7 @@ MortonParams MortonParams::from(const ParamSet& p) {
   m.resolution = p.real("resolution");
   m.morton = p.text("morton");
   m.memo_nn = p.text("memo-nn");
+  m.memo_key = p.text("memo-key");
   return m;
 }
 

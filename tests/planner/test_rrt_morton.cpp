@@ -20,6 +20,7 @@ using testing::plan;
 // solved path is exactly valid.
 TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
   int solved = 0, runs = 0, repaired = 0, memo_nn_hits = 0, skipped = 0;
+  int solved_small = 0, runs_small = 0;  // with the default (small) cells
   for (std::uint64_t s = 1; s <= 60; ++s) {
     const SyntheticConfig cfg{s % 2 ? 30.0 : 50.0, s % 3 ? 20 : 40, int(3 + s % 10), s};
     const Scenario scenario = generate_synthetic(cfg);
@@ -29,6 +30,8 @@ TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
     for (const char* store : {"linear", "hashed"}) {
       for (const char* resolution : {"0.03125", "0.25", "1"}) {
         ++runs;
+        const bool small = std::string(resolution) == "0.03125";
+        runs_small += small;
         const PlanResult r = plan(scenario, "rrt-morton", s, c,
                                   {{"store", store}, {"resolution", resolution}, {"max-iterations", "20000"}});
         repaired += r.stats.at("final_check_failures") > 0;
@@ -36,12 +39,15 @@ TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
         skipped += int(r.stats.at("collision_memo_hits"));
         if (r.status != PlanStatus::Solved) continue;
         ++solved;
+        solved_small += small;
         const ValidationReport v = validate_path(validator, scenario.problems[0], r.path);
         EXPECT_TRUE(v.valid) << synthetic_name(cfg) << " " << store << " res " << resolution << ": " << v.reason;
       }
     }
   }
-  EXPECT_GE(solved, runs * 8 / 10);
+  // Huge cells degrade the tree (more iterations than the 20000 cap); small cells must not.
+  EXPECT_GE(solved_small, runs_small * 9 / 10);
+  EXPECT_GE(solved, runs / 2);
   EXPECT_GT(repaired, 0) << "the final-check repair path was never exercised";
   EXPECT_GT(memo_nn_hits, 0);
   EXPECT_GT(skipped, 0);

@@ -31,6 +31,7 @@ struct MortonParams {
   double resolution = 1.0 / 32.0;  ///< quantum [map units]; the time quantum is resolution / time-weight
   std::string morton = "auto";     ///< auto | bmi2 | portable
   std::string memo_nn = "best";    ///< newest (paper) | best (nearest earlier entry of the line)
+  std::string memo_key = "node";   ///< node (paper: the new node's cell) | sample (the sample's cell)
 
   static std::vector<ParamSpec> specs();
   static MortonParams from(const ParamSet& params);

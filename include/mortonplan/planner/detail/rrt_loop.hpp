@@ -28,7 +28,8 @@ struct NoMemo {
     return std::nullopt;
   }
   CollisionState collision(const StateXYT&) { return CollisionState::Miss; }
-  void record(const StateXYT&, std::uint32_t, CollisionState) {}
+  void record_collision(const StateXYT&) {}
+  void record_node(const StateXYT&, const StateXYT&, std::uint32_t) {}
   void mark_collision(const StateXYT&) {}
   void add_stats(std::map<std::string, double>&) const {}
 };
@@ -166,11 +167,11 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
       ++skipped_checks;
       checked = false;
     } else if (!exact(near, target)) {
-      memo.record(target, kNoNode, CollisionState::Collision);
+      memo.record_collision(target);
       continue;
     }
     const std::uint32_t added = add_node(near, target, checked);
-    memo.record(target, added, CollisionState::NoCollision);
+    memo.record_node(sample, target, added);
     std::optional<std::uint32_t> leaf;
     if (problem.goal_reached(target)) {
       leaf = added;
