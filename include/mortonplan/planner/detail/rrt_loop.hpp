@@ -35,8 +35,8 @@ struct NoMemo {
 };
 
 /// Runs RRT. With a memo policy: a memo nearest-neighbour hit that precedes the sample in time
-/// replaces the kd-tree query; a NO_COLLISION cell skips the exact motion check (the motion is
-/// marked unverified); when a goal is reached every unverified motion of the path is checked
+/// replaces the kd-tree query; a NO_COLLISION cell skips the exact collision check (the static
+/// checks still run; the motion is marked unverified); when a goal is reached every unverified motion of the path is checked
 /// exactly, and a bad one removes that node's subtree, marks its cell COLLISION and the search
 /// goes on. A returned path has always passed validate_path.
 /// make_memo(const PlanningSpace&) builds the memo policy once the space is known.
@@ -164,6 +164,12 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     const StateXYT target = steer(nodes[near].state, sample, steer_params);
     bool checked = true;
     if (memo.collision(target) == CollisionState::NoCollision) {
+      // The memo answers for collisions only: the cheap static constraints (forward time, speed,
+      // bounds, road keeping) are still checked, exactly.
+      if (auto v = validator.check_motion_kinematics(nodes[near].state, target)) {
+        ++kinematic_rejects;
+        continue;
+      }
       ++skipped_checks;
       checked = false;
     } else if (!exact(near, target)) {
