@@ -166,6 +166,13 @@ MortonParams MortonParams::from(const ParamSet& p) {
   m.resolution = p.real("resolution");
   m.morton = p.text("morton");
   m.memo_nn = p.text("memo-nn");
+  const std::size_t lines = m.memo_config(1).lines();
+  if (lines == 0)
+    throw InputError("--store-capacity: " + std::to_string(m.capacity) + " bytes hold no line of --store-entries " +
+                     std::to_string(m.entries) + " (expected >= " + std::to_string(m.entries * 8) + ")");
+  if (m.store == "hashed" && m.ways > lines)
+    throw InputError("--store-ways: " + std::to_string(m.ways) + " exceeds the " + std::to_string(lines) +
+                     " lines of --store-capacity " + std::to_string(m.capacity));
   m.memo_key = p.text("memo-key");
   return m;
 }

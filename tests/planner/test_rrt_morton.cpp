@@ -73,6 +73,18 @@ TEST(RrtMorton, RejectsBadStoreParameters) {
   EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"mask-bits", "64"}}), InputError);
   EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"resolution", "0"}}), InputError);
   EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"replacement", "mru"}}), InputError);
+  try {
+    plan(s, "rrt-morton", 1, {}, {{"store-capacity", "64"}, {"store-entries", "16"}});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--store-capacity"), std::string::npos) << e.what();
+  }
+  try {
+    plan(s, "rrt-morton", 1, {}, {{"store-capacity", "128"}, {"store-ways", "64"}});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--store-ways"), std::string::npos) << e.what();
+  }
 }
 
 // Every shared CommonRoad scenario the baseline solves: rrt-morton's solved paths are valid.
