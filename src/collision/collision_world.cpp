@@ -428,15 +428,23 @@ std::optional<CollisionHit> CollisionWorld::check_state(const StateXYT& s) const
   return hit;
 }
 
-std::optional<CollisionHit> CollisionWorld::check_motion(const StateXYT& a, const StateXYT& b) const {
-  const Impl& m = *impl_;
-  assert(a.t <= b.t);
-  assert(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(b.x) && std::isfinite(b.y));
+namespace {
+// The space-time box of the segment a -> b.
+Aabb3 motion_box(const StateXYT& a, const StateXYT& b) {
   Aabb3 q;
   q.xy.expand(a.xy());
   q.xy.expand(b.xy());
   q.t0 = a.t;
   q.t1 = b.t;
+  return q;
+}
+}  // namespace
+
+std::optional<CollisionHit> CollisionWorld::check_motion(const StateXYT& a, const StateXYT& b) const {
+  const Impl& m = *impl_;
+  assert(a.t <= b.t);
+  assert(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(b.x) && std::isfinite(b.y));
+  const Aabb3 q = motion_box(a, b);
   std::optional<CollisionHit> hit;
   m.bvh.visit(q, [&](std::uint32_t slot) {
     const Piece& pc = m.pieces[slot];
@@ -458,11 +466,7 @@ void keep_earliest(std::optional<CollisionHit>& best, std::int64_t id, double t)
 std::optional<CollisionHit> CollisionWorld::earliest_contact(const StateXYT& a, const StateXYT& b) const {
   const Impl& m = *impl_;
   assert(a.t <= b.t);
-  Aabb3 q;
-  q.xy.expand(a.xy());
-  q.xy.expand(b.xy());
-  q.t0 = a.t;
-  q.t1 = b.t;
+  const Aabb3 q = motion_box(a, b);
   std::optional<CollisionHit> best;
   m.bvh.visit(q, [&](std::uint32_t slot) {
     const Piece& pc = m.pieces[slot];
