@@ -1,4 +1,5 @@
-// RRT iterations per second and time per solve on the paper's synthetic configurations.
+// RRT iterations per second and time per solve on the paper's synthetic configurations, for the
+// baseline and for rrt-morton (same scenarios and seeds).
 #include <benchmark/benchmark.h>
 
 #include "mortonplan/io/synthetic.hpp"
@@ -8,10 +9,10 @@ namespace {
 
 using namespace mortonplan;
 
-void BM_RrtSolve(benchmark::State& state) {
+void solve_loop(benchmark::State& state, const char* planner) {
   const SyntheticConfig cfg{double(state.range(0)), int(state.range(1)), int(state.range(2)), 1};
   const Scenario scenario = generate_synthetic(cfg);
-  const PlannerInfo& info = find_planner("rrt");
+  const PlannerInfo& info = find_planner(planner);
   PlanRequest req;
   req.scenario = &scenario;
   req.constraints.road_keeping = true;
@@ -29,7 +30,14 @@ void BM_RrtSolve(benchmark::State& state) {
   state.counters["success"] = solved / runs;
 }
 
+void BM_RrtSolve(benchmark::State& state) { solve_loop(state, "rrt"); }
+void BM_RrtMortonSolve(benchmark::State& state) { solve_loop(state, "rrt-morton"); }
+
 BENCHMARK(BM_RrtSolve)
+    ->ArgsProduct({{100, 200}, {10, 100}, {5, 20}})
+    ->ArgNames({"l", "T", "N"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RrtMortonSolve)
     ->ArgsProduct({{100, 200}, {10, 100}, {5, 20}})
     ->ArgNames({"l", "T", "N"})
     ->Unit(benchmark::kMillisecond);
