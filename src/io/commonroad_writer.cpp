@@ -3,11 +3,16 @@
 #include "mortonplan/io/commonroad_writer.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <string_view>
 #include <unordered_map>
+#include <vector>
+
+#include <pugixml.hpp>
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
@@ -61,21 +66,23 @@ class Writer {
   }
 
   std::string write() {
-    out_.reserve(1 << 16);
-    out_ += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    out_ += "<commonRoad commonRoadVersion=\"2020a\"";
+    pugi::xml_node decl = doc_.append_child(pugi::node_declaration);
+    decl.append_attribute("version") = "1.0";
+    decl.append_attribute("encoding") = "UTF-8";
+    stack_ = {doc_};
+    open(0, "commonRoad");
+    attr("commonRoadVersion", "2020a");
     attr("benchmarkID", s_.info.benchmark_id);
     attr("date", valid_date(s_.info.date) ? s_.info.date : std::string("1970-01-01"));
     attr("author", s_.info.author);
     attr("affiliation", s_.info.affiliation);
     attr("source", s_.info.source);
-    out_ += " timeStepSize=\"";
-    num(s_.dt, "timeStepSize");
-    out_ += "\">\n";
+    attr("timeStepSize", num(s_.dt, "timeStepSize"));
     // The scenario carries no location; -999 / 999 is CommonRoad's "unknown" convention.
-    out_ +=
-        "  <location>\n    <geoNameId>-999</geoNameId>\n    <gpsLatitude>999</gpsLatitude>\n"
-        "    <gpsLongitude>999</gpsLongitude>\n  </location>\n";
+    open(1, "location");
+    integer_element(2, "geoNameId", -999);
+    integer_element(2, "gpsLatitude", 999);
+    integer_element(2, "gpsLongitude", 999);
     write_tags();
     for (const Lanelet& l : s_.lanelets) write_lanelet(l);
     // Schema order: staticObstacle*, dynamicObstacle*, environmentObstacle*.
@@ -86,8 +93,9 @@ class Writer {
     for (const Obstacle& o : s_.obstacles)
       if (o.motion == ObstacleMotion::Static && is_environment(o)) write_environment(o);
     for (const PlanningProblem& p : s_.problems) write_problem(p);
-    out_ += "</commonRoad>\n";
-    return std::move(out_);
+    std::ostringstream os;
+    doc_.save(os, "  ", pugi::format_indent, pugi::encoding_utf8);
+    return std::move(os).str();
   }
 
  private:
@@ -99,100 +107,6 @@ class Writer {
   }
   static bool is_environment(const Obstacle& o) { return among(kEnvironmentTypes, o.type) && o.static_pose == Pose{}; }
 
-  // ---- text helpers ----------------------------------------------------------------------------
-
-  void escaped(std::string_view v) {
-    for (const char c : v) {
-      switch (c) {
-        case '&':
-          out_ += "&amp;";
-          break;
-        case '<':
-          out_ += "&lt;";
-          break;
-        case '>':
-          out_ += "&gt;";
-          break;
-        case '"':
-          out_ += "&quot;";
-          break;
-        case '\n':
-          out_ += "&#10;";
-          break;
-        case '\r':
-          out_ += "&#13;";
-          break;
-        case '\t':
-          out_ += "&#9;";
-          break;
-        default:
-          out_ += c;
-      }
-    }
-  }
-  void attr(std::string_view name, std::string_view value) {
-    out_ += ' ';
-    out_ += name;
-    out_ += "=\"";
-    escaped(value);
-    out_ += '"';
-  }
-  void num(double v, std::string_view what) {
-    if (!std::isfinite(v))
-      throw InputError("write_commonroad: " + ctx_ + std::string(what) + ": cannot write a non-finite number");
-    detail::append_decimal(out_, v);
-  }
-  void indent(int level) { out_.append(static_cast<std::size_t>(2 * level), ' '); }
-  void open(int level, std::string_view tag) {
-    indent(level);
-    out_ += '<';
-    out_ += tag;
-    out_ += ">\n";
-  }
-  void close(int level, std::string_view tag) {
-    indent(level);
-    out_ += "</";
-    out_ += tag;
-    out_ += ">\n";
-  }
-  void element(int level, std::string_view tag, double v, std::string_view what) {
-    indent(level);
-    out_ += '<';
-    out_ += tag;
-    out_ += '>';
-    num(v, what);
-    out_ += "</";
-    out_ += tag;
-    out_ += ">\n";
-  }
-  void text_element(int level, std::string_view tag, std::string_view v) {
-    indent(level);
-    out_ += '<';
-    out_ += tag;
-    out_ += '>';
-    escaped(v);
-    out_ += "</";
-    out_ += tag;
-    out_ += ">\n";
-  }
-  void integer_element(int level, std::string_view tag, long long v) {
-    indent(level);
-    out_ += '<';
-    out_ += tag;
-    out_ += '>';
-    out_ += std::to_string(v);
-    out_ += "</";
-    out_ += tag;
-    out_ += ">\n";
-  }
-  void ref(int level, std::string_view tag, std::int64_t id) {
-    indent(level);
-    out_ += '<';
-    out_ += tag;
-    out_ += " ref=\"";
-    out_ += std::to_string(id);
-    out_ += "\"/>\n";
-  }
   static long long whole_step(double t, std::string_view what) {
     if (!std::isfinite(t) || t != std::floor(t) || std::abs(t) > 9e15)
       throw InputError("write_commonroad: " + std::string(what) + ": expected a whole time step, found " +
@@ -200,12 +114,56 @@ class Writer {
     return static_cast<long long>(t);
   }
 
+  // ---- emitter (pugixml): `level` is the element's depth below the document; opening or writing
+  // at a level closes whatever deeper elements were still open.
+
+  pugi::xml_node& at(int level) {
+    assert(level >= 0 && std::size_t(level) < stack_.size());
+    stack_.resize(std::size_t(level) + 1);
+    return stack_.back();
+  }
+  /// A child element of the element open at level - 1, now open at `level`.
+  pugi::xml_node open(int level, std::string_view tag) {
+    pugi::xml_node n = at(level).append_child(std::string(tag).c_str());
+    stack_.push_back(n);
+    return n;
+  }
+  void open_with_id(int level, std::string_view tag, std::int64_t id) {
+    open(level, tag).append_attribute("id") = static_cast<long long>(id);
+  }
+  void close(int level, std::string_view tag) {
+    assert(std::size_t(level) + 1 < stack_.size() && tag == stack_[std::size_t(level) + 1].name());
+    (void)tag;
+    at(level);
+  }
+  /// An attribute of the element opened last.
+  void attr(std::string_view name, std::string_view value) {
+    stack_.back().append_attribute(std::string(name).c_str()) = std::string(value).c_str();
+  }
+  std::string num(double v, std::string_view what) {
+    if (!std::isfinite(v))
+      throw InputError("write_commonroad: " + ctx_ + std::string(what) + ": cannot write a non-finite number");
+    return detail::format_decimal(v);
+  }
+  void text_element(int level, std::string_view tag, std::string_view v) {
+    at(level).append_child(std::string(tag).c_str()).text().set(std::string(v).c_str());
+  }
+  void element(int level, std::string_view tag, double v, std::string_view what) {
+    text_element(level, tag, num(v, what));
+  }
+  void integer_element(int level, std::string_view tag, long long v) {
+    text_element(level, tag, std::to_string(v));
+  }
+  void ref(int level, std::string_view tag, std::int64_t id) {
+    at(level).append_child(std::string(tag).c_str()).append_attribute("ref") = static_cast<long long>(id);
+  }
+
   // ---- elements --------------------------------------------------------------------------------
 
   void write_tags() {
     std::vector<std::string_view> seen;
     std::string_view tags = s_.info.tags;
-    out_ += "  <scenarioTags>\n";
+    open(1, "scenarioTags");
     while (!tags.empty()) {
       const std::size_t b = tags.find_first_not_of(" \t\n\r,");
       if (b == std::string_view::npos) break;
@@ -215,12 +173,9 @@ class Writer {
       tags.remove_prefix(e);
       if (!among(kTags, tag) || std::find(seen.begin(), seen.end(), tag) != seen.end()) continue;
       seen.push_back(tag);
-      indent(2);
-      out_ += '<';
-      out_ += tag;
-      out_ += "/>\n";
+      open(2, tag);
     }
-    out_ += "  </scenarioTags>\n";
+    close(1, "scenarioTags");
   }
 
   void point(int level, Vec2 p, std::string_view tag = "point") {
@@ -232,8 +187,7 @@ class Writer {
 
   void write_lanelet(const Lanelet& l) {
     ctx_ = "lanelet[id=" + std::to_string(l.id) + "]/";
-    indent(1);
-    out_ += "<lanelet id=\"" + std::to_string(l.id) + "\">\n";
+    open_with_id(1, "lanelet", l.id);
     open(2, "leftBound");
     for (Vec2 p : l.left_bound) point(3, p);
     close(2, "leftBound");
@@ -301,10 +255,7 @@ class Writer {
 
   void obstacle_head(std::string_view tag, const Obstacle& o, std::string_view type) {
     ctx_ = std::string(tag) + "[id=" + std::to_string(o.id) + "]/";
-    indent(1);
-    out_ += '<';
-    out_ += tag;
-    out_ += " id=\"" + std::to_string(o.id) + "\">\n";
+    open_with_id(1, tag, o.id);
     text_element(2, "type", type);
   }
 
@@ -392,8 +343,7 @@ class Writer {
 
   void write_problem(const PlanningProblem& p) {
     ctx_ = "planningProblem[id=" + std::to_string(p.id) + "]/";
-    indent(1);
-    out_ += "<planningProblem id=\"" + std::to_string(p.id) + "\">\n";
+    open_with_id(1, "planningProblem", p.id);
     open(2, "initialState");
     open(3, "position");
     point(4, p.initial.xy());
@@ -434,7 +384,8 @@ class Writer {
   }
 
   const Scenario& s_;
-  std::string out_;
+  pugi::xml_document doc_;
+  std::vector<pugi::xml_node> stack_;  ///< stack_[k] is the element open at level k - 1 (stack_[0]: the document)
   std::string ctx_;  ///< "dynamicObstacle[id=11]/" etc., for error messages
   std::unordered_map<std::int64_t, const Lanelet*> lanelets_;
 };
