@@ -24,8 +24,9 @@ class MortonMemo {
   /// col_mask_bits < 0: collision states use the same cells as nodes (the paper). Otherwise they
   /// are kept in cells of their own (bit 63, never set in a Morton code, tells them apart).
   MortonMemo(const MemoConfig& config, const Quantizer& q, int mask_bits, int col_mask_bits, bool best_of_line,
-             bool key_sample)
-      : store_(config),
+             bool key_sample, bool verify_on_extend)
+      : verify_on_extend_(verify_on_extend),
+        store_(config),
         q_(q),
         k_(mask_bits),
         kc_(col_mask_bits),
@@ -74,6 +75,7 @@ class MortonMemo {
     store_.invalidate(c);
     store_.update(c, kNoNode, CollisionState::Collision);
   }
+  bool verify_on_extend() const { return verify_on_extend_; }
   void add_stats(std::map<std::string, double>& st) const {
     const MemoStats m = store_.stats();
     st["memo_nn_lookups"] = double(m.nn_lookups);
@@ -91,6 +93,7 @@ class MortonMemo {
   std::uint64_t col_cell(const StateXYT& s) const {
     return kc_ < 0 ? cell(s) : (morton_cell(q_.encode<E>(s), kc_) | (std::uint64_t{1} << 63));
   }
+  bool verify_on_extend_;
   S store_;
   Quantizer q_;
   int k_;
@@ -107,7 +110,7 @@ PlanResult solve_with(const PlanRequest& request, const RrtParams& rrt, const Mo
     const Quantizer q{space.sampling_box().lo.x, space.sampling_box().lo.y, space.t0(),
                       mp.resolution, mp.resolution, mp.resolution / rrt.time_weight};
     return MortonMemo<S, E>(mp.memo_config(request.seed), q, mp.mask_bits, mp.col_mask_bits, mp.memo_nn == "best",
-                            mp.memo_key == "sample");
+                            mp.memo_key == "sample", mp.verify == "extend");
   });
   r.stats["mask_bits"] = mp.mask_bits;
   r.stats["cell_size_xy"] = mp.resolution * double(1u << (mp.mask_bits / 3));
@@ -149,6 +152,9 @@ std::vector<ParamSpec> MortonParams::specs() {
   s.push_back({"memo-key", "the cell a new node is stored under: node (its own cell, the paper) or sample (the cell of "
                "the sample it was steered toward)",
                ParamKind::Choice, "node", 0, 0, {"node", "sample"}});
+  s.push_back({"verify", "when a motion whose collision check the memo skipped is checked exactly: goal (only on "
+               "a path to the goal, the paper) or extend (also the first time the search extends its node)",
+               ParamKind::Choice, "extend", 0, 0, {"goal", "extend"}});
   s.push_back({"morton", "Morton encoder: auto (BMI2 when the CPU has it), bmi2 or portable", ParamKind::Choice,
                "auto", 0, 0, {"auto", "bmi2", "portable"}});
   return s;
@@ -174,6 +180,7 @@ MortonParams MortonParams::from(const ParamSet& p) {
     throw InputError("--store-ways: " + std::to_string(m.ways) + " exceeds the " + std::to_string(lines) +
                      " lines of --store-capacity " + std::to_string(m.capacity));
   m.memo_key = p.text("memo-key");
+  m.verify = p.text("verify");
   return m;
 }
 

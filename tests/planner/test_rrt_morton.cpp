@@ -29,11 +29,14 @@ TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
     const MotionValidator validator(scenario, c);
     for (const char* store : {"linear", "hashed"}) {
       for (const char* resolution : {"0.03125", "0.25", "1"}) {
+        // The paper's final-check-only verification with one store, verify-on-extend with the other.
+        const char* verify = std::string(store) == "linear" ? "goal" : "extend";
         ++runs;
         const bool small = std::string(resolution) == "0.03125";
         runs_small += small;
         const PlanResult r = plan(scenario, "rrt-morton", s, c,
-                                  {{"store", store}, {"resolution", resolution}, {"max-iterations", "20000"}});
+                                  {{"store", store}, {"resolution", resolution}, {"verify", verify},
+                                   {"max-iterations", "20000"}});
         repaired += r.stats.at("final_check_failures") > 0;
         memo_nn_hits += int(r.stats.at("memo_nn_hits"));
         skipped += int(r.stats.at("collision_memo_hits"));

@@ -32,6 +32,7 @@ struct MortonParams {
   std::string morton = "auto";     ///< auto | bmi2 | portable
   std::string memo_nn = "best";    ///< newest (paper) | best (nearest earlier entry of the line)
   std::string memo_key = "node";   ///< node (paper: the new node's cell) | sample (the sample's cell)
+  std::string verify = "extend";   ///< goal (paper: final check only) | extend (also before extending a node)
 
   static std::vector<ParamSpec> specs();
   static MortonParams from(const ParamSet& params);

@@ -32,13 +32,15 @@ struct NoMemo {
   void record_node(const StateXYT&, const StateXYT&, std::uint32_t) {}
   void mark_collision(const StateXYT&) {}
   void add_stats(std::map<std::string, double>&) const {}
+  bool verify_on_extend() const { return false; }
 };
 
 /// Runs RRT. With a memo policy: a memo nearest-neighbour hit that precedes the sample in time
 /// replaces the kd-tree query; a NO_COLLISION cell skips the exact collision check (the static
 /// checks still run; the motion is marked unverified); when a goal is reached every unverified motion of the path is checked
 /// exactly, and a bad one removes that node's subtree, marks its cell COLLISION and the search
-/// goes on. A returned path has always passed validate_path.
+/// goes on (with verify_on_extend, an unverified branch is verified the first time the search
+/// extends it). A returned path has always passed validate_path.
 /// make_memo(const PlanningSpace&) builds the memo policy once the space is known.
 template <class NN, class MakeMemo>
 PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
@@ -161,6 +163,9 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
       if (!found) continue;
       near = found->index;
     }
+    // Optionally verify a skipped motion before building on it: a bad one then costs a few nodes,
+    // not a whole subtree found bad at the goal.
+    if (memo.verify_on_extend() && !verified[near] && !verify_branch(near)) continue;
     const StateXYT target = steer(nodes[near].state, sample, steer_params);
     bool checked = true;
     if (memo.collision(target) == CollisionState::NoCollision) {
