@@ -89,9 +89,14 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   // 2 = removed with its subtree after a failed final check.
   std::vector<unsigned char> verified;
   std::vector<unsigned char> alive;
+  // 1 when every motion from the root to the node is known to be checked (a fast stop for
+  // verify_branch; a 0 may be stale after a later verification, which only costs a longer walk).
+  std::vector<unsigned char> chain_ok;
+  std::vector<std::uint32_t> branch;  // scratch for verify_branch
   nodes.push_back({root, TreeNode::kNoParent});
   verified.push_back(1);
   alive.push_back(1);
+  chain_ok.push_back(1);
   // Let the kd-tree cut time about as often as space: map [t0, t_max] onto the box's extent.
   const Vec2 extent = space.sampling_box().size();
   NN index(params.time_weight, std::max(extent.x, extent.y) / (space.t_max() - space.t0()));
@@ -108,6 +113,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     nodes.push_back({to, parent});
     verified.push_back(checked ? 1 : 0);
     alive.push_back(1);
+    chain_ok.push_back(checked && chain_ok[parent] ? 1 : 0);
     index.add(to);
     return static_cast<std::uint32_t>(nodes.size() - 1);
   };
@@ -115,14 +121,14 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   // (children have larger indices than parents, so one forward pass finds it).
   auto verify_branch = [&](std::uint32_t leaf) {
     if constexpr (!Memo::enabled) return true;  // every motion was checked when it was added
-    std::vector<std::uint32_t> branch;
-    for (std::uint32_t i = leaf; i != TreeNode::kNoParent; i = nodes[i].parent) branch.push_back(i);
+    branch.clear();
+    for (std::uint32_t i = leaf; !chain_ok[i]; i = nodes[i].parent) branch.push_back(i);
     for (auto it = branch.rbegin(); it != branch.rend(); ++it) {
       const std::uint32_t i = *it;
-      if (verified[i]) continue;
-      ++final_checks;
-      if (exact(nodes[i].parent, nodes[i].state)) {
+      const bool ok = verified[i] || (++final_checks, exact(nodes[i].parent, nodes[i].state));
+      if (ok) {
         verified[i] = 1;
+        chain_ok[i] = chain_ok[nodes[i].parent];
         continue;
       }
       ++final_failures;
