@@ -322,7 +322,9 @@ TEST_F(Cli, DemoWritesItsFolder) {
   EXPECT_NE(r.out.find(p("demo")), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "demo" / "scenario.xml"));
   EXPECT_TRUE(fs::exists(dir / "demo" / "result.json"));
-  if (have_matplotlib()) EXPECT_GT(fs::file_size(dir / "demo" / "path.png"), 1000u);
+  if (have_matplotlib()) {
+    EXPECT_GT(fs::file_size(dir / "demo" / "path.png"), 1000u);
+  }
   EXPECT_EQ(run("validate " + p("demo/scenario.xml") + " " + p("demo/result.json")).rc, 0);
 }
 
