@@ -37,10 +37,11 @@ struct NoMemo {
 
 /// Runs RRT. With a memo policy: a memo nearest-neighbour hit that precedes the sample in time
 /// replaces the kd-tree query; a NO_COLLISION cell skips the exact collision check (the static
-/// checks still run; the motion is marked unverified); when a goal is reached every unverified motion of the path is checked
-/// exactly, and a bad one removes that node's subtree, marks its cell COLLISION and the search
-/// goes on (with verify_on_extend, an unverified branch is verified the first time the search
-/// extends it). A returned path has always passed validate_path.
+/// checks still run; the motion is marked unverified); when a goal is reached every unverified
+/// motion of the path is checked exactly, and a bad one removes that node's subtree, marks its
+/// cell COLLISION and the search goes on (with verify_on_extend, an unverified branch is verified
+/// the first time the search extends it). These deferred checks are counted as final_checks.
+/// A returned path has always passed validate_path.
 /// make_memo(const PlanningSpace&) builds the memo policy once the space is known.
 template <class NN, class MakeMemo>
 PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
