@@ -75,6 +75,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
       st["collision_memo_hits"] = double(skipped_checks);
       st["final_checks"] = double(final_checks);
       st["final_check_failures"] = double(final_failures);
+      st["repairs"] = double(final_failures);  // subtree removals, one per failed deferred check
       st["removed_nodes"] = double(removed_nodes);
       memo.add_stats(st);
     }
