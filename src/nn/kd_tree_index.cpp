@@ -104,8 +104,13 @@ struct KdTreeIndex::Impl {
         tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(8), std::size_t{1} << 26) {}
 };
 
+// nanoflann's dynamic adaptor copies sub-indices whose root_bbox is not yet set (it is computed on
+// the first build); GCC flags that copy when it inlines the constructor. Not a bug in our code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 KdTreeIndex::KdTreeIndex(double time_weight, double time_split_scale)
     : impl_(std::make_unique<Impl>(time_weight, time_split_scale > 0.0 ? time_split_scale : time_weight)) {}
+#pragma GCC diagnostic pop
 KdTreeIndex::~KdTreeIndex() = default;
 KdTreeIndex::KdTreeIndex(KdTreeIndex&&) noexcept = default;
 KdTreeIndex& KdTreeIndex::operator=(KdTreeIndex&&) noexcept = default;
