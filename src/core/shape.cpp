@@ -11,13 +11,15 @@ namespace {
 
 using detail::Overloaded;
 
-double segment_point_distance(Vec2 a, Vec2 b, Vec2 p) {
+// The point of segment a-b nearest to p.
+Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
   const Vec2 ab = b - a;
   const double l2 = norm2(ab);
-  double s = l2 > 0.0 ? dot(p - a, ab) / l2 : 0.0;
-  s = std::clamp(s, 0.0, 1.0);
-  return norm(p - (a + ab * s));
+  const double s = l2 > 0.0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+  return a + ab * s;
 }
+
+double segment_point_distance(Vec2 a, Vec2 b, Vec2 p) { return norm(p - closest_on_segment(a, b, p)); }
 
 // Crossing-number test with the boundary counted as inside.
 bool polygon_contains(const std::vector<Vec2>& v, Vec2 p) {
@@ -159,10 +161,7 @@ Vec2 closest_point(const Shape& shape, Vec2 p) {
                                  Vec2 best = v.front();
                                  double bd = std::numeric_limits<double>::infinity();
                                  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
-                                   const Vec2 ab = v[i] - v[j];
-                                   const double l2 = norm2(ab);
-                                   const double t = l2 > 0.0 ? std::clamp(dot(p - v[j], ab) / l2, 0.0, 1.0) : 0.0;
-                                   const Vec2 c = v[j] + ab * t;
+                                   const Vec2 c = closest_on_segment(v[j], v[i], p);
                                    if (norm2(c - p) < bd) {
                                      bd = norm2(c - p);
                                      best = c;
