@@ -111,6 +111,12 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     if (v) ++(v->kind == ViolationKind::Collision ? collision_rejects : kinematic_rejects);
     return !v;
   };
+  auto exact_collision = [&](std::uint32_t parent, const StateXYT& to) {
+    ++exact_checks;
+    const bool free = validator.collision().motion_free(nodes[parent].state, to);
+    if (!free) ++collision_rejects;
+    return free;
+  };
   auto add_node = [&](std::uint32_t parent, const StateXYT& to, bool checked) {
     nodes.push_back({to, parent});
     verified.push_back(checked ? 1 : 0);
@@ -127,7 +133,9 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     for (std::uint32_t i = leaf; !chain_ok[i]; i = nodes[i].parent) branch.push_back(i);
     for (auto it = branch.rbegin(); it != branch.rend(); ++it) {
       const std::uint32_t i = *it;
-      const bool ok = verified[i] || (++final_checks, exact(nodes[i].parent, nodes[i].state));
+      // An unverified motion already passed the static checks when it was added: only the
+      // collision check was deferred.
+      const bool ok = verified[i] || (++final_checks, exact_collision(nodes[i].parent, nodes[i].state));
       if (ok) {
         verified[i] = 1;
         chain_ok[i] = chain_ok[nodes[i].parent];
