@@ -139,13 +139,13 @@ std::vector<ParamSpec> MortonParams::specs() {
   s.push_back({"mask-bits", "k: low Morton-code bits masked to form a cell (3 per axis = a factor 2 per axis)",
                ParamKind::Integer, "18", 0, 63, {}});
   s.push_back({"col-mask-bits", "mask bits of the cells that hold collision states; -1 = the same cells as nodes "
-               "(the paper)", ParamKind::Integer, "-1", -1, 63, {}});
+               "(the paper)", ParamKind::Integer, "6", -1, 63, {}});
   s.push_back({"store-capacity", "store capacity [bytes]", ParamKind::Integer, "32768", 64, 1 << 30, {}});
   s.push_back({"store-entries", "node entries per store line", ParamKind::Integer, "8", 1, 64, {}});
   s.push_back({"store-ways", "hashed store associativity [lines per set]", ParamKind::Integer, "8", 1, 4096, {}});
   s.push_back({"replacement", "store replacement policy", ParamKind::Choice, "lru", 0, 0, {"lru", "fifo", "random"}});
   s.push_back({"resolution", "Morton quantum [map units]; the time quantum is resolution / time-weight [steps]",
-               ParamKind::Real, "0.03125", 1e-9, 1e9, {}});
+               ParamKind::Real, "0.5", 1e-9, 1e9, {}});
   s.push_back({"memo-nn", "which node of the sample's store line serves as nearest: newest (the paper's morton_nn) or "
                "best (the nearest earlier one among the line's entries)",
                ParamKind::Choice, "best", 0, 0, {"newest", "best"}});

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <utility>
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/error.hpp"
@@ -20,7 +21,7 @@ using testing::plan;
 // solved path is exactly valid.
 TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
   int solved = 0, runs = 0, repaired = 0, memo_nn_hits = 0, skipped = 0;
-  int solved_small = 0, runs_small = 0;  // with the default (small) cells
+  int solved_small = 0, runs_small = 0;  // with the paper's small cells and the defaults
   for (std::uint64_t s = 1; s <= 60; ++s) {
     const SyntheticConfig cfg{s % 2 ? 30.0 : 50.0, s % 3 ? 20 : 40, int(3 + s % 10), s};
     const Scenario scenario = generate_synthetic(cfg);
@@ -28,14 +29,16 @@ TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
     c.road_keeping = true;
     const MotionValidator validator(scenario, c);
     for (const char* store : {"linear", "hashed"}) {
-      for (const char* resolution : {"0.03125", "0.25", "1"}) {
+      // (resolution, col-mask-bits): the paper's small shared cells, the defaults (32-unit node
+      // cells, 2-unit collision cells), and huge shared cells.
+      for (const auto& [resolution, col_bits] : {std::pair{"0.03125", "-1"}, {"0.5", "6"}, {"1", "-1"}}) {
         // The paper's final-check-only verification with one store, verify-on-extend with the other.
         const char* verify = std::string(store) == "linear" ? "goal" : "extend";
         ++runs;
-        const bool small = std::string(resolution) == "0.03125";
+        const bool small = std::string(resolution) != "1";
         runs_small += small;
         const PlanResult r = plan(scenario, "rrt-morton", s, c,
-                                  {{"store", store}, {"resolution", resolution}, {"verify", verify},
+                                  {{"store", store}, {"resolution", resolution}, {"col-mask-bits", col_bits}, {"verify", verify},
                                    {"max-iterations", "20000"}});
         repaired += r.stats.at("final_check_failures") > 0;
         memo_nn_hits += int(r.stats.at("memo_nn_hits"));
@@ -48,7 +51,7 @@ TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
       }
     }
   }
-  // Huge cells degrade the tree (more iterations than the 20000 cap); small cells must not.
+  // Huge cells degrade the tree (more iterations than the 20000 cap); the others must not.
   EXPECT_GE(solved_small, runs_small * 9 / 10);
   EXPECT_GE(solved, runs / 2);
   EXPECT_GT(repaired, 0) << "the final-check repair path was never exercised";

@@ -23,12 +23,12 @@ namespace mortonplan {
 struct MortonParams {
   std::string store = "hashed";    ///< linear | hashed
   int mask_bits = 18;              ///< k: low Morton bits masked to form a cell (paper: 18)
-  int col_mask_bits = -1;          ///< cells of the collision states; -1 = the node cells (paper)
+  int col_mask_bits = 6;           ///< cells of the collision states; -1 = the node cells (paper)
   std::size_t capacity = 32768;    ///< store capacity [bytes] (paper: 32 KB)
   std::size_t entries = 8;         ///< node entries per line (paper: 8)
   std::size_t ways = 8;            ///< hashed store associativity
   Replacement replacement = Replacement::Lru;
-  double resolution = 1.0 / 32.0;  ///< quantum [map units]; the time quantum is resolution / time-weight
+  double resolution = 0.5;         ///< quantum [map units]; the time quantum is resolution / time-weight
   std::string morton = "auto";     ///< auto | bmi2 | portable
   std::string memo_nn = "best";    ///< newest (paper) | best (nearest earlier entry of the line)
   std::string memo_key = "node";   ///< node (paper: the new node's cell) | sample (the sample's cell)

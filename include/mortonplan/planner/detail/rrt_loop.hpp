@@ -103,6 +103,15 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   const Vec2 extent = space.sampling_box().size();
   NN index(params.time_weight, std::max(extent.x, extent.y) / (space.t_max() - space.t0()));
   index.add(root);
+  // With a memo, nodes reach the kd-tree lazily, just before a query needs them: when the memo
+  // answers most queries, most insertions are never paid for.
+  std::size_t indexed = 1;
+  auto flush_index = [&] {
+    for (; indexed < nodes.size(); ++indexed) {
+      index.add(nodes[indexed].state);
+      if (verified[indexed] == 2) index.remove(static_cast<std::uint32_t>(indexed));
+    }
+  };
   std::mt19937_64 rng(request.seed);
 
   auto exact = [&](std::uint32_t parent, const StateXYT& to) {
@@ -122,7 +131,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     verified.push_back(checked ? 1 : 0);
     alive.push_back(1);
     chain_ok.push_back(checked && chain_ok[parent] ? 1 : 0);
-    index.add(to);
+    if constexpr (!Memo::enabled) index.add(to), ++indexed;
     return static_cast<std::uint32_t>(nodes.size() - 1);
   };
   // Checks the unverified motions from the root to `leaf`; on a bad one removes its subtree
@@ -148,7 +157,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
         if (alive[j] && !alive[nodes[j].parent]) alive[j] = 0;
       for (std::size_t j = i; j < nodes.size(); ++j)
         if (!alive[j] && verified[j] != 2) {
-          index.remove(static_cast<std::uint32_t>(j));
+          if (j < indexed) index.remove(static_cast<std::uint32_t>(j));
           verified[j] = 2;
           ++removed_nodes;
         }
@@ -165,16 +174,18 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     const StateXYT sample = unit_uniform(rng) < params.goal_bias ? space.sample_goal(rng) : space.sample_uniform(rng);
     std::uint32_t near;
     // The memo's candidates are scored by distance; dead or not-earlier nodes are unusable.
-    const auto hit = memo.nearest(sample, [&](std::uint32_t n) {
+    auto score = [&](std::uint32_t n) {
       return n < nodes.size() && alive[n] && nodes[n].state.t < sample.t
                  ? distance2_xyt(nodes[n].state, sample, params.time_weight)
                  : std::numeric_limits<double>::infinity();
-    });
+    };
+    const auto hit = memo.nearest(sample, score);
     if (hit) {
       near = *hit;
       ++memo_nn_hits;
     } else {
       ++nn_queries;
+      if constexpr (Memo::enabled) flush_index();
       const auto found = index.nearest_before(sample);
       if (!found) continue;
       near = found->index;
