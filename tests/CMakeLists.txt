@@ -33,9 +33,11 @@ mortonplan_area_tests(apps DEPS mortonplan_io nlohmann_json::nlohmann_json)
 if(MORTONPLAN_HAVE_OMPL)
   mortonplan_area_tests(peers DEPS mortonplan_ompl mortonplan_io)
 endif()
-if(TARGET test_apps)
-  add_dependencies(test_apps mortonplan_cli)
-endif()
+foreach(t test_apps test_eval)  # these run the CLI binary
+  if(TARGET ${t})
+    add_dependencies(${t} mortonplan_cli)
+  endif()
+endforeach()
 
 # The installed package works for a downstream CMake project.
 add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

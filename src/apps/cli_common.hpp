@@ -86,5 +86,6 @@ std::unique_ptr<Command> make_generate_command();
 std::unique_ptr<Command> make_plot_command();
 std::unique_ptr<Command> make_demo_command();
 std::unique_ptr<Command> make_bench_command();
+std::unique_ptr<Command> make_profile_command();
 
 }  // namespace mortonplan::cli

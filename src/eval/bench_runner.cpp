@@ -39,7 +39,17 @@ struct ScenarioJob {
   std::unique_ptr<MotionValidator> validator;
 };
 
-/// "l100_T10_N5" < "l100_T100_N5" < "l200_T10_N5": digit runs compare as numbers.
+
+std::string fmt(double v, int precision) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  return buf;
+}
+
+}  // namespace
+
+// "l100_T10_N5" < "l100_T100_N5" < "l200_T10_N5": digit runs compare as numbers.
 bool natural_less(const std::string& a, const std::string& b) {
   std::size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
@@ -65,15 +75,6 @@ bool natural_less(const std::string& a, const std::string& b) {
   if ((a.size() - i) != (b.size() - j)) return a.size() - i < b.size() - j;
   return a < b;
 }
-
-std::string fmt(double v, int precision) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  return buf;
-}
-
-}  // namespace
 
 double median(std::vector<double> values) {
   if (values.empty()) return kNaN;

@@ -228,6 +228,18 @@ TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
   expect_bad("bench " + a + " --threads x", "--threads");
   expect_bad("bench " + p("nodir"), "nodir");
   expect_bad("bench " + a + " --step nan", "--step");
+  expect_bad("profile " + a + " --variant nope", "--variant");
+  expect_bad("profile " + a + " --variant 'rrt-morton:store'", "KEY=VALUE");
+  expect_bad("profile " + a + " --variant rrt --variant rrt", "duplicate");
+  expect_bad("profile " + a + " --variant 'm=rrt-morton:store=floppy'", "floppy");
+  expect_bad("profile " + a + " --l2 262144,8", "--l2");
+  expect_bad("profile " + a + " --l3 300000,16,64", "--l3");
+  expect_bad("profile " + a + " --memory-latency -1", "--memory-latency");
+  expect_bad("profile " + a + " --clock-ghz nan", "--clock-ghz");
+  expect_bad("profile " + a + " --seeds 0", "--seeds");
+  expect_bad("profile " + a + " --valgrind /nonexistent/valgrind", "--valgrind");
+  expect_bad("profile " + p("nodir"), "nodir");
+  expect_bad("profile " + p("bad.xml"), "bad.xml");
 }
 
 TEST_F(Cli, PlanOptionNotOfTheChosenPlannerIsAnError) {

@@ -73,12 +73,50 @@ TEST(RrtMorton, DeterministicForASeedAndEncoderIndependent) {
   }
 }
 
+// The hardware store model and the paper's software store are both fully associative with the same
+// rules: they build the same tree; only the CAM reports instruction counts and cycles.
+TEST(RrtMorton, CamStoreBuildsTheLinearStoresTree) {
+  int runs = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const Scenario s = generate_synthetic({seed % 2 ? 30.0 : 100.0, 20, 3 + int(seed), seed});
+    Constraints c;
+    c.road_keeping = true;
+    for (const char* nn : {"best", "newest"}) {
+      for (const char* col : {"-1", "6"}) {
+        const testing::ParamOverrides common{{"memo-nn", nn}, {"col-mask-bits", col}, {"max-iterations", "20000"}};
+        testing::ParamOverrides lin = common, cam = common;
+        lin.emplace_back("store", "linear");
+        cam.emplace_back("store", "cam");
+        cam.emplace_back("cam-latency", "5");
+        const PlanResult a = plan(s, "rrt-morton", seed, c, lin);
+        const PlanResult b = plan(s, "rrt-morton", seed, c, cam);
+        ++runs;
+        EXPECT_EQ(a.status, b.status);
+        EXPECT_EQ(a.path, b.path) << "seed " << seed << " " << nn << " col " << col;
+        EXPECT_EQ(a.iterations, b.iterations);
+        for (const char* k : {"memo_nn_hits", "collision_memo_hits", "store_evictions", "store_updates",
+                              "final_check_failures"})
+          EXPECT_EQ(a.stats.at(k), b.stats.at(k)) << k;
+        EXPECT_EQ(a.stats.count("cam_cycles"), 0u);
+        ASSERT_GT(b.stats.at("cam_instructions"), 0.0);
+        EXPECT_EQ(b.stats.at("cam_cycles"), 5 * b.stats.at("cam_instructions"));
+        // One instruction per store operation: an update per write, a lookup per read.
+        EXPECT_EQ(b.stats.at("cam_update"), b.stats.at("store_updates"));
+        EXPECT_EQ(b.stats.at(std::string(nn) == "best" ? "cam_line" : "cam_nn"), b.stats.at("memo_nn_lookups"));
+        EXPECT_EQ(b.stats.at("cam_col"), b.stats.at("memo_col_lookups"));
+      }
+    }
+  }
+  EXPECT_EQ(runs, 24);
+}
+
 TEST(RrtMorton, RejectsBadStoreParameters) {
   const Scenario s = generate_synthetic({100.0, 10, 5, 1});
   EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"store", "cam2"}}), InputError);
   EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"mask-bits", "64"}}), InputError);
   EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"resolution", "0"}}), InputError);
   EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"replacement", "mru"}}), InputError);
+  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"cam-latency", "-1"}}), InputError);
   try {
     plan(s, "rrt-morton", 1, {}, {{"store-capacity", "64"}, {"store-entries", "16"}});
     FAIL();

@@ -8,12 +8,14 @@
 // removes that node's subtree, marks the cell COLLISION, and the search goes on. Returned paths
 // are therefore always exactly valid (and re-validated with validate_path).
 //
-// The store (linear | hashed, later the hardware CAM) and the Morton encoder (BMI2 | portable)
-// are template parameters, picked at run time from the parameters `store` and `morton`.
+// The store (linear | hashed | cam, the modelled hardware store of docs/hardware.md) and the Morton
+// encoder (BMI2 | portable) are template parameters, picked at run time from the parameters `store`
+// and `morton`.
 // Thread safety: one solve() at a time per instance.
 
 #include <vector>
 
+#include "mortonplan/memo/cam_store.hpp"
 #include "mortonplan/memo/memo_store.hpp"
 #include "mortonplan/morton/quantizer.hpp"
 #include "mortonplan/planner/planner.hpp"
@@ -21,7 +23,7 @@
 namespace mortonplan {
 
 struct MortonParams {
-  std::string store = "hashed";    ///< linear | hashed
+  std::string store = "hashed";    ///< linear | hashed | cam
   int mask_bits = 18;              ///< k: low Morton bits masked to form a cell (paper: 18)
   int col_mask_bits = 6;           ///< cells of the collision states; -1 = the node cells (paper)
   std::size_t capacity = 32768;    ///< store capacity [bytes] (paper: 32 KB)
@@ -32,11 +34,14 @@ struct MortonParams {
   std::string morton = "auto";     ///< auto | bmi2 | portable
   std::string memo_nn = "best";    ///< newest (paper) | best (nearest earlier entry of the line)
   std::string memo_key = "node";   ///< node (paper: the new node's cell) | sample (the sample's cell)
+  std::uint32_t cam_latency = 2;   ///< cam store: cycles per Morton instruction (paper: 2)
   std::string verify = "extend";   ///< goal (paper: final check only) | extend (also before extending a node)
 
   static std::vector<ParamSpec> specs();
   static MortonParams from(const ParamSet& params);
   MemoConfig memo_config(std::uint64_t seed) const;
+  /// The CAM of the hardware store: line size = 8 bytes x entries.
+  CamConfig cam_config(std::uint64_t seed) const;
 };
 
 class RrtMortonPlanner final : public Planner {
