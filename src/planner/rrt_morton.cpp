@@ -1,6 +1,7 @@
 #include "mortonplan/planner/rrt_morton.hpp"
 
 #include <limits>
+#include <span>
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/memo/cam_store.hpp"
@@ -18,6 +19,21 @@ namespace mortonplan {
 // so that `mortonplan profile` can attribute instructions to them (callgrind, functions whose names
 // start with "mortonplan::memo_policy::"; docs/hardware.md).
 namespace memo_policy {
+
+/// The candidate of lowest finite score, or nullopt (none, or all unusable: score infinity).
+template <class Score>
+std::optional<std::uint32_t> best_scored(std::span<const std::uint32_t> candidates, Score&& score) {
+  std::optional<std::uint32_t> best;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (const std::uint32_t n : candidates) {
+    const double d = score(n);
+    if (d < best_score) {
+      best_score = d;
+      best = n;
+    }
+  }
+  return best;
+}
 
 inline void add_store_stats(const MemoStats& m, std::map<std::string, double>& st) {
   st["memo_nn_lookups"] = double(m.nn_lookups);
@@ -58,17 +74,7 @@ class MortonMemo {
       if (n && score(*n) < std::numeric_limits<double>::infinity()) return n;
       return std::nullopt;
     }
-    const std::size_t count = store_.nodes(cell(s), buf_);
-    std::optional<std::uint32_t> best;
-    double best_score = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < count; ++i) {
-      const double d = score(buf_[i]);
-      if (d < best_score) {
-        best_score = d;
-        best = buf_[i];
-      }
-    }
-    return best;
+    return best_scored(std::span(buf_).first(store_.nodes(cell(s), buf_)), score);
   }
   [[gnu::noinline]] CollisionState collision(const StateXYT& s) { return store_.collision(col_cell(s)); }
   /// A motion to `target` failed its exact check.
@@ -138,17 +144,7 @@ class CamMemo {
       if (score(n) < std::numeric_limits<double>::infinity()) return n;
       return std::nullopt;
     }
-    const std::size_t count = cam_.morton_line(xy, t, buf_);
-    std::optional<std::uint32_t> best;
-    double best_score = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < count; ++i) {
-      const double d = score(buf_[i]);
-      if (d < best_score) {
-        best_score = d;
-        best = buf_[i];
-      }
-    }
-    return best;
+    return best_scored(std::span(buf_).first(cam_.morton_line(xy, t, buf_)), score);
   }
   [[gnu::noinline]] CollisionState collision(const StateXYT& s) {
     const auto [xy, t] = operands(s);
