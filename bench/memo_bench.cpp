@@ -1,10 +1,13 @@
-// Cost per operation of the software Morton stores by capacity [KB] (paper: 32 KB = 512 lines of
-// eight 8-byte entries): LinearStore scans every line's tag (O(lines)), HashedStore one set (O(ways)).
+// Cost per operation of the Morton stores by capacity [KB] (paper: 32 KB = 512 lines of eight
+// 8-byte entries): LinearStore scans every line's tag (O(lines)), HashedStore one set (O(ways)),
+// CamStore (the hardware model, functionally a LinearStore) a hash index: its native cost is that of
+// the simulation, not of the modelled CAM (which is charged a fixed latency, docs/hardware.md).
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <vector>
 
+#include "mortonplan/memo/cam_store.hpp"
 #include "mortonplan/memo/hashed_store.hpp"
 #include "mortonplan/memo/linear_store.hpp"
 
@@ -18,6 +21,18 @@ MemoConfig config_kb(std::int64_t kb, Replacement r = Replacement::Lru) {
   c.replacement = r;
   return c;
 }
+
+// The CAM with the same lines, entries and policy as a MemoConfig.
+struct Cam : CamStore {
+  explicit Cam(const MemoConfig& m) : CamStore(to_cam(m)) {}
+  static CamConfig to_cam(const MemoConfig& m) {
+    CamConfig c;
+    c.capacity_bytes = m.capacity_bytes;
+    c.line_bytes = m.entries_per_line * 8;
+    c.replacement = m.replacement;
+    return c;
+  }
+};
 
 // Masked cells (paper: k = 18 low bits cleared).
 std::uint64_t cell(std::uint64_t i) { return (i + 1) << 18; }
@@ -103,18 +118,25 @@ void BM_UpdateEvict(benchmark::State& state) {
 
 BENCHMARK(BM_NearestHit<LinearStore>) MEMO_SIZES;
 BENCHMARK(BM_NearestHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_NearestHit<Cam>) MEMO_SIZES;
 BENCHMARK(BM_NearestMiss<LinearStore>) MEMO_SIZES;
 BENCHMARK(BM_NearestMiss<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_NearestMiss<Cam>) MEMO_SIZES;
 BENCHMARK(BM_CollisionHit<LinearStore>) MEMO_SIZES;
 BENCHMARK(BM_CollisionHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_CollisionHit<Cam>) MEMO_SIZES;
 BENCHMARK(BM_UpdateHit<LinearStore>) MEMO_SIZES;
 BENCHMARK(BM_UpdateHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_UpdateHit<Cam>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Lru>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Fifo>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Random>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Lru>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Fifo>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Random>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Cam, Replacement::Lru>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Cam, Replacement::Fifo>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Cam, Replacement::Random>) MEMO_SIZES;
 
 }  // namespace
 
