@@ -13,22 +13,22 @@ namespace {
 
 // Validates the config; returns its number of lines.
 std::size_t checked_lines(const CamConfig& c) {
-  if (c.line_bytes == 0) throw InputError("--cam-line-bytes: line_bytes is 0 (expected a positive multiple of 8)");
+  if (c.line_bytes == 0) throw InputError("--store-entries: line_bytes is 0 (expected a positive multiple of 8)");
   if (c.line_bytes % 8 != 0) {
-    throw InputError("--cam-line-bytes: line_bytes " + std::to_string(c.line_bytes) +
+    throw InputError("--store-entries: line_bytes " + std::to_string(c.line_bytes) +
                      " is not a multiple of the 8-byte entry (expected a positive multiple of 8)");
   }
   if (c.entries_per_line() > 0xffffffffu) {
-    throw InputError("--cam-line-bytes: line_bytes " + std::to_string(c.line_bytes) +
+    throw InputError("--store-entries: line_bytes " + std::to_string(c.line_bytes) +
                      " gives more than 2^32 - 1 entries per line");
   }
   const std::size_t lines = c.lines();
   if (lines == 0) {
-    throw InputError("--cam-capacity: capacity_bytes " + std::to_string(c.capacity_bytes) +
+    throw InputError("--store-capacity: capacity_bytes " + std::to_string(c.capacity_bytes) +
                      " holds no line (expected >= line_bytes = " + std::to_string(c.line_bytes) + ")");
   }
   if (lines > (std::size_t{1} << 31)) {
-    throw InputError("--cam-capacity: capacity_bytes " + std::to_string(c.capacity_bytes) + " gives " +
+    throw InputError("--store-capacity: capacity_bytes " + std::to_string(c.capacity_bytes) + " gives " +
                      std::to_string(lines) + " lines (expected at most 2^31)");
   }
   if (c.mask_bits < 0 || c.mask_bits > 63) {

@@ -655,12 +655,12 @@ void expect_input_error(const CamConfig& c, const std::string& names, const std:
 TEST(CamConfigCheck, BadConfigsThrow) {
   CamConfig c;
   c.line_bytes = 0;
-  expect_input_error(c, "--cam-line-bytes", "line_bytes 0");
+  expect_input_error(c, "--store-entries", "line_bytes 0");
   c.line_bytes = 12;
-  expect_input_error(c, "--cam-line-bytes", "line_bytes 12");
+  expect_input_error(c, "--store-entries", "line_bytes 12");
   c = CamConfig{};
   c.capacity_bytes = 63;
-  expect_input_error(c, "--cam-capacity", "capacity 63");
+  expect_input_error(c, "--store-capacity", "capacity 63");
   c.capacity_bytes = 0;
   expect_input_error(c, "capacity_bytes", "capacity 0");
   c = CamConfig{};
