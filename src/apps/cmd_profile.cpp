@@ -87,7 +87,8 @@ class ProfileCommand : public Command {
     if (c.radius) rq.extra_args.insert(rq.extra_args.end(), {"--radius", exact(*c.radius)});
     if (c.max_speed_mps) rq.extra_args.insert(rq.extra_args.end(), {"--max-speed", exact(*c.max_speed_mps)});
     if (c.off_road) rq.extra_args.push_back("--off-road");
-    if (problem_.id()) rq.extra_args.insert(rq.extra_args.end(), {"--planning-problem", std::to_string(*problem_.id())});
+    if (problem_.id())
+      rq.extra_args.insert(rq.extra_args.end(), {"--planning-problem", std::to_string(*problem_.id())});
     for (const auto& f : collect_scenario_files(inputs_)) {
       load_scenario(f.string());  // a bad file fails here, with its own message, before any valgrind run
       rq.scenarios.push_back(f);

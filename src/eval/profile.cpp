@@ -136,8 +136,8 @@ ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t inde
   const std::filesystem::path dir = rq.work_dir / ("job-" + std::to_string(index));
   std::filesystem::create_directories(dir);
   const std::filesystem::path json = dir / "plan.json";
-  std::vector<std::string> plan{rq.mortonplan.string(), "plan",   r.scenario, "--planner", v.planner,
-                                "--seed",               std::to_string(job.seed), "--json", json.string()};
+  std::vector<std::string> plan{rq.mortonplan.string(),   "plan",   r.scenario,   "--planner", v.planner, "--seed",
+                                std::to_string(job.seed), "--json", json.string()};
   for (const auto& [k, val] : r.params) {
     plan.push_back("--" + k);
     plan.push_back(val);
@@ -178,8 +178,8 @@ ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t inde
     r.l3_misses = l3->ll_misses();
     r.cam_instructions = static_cast<std::uint64_t>(r.stats.value("cam_instructions", 0.0));
     const auto cam_cycles = static_cast<std::uint64_t>(r.stats.value("cam_cycles", 0.0));
-    r.cycles = model_cycles(rq.machine, r.l2_pass.ir, r.l2_pass.l1_misses(), r.l2_pass.ll_misses(), r.l3_misses,
-                            cam_cycles);
+    r.cycles =
+        model_cycles(rq.machine, r.l2_pass.ir, r.l2_pass.l1_misses(), r.l2_pass.ll_misses(), r.l3_misses, cam_cycles);
     r.modelled_ms = double(r.cycles.total()) / (rq.machine.clock_ghz * 1e6);
   } catch (const std::exception& e) {
     r.error = true;

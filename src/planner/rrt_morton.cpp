@@ -212,8 +212,9 @@ template <class MakePolicy>
 PlanResult solve_with(const PlanRequest& request, const RrtParams& rrt, const MortonParams& mp, MakePolicy&& make) {
   PlanResult r = detail::run_rrt<KdTreeIndex>(request, rrt, [&](const PlanningSpace& space) {
     // Origin at the sampling box's corner and the initial time: every sample maps into range.
-    const Quantizer q{space.sampling_box().lo.x, space.sampling_box().lo.y, space.t0(),
-                      mp.resolution, mp.resolution, mp.resolution / rrt.time_weight};
+    const Quantizer q{
+        space.sampling_box().lo.x,      space.sampling_box().lo.y, space.t0(), mp.resolution, mp.resolution,
+        mp.resolution / rrt.time_weight};
     return make(q);
   });
   r.stats["mask_bits"] = mp.mask_bits;
@@ -253,32 +254,78 @@ std::string_view resolve_morton_impl(std::string_view requested) {
 
 std::vector<ParamSpec> MortonParams::specs() {
   std::vector<ParamSpec> s = RrtParams::specs();
-  s.push_back({"store", "Morton store: linear (the paper's software store, a sequential scan), hashed "
+  s.push_back({"store",
+               "Morton store: linear (the paper's software store, a sequential scan), hashed "
                "(set-associative) or cam (the paper's hardware store, a modelled content-addressable memory)",
-               ParamKind::Choice, "hashed", 0, 0, {"linear", "hashed", "cam"}});
-  s.push_back({"mask-bits", "k: low Morton-code bits masked to form a cell (3 per axis = a factor 2 per axis)",
-               ParamKind::Integer, "18", 0, 63, {}});
-  s.push_back({"col-mask-bits", "mask bits of the cells that hold collision states; -1 = the same cells as nodes "
-               "(the paper)", ParamKind::Integer, "6", -1, 63, {}});
+               ParamKind::Choice,
+               "hashed",
+               0,
+               0,
+               {"linear", "hashed", "cam"}});
+  s.push_back({"mask-bits",
+               "k: low Morton-code bits masked to form a cell (3 per axis = a factor 2 per axis)",
+               ParamKind::Integer,
+               "18",
+               0,
+               63,
+               {}});
+  s.push_back({"col-mask-bits",
+               "mask bits of the cells that hold collision states; -1 = the same cells as nodes "
+               "(the paper)",
+               ParamKind::Integer,
+               "6",
+               -1,
+               63,
+               {}});
   s.push_back({"store-capacity", "store capacity [bytes]", ParamKind::Integer, "32768", 64, 1 << 30, {}});
   s.push_back({"store-entries", "node entries per store line", ParamKind::Integer, "8", 1, 64, {}});
   s.push_back({"store-ways", "hashed store associativity [lines per set]", ParamKind::Integer, "8", 1, 4096, {}});
-  s.push_back({"cam-latency", "cam store: cycles charged per Morton instruction (paper: 2)", ParamKind::Integer, "2", 0,
-               1000000, {}});
+  s.push_back({"cam-latency",
+               "cam store: cycles charged per Morton instruction (paper: 2)",
+               ParamKind::Integer,
+               "2",
+               0,
+               1000000,
+               {}});
   s.push_back({"replacement", "store replacement policy", ParamKind::Choice, "lru", 0, 0, {"lru", "fifo", "random"}});
-  s.push_back({"resolution", "Morton quantum [map units]; the time quantum is resolution / time-weight [steps]",
-               ParamKind::Real, "0.5", 1e-9, 1e9, {}});
-  s.push_back({"memo-nn", "which node of the sample's store line serves as nearest: newest (the paper's morton_nn) or "
+  s.push_back({"resolution",
+               "Morton quantum [map units]; the time quantum is resolution / time-weight [steps]",
+               ParamKind::Real,
+               "0.5",
+               1e-9,
+               1e9,
+               {}});
+  s.push_back({"memo-nn",
+               "which node of the sample's store line serves as nearest: newest (the paper's morton_nn) or "
                "best (the nearest earlier one among the line's entries)",
-               ParamKind::Choice, "best", 0, 0, {"newest", "best"}});
-  s.push_back({"memo-key", "the cell a new node is stored under: node (its own cell, the paper) or sample (the cell of "
+               ParamKind::Choice,
+               "best",
+               0,
+               0,
+               {"newest", "best"}});
+  s.push_back({"memo-key",
+               "the cell a new node is stored under: node (its own cell, the paper) or sample (the cell of "
                "the sample it was steered toward)",
-               ParamKind::Choice, "node", 0, 0, {"node", "sample"}});
-  s.push_back({"verify", "when a motion whose collision check the memo skipped is checked exactly: goal (only on "
+               ParamKind::Choice,
+               "node",
+               0,
+               0,
+               {"node", "sample"}});
+  s.push_back({"verify",
+               "when a motion whose collision check the memo skipped is checked exactly: goal (only on "
                "a path to the goal, the paper) or extend (also the first time the search extends its node)",
-               ParamKind::Choice, "extend", 0, 0, {"goal", "extend"}});
-  s.push_back({"morton", "Morton encoder: auto (BMI2 when the CPU has it), bmi2 or portable", ParamKind::Choice,
-               "auto", 0, 0, {"auto", "bmi2", "portable"}});
+               ParamKind::Choice,
+               "extend",
+               0,
+               0,
+               {"goal", "extend"}});
+  s.push_back({"morton",
+               "Morton encoder: auto (BMI2 when the CPU has it), bmi2 or portable",
+               ParamKind::Choice,
+               "auto",
+               0,
+               0,
+               {"auto", "bmi2", "portable"}});
   return s;
 }
 

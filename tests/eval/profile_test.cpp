@@ -135,8 +135,8 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
     EXPECT_GT(r.l2_pass.ir, 0u);
     EXPECT_GE(r.l2_pass.l1_misses(), r.l2_pass.ll_misses());
     EXPECT_EQ(r.config, "l30_T20_N3");
-    EXPECT_EQ(r.cycles.total(), r.cycles.instructions + r.cycles.l2_access + r.cycles.l3_access + r.cycles.memory +
-                                    r.cycles.cam);
+    EXPECT_EQ(r.cycles.total(),
+              r.cycles.instructions + r.cycles.l2_access + r.cycles.l3_access + r.cycles.memory + r.cycles.cam);
   }
   const ProfileRecord &base = a.records[0], &sw = a.records[1], &hw = a.records[2];
   EXPECT_EQ(base.l2_pass.scope_ir, 0u);

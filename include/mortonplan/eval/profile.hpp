@@ -74,10 +74,10 @@ std::vector<ProfileVariant> default_variants();
 
 /// Event totals of one callgrind output file.
 struct CallgrindCounts {
-  std::uint64_t ir = 0, dr = 0, dw = 0;               ///< instructions, data reads, data writes
-  std::uint64_t i1mr = 0, d1mr = 0, d1mw = 0;         ///< L1 misses
-  std::uint64_t llimr = 0, lldmr = 0, lldmw = 0;      ///< last-level misses
-  std::uint64_t scope_ir = 0;                         ///< instructions inside functions named scope*
+  std::uint64_t ir = 0, dr = 0, dw = 0;           ///< instructions, data reads, data writes
+  std::uint64_t i1mr = 0, d1mr = 0, d1mw = 0;     ///< L1 misses
+  std::uint64_t llimr = 0, lldmr = 0, lldmw = 0;  ///< last-level misses
+  std::uint64_t scope_ir = 0;                     ///< instructions inside functions named scope*
   std::uint64_t l1_misses() const { return i1mr + d1mr + d1mw; }
   std::uint64_t ll_misses() const { return llimr + lldmr + lldmw; }
 };
@@ -104,21 +104,21 @@ struct ProfileRecord {
   std::uint64_t seed = 1;
   std::string variant;
   std::string planner;
-  ParamOverrides params;     ///< all parameters given to the run
+  ParamOverrides params;  ///< all parameters given to the run
   bool error = false;
-  std::string message;       ///< the error, or the planner's message
+  std::string message;  ///< the error, or the planner's message
   bool solved = false;
   long long iterations = 0;
-  double length_xy = 0.0;    ///< [map units], solved runs
-  double native_ms = 0.0;    ///< the planner's own wall time under valgrind (not a figure to use)
-  nlohmann::json stats;      ///< the planner's statistics
-  CallgrindCounts l2_pass;   ///< last level = L2
+  double length_xy = 0.0;   ///< [map units], solved runs
+  double native_ms = 0.0;   ///< the planner's own wall time under valgrind (not a figure to use)
+  nlohmann::json stats;     ///< the planner's statistics
+  CallgrindCounts l2_pass;  ///< last level = L2
   std::uint64_t l3_misses = 0;
   std::uint64_t cam_instructions = 0;
   CycleBreakdown cycles;
-  double modelled_ms = 0.0;  ///< cycles / clock
-  double speedup = 0.0;      ///< baseline cycles / cycles for the same scenario and seed; 0 when undefined
-  double length_ratio = 0.0; ///< length / baseline length; 0 when undefined
+  double modelled_ms = 0.0;   ///< cycles / clock
+  double speedup = 0.0;       ///< baseline cycles / cycles for the same scenario and seed; 0 when undefined
+  double length_ratio = 0.0;  ///< length / baseline length; 0 when undefined
 };
 
 struct ProfileRequest {
@@ -127,11 +127,11 @@ struct ProfileRequest {
   std::uint64_t seeds = 1;               ///< seeds 1..seeds
   unsigned jobs = 1;                     ///< concurrent valgrind processes
   std::string valgrind = "valgrind";
-  std::filesystem::path mortonplan;      ///< the binary to run (normally this one)
-  ParamOverrides params;                 ///< common parameters, set on every variant whose planner has them
-  std::vector<std::string> extra_args;   ///< passed to every `plan` (constraint flags, --planning-problem)
+  std::filesystem::path mortonplan;     ///< the binary to run (normally this one)
+  ParamOverrides params;                ///< common parameters, set on every variant whose planner has them
+  std::vector<std::string> extra_args;  ///< passed to every `plan` (constraint flags, --planning-problem)
   MachineModel machine;
-  std::filesystem::path work_dir;        ///< scratch; callgrind files are kept there when keep_files
+  std::filesystem::path work_dir;  ///< scratch; callgrind files are kept there when keep_files
   bool keep_files = false;
   std::function<void(std::size_t, std::size_t)> progress;  ///< (done, total), serialized
 };
@@ -140,17 +140,17 @@ struct ProfileCell {
   std::string config;
   std::string variant;
   std::size_t runs = 0, solved = 0, errors = 0;
-  double speedup = 0.0;        ///< geometric mean over runs where both solved; NaN when none
-  double store_share = 0.0;    ///< geometric mean of store_instructions / instructions; NaN for the baseline
-  double length_ratio = 0.0;   ///< geometric mean over runs where both solved
-  double cycles = 0.0;         ///< geometric mean of total cycles
+  double speedup = 0.0;       ///< geometric mean over runs where both solved; NaN when none
+  double store_share = 0.0;   ///< geometric mean of store_instructions / instructions; NaN for the baseline
+  double length_ratio = 0.0;  ///< geometric mean over runs where both solved
+  double cycles = 0.0;        ///< geometric mean of total cycles
 };
 
 struct ProfileSummary {
   std::vector<std::string> variants;
   std::vector<std::string> configs;
-  std::vector<ProfileCell> cells;  ///< configs x variants, config-major
-  std::vector<double> speedup;     ///< per variant: geometric mean over configs; NaN when none
+  std::vector<ProfileCell> cells;    ///< configs x variants, config-major
+  std::vector<double> speedup;       ///< per variant: geometric mean over configs; NaN when none
   std::vector<double> best_speedup;  ///< per variant: the largest config speedup
   std::vector<double> store_share;   ///< per variant: geometric mean over configs
   std::vector<double> worst_store_share;

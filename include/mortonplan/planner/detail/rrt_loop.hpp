@@ -3,8 +3,8 @@
 // policy (NoMemo for the baseline, MortonMemo for Algorithm 1 of Luo & Suh). Internal.
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <random>
 #include <string>
