@@ -117,9 +117,12 @@ class ProfileCommand : public Command {
       };
     }
     const ProfileOutcome out = run_profile(rq);
-    if (scratch) {
+    if (scratch && out.summary.errors == 0) {
       std::error_code ec;
       std::filesystem::remove_all(rq.work_dir, ec);
+    } else if (out.summary.errors > 0) {
+      std::cerr << "mortonplan profile: the failed runs' files (valgrind's stderr, plan.json) are in "
+                << rq.work_dir.string() << "\n";
     }
     if (!json_.empty()) {
       std::ostream& os = json_ == "-" ? std::cout : static_cast<std::ostream&>(jsonl);

@@ -88,13 +88,14 @@ std::string param_value(const ParamOverrides& params, std::string_view name) {
   return v;
 }
 
-/// The parameters a variant's run gets: the common ones its planner has, then its own.
+/// The parameters a variant's run gets: the common ones its planner has (unless the variant sets
+/// them itself), then its own.
 ParamOverrides run_params(const ProfileVariant& v, const ParamOverrides& common) {
   const PlannerInfo& info = find_planner(v.planner);
   const ParamSet defaults = default_params(info);
   ParamOverrides out;
   for (const auto& [k, val] : common)
-    if (defaults.has(k)) out.emplace_back(k, val);
+    if (defaults.has(k) && param_value(v.params, k).empty()) out.emplace_back(k, val);  // the variant's own win
   for (const auto& kv : v.params) out.push_back(kv);
   return out;
 }
@@ -185,7 +186,7 @@ ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t inde
     r.error = true;
     r.message = e.what();
   }
-  if (!rq.keep_files) {
+  if (!rq.keep_files && !r.error) {  // a failed run's files stay for inspection
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
   }

@@ -125,7 +125,8 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
                  parse_variant("hw=rrt-morton:store=cam,cam-latency=3")};
   rq.jobs = 2;
   rq.mortonplan = MORTONPLAN_CLI;
-  rq.params = {{"time-limit", "86400"}};
+  // A common parameter the variants set themselves is replaced by theirs.
+  rq.params = {{"time-limit", "86400"}, {"store", "hashed"}};
   rq.work_dir = scratch("work");
   const ProfileOutcome a = run_profile(rq);
   ASSERT_EQ(a.records.size(), 3u);
@@ -139,6 +140,15 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
               r.cycles.instructions + r.cycles.l2_access + r.cycles.l3_access + r.cycles.memory + r.cycles.cam);
   }
   const ProfileRecord &base = a.records[0], &sw = a.records[1], &hw = a.records[2];
+  auto count_store = [](const ProfileRecord& r, const std::string& value) {
+    int n = 0, match = 0;
+    for (const auto& [k, v] : r.params)
+      if (k == "store") ++n, match += v == value;
+    return std::pair{n, match};
+  };
+  EXPECT_EQ(count_store(sw, "linear"), (std::pair{1, 1}));
+  EXPECT_EQ(count_store(hw, "cam"), (std::pair{1, 1}));
+  EXPECT_EQ(count_store(base, "hashed"), (std::pair{0, 0}));
   EXPECT_EQ(base.l2_pass.scope_ir, 0u);
   EXPECT_DOUBLE_EQ(base.speedup, 1.0);
   EXPECT_GT(sw.l2_pass.scope_ir, 0u);

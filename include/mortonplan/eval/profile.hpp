@@ -131,7 +131,9 @@ struct ProfileRequest {
   ParamOverrides params;                ///< common parameters, set on every variant whose planner has them
   std::vector<std::string> extra_args;  ///< passed to every `plan` (constraint flags, --planning-problem)
   MachineModel machine;
-  std::filesystem::path work_dir;  ///< scratch; callgrind files are kept there when keep_files
+  /// Scratch: one job-N directory per run, removed when the run succeeded unless keep_files (a
+  /// failed run's files stay for inspection).
+  std::filesystem::path work_dir;
   bool keep_files = false;
   std::function<void(std::size_t, std::size_t)> progress;  ///< (done, total), serialized
 };
