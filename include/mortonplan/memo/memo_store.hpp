@@ -3,7 +3,7 @@
 // to recent tree nodes and their collision state. One interface, several implementations:
 //   LinearStore  - the paper's software store: a fixed array of lines scanned sequentially;
 //   HashedStore  - set-associative: constant-time lookup;
-//   (issue 4)    - the hardware content-addressable memory model, behind the same concept.
+//   CamStore     - the paper's hardware store: a modelled content-addressable memory (cam_store.hpp).
 // Planners are templates over the MemoStore concept (compile-time hot path); the store is picked
 // at run time by name through the planner's parameters.
 //
