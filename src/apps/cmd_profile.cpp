@@ -94,12 +94,21 @@ class ProfileCommand : public Command {
       rq.scenarios.push_back(f);
     }
     rq.mortonplan = self_binary();
-    bool scratch = false;
+    // A temp dir of our own is removed on every way out (errors included), unless files are kept
+    // or a run failed (its files are then left for inspection).
+    struct Scratch {
+      std::filesystem::path dir;
+      bool remove = false;
+      ~Scratch() {
+        std::error_code ec;
+        if (remove) std::filesystem::remove_all(dir, ec);
+      }
+    } scratch;
     if (work_dir_.empty()) {
       std::string tmpl = (std::filesystem::temp_directory_path() / "mortonplan-profile-XXXXXX").string();
       if (!::mkdtemp(tmpl.data())) throw InputError("profile: cannot create a scratch directory in the temp dir");
-      rq.work_dir = tmpl;
-      scratch = !keep_;
+      rq.work_dir = scratch.dir = tmpl;
+      scratch.remove = !keep_;
     } else {
       rq.work_dir = work_dir_;
     }
@@ -117,10 +126,8 @@ class ProfileCommand : public Command {
       };
     }
     const ProfileOutcome out = run_profile(rq);
-    if (scratch && out.summary.errors == 0) {
-      std::error_code ec;
-      std::filesystem::remove_all(rq.work_dir, ec);
-    } else if (out.summary.errors > 0) {
+    if (out.summary.errors > 0) {
+      scratch.remove = false;
       std::cerr << "mortonplan profile: the failed runs' files (valgrind's stderr, plan.json) are in "
                 << rq.work_dir.string() << "\n";
     }
