@@ -16,6 +16,7 @@
 #include "mortonplan/memo/cam_store.hpp"
 #include "mortonplan/memo/linear_store.hpp"
 #include "mortonplan/morton/morton_code.hpp"
+#include "memo_config.hpp"
 #include "reference_store.hpp"
 
 namespace mortonplan {
@@ -38,13 +39,7 @@ CamConfig cam_config(std::size_t lines, std::size_t entries, Replacement r, std:
 }
 
 MemoConfig memo_config(std::size_t lines, std::size_t entries, Replacement r, std::uint64_t seed) {
-  MemoConfig c;
-  c.entries_per_line = entries;
-  c.entry_bytes = 8;
-  c.capacity_bytes = lines * entries * 8;
-  c.replacement = r;
-  c.seed = seed;
-  return c;
+  return test::memo_config(lines, entries, r, 1, seed);
 }
 
 test::ReferenceStore one_set_reference(std::size_t lines, std::size_t entries, Replacement r, std::uint64_t seed) {

@@ -10,6 +10,7 @@
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/memo/hashed_store.hpp"
 #include "mortonplan/memo/linear_store.hpp"
+#include "memo_config.hpp"
 #include "reference_store.hpp"
 
 namespace mortonplan {
@@ -24,14 +25,7 @@ constexpr CollisionState kHit = CollisionState::Collision;
 constexpr CollisionState kMiss = CollisionState::Miss;
 
 MemoConfig config(std::size_t lines, std::size_t entries, Replacement r, std::size_t ways = 1, std::uint64_t seed = 1) {
-  MemoConfig c;
-  c.entries_per_line = entries;
-  c.entry_bytes = 8;
-  c.capacity_bytes = lines * entries * 8;
-  c.ways = ways;
-  c.replacement = r;
-  c.seed = seed;
-  return c;
+  return test::memo_config(lines, entries, r, ways, seed);
 }
 
 void expect_stats_eq(const MemoStats& a, const MemoStats& b, const std::string& where) {
