@@ -42,6 +42,14 @@ bool is_convex(const std::vector<Vec2>& v) {
   return sign != 0 && std::abs(std::abs(turning) - 2.0 * M_PI) < 1e-6;
 }
 
+/// A convex quadrilateral between consecutive points of a lanelet's bounds, verified at build time
+/// to lie inside its lanelet's polygon: a segment with both endpoints in one piece is inside.
+struct Piece {
+  Vec2 v[4];
+  Aabb2 box;
+  double orient = 1.0;  ///< +1 counter-clockwise, -1 clockwise
+};
+
 struct Span {
   double lo, hi;
 };
@@ -62,7 +70,76 @@ struct DrivableArea::Impl {
   std::vector<Vec2> verts;
   std::vector<Poly> polys;  ///< in BVH slot order
   detail::Bvh bvh;
+  std::vector<Piece> pieces;  ///< in piece_bvh slot order
+  detail::Bvh piece_bvh;
   Aabb2 bounds;
+
+  /// q in the closed convex piece (on an edge counts).
+  static bool piece_contains(const Piece& p, Vec2 q) {
+    if (!p.box.contains(q)) return false;
+    for (int k = 0; k < 4; ++k)
+      if (cross(p.v[(k + 1) % 4] - p.v[k], q - p.v[k]) * p.orient < 0.0) return false;
+    return true;
+  }
+
+  /// The parameter span of a + u (b - a), u in [0, 1], inside the convex piece; false when empty.
+  static bool piece_span(const Piece& p, Vec2 a, Vec2 b, Span& out) {
+    const Vec2 d = b - a;
+    double lo = 0.0, hi = 1.0;
+    for (int k = 0; k < 4; ++k) {
+      const Vec2 e = p.v[(k + 1) % 4] - p.v[k];
+      const double c0 = cross(e, a - p.v[k]) * p.orient, c1 = cross(e, d) * p.orient;  // inside: c0 + u c1 >= 0
+      if (c1 == 0.0) {
+        if (c0 < 0.0) return false;
+      } else if (c1 > 0.0) {
+        lo = std::max(lo, -c0 / c1);
+      } else {
+        hi = std::min(hi, -c0 / c1);
+      }
+      if (lo > hi) return false;
+    }
+    out = {lo, hi};
+    return true;
+  }
+
+  /// Every point of a-b is covered by polygon p (no gap at all, unlike contains_segment's union).
+  bool poly_covers_segment(const Poly& p, Vec2 a, Vec2 b) const {
+    std::vector<double> params;
+    std::vector<Span> spans;
+    covered_spans(p, a, b, params, spans);
+    std::sort(spans.begin(), spans.end(), [](const Span& x, const Span& y) { return x.lo < y.lo; });
+    double covered = 0.0;
+    for (const Span& sp : spans) {
+      if (sp.lo > covered) return false;
+      covered = std::max(covered, sp.hi);
+    }
+    return covered >= 1.0;
+  }
+
+  /// The convex quads [r_i, r_i+1, l_i+1, l_i] of a lanelet whose bounds have equal point counts,
+  /// each kept only if all four of its edges lie in the lanelet's (simple) polygon p: then the
+  /// whole quad does. Two edges are edges of p itself; the "rungs" r_i-l_i are checked once each.
+  void add_pieces(const Lanelet& l, const Poly& p, std::vector<Piece>& out) const {
+    const auto& r = l.right_bound;
+    const auto& lb = l.left_bound;
+    if (r.size() != lb.size() || r.size() < 2) return;
+    std::vector<unsigned char> rung(r.size());
+    for (std::size_t i = 0; i < r.size(); ++i) rung[i] = poly_covers_segment(p, r[i], lb[i]) ? 1 : 0;
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) {
+      if (!rung[i] || !rung[i + 1]) continue;
+      const std::vector<Vec2> quad{r[i], r[i + 1], lb[i + 1], lb[i]};
+      if (!is_convex(quad)) continue;
+      Piece pc;
+      double area2 = 0.0;
+      for (int k = 0; k < 4; ++k) {
+        pc.v[k] = quad[k];
+        pc.box.expand(quad[k]);
+        area2 += cross(quad[k], quad[(k + 1) % 4]);
+      }
+      pc.orient = area2 > 0.0 ? 1.0 : -1.0;
+      out.push_back(pc);
+    }
+  }
 
   bool poly_contains(const Poly& p, Vec2 q) const {
     if (!p.box.inflated(kBoundaryTol).contains(q)) return false;
@@ -107,9 +184,10 @@ struct DrivableArea::Impl {
   }
 };
 
-DrivableArea::DrivableArea(std::span<const Lanelet> lanelets) : impl_(std::make_unique<Impl>()) {
+DrivableArea::DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   std::vector<Poly> polys;
+  std::vector<Piece> piece_list;
   std::vector<Aabb3> boxes;
   for (const Lanelet& l : lanelets) {
     const Polygon poly = l.polygon();
@@ -128,9 +206,21 @@ DrivableArea::DrivableArea(std::span<const Lanelet> lanelets) : impl_(std::make_
     b.xy = p.box.inflated(kGapTol);
     b.t0 = b.t1 = 0.0;
     boxes.push_back(b);
+    // Long curved lanelets are non-convex polygons of many vertices, slow to test a segment
+    // against; their convex pieces answer most segments at once.
+    if (pieces == Pieces::Use && !p.convex) m.add_pieces(l, p, piece_list);
   }
   m.bvh = detail::Bvh(boxes, 2);
   for (std::uint32_t i : m.bvh.order()) m.polys.push_back(polys[i]);
+  std::vector<Aabb3> piece_boxes;
+  for (const Piece& pc : piece_list) {
+    Aabb3 b;
+    b.xy = pc.box;
+    b.t0 = b.t1 = 0.0;
+    piece_boxes.push_back(b);
+  }
+  m.piece_bvh = detail::Bvh(piece_boxes, 2);
+  for (std::uint32_t i : m.piece_bvh.order()) m.pieces.push_back(piece_list[i]);
 }
 
 DrivableArea::~DrivableArea() = default;
@@ -138,6 +228,7 @@ DrivableArea::DrivableArea(DrivableArea&&) noexcept = default;
 DrivableArea& DrivableArea::operator=(DrivableArea&&) noexcept = default;
 
 bool DrivableArea::empty() const { return impl_->polys.empty(); }
+std::size_t DrivableArea::piece_count() const { return impl_->pieces.size(); }
 Aabb2 DrivableArea::bounds() const { return impl_->bounds; }
 
 bool DrivableArea::contains(Vec2 p) const {
@@ -156,27 +247,46 @@ bool DrivableArea::contains_segment(Vec2 a, Vec2 b) const {
   q.xy.expand(a);
   q.xy.expand(b);
   q.t0 = q.t1 = 0.0;
-  // Fast path: one convex polygon holding both endpoints holds the whole segment.
+  // Fast paths: one convex piece, or one convex polygon, holding both endpoints holds the segment.
+  if (!m.pieces.empty() && m.piece_bvh.visit(q, [&](std::uint32_t slot) {
+        const Piece& pc = m.pieces[slot];
+        return Impl::piece_contains(pc, a) && Impl::piece_contains(pc, b);
+      }))
+    return true;
   if (m.bvh.visit(q, [&](std::uint32_t slot) {
         const Poly& p = m.polys[slot];
         return p.convex && m.poly_contains(p, a) && m.poly_contains(p, b);
       }))
     return true;
   Scratch& sc = scratch();
+  const double gap = kGapTol / len;
+  // The union of uncovered stretches shrinks from pieces to polygons (pieces lie inside them), so
+  // pieces covering the segment up to the gap tolerance settle it; otherwise the polygons decide.
+  auto covered_by = [&](std::vector<Span>& spans) {
+    std::sort(spans.begin(), spans.end(), [](const Span& x, const Span& y) { return x.lo < y.lo; });
+    double covered = 0.0;
+    for (const Span& sp : spans) {
+      if (sp.lo > covered + gap) return false;
+      covered = std::max(covered, sp.hi);
+      if (covered >= 1.0) return true;
+    }
+    return covered >= 1.0 - gap;
+  };
+  if (!m.pieces.empty()) {
+    sc.spans.clear();
+    m.piece_bvh.visit(q, [&](std::uint32_t slot) {
+      Span sp;
+      if (Impl::piece_span(m.pieces[slot], a, b, sp)) sc.spans.push_back(sp);
+      return false;
+    });
+    if (covered_by(sc.spans)) return true;
+  }
   sc.spans.clear();
   m.bvh.visit(q, [&](std::uint32_t slot) {
     m.covered_spans(m.polys[slot], a, b, sc.params, sc.spans);
     return false;
   });
-  std::sort(sc.spans.begin(), sc.spans.end(), [](const Span& x, const Span& y) { return x.lo < y.lo; });
-  const double gap = kGapTol / len;
-  double covered = 0.0;
-  for (const Span& s : sc.spans) {
-    if (s.lo > covered + gap) return false;
-    covered = std::max(covered, s.hi);
-    if (covered >= 1.0) return true;
-  }
-  return covered >= 1.0 - gap;
+  return covered_by(sc.spans);
 }
 
 }  // namespace mortonplan

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <random>
 
 #include "collision/oracle.hpp"
 #include "mortonplan/collision/drivable_area.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
 
 namespace mortonplan {
 namespace {
@@ -164,6 +166,87 @@ TEST(DrivableAreaOracle, RandomNonConvexPolygons) {
     }
   }
   EXPECT_GT(accepted, n / 20);
+}
+
+
+// The convex-piece fast paths change no answer: the same segments and points, with and without them.
+void expect_pieces_agree(const std::vector<Lanelet>& ls, const Aabb2& box, double max_len, std::uint64_t seed,
+                         int n, int* accepted = nullptr) {
+  const DrivableArea fast(ls), exact(ls, DrivableArea::Pieces::None);
+  EXPECT_EQ(exact.piece_count(), 0u);
+  std::mt19937_64 g(seed);
+  for (int m = 0; m < n; ++m) {
+    const Vec2 a{testing::uni(g, box.lo.x, box.hi.x), testing::uni(g, box.lo.y, box.hi.y)};
+    const double ang = testing::uni(g, 0, 6.3), len = testing::uni(g, 0, max_len);
+    const Vec2 b = a + Vec2{len * std::cos(ang), len * std::sin(ang)};
+    const bool got = fast.contains_segment(a, b);
+    ASSERT_EQ(got, exact.contains_segment(a, b)) << "(" << a.x << ", " << a.y << ") -> (" << b.x << ", " << b.y << ")";
+    ASSERT_EQ(fast.contains(a), exact.contains(a)) << a.x << ", " << a.y;
+    if (accepted) *accepted += got;
+  }
+}
+
+// A curved road of several lanelets side by side and in sequence, bounds of equal point counts,
+// with jitter, a few twisted (non-convex) quads and one lanelet whose bounds differ in count.
+TEST(DrivableAreaPieces, CurvedRoadsAgreeWithThePolygons) {
+  std::mt19937_64 g(7);
+  for (int scene = 0; scene < 20; ++scene) {
+    std::vector<Lanelet> ls;
+    std::int64_t id = 1;
+    const double radius = testing::uni(g, 20, 80), width = testing::uni(g, 2.5, 4.0);
+    for (int lane = 0; lane < 3; ++lane) {
+      for (int part = 0; part < 3; ++part) {
+        Lanelet l;
+        l.id = id++;
+        const int pts = 8 + testing::uni_int(g, 0, 20);
+        for (int i = 0; i < pts; ++i) {
+          const double ang = (part + double(i) / (pts - 1)) * 0.4;
+          const double ri = radius + lane * width, ro = ri + width;
+          Vec2 in{ri * std::cos(ang), ri * std::sin(ang)}, out{ro * std::cos(ang), ro * std::sin(ang)};
+          in += Vec2{testing::uni(g, -0.05, 0.05), testing::uni(g, -0.05, 0.05)};
+          if (testing::uni_int(g, 0, 30) == 0) out = in + (in - out) * 0.1;  // a twisted quad
+          l.right_bound.push_back(in);
+          l.left_bound.push_back(out);
+        }
+        if (lane == 2 && part == 1) l.left_bound.pop_back();  // unequal bounds: no pieces
+        ls.push_back(l);
+      }
+    }
+    Aabb2 box;
+    for (const Lanelet& l : ls)
+      for (const auto* bound : {&l.left_bound, &l.right_bound})
+        for (Vec2 v : *bound) box.expand(v);
+    int accepted = 0;
+    expect_pieces_agree(ls, box, 3.0, 100 + scene, 1500, &accepted);
+    EXPECT_GT(accepted, 100);
+    // Most quads are convex and inside; twisted ones and the unequal lanelet give none.
+    const std::size_t pieces = DrivableArea(ls).piece_count();
+    std::size_t quads = 0;
+    for (const Lanelet& l : ls)
+      if (l.left_bound.size() == l.right_bound.size()) quads += l.left_bound.size() - 1;
+    EXPECT_GT(pieces, quads / 2);
+    EXPECT_LT(pieces, quads + 1);
+  }
+}
+
+TEST(DrivableAreaPieces, SharedScenariosAgreeWithThePolygons) {
+  const std::filesystem::path dir = std::filesystem::path(MORTONPLAN_SHARED_DATA) / "commonroad/scenarios";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared data absent";
+  int files = 0;
+  std::size_t pieces = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.path().extension() != ".xml") continue;
+    const Scenario s = read_commonroad(e.path());
+    if (s.lanelets.empty()) continue;
+    ++files;
+    const DrivableArea area(s.lanelets);
+    pieces += area.piece_count();
+    int accepted = 0;
+    expect_pieces_agree(s.lanelets, area.bounds(), 3.0, 5, 3000, &accepted);
+    EXPECT_GT(accepted, 0) << e.path();
+  }
+  EXPECT_GT(files, 0);
+  EXPECT_GT(pieces, 100u);
 }
 
 }  // namespace

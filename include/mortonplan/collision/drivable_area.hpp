@@ -12,12 +12,17 @@ namespace mortonplan {
 
 class DrivableArea {
  public:
-  explicit DrivableArea(std::span<const Lanelet> lanelets);
+  /// Whether to precompute convex pieces (the quads between consecutive bound points, kept only
+  /// when verified inside their lanelet) as a fast path; the answers are the same either way.
+  enum class Pieces { Use, None };
+  explicit DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces = Pieces::Use);
   ~DrivableArea();
   DrivableArea(DrivableArea&&) noexcept;
   DrivableArea& operator=(DrivableArea&&) noexcept;
 
   bool empty() const;
+  /// Convex pieces precomputed for the fast paths (0 with Pieces::None).
+  std::size_t piece_count() const;
   Aabb2 bounds() const;
   /// Point in the closed union of polygons.
   bool contains(Vec2 p) const;
