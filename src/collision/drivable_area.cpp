@@ -54,6 +54,33 @@ struct Span {
   double lo, hi;
 };
 
+/// No two non-adjacent edges touch or cross (O(n^2), construction only); repeated consecutive
+/// vertices (zero-length edges, common in CommonRoad bounds) are dropped first. Pieces rely on it.
+bool is_simple(const Vec2* in, std::size_t count) {
+  std::vector<Vec2> v;
+  for (std::size_t i = 0; i < count; ++i)
+    if (v.empty() || !(in[i] == v.back())) v.push_back(in[i]);
+  while (v.size() > 1 && v.front() == v.back()) v.pop_back();
+  const std::size_t n = v.size();
+  if (n < 3) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % n];
+    Aabb2 ea;
+    ea.expand(a);
+    ea.expand(b);
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+      const Vec2 c = v[j], d = v[(j + 1) % n];
+      Aabb2 eb;
+      eb.expand(c);
+      eb.expand(d);
+      if (!ea.overlaps(eb)) continue;
+      if (detail::segment_segment_d2(a, b, c, d) == 0.0) return false;
+    }
+  }
+  return true;
+}
+
 /// Per-thread scratch buffers, reused across queries (no allocation once warm).
 struct Scratch {
   std::vector<double> params;
@@ -116,13 +143,13 @@ struct DrivableArea::Impl {
     return covered >= 1.0;
   }
 
-  /// The convex quads [r_i, r_i+1, l_i+1, l_i] of a lanelet whose bounds have equal point counts,
-  /// each kept only if all four of its edges lie in the lanelet's (simple) polygon p: then the
-  /// whole quad does. Two edges are edges of p itself; the "rungs" r_i-l_i are checked once each.
+  /// The convex quads [r_i, r_i+1, l_i+1, l_i] of a lanelet whose bounds have equal point counts and
+  /// whose polygon p is simple, each kept only if all four of its edges lie in p: then the whole
+  /// quad does (a self-intersecting polygon could reach into a quad through a bound edge). Two edges are edges of p itself; the "rungs" r_i-l_i are checked once each.
   void add_pieces(const Lanelet& l, const Poly& p, std::vector<Piece>& out) const {
     const auto& r = l.right_bound;
     const auto& lb = l.left_bound;
-    if (r.size() != lb.size() || r.size() < 2) return;
+    if (r.size() != lb.size() || r.size() < 2 || !is_simple(verts.data() + p.v0, p.nv)) return;
     std::vector<unsigned char> rung(r.size());
     for (std::size_t i = 0; i < r.size(); ++i) rung[i] = poly_covers_segment(p, r[i], lb[i]) ? 1 : 0;
     for (std::size_t i = 0; i + 1 < r.size(); ++i) {

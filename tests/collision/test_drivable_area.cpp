@@ -187,7 +187,8 @@ void expect_pieces_agree(const std::vector<Lanelet>& ls, const Aabb2& box, doubl
 }
 
 // A curved road of several lanelets side by side and in sequence, bounds of equal point counts,
-// with jitter, a few twisted (non-convex) quads and one lanelet whose bounds differ in count.
+// with jitter, one lanelet with a twisted quad (its polygon crosses itself) and one lanelet whose
+// bounds differ in count.
 TEST(DrivableAreaPieces, CurvedRoadsAgreeWithThePolygons) {
   std::mt19937_64 g(7);
   for (int scene = 0; scene < 20; ++scene) {
@@ -204,7 +205,7 @@ TEST(DrivableAreaPieces, CurvedRoadsAgreeWithThePolygons) {
           const double ri = radius + lane * width, ro = ri + width;
           Vec2 in{ri * std::cos(ang), ri * std::sin(ang)}, out{ro * std::cos(ang), ro * std::sin(ang)};
           in += Vec2{testing::uni(g, -0.05, 0.05), testing::uni(g, -0.05, 0.05)};
-          if (testing::uni_int(g, 0, 30) == 0) out = in + (in - out) * 0.1;  // a twisted quad
+          if (lane == 0 && part == 0 && i == 3) out = in + (in - out) * 0.1;  // a twisted quad
           l.right_bound.push_back(in);
           l.left_bound.push_back(out);
         }
@@ -219,7 +220,7 @@ TEST(DrivableAreaPieces, CurvedRoadsAgreeWithThePolygons) {
     int accepted = 0;
     expect_pieces_agree(ls, box, 3.0, 100 + scene, 1500, &accepted);
     EXPECT_GT(accepted, 100);
-    // Most quads are convex and inside; twisted ones and the unequal lanelet give none.
+    // Most quads are convex and inside; the self-intersecting and the unequal lanelets give none.
     const std::size_t pieces = DrivableArea(ls).piece_count();
     std::size_t quads = 0;
     for (const Lanelet& l : ls)
@@ -227,6 +228,23 @@ TEST(DrivableAreaPieces, CurvedRoadsAgreeWithThePolygons) {
     EXPECT_GT(pieces, quads / 2);
     EXPECT_LT(pieces, quads + 1);
   }
+}
+
+// A lanelet whose polygon crosses itself (its left bound swings across the right one) gets no
+// pieces: the rung test alone cannot see an edge reaching into a quad through a bound edge.
+TEST(DrivableAreaPieces, SelfIntersectingLaneletsGetNone) {
+  Lanelet l;
+  l.id = 1;
+  l.right_bound = {{0, 0}, {2, 0}, {4, 0}, {6, 0}};
+  l.left_bound = {{0, 2}, {2, 2}, {4, -1}, {6, 2}};
+  EXPECT_EQ(DrivableArea(std::vector<Lanelet>{l}).piece_count(), 0u);
+  l.left_bound = {{0, 2}, {2, 2}, {4, 1}, {6, 2}};  // the same lanelet, simple
+  EXPECT_GT(DrivableArea(std::vector<Lanelet>{l}).piece_count(), 0u);
+  l.left_bound = {{0, 2}, {2, 2}, {4, -1}, {6, 2}};
+  Aabb2 box;
+  box.expand(Vec2{-1, -2});
+  box.expand(Vec2{7, 3});
+  expect_pieces_agree({l}, box, 3.0, 9, 3000);
 }
 
 TEST(DrivableAreaPieces, SharedScenariosAgreeWithThePolygons) {
