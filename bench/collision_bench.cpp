@@ -5,10 +5,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include "mortonplan/collision/collision_world.hpp"
+#include "mortonplan/collision/drivable_area.hpp"
 
 namespace {
 
@@ -104,6 +106,45 @@ BENCHMARK(BM_MotionCheck) OBSTACLE_COUNTS;
 BENCHMARK(BM_MotionEarliest) OBSTACLE_COUNTS;
 BENCHMARK(BM_MotionCheckBruteForce) OBSTACLE_COUNTS;
 BENCHMARK(BM_BuildWorld) OBSTACLE_COUNTS->Unit(benchmark::kMillisecond);
+
+// Road keeping on a curved 3-lane road (one lanelet per lane, state.range(0) points per bound, a
+// 90-degree arc of radius 60): contains_segment on 1-unit segments around the road, with and
+// without the convex pieces (docs/collision.md). About half the segments are accepted.
+template <DrivableArea::Pieces P>
+void BM_RoadSegment(benchmark::State& state) {
+  const int pts = int(state.range(0));
+  std::vector<Lanelet> ls;
+  for (int lane = 0; lane < 3; ++lane) {
+    Lanelet l;
+    l.id = lane + 1;
+    for (int i = 0; i < pts; ++i) {
+      const double ang = 1.5707963 * i / (pts - 1), ri = 60.0 + 3.5 * lane, ro = ri + 3.5;
+      l.right_bound.push_back({ri * std::cos(ang), ri * std::sin(ang)});
+      l.left_bound.push_back({ro * std::cos(ang), ro * std::sin(ang)});
+    }
+    ls.push_back(l);
+  }
+  const DrivableArea area(ls, P);
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> rad(58.0, 73.0), ang(0.0, 1.5707963), dir(0.0, 6.2831853);
+  std::vector<std::pair<Vec2, Vec2>> segs;
+  for (int i = 0; i < 1024; ++i) {
+    const double r = rad(g), a = ang(g), d = dir(g);
+    const Vec2 p{r * std::cos(a), r * std::sin(a)};
+    segs.push_back({p, p + Vec2{std::cos(d), std::sin(d)}});
+  }
+  std::size_t i = 0, inside = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = segs[i++ & 1023];
+    const bool in = area.contains_segment(a, b);
+    inside += in;
+    benchmark::DoNotOptimize(in);
+  }
+  state.counters["accepted"] = double(inside) / double(state.iterations());
+  state.counters["pieces"] = double(area.piece_count());
+}
+BENCHMARK(BM_RoadSegment<DrivableArea::Pieces::Use>)->Arg(16)->Arg(64)->Arg(256)->Arg(1024);
+BENCHMARK(BM_RoadSegment<DrivableArea::Pieces::None>)->Arg(16)->Arg(64)->Arg(256)->Arg(1024);
 
 }  // namespace
 
