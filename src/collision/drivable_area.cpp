@@ -172,7 +172,7 @@ struct DrivableArea::Impl {
     if (!p.box.inflated(kBoundaryTol).contains(q)) return false;
     const Vec2* v = verts.data() + p.v0;
     return detail::point_in_polygon_parity(v, p.nv, q) ||
-           detail::polygon_boundary_d2(v, p.nv, q) <= kBoundaryTol * kBoundaryTol;
+           detail::near_polygon_boundary(v, p.nv, q, kBoundaryTol);
   }
 
   /// Appends to `out` the parameter spans of [a, b] lying in polygon p (closed).
@@ -182,8 +182,15 @@ struct DrivableArea::Impl {
     params.clear();
     params.push_back(0.0);
     params.push_back(1.0);
+    // An edge whose box stays clear of the segment's (inflated far beyond the tolerances below)
+    // can neither cross it nor have a vertex on it.
+    const double lo_x = std::min(a.x, b.x) - 1e-6, hi_x = std::max(a.x, b.x) + 1e-6;
+    const double lo_y = std::min(a.y, b.y) - 1e-6, hi_y = std::max(a.y, b.y) + 1e-6;
     for (std::uint32_t k = 0, j = p.nv - 1; k < p.nv; j = k++) {
       const Vec2 e0 = v[j], e1 = v[k], e = e1 - e0;
+      if ((e0.x < lo_x && e1.x < lo_x) || (e0.x > hi_x && e1.x > hi_x) || (e0.y < lo_y && e1.y < lo_y) ||
+          (e0.y > hi_y && e1.y > hi_y))
+        continue;
       const double den = cross(d, e);
       if (den != 0.0) {
         const double u = cross(e0 - a, e) / den;

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "collision/oracle.hpp"
+#include "mortonplan/collision/detail/geometry.hpp"
 #include "mortonplan/collision/drivable_area.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 
@@ -228,6 +229,29 @@ TEST(DrivableAreaPieces, CurvedRoadsAgreeWithThePolygons) {
     EXPECT_GT(pieces, quads / 2);
     EXPECT_LT(pieces, quads + 1);
   }
+}
+
+// The boundary-proximity test with its box filter agrees with the distance to every edge.
+TEST(DrivableAreaPieces, NearBoundaryMatchesTheDistanceToEveryEdge) {
+  std::mt19937_64 g(11);
+  int near = 0;
+  for (int k = 0; k < 20000; ++k) {
+    std::vector<Vec2> v;
+    const int n = testing::uni_int(g, 3, 12);
+    for (int i = 0; i < n; ++i) v.push_back({testing::uni(g, 0, 10), testing::uni(g, 0, 10)});
+    const double tol = k % 2 ? 1e-9 : testing::uni(g, 0, 2);
+    Vec2 p{testing::uni(g, -1, 11), testing::uni(g, -1, 11)};
+    if (k % 3 == 0) {  // on or next to an edge
+      const int e = testing::uni_int(g, 0, n - 1);
+      p = lerp(v[e], v[(e + 1) % n], testing::uni(g, 0, 1)) + Vec2{testing::uni(g, -tol, tol), 0.0};
+    }
+    double d2 = 1e300;
+    for (int i = 0, j = n - 1; i < n; j = i++) d2 = std::min(d2, detail::point_segment_d2(p, v[j], v[i]));
+    const bool brute = d2 <= tol * tol;
+    near += brute;
+    ASSERT_EQ(detail::near_polygon_boundary(v.data(), v.size(), p, tol), brute) << k;
+  }
+  EXPECT_GT(near, 2000);
 }
 
 // A lanelet whose polygon crosses itself (its left bound swings across the right one) gets no
