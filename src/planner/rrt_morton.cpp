@@ -155,15 +155,14 @@ class CamMemo {
     cam_.morton_update(xy, t, CamStore::entry_word(kNoNode, CollisionState::Collision));
   }
   [[gnu::noinline]] void record_node(const StateXYT& sample, const StateXYT& target, std::uint32_t node) {
+    const Operands at = operands(target);
     if (!separate_col_ && !key_sample_) {
-      const auto [xy, t] = operands(target);
-      cam_.morton_update(xy, t, CamStore::entry_word(node, CollisionState::NoCollision));
+      cam_.morton_update(at.xy, at.t, CamStore::entry_word(node, CollisionState::NoCollision));
       return;
     }
-    const auto [kxy, kt] = operands(key_sample_ ? sample : target);
-    cam_.morton_update(kxy, kt, CamStore::entry_word(node, CollisionState::Miss));
-    const auto [xy, t] = operands(target);
-    cam_.morton_update(xy, t, CamStore::entry_word(kNoNode, CollisionState::NoCollision));
+    const Operands key = key_sample_ ? operands(sample) : at;
+    cam_.morton_update(key.xy, key.t, CamStore::entry_word(node, CollisionState::Miss));
+    cam_.morton_update(at.xy, at.t, CamStore::entry_word(kNoNode, CollisionState::NoCollision));
   }
   [[gnu::noinline]] void mark_collision(const StateXYT& s) {
     const auto [xy, t] = operands(s);
