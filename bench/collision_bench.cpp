@@ -78,7 +78,8 @@ void BM_PointCheckBruteForce(benchmark::State& s) {
   });
 }
 void BM_MotionCheck(benchmark::State& s) {
-  run(s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT& b) { return w.check_motion(a, b).has_value(); });
+  run(s,
+      [](const CollisionWorld& w, const StateXYT& a, const StateXYT& b) { return w.check_motion(a, b).has_value(); });
 }
 void BM_MotionEarliest(benchmark::State& s) {
   run(s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT& b) {

@@ -145,7 +145,8 @@ struct DrivableArea::Impl {
 
   /// The convex quads [r_i, r_i+1, l_i+1, l_i] of a lanelet whose bounds have equal point counts and
   /// whose polygon p is simple, each kept only if all four of its edges lie in p: then the whole
-  /// quad does (a self-intersecting polygon could reach into a quad through a bound edge). Two edges are edges of p itself; the "rungs" r_i-l_i are checked once each.
+  /// quad does (a self-intersecting polygon could reach into a quad through a bound edge). Two edges are edges of p
+  /// itself; the "rungs" r_i-l_i are checked once each.
   void add_pieces(const Lanelet& l, const Poly& p, std::vector<Piece>& out) const {
     const auto& r = l.right_bound;
     const auto& lb = l.left_bound;
@@ -171,8 +172,7 @@ struct DrivableArea::Impl {
   bool poly_contains(const Poly& p, Vec2 q) const {
     if (!p.box.inflated(kBoundaryTol).contains(q)) return false;
     const Vec2* v = verts.data() + p.v0;
-    return detail::point_in_polygon_parity(v, p.nv, q) ||
-           detail::near_polygon_boundary(v, p.nv, q, kBoundaryTol);
+    return detail::point_in_polygon_parity(v, p.nv, q) || detail::near_polygon_boundary(v, p.nv, q, kBoundaryTol);
   }
 
   /// Appends to `out` the parameter spans of [a, b] lying in polygon p (closed).

@@ -37,6 +37,18 @@ std::string trim(std::string_view s) {
   return std::string(s.substr(b, e - b + 1));
 }
 
+/// The parts of text between separators (empty parts kept).
+std::vector<std::string_view> split_on(std::string_view text, char sep) {
+  std::vector<std::string_view> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t at = text.find(sep, start);
+    parts.push_back(text.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
+    if (at == std::string_view::npos) return parts;
+    start = at + 1;
+  }
+}
+
 bool power_of_two(std::uint64_t v) { return v != 0 && (v & (v - 1)) == 0; }
 
 std::uint64_t parse_u64(std::string_view text, std::string_view flag, std::string_view what) {
@@ -209,14 +221,7 @@ std::string CacheGeometry::valgrind_arg() const {
 }
 
 CacheGeometry parse_cache_geometry(std::string_view text, std::string_view flag) {
-  std::vector<std::string_view> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    parts.push_back(text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<std::string_view> parts = split_on(text, ',');
   if (parts.size() != 3)
     throw InputError(std::string(flag) + ": expected BYTES,WAYS,LINE (e.g. 262144,8,64), got '" + std::string(text) +
                      "'");
@@ -260,17 +265,11 @@ ProfileVariant parse_variant(std::string_view spec) {
     throw InputError("--variant: " + what);
   }
   if (c != std::string_view::npos) {
-    std::string_view kvs = rest.substr(c + 1);
-    std::size_t s = 0;
-    while (true) {
-      const std::size_t comma = kvs.find(',', s);
-      const std::string_view kv = kvs.substr(s, comma == std::string_view::npos ? std::string_view::npos : comma - s);
+    for (const std::string_view kv : split_on(rest.substr(c + 1), ',')) {
       const std::size_t e = kv.find('=');
       if (e == std::string_view::npos || trim(kv.substr(0, e)).empty())
         throw InputError("--variant: expected KEY=VALUE, got '" + std::string(kv) + "' in '" + whole + "'");
       v.params.emplace_back(trim(kv.substr(0, e)), trim(kv.substr(e + 1)));
-      if (comma == std::string_view::npos) break;
-      s = comma + 1;
     }
   }
   return v;

@@ -54,7 +54,7 @@ TEST(DrivableArea, PointsAndSimpleSegments) {
   EXPECT_TRUE(area.contains({1.0, 0.5}));  // shared edge
   EXPECT_TRUE(area.contains({2.0, 1.0}));  // corner, closed
   EXPECT_FALSE(area.contains({2.0001, 1.0}));
-  EXPECT_FALSE(area.contains({2, 2}));     // in the L's notch
+  EXPECT_FALSE(area.contains({2, 2}));                         // in the L's notch
   EXPECT_TRUE(area.contains_segment({0.1, 0.5}, {1.9, 0.5}));  // across the shared edge
   EXPECT_TRUE(area.contains_segment({0, 0}, {2, 0}));          // along the boundary
   EXPECT_TRUE(area.contains_segment({1, 0}, {1, 1}));          // along the shared edge
@@ -161,7 +161,8 @@ TEST(DrivableAreaOracle, RandomNonConvexPolygons) {
       } else {
         // Rejected: find a witness point outside with a much denser sweep.
         double w2 = worst;
-        for (int i = 0; i <= 200000 && w2 == 0.0; ++i) w2 = std::max(w2, union_distance(polys, lerp(a, b, i / 200000.0)));
+        for (int i = 0; i <= 200000 && w2 == 0.0; ++i)
+          w2 = std::max(w2, union_distance(polys, lerp(a, b, i / 200000.0)));
         EXPECT_GT(w2, 0.0) << "rejected (" << a.x << ", " << a.y << ") -> (" << b.x << ", " << b.y << ")";
       }
     }
@@ -169,10 +170,9 @@ TEST(DrivableAreaOracle, RandomNonConvexPolygons) {
   EXPECT_GT(accepted, n / 20);
 }
 
-
 // The convex-piece fast paths change no answer: the same segments and points, with and without them.
-void expect_pieces_agree(const std::vector<Lanelet>& ls, const Aabb2& box, double max_len, std::uint64_t seed,
-                         int n, int* accepted = nullptr) {
+void expect_pieces_agree(const std::vector<Lanelet>& ls, const Aabb2& box, double max_len, std::uint64_t seed, int n,
+                         int* accepted = nullptr) {
   const DrivableArea fast(ls), exact(ls, DrivableArea::Pieces::None);
   EXPECT_EQ(exact.piece_count(), 0u);
   std::mt19937_64 g(seed);
