@@ -229,20 +229,13 @@ inline CollisionState CamStore::do_collision(std::uint64_t cell) {
   reference(s);
   // The used entries are count_[s] ring positions; their order does not matter for the OR.
   const std::uint64_t* w = words_.data() + std::size_t(s) * entries_;
-  bool all_free = true;
-  for (std::size_t k = 0; k < count_[s]; ++k) {
+  const CollisionState r = combine_line_states(count_[s], [&](std::size_t k) {
     std::size_t i = start_[s] + k;
     if (i >= entries_) i -= entries_;
-    const CollisionState st = entry_state(w[i]);
-    if (st == CollisionState::Collision) {
-      ++stats_.col_hits;
-      return CollisionState::Collision;
-    }
-    all_free = all_free && st == CollisionState::NoCollision;
-  }
-  if (!all_free) return CollisionState::Miss;
-  ++stats_.col_hits;
-  return CollisionState::NoCollision;
+    return entry_state(w[i]);
+  });
+  if (r != CollisionState::Miss) ++stats_.col_hits;
+  return r;
 }
 
 inline void CamStore::do_update(std::uint64_t cell, std::uint64_t word) {

@@ -60,18 +60,10 @@ CollisionState MemoLines::collision(std::uint64_t cell, std::size_t b, std::size
   ref_[s] = ++clock_;
   // The ring's used entries are exactly count_[s] of the line's `entries_` positions.
   const CollisionState* states = states_.data() + s * entries_;
-  bool all_free = true;
-  for (std::uint32_t k = 0; k < count_[s]; ++k) {
-    const CollisionState st = states[(start_[s] + k) % entries_];
-    if (st == CollisionState::Collision) {
-      ++stats_.col_hits;
-      return CollisionState::Collision;
-    }
-    all_free = all_free && st == CollisionState::NoCollision;
-  }
-  if (!all_free) return CollisionState::Miss;
-  ++stats_.col_hits;
-  return CollisionState::NoCollision;
+  const CollisionState r =
+      combine_line_states(count_[s], [&](std::size_t k) { return states[(start_[s] + k) % entries_]; });
+  if (r != CollisionState::Miss) ++stats_.col_hits;
+  return r;
 }
 
 std::size_t MemoLines::victim(std::size_t b, std::size_t e) {

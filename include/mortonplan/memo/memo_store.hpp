@@ -41,6 +41,20 @@ enum class Replacement : std::uint8_t { Lru, Fifo, Random };
 Replacement parse_replacement(std::string_view text, std::string_view flag);
 std::string_view to_string(Replacement r);
 
+/// The line rule of collision(): Collision if any of the line's n entries says so, NoCollision if
+/// all of them say NoCollision, Miss otherwise (an entry written with Miss means "unknown").
+/// state_of(k), k < n, is entry k's state; the order does not matter.
+template <class StateOf>
+constexpr CollisionState combine_line_states(std::size_t n, StateOf&& state_of) {
+  bool all_free = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    const CollisionState st = state_of(k);
+    if (st == CollisionState::Collision) return CollisionState::Collision;
+    all_free = all_free && st == CollisionState::NoCollision;
+  }
+  return all_free ? CollisionState::NoCollision : CollisionState::Miss;
+}
+
 struct MemoConfig {
   std::size_t capacity_bytes = 32 * 1024;  ///< paper: 32 KB
   std::size_t entries_per_line = 8;        ///< paper: eight 8-byte node addresses per 64-byte line
