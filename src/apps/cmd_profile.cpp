@@ -33,6 +33,9 @@ class ProfileCommand : public Command {
                     "repeatable: [LABEL=]PLANNER[:KEY=VALUE,...]; the first is the baseline (default: rrt, "
                     "sw-linear=rrt-morton:store=linear, sw-hashed=rrt-morton:store=hashed, "
                     "hw-cam=rrt-morton:store=cam)");
+    sub->add_option("--free", free_,
+                    "repeatable: LABEL=PATTERN, what-if analysis: the variant LABEL does not count the instructions "
+                    "of functions matching PATTERN (callgrind wildcards on demangled names), as if they were free");
     seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and variant, 1..1000 (default 1)");
     jobs_opt_ = sub->add_option("--jobs", jobs_, "valgrind processes at once, 1..256 (default: all cores)");
     sub->add_option("--json", json_, "write one JSON object per run to FILE (JSONL, '-' = stdout; table on stderr)");
@@ -58,6 +61,18 @@ class ProfileCommand : public Command {
       rq.variants = default_variants();
     } else {
       for (const std::string& v : variants_) rq.variants.push_back(parse_variant(v));
+    }
+    for (const std::string& f : free_) {
+      const std::size_t eq = f.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == f.size())
+        throw InputError("--free: expected LABEL=PATTERN, got '" + f + "'");
+      bool found = false;
+      for (ProfileVariant& v : rq.variants) {
+        if (v.label != f.substr(0, eq)) continue;
+        v.free_functions.push_back(f.substr(eq + 1));
+        found = true;
+      }
+      if (!found) throw InputError("--free: no variant labelled '" + f.substr(0, eq) + "'");
     }
     rq.seeds = seeds_opt_->count() ? static_cast<std::uint64_t>(parse_int(seeds_, "--seeds", 1, 1000)) : 1;
     rq.jobs = jobs_opt_->count() ? static_cast<unsigned>(parse_int(jobs_, "--jobs", 1, 256))
@@ -142,7 +157,7 @@ class ProfileCommand : public Command {
   }
 
  private:
-  std::vector<std::string> inputs_, variants_;
+  std::vector<std::string> inputs_, variants_, free_;
   std::string seeds_, jobs_, json_, valgrind_ = "valgrind", work_dir_;
   std::string clock_, l1i_, l1d_, l2_, l3_, l2_lat_, l3_lat_, mem_lat_;
   bool keep_ = false;

@@ -118,7 +118,7 @@ struct Job {
   std::size_t variant = 0;
 };
 
-std::vector<std::string> valgrind_argv(const ProfileRequest& rq, const CacheGeometry& ll, bool cam,
+std::vector<std::string> valgrind_argv(const ProfileRequest& rq, const CacheGeometry& ll, const ProfileVariant& v,
                                        const std::filesystem::path& cg_out) {
   const MachineModel& m = rq.machine;
   std::vector<std::string> a{rq.valgrind,
@@ -134,7 +134,8 @@ std::vector<std::string> valgrind_argv(const ProfileRequest& rq, const CacheGeom
                              "--callgrind-out-file=" + cg_out.string()};
   // Collection toggles on each entry of a matching function: inside run_planner it is on, inside
   // a CAM instruction off again.
-  if (cam) a.push_back("--toggle-collect=mortonplan::CamStore::morton_*");
+  if (v.uses_cam()) a.push_back("--toggle-collect=mortonplan::CamStore::morton_*");
+  for (const std::string& f : v.free_functions) a.push_back("--toggle-collect=" + f);
   return a;
 }
 
@@ -158,7 +159,7 @@ ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t inde
   for (const std::string& a : rq.extra_args) plan.push_back(a);
   auto pass = [&](const CacheGeometry& ll, const std::string& name) -> std::optional<CallgrindCounts> {
     const std::filesystem::path cg = dir / ("callgrind." + name + ".out");
-    std::vector<std::string> argv = valgrind_argv(rq, ll, v.uses_cam(), cg);
+    std::vector<std::string> argv = valgrind_argv(rq, ll, v, cg);
     argv.insert(argv.end(), plan.begin(), plan.end());
     const int rc = run_process(argv, dir / (name + ".stdout"), dir / (name + ".stderr"));
     if (rc != 0 && rc != 1) {

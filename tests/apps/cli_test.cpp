@@ -240,6 +240,8 @@ TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
   expect_bad("profile " + a + " --valgrind /nonexistent/valgrind", "--valgrind");
   expect_bad("profile " + p("nodir"), "nodir");
   expect_bad("profile " + p("bad.xml"), "bad.xml");
+  expect_bad("profile " + a + " --free 'nolabel=mortonplan::run*'", "--free");
+  expect_bad("profile " + a + " --free rrt", "LABEL=PATTERN");
   // A failed profile leaves no scratch directory behind.
   fs::create_directories(dir / "tmp");
   EXPECT_EQ(run("profile " + a + " --valgrind /nonexistent/valgrind", "TMPDIR=" + p("tmp")).rc, 2);

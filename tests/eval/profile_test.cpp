@@ -122,14 +122,15 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
   ProfileRequest rq;
   rq.scenarios = {file};
   rq.variants = {parse_variant("rrt"), parse_variant("sw=rrt-morton:store=linear"),
-                 parse_variant("hw=rrt-morton:store=cam,cam-latency=3")};
+                 parse_variant("hw=rrt-morton:store=cam,cam-latency=3"), parse_variant("free-nn=rrt")};
+  rq.variants[3].free_functions = {"mortonplan::KdTreeIndex::nearest_before*"};
   rq.jobs = 2;
   rq.mortonplan = MORTONPLAN_CLI;
   // A common parameter the variants set themselves is replaced by theirs.
   rq.params = {{"time-limit", "86400"}, {"store", "hashed"}};
   rq.work_dir = scratch("work");
   const ProfileOutcome a = run_profile(rq);
-  ASSERT_EQ(a.records.size(), 3u);
+  ASSERT_EQ(a.records.size(), 4u);
   for (const ProfileRecord& r : a.records) {
     ASSERT_FALSE(r.error) << r.variant << ": " << r.message;
     EXPECT_TRUE(r.solved) << r.variant;
@@ -163,9 +164,15 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
   EXPECT_EQ(sw.cycles.cam, 0u);
   EXPECT_GT(hw.speedup, 0.0);
   EXPECT_DOUBLE_EQ(hw.speedup, double(base.cycles.total()) / double(hw.cycles.total()));
+  // What-if: the baseline with its nearest-neighbour queries free runs the same iterations, fewer
+  // counted instructions.
+  const ProfileRecord& free_nn = a.records[3];
+  EXPECT_EQ(free_nn.iterations, base.iterations);
+  EXPECT_LT(free_nn.l2_pass.ir, base.l2_pass.ir * 9 / 10);
+  EXPECT_GT(free_nn.speedup, 1.1);
 
   const ProfileOutcome b = run_profile(rq);
-  for (std::size_t i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < a.records.size(); ++i) {
     EXPECT_EQ(a.records[i].l2_pass.ir, b.records[i].l2_pass.ir) << a.records[i].variant;
     EXPECT_EQ(a.records[i].cycles.total(), b.records[i].cycles.total()) << a.records[i].variant;
   }

@@ -61,6 +61,10 @@ struct ProfileVariant {
   std::string label;
   std::string planner;
   ParamOverrides params;  ///< on top of the request's common parameters
+  /// What-if analysis: functions (callgrind patterns on demangled names, e.g.
+  /// "mortonplan::KdTreeIndex::nearest_before*") whose instructions are not counted, as if they
+  /// were free. They must not call one another (each entry toggles counting).
+  std::vector<std::string> free_functions;
   /// True when the run uses the hardware store (store=cam).
   bool uses_cam() const;
 };
