@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "mortonplan/collision/detail/bvh.hpp"
@@ -20,6 +21,12 @@ struct Poly {
   std::uint32_t v0 = 0, nv = 0;
   Aabb2 box;
   bool convex = false;  ///< convex and simple: a segment is inside iff both its endpoints are
+  // Edge slabs: the box is cut across `axis` into `slabs` equal slabs; slab i lists (from
+  // slab_edges[s0 + slab_offsets[...]]) every edge whose extent along `axis` overlaps it, so a
+  // query along a line or a short range of that axis visits only those edges.
+  int axis = 0;
+  std::uint32_t slabs = 1;
+  std::uint32_t off0 = 0;  ///< first of slabs + 1 offsets in Impl::slab_offsets
 };
 
 // Convex and simple: every turn has the same sign (collinear vertices allowed) and the boundary
@@ -95,7 +102,9 @@ Scratch& scratch() {
 
 struct DrivableArea::Impl {
   std::vector<Vec2> verts;
-  std::vector<Poly> polys;  ///< in BVH slot order
+  std::vector<std::uint32_t> slab_offsets;  ///< per polygon, slabs + 1 offsets into slab_edges
+  std::vector<std::uint32_t> slab_edges;    ///< edge k = (v[k - 1], v[k]), k in [0, nv)
+  std::vector<Poly> polys;                  ///< in BVH slot order
   detail::Bvh bvh;
   std::vector<Piece> pieces;  ///< in piece_bvh slot order
   detail::Bvh piece_bvh;
@@ -169,10 +178,78 @@ struct DrivableArea::Impl {
     }
   }
 
+  static double along(Vec2 v, int axis) { return axis == 0 ? v.x : v.y; }
+  static double across(Vec2 v, int axis) { return axis == 0 ? v.y : v.x; }
+
+  /// Builds p's edge slabs (construction only).
+  void build_slabs(Poly& p) {
+    const Vec2* v = verts.data() + p.v0;
+    p.axis = p.box.size().x >= p.box.size().y ? 0 : 1;
+    p.slabs = std::max<std::uint32_t>(1, p.nv / 8);
+    p.off0 = static_cast<std::uint32_t>(slab_offsets.size());
+    const double lo = along(p.box.lo, p.axis), w = (along(p.box.hi, p.axis) - lo) / p.slabs;
+    std::vector<std::vector<std::uint32_t>> lists(p.slabs);
+    for (std::uint32_t k = 0, j = p.nv - 1; k < p.nv; j = k++) {
+      const double a = along(v[j], p.axis), b = along(v[k], p.axis);
+      const auto [s0, s1] = slab_range(p, std::min(a, b), std::max(a, b), lo, w);
+      for (std::uint32_t i = s0; i <= s1; ++i) lists[i].push_back(k);
+    }
+    for (const auto& l : lists) {
+      slab_offsets.push_back(static_cast<std::uint32_t>(slab_edges.size()));
+      slab_edges.insert(slab_edges.end(), l.begin(), l.end());
+    }
+    slab_offsets.push_back(static_cast<std::uint32_t>(slab_edges.size()));
+  }
+  /// The slabs [s0, s1] overlapping [a, b] along p's axis (clamped to the box's slabs).
+  static std::pair<std::uint32_t, std::uint32_t> slab_range(const Poly& p, double a, double b, double lo, double w) {
+    auto idx = [&](double x) {
+      if (!(w > 0.0)) return std::uint32_t{0};
+      const double f = std::floor((x - lo) / w);
+      return static_cast<std::uint32_t>(std::clamp(f, 0.0, double(p.slabs - 1)));
+    };
+    return {idx(a), idx(b)};
+  }
+  /// Calls f(k) for the edges (v[k - 1], v[k]) of every slab overlapping [a, b] along p's axis (an
+  /// edge may come more than once); a range outside the box visits nothing.
+  template <class F>
+  void for_edges(const Poly& p, double a, double b, F&& f) const {
+    const double lo = along(p.box.lo, p.axis), hi = along(p.box.hi, p.axis);
+    if (b < lo || a > hi) return;
+    const auto [s0, s1] = slab_range(p, a, b, lo, (hi - lo) / p.slabs);
+    for (std::uint32_t i = s0; i <= s1; ++i)
+      for (std::uint32_t e = slab_offsets[p.off0 + i]; e < slab_offsets[p.off0 + i + 1]; ++e) f(slab_edges[e]);
+  }
+  /// Crossing-number parity of q, with the ray cast across p's axis (the slab of q's line holds
+  /// every edge the line crosses; each edge is counted once since one slab is visited).
+  bool parity(const Poly& p, Vec2 q) const {
+    const Vec2* v = verts.data() + p.v0;
+    const int ax = p.axis;
+    const double c = along(q, ax), o = across(q, ax);
+    bool inside = false;
+    for_edges(p, c, c, [&](std::uint32_t k) {
+      const Vec2 e0 = v[k == 0 ? p.nv - 1 : k - 1], e1 = v[k];
+      const double a0 = along(e0, ax), a1 = along(e1, ax);
+      if ((a1 > c) != (a0 > c)) {
+        const double x = across(e0, ax) + (c - a0) * (across(e1, ax) - across(e0, ax)) / (a1 - a0);
+        if (o < x) inside = !inside;
+      }
+    });
+    return inside;
+  }
+  /// q within tol of p's boundary.
+  bool near_boundary(const Poly& p, Vec2 q, double tol) const {
+    const Vec2* v = verts.data() + p.v0;
+    bool near = false;
+    const double c = along(q, p.axis);
+    for_edges(p, c - tol, c + tol, [&](std::uint32_t k) {
+      near = near || detail::point_segment_d2(q, v[k == 0 ? p.nv - 1 : k - 1], v[k]) <= tol * tol;
+    });
+    return near;
+  }
+
   bool poly_contains(const Poly& p, Vec2 q) const {
     if (!p.box.inflated(kBoundaryTol).contains(q)) return false;
-    const Vec2* v = verts.data() + p.v0;
-    return detail::point_in_polygon_parity(v, p.nv, q) || detail::near_polygon_boundary(v, p.nv, q, kBoundaryTol);
+    return parity(p, q) || near_boundary(p, q, kBoundaryTol);
   }
 
   /// Appends to `out` the parameter spans of [a, b] lying in polygon p (closed).
@@ -186,11 +263,12 @@ struct DrivableArea::Impl {
     // can neither cross it nor have a vertex on it.
     const double lo_x = std::min(a.x, b.x) - 1e-6, hi_x = std::max(a.x, b.x) + 1e-6;
     const double lo_y = std::min(a.y, b.y) - 1e-6, hi_y = std::max(a.y, b.y) + 1e-6;
-    for (std::uint32_t k = 0, j = p.nv - 1; k < p.nv; j = k++) {
-      const Vec2 e0 = v[j], e1 = v[k], e = e1 - e0;
+    const double r0 = p.axis == 0 ? lo_x : lo_y, r1 = p.axis == 0 ? hi_x : hi_y;
+    for_edges(p, r0, r1, [&](std::uint32_t k) {
+      const Vec2 e0 = v[k == 0 ? p.nv - 1 : k - 1], e1 = v[k], e = e1 - e0;
       if ((e0.x < lo_x && e1.x < lo_x) || (e0.x > hi_x && e1.x > hi_x) || (e0.y < lo_y && e1.y < lo_y) ||
           (e0.y > hi_y && e1.y > hi_y))
-        continue;
+        return;
       const double den = cross(d, e);
       if (den != 0.0) {
         const double u = cross(e0 - a, e) / den;
@@ -201,7 +279,7 @@ struct DrivableArea::Impl {
       double s;
       if (detail::point_segment_d2(e0, a, b, &s) <= kBoundaryTol * kBoundaryTol && s > 0.0 && s < 1.0)
         params.push_back(s);
-    }
+    });
     std::sort(params.begin(), params.end());
     const std::size_t first = out.size();  // merge only this polygon's adjacent spans
     for (std::size_t i = 0; i + 1 < params.size(); ++i) {
@@ -234,6 +312,7 @@ DrivableArea::DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces) : i
       m.verts.push_back(q);
       p.box.expand(q);
     }
+    m.build_slabs(p);
     m.bounds.expand(p.box);
     polys.push_back(p);
     Aabb3 b;

@@ -231,27 +231,38 @@ TEST(DrivableAreaPieces, CurvedRoadsAgreeWithThePolygons) {
   }
 }
 
-// The boundary-proximity test with its box filter agrees with the distance to every edge.
-TEST(DrivableAreaPieces, NearBoundaryMatchesTheDistanceToEveryEdge) {
+// Point containment (crossing number over the edge slabs, plus the 1e-9 boundary band) against a
+// brute force over every edge, on star-shaped polygons of 3 to 200 vertices (1 to 25 slabs), for
+// random points, points on and next to edges, and vertices.
+TEST(DrivableAreaSlabs, PointsMatchABruteForceOverEveryEdge) {
   std::mt19937_64 g(11);
-  int near = 0;
-  for (int k = 0; k < 20000; ++k) {
+  int inside = 0, band = 0, n = 0;
+  for (int scene = 0; scene < 300; ++scene) {
+    const int nv = scene % 3 == 0 ? testing::uni_int(g, 3, 12) : testing::uni_int(g, 16, 200);
     std::vector<Vec2> v;
-    const int n = testing::uni_int(g, 3, 12);
-    for (int i = 0; i < n; ++i) v.push_back({testing::uni(g, 0, 10), testing::uni(g, 0, 10)});
-    const double tol = k % 2 ? 1e-9 : testing::uni(g, 0, 2);
-    Vec2 p{testing::uni(g, -1, 11), testing::uni(g, -1, 11)};
-    if (k % 3 == 0) {  // on or next to an edge
-      const int e = testing::uni_int(g, 0, n - 1);
-      p = lerp(v[e], v[(e + 1) % n], testing::uni(g, 0, 1)) + Vec2{testing::uni(g, -tol, tol), 0.0};
+    const Vec2 c{testing::uni(g, -50, 50), testing::uni(g, -50, 50)};
+    const double stretch = testing::uni(g, 0.2, 5.0);  // long in x or in y: either slab axis
+    for (int i = 0; i < nv; ++i) {
+      const double ang = 6.283185307179586 * i / nv, r = testing::uni(g, 1.0, 10.0);
+      v.push_back(c + Vec2{r * std::cos(ang) * stretch, r * std::sin(ang)});
     }
-    double d2 = 1e300;
-    for (int i = 0, j = n - 1; i < n; j = i++) d2 = std::min(d2, detail::point_segment_d2(p, v[j], v[i]));
-    const bool brute = d2 <= tol * tol;
-    near += brute;
-    ASSERT_EQ(detail::near_polygon_boundary(v.data(), v.size(), p, tol), brute) << k;
+    const DrivableArea area(std::vector<Lanelet>{lanelet_of(1, v)});
+    const Aabb2 box = area.bounds();
+    for (int m = 0; m < 60; ++m, ++n) {
+      Vec2 p{testing::uni(g, box.lo.x - 1, box.hi.x + 1), testing::uni(g, box.lo.y - 1, box.hi.y + 1)};
+      const int e = testing::uni_int(g, 0, nv - 1);
+      if (m % 3 == 1) p = lerp(v[e], v[(e + 1) % nv], testing::uni(g, 0, 1)) + Vec2{testing::uni(g, -2e-9, 2e-9), 0.0};
+      if (m % 10 == 2) p = v[e];
+      double d2 = 1e300;
+      for (int i = 0, j = nv - 1; i < nv; j = i++) d2 = std::min(d2, detail::point_segment_d2(p, v[j], v[i]));
+      const bool brute = detail::point_in_polygon_parity(v.data(), v.size(), p) || d2 <= 1e-18;
+      inside += brute;
+      band += d2 <= 1e-18;
+      ASSERT_EQ(area.contains(p), brute) << "scene " << scene << " point " << m;
+    }
   }
-  EXPECT_GT(near, 2000);
+  EXPECT_GT(inside, n / 5);
+  EXPECT_GT(band, n / 20);
 }
 
 // A lanelet whose polygon crosses itself (its left bound swings across the right one) gets no

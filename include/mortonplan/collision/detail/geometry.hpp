@@ -44,17 +44,5 @@ inline bool point_in_polygon_parity(const Vec2* v, std::size_t n, Vec2 p) {
 }
 
 /// Squared distance from p to the boundary of the polygon v[0..n).
-/// Whether p lies within distance tol of the polygon's boundary; edges whose box, grown by tol,
-/// misses p are skipped (they are farther than tol in x or y, so farther in distance).
-inline bool near_polygon_boundary(const Vec2* v, std::size_t n, Vec2 p, double tol) {
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2 a = v[j], b = v[i];
-    if ((p.x < a.x - tol && p.x < b.x - tol) || (p.x > a.x + tol && p.x > b.x + tol) ||
-        (p.y < a.y - tol && p.y < b.y - tol) || (p.y > a.y + tol && p.y > b.y + tol))
-      continue;
-    if (point_segment_d2(p, a, b) <= tol * tol) return true;
-  }
-  return false;
-}
 
 }  // namespace mortonplan::detail
