@@ -103,8 +103,8 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   const Vec2 extent = space.sampling_box().size();
   NN index(params.time_weight, std::max(extent.x, extent.y) / (space.t_max() - space.t0()));
   index.add(root);
-  // With a memo, nodes reach the kd-tree lazily, just before a query needs them: when the memo
-  // answers most queries, most insertions are never paid for.
+  // Nodes [0, indexed) are in the kd-tree. With a memo they get there lazily, just before a query
+  // needs them: when the memo answers most queries, most insertions are never paid for.
   std::size_t indexed = 1;
   auto flush_index = [&] {
     for (; indexed < nodes.size(); ++indexed) {
@@ -131,7 +131,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     verified.push_back(checked ? 1 : 0);
     alive.push_back(1);
     chain_ok.push_back(checked && chain_ok[parent] ? 1 : 0);
-    if constexpr (!Memo::enabled) index.add(to), ++indexed;
+    if constexpr (!Memo::enabled) flush_index();  // the baseline indexes every node at once
     return static_cast<std::uint32_t>(nodes.size() - 1);
   };
   // Checks the unverified motions from the root to `leaf`; on a bad one removes its subtree
@@ -185,7 +185,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
       ++memo_nn_hits;
     } else {
       ++nn_queries;
-      if constexpr (Memo::enabled) flush_index();
+      flush_index();  // (a no-op for the baseline)
       const auto found = index.nearest_before(sample);
       if (!found) continue;
       near = found->index;
