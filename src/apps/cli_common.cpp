@@ -11,6 +11,7 @@
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/params.hpp"
@@ -157,6 +158,25 @@ void write_json(const nlohmann::json& doc, const std::string& file, const std::s
   if (!out) throw InputError(flag + ": cannot write " + file);
   out << text;
   if (!out.flush()) throw InputError(flag + ": cannot write " + file);
+}
+
+JsonlOutput::JsonlOutput(std::string file) : file_(std::move(file)) {
+  if (file_.empty()) return;
+  if (to_stdout()) {
+    os_ = &std::cout;
+    return;
+  }
+  out_.open(file_, std::ios::binary);
+  if (!out_) throw InputError("--json: cannot write " + file_);
+  os_ = &out_;
+}
+
+void JsonlOutput::write(const nlohmann::json& row) {
+  if (os_) *os_ << row.dump() << "\n";
+}
+
+void JsonlOutput::finish() {
+  if (os_ && !os_->flush()) throw InputError("--json: cannot write " + file_);
 }
 
 void check_plot_output(const std::string& out, const std::string& flag) {

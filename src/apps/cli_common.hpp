@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -62,6 +63,22 @@ std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t>
 
 /// Writes `doc` to a file ("-" = stdout), one JSON document plus a newline. Throws InputError naming the file.
 void write_json(const nlohmann::json& doc, const std::string& file, const std::string& flag);
+
+/// A `--json FILE` JSONL output ("" = none, "-" = stdout): the file is opened at construction, so a
+/// bad path fails before any work; write() adds one object per line; finish() flushes. Both throw
+/// InputError "--json: cannot write FILE".
+class JsonlOutput {
+ public:
+  explicit JsonlOutput(std::string file);
+  bool to_stdout() const { return file_ == "-"; }
+  void write(const nlohmann::json& row);
+  void finish();
+
+ private:
+  std::string file_;
+  std::ofstream out_;
+  std::ostream* os_ = nullptr;
+};
 
 /// Runs tools/plot.py on plot data. Throws InputError "plot: ..." (python3 / matplotlib missing, bad output).
 void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out);

@@ -64,11 +64,7 @@ class BenchCommand : public Command {
     std::vector<Scenario> scenarios;
     for (const auto& f : collect_scenario_files(inputs_)) scenarios.push_back(load_scenario(f.string()));
     req.scenarios = scenarios;
-    std::ofstream jsonl;
-    if (!json_.empty() && json_ != "-") {
-      jsonl.open(json_, std::ios::binary);
-      if (!jsonl) throw InputError("--json: cannot write " + json_);
-    }
+    JsonlOutput jsonl(json_);
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     if (tty) {
       req.progress = [](std::size_t done, std::size_t total) {
@@ -81,13 +77,9 @@ class BenchCommand : public Command {
       };
     }
     const BenchOutcome out = run_bench(req);
-    if (!json_.empty()) {
-      std::ostream& os = json_ == "-" ? std::cout : static_cast<std::ostream&>(jsonl);
-      for (const BenchRow& row : out.rows) os << bench_row_to_json(row).dump() << "\n";
-      os.flush();
-      if (!os) throw InputError("--json: cannot write " + json_);
-    }
-    (json_ == "-" ? std::cerr : std::cout) << format_summary(out.summary) << std::flush;
+    for (const BenchRow& row : out.rows) jsonl.write(bench_row_to_json(row));
+    jsonl.finish();
+    (jsonl.to_stdout() ? std::cerr : std::cout) << format_summary(out.summary) << std::flush;
     return out.summary.invalid == 0 && out.summary.errors == 0 ? 0 : 1;
   }
 

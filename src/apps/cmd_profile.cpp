@@ -128,11 +128,7 @@ class ProfileCommand : public Command {
       rq.work_dir = work_dir_;
     }
     rq.keep_files = keep_;
-    std::ofstream jsonl;
-    if (!json_.empty() && json_ != "-") {
-      jsonl.open(json_, std::ios::binary);
-      if (!jsonl) throw InputError("--json: cannot write " + json_);
-    }
+    JsonlOutput jsonl(json_);
     if (::isatty(STDERR_FILENO) == 1) {
       rq.progress = [](std::size_t done, std::size_t total) {
         std::fprintf(stderr, "\r%zu/%zu valgrind runs", done, total);
@@ -146,13 +142,9 @@ class ProfileCommand : public Command {
       std::cerr << "mortonplan profile: the failed runs' files (valgrind's stderr, plan.json) are in "
                 << rq.work_dir.string() << "\n";
     }
-    if (!json_.empty()) {
-      std::ostream& os = json_ == "-" ? std::cout : static_cast<std::ostream&>(jsonl);
-      for (const ProfileRecord& r : out.records) os << profile_record_to_json(r).dump() << "\n";
-      os.flush();
-      if (!os) throw InputError("--json: cannot write " + json_);
-    }
-    (json_ == "-" ? std::cerr : std::cout) << format_profile_summary(out.summary, rq.machine) << std::flush;
+    for (const ProfileRecord& r : out.records) jsonl.write(profile_record_to_json(r));
+    jsonl.finish();
+    (jsonl.to_stdout() ? std::cerr : std::cout) << format_profile_summary(out.summary, rq.machine) << std::flush;
     return out.summary.errors == 0 ? 0 : 1;
   }
 
