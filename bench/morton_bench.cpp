@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "mortonplan/core/state.hpp"
 #include "mortonplan/morton/morton_code.hpp"
 #include "mortonplan/morton/quantizer.hpp"
 
@@ -82,7 +83,10 @@ void BM_QuantizerEncode(benchmark::State& state) {
   q.res_x = q.res_y = 0.05;
   q.res_t = 0.1;
   std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(q.encode<E>(states[i++ & (kN - 1)]));
+  for (auto _ : state) {
+    const StateXYT& s = states[i++ & (kN - 1)];
+    benchmark::DoNotOptimize(q.encode<E>(s.x, s.y, s.t));
+  }
 }
 
 BENCHMARK(BM_Encode<MortonReference>);

@@ -10,7 +10,7 @@ function(mortonplan_area_tests area)
     return()
   endif()
   add_executable(test_${area} ${srcs})
-  target_link_libraries(test_${area} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_${area} PRIVATE ${A_DEPS} GTest::gmock GTest::gtest GTest::gtest_main)
   target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${area} PRIVATE
     MORTONPLAN_SHARED_DATA="${MORTONPLAN_SHARED_DATA}"

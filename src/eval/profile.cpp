@@ -20,7 +20,9 @@
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/eval/bench_runner.hpp"
+#include "mortonplan/memo/cam_store.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/rrt_morton.hpp"
 
 extern char** environ;
 
@@ -28,7 +30,6 @@ namespace mortonplan {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::string_view kPolicyScope = "mortonplan::memo_policy::";
 
 std::string trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t");
@@ -128,13 +129,13 @@ std::vector<std::string> valgrind_argv(const ProfileRequest& rq, const CacheGeom
                              "--D1=" + m.l1d.valgrind_arg(),
                              "--LL=" + ll.valgrind_arg(),
                              "--collect-atstart=no",
-                             "--toggle-collect=mortonplan::run_planner*",
+                             "--toggle-collect=" + std::string(kRunPlannerSymbol),
                              "--compress-strings=no",
                              "--compress-pos=no",
                              "--callgrind-out-file=" + cg_out.string()};
   // Collection toggles on each entry of a matching function: inside run_planner it is on, inside
   // a CAM instruction off again.
-  if (v.uses_cam()) a.push_back("--toggle-collect=mortonplan::CamStore::morton_*");
+  if (v.uses_cam()) a.push_back("--toggle-collect=" + std::string(CamStore::kInstructionSymbols));
   for (const std::string& f : v.free_functions) a.push_back("--toggle-collect=" + f);
   return a;
 }
@@ -167,7 +168,7 @@ ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t inde
       r.message = "plan exited with " + std::to_string(rc) + ": " + last_line(dir / (name + ".stderr"));
       return std::nullopt;
     }
-    return parse_callgrind(cg, kPolicyScope);
+    return parse_callgrind(cg, kMemoPolicyScope);
   };
   try {
     const auto l2 = pass(rq.machine.l2, "l2");

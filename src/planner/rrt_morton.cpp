@@ -102,9 +102,9 @@ class MortonMemo {
   void add_stats(std::map<std::string, double>& st) const { add_store_stats(store_.stats(), st); }
 
  private:
-  std::uint64_t cell(const StateXYT& s) const { return morton_cell(q_.encode<E>(s), k_); }
+  std::uint64_t cell(const StateXYT& s) const { return morton_cell(q_.encode<E>(s.x, s.y, s.t), k_); }
   std::uint64_t col_cell(const StateXYT& s) const {
-    return kc_ < 0 ? cell(s) : (morton_cell(q_.encode<E>(s), kc_) | (std::uint64_t{1} << 63));
+    return kc_ < 0 ? cell(s) : (morton_cell(q_.encode<E>(s.x, s.y, s.t), kc_) | (std::uint64_t{1} << 63));
   }
   bool verify_on_extend_;
   S store_;
@@ -188,7 +188,7 @@ class CamMemo {
     std::uint64_t xy, t;
   };
   Operands operands(const StateXYT& s) const {
-    const MortonCoords c = q_.quantize(s);
+    const MortonCoords c = q_.quantize(s.x, s.y, s.t);
     return {CamStore::pack_xy(c.x, c.y), c.t};
   }
   bool verify_on_extend_;

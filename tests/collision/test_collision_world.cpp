@@ -5,18 +5,18 @@
 #include <cmath>
 #include <random>
 
-#include "collision/oracle.hpp"
+#include "support/oracle.hpp"
 #include "mortonplan/collision/collision_world.hpp"
 #include "mortonplan/core/error.hpp"
 
 namespace mortonplan {
 namespace {
 
-using testing::obstacle_distance;
-using testing::oracle_first_collision;
-using testing::random_motion;
-using testing::random_scene;
-using testing::SceneOptions;
+using test::obstacle_distance;
+using test::oracle_first_collision;
+using test::random_motion;
+using test::random_scene;
+using test::SceneOptions;
 
 const Obstacle& by_id(const Scenario& sc, std::int64_t id) {
   for (const Obstacle& o : sc.obstacles)
@@ -50,7 +50,7 @@ void run_oracle_suite(SceneOptions opt, std::uint64_t seed, int scenes, int moti
   int oracle_hits = 0, checker_hits = 0, missed = 0;
   for (int s = 0; s < scenes; ++s) {
     const Scenario sc = random_scene(g, opt);
-    const double r = testing::uni_int(g, 0, 2) == 0 ? 0.0 : testing::uni(g, 0.05, 1.5);
+    const double r = test::uni_int(g, 0, 2) == 0 ? 0.0 : test::uni(g, 0.05, 1.5);
     const CollisionWorld world(sc, r);
     for (int m = 0; m < motions_per_scene; ++m) {
       const auto [a, b] = random_motion(g, opt, 6.0);
@@ -107,10 +107,10 @@ TEST(CollisionWorldOracle, CheckStateIsExact) {
   int hits = 0, n = 0;
   for (int s = 0; s < 200; ++s) {
     const Scenario sc = random_scene(g, opt);
-    const double r = testing::uni_int(g, 0, 2) == 0 ? 0.0 : testing::uni(g, 0.05, 1.5);
+    const double r = test::uni_int(g, 0, 2) == 0 ? 0.0 : test::uni(g, 0.05, 1.5);
     const CollisionWorld world(sc, r);
     for (int m = 0; m < 50; ++m, ++n) {
-      StateXYT st{testing::uni(g, 0, opt.extent), testing::uni(g, 0, opt.extent), testing::uni(g, -1, 12)};
+      StateXYT st{test::uni(g, 0, opt.extent), test::uni(g, 0, opt.extent), test::uni(g, -1, 12)};
       if (m % 3 == 0) st.t = std::round(st.t);  // integer steps: occupancy unions of three steps
       double d = 1e300;
       for (const Obstacle& o : sc.obstacles) d = std::min(d, obstacle_distance(o, st.xy(), st.t));
@@ -140,7 +140,7 @@ TEST(CollisionWorldBroadPhase, AgreesWithBruteForce) {
   int hits = 0, n = 0;
   for (int s = 0; s < 10; ++s) {
     const Scenario sc = random_scene(g, opt);
-    const double r = testing::uni(g, 0.0, 1.0);
+    const double r = test::uni(g, 0.0, 1.0);
     const CollisionWorld world(sc, r);
     EXPECT_GT(world.piece_count(), sc.obstacles.size());
     for (int m = 0; m < 500; ++m, ++n) {

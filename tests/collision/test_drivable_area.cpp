@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <random>
 
-#include "collision/oracle.hpp"
+#include "support/oracle.hpp"
 #include "mortonplan/collision/detail/geometry.hpp"
 #include "mortonplan/collision/drivable_area.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
@@ -91,8 +91,8 @@ TEST(DrivableAreaOracle, RandomUnionsOfSquaresAndLShapes) {
     std::int64_t id = 1;
     for (int i = 0; i < 5; ++i) {
       for (int j = 0; j < 5; ++j) {
-        const int kind = testing::uni_int(g, 0, 9);
-        const double e = testing::uni(g, -4e-7, 4e-7);
+        const int kind = test::uni_int(g, 0, 9);
+        const double e = test::uni(g, -4e-7, 4e-7);
         const double x0 = i + e, y0 = j, x1 = i + 1.0, y1 = j + 1.0;
         if (kind < 5) {
           ls.push_back(square(id++, x0, y0, x1, y1));
@@ -104,8 +104,8 @@ TEST(DrivableAreaOracle, RandomUnionsOfSquaresAndLShapes) {
     const DrivableArea area(ls);
     const std::vector<Shape> polys = polygons_of(ls);
     for (int m = 0; m < 40; ++m, ++n) {
-      const Vec2 a{testing::uni(g, 0, 5), testing::uni(g, 0, 5)};
-      const double ang = testing::uni(g, 0, 6.3), len = testing::uni(g, 0, 3);
+      const Vec2 a{test::uni(g, 0, 5), test::uni(g, 0, 5)};
+      const double ang = test::uni(g, 0, 6.3), len = test::uni(g, 0, 3);
       Vec2 b = a + Vec2{len * std::cos(ang), len * std::sin(ang)};
       if (m % 5 == 0) b = {std::round(b.x), b.y};  // axis-aligned runs along shared edges
       if (m % 7 == 0) b = {a.x, b.y};
@@ -140,10 +140,10 @@ TEST(DrivableAreaOracle, RandomNonConvexPolygons) {
   for (int scene = 0; scene < 100; ++scene) {
     std::vector<Lanelet> ls;
     for (int k = 0; k < 4; ++k) {
-      const Shape s = testing::random_shape(g, 3.0);
+      const Shape s = test::random_shape(g, 3.0);
       if (!std::holds_alternative<Polygon>(s)) continue;
       Polygon p = std::get<Polygon>(s);
-      const Vec2 off{testing::uni(g, 0, 4), testing::uni(g, 0, 4)};
+      const Vec2 off{test::uni(g, 0, 4), test::uni(g, 0, 4)};
       for (Vec2& v : p.vertices) v += off;
       ls.push_back(lanelet_of(k, p.vertices));
     }
@@ -151,8 +151,8 @@ TEST(DrivableAreaOracle, RandomNonConvexPolygons) {
     const DrivableArea area(ls);
     const std::vector<Shape> polys = polygons_of(ls);
     for (int m = 0; m < 40; ++m, ++n) {
-      const Vec2 a{testing::uni(g, 0, 5), testing::uni(g, 0, 5)};
-      const Vec2 b = a + Vec2{testing::uni(g, -2, 2), testing::uni(g, -2, 2)};
+      const Vec2 a{test::uni(g, 0, 5), test::uni(g, 0, 5)};
+      const Vec2 b = a + Vec2{test::uni(g, -2, 2), test::uni(g, -2, 2)};
       double worst = 0.0;
       for (int i = 0; i <= 2000; ++i) worst = std::max(worst, union_distance(polys, lerp(a, b, i / 2000.0)));
       if (area.contains_segment(a, b)) {
@@ -177,8 +177,8 @@ void expect_pieces_agree(const std::vector<Lanelet>& ls, const Aabb2& box, doubl
   EXPECT_EQ(exact.piece_count(), 0u);
   std::mt19937_64 g(seed);
   for (int m = 0; m < n; ++m) {
-    const Vec2 a{testing::uni(g, box.lo.x, box.hi.x), testing::uni(g, box.lo.y, box.hi.y)};
-    const double ang = testing::uni(g, 0, 6.3), len = testing::uni(g, 0, max_len);
+    const Vec2 a{test::uni(g, box.lo.x, box.hi.x), test::uni(g, box.lo.y, box.hi.y)};
+    const double ang = test::uni(g, 0, 6.3), len = test::uni(g, 0, max_len);
     const Vec2 b = a + Vec2{len * std::cos(ang), len * std::sin(ang)};
     const bool got = fast.contains_segment(a, b);
     ASSERT_EQ(got, exact.contains_segment(a, b)) << "(" << a.x << ", " << a.y << ") -> (" << b.x << ", " << b.y << ")";
@@ -195,17 +195,17 @@ TEST(DrivableAreaPieces, CurvedRoadsAgreeWithThePolygons) {
   for (int scene = 0; scene < 20; ++scene) {
     std::vector<Lanelet> ls;
     std::int64_t id = 1;
-    const double radius = testing::uni(g, 20, 80), width = testing::uni(g, 2.5, 4.0);
+    const double radius = test::uni(g, 20, 80), width = test::uni(g, 2.5, 4.0);
     for (int lane = 0; lane < 3; ++lane) {
       for (int part = 0; part < 3; ++part) {
         Lanelet l;
         l.id = id++;
-        const int pts = 8 + testing::uni_int(g, 0, 20);
+        const int pts = 8 + test::uni_int(g, 0, 20);
         for (int i = 0; i < pts; ++i) {
           const double ang = (part + double(i) / (pts - 1)) * 0.4;
           const double ri = radius + lane * width, ro = ri + width;
           Vec2 in{ri * std::cos(ang), ri * std::sin(ang)}, out{ro * std::cos(ang), ro * std::sin(ang)};
-          in += Vec2{testing::uni(g, -0.05, 0.05), testing::uni(g, -0.05, 0.05)};
+          in += Vec2{test::uni(g, -0.05, 0.05), test::uni(g, -0.05, 0.05)};
           if (lane == 0 && part == 0 && i == 3) out = in + (in - out) * 0.1;  // a twisted quad
           l.right_bound.push_back(in);
           l.left_bound.push_back(out);
@@ -238,20 +238,20 @@ TEST(DrivableAreaSlabs, PointsMatchABruteForceOverEveryEdge) {
   std::mt19937_64 g(11);
   int inside = 0, band = 0, n = 0;
   for (int scene = 0; scene < 300; ++scene) {
-    const int nv = scene % 3 == 0 ? testing::uni_int(g, 3, 12) : testing::uni_int(g, 16, 200);
+    const int nv = scene % 3 == 0 ? test::uni_int(g, 3, 12) : test::uni_int(g, 16, 200);
     std::vector<Vec2> v;
-    const Vec2 c{testing::uni(g, -50, 50), testing::uni(g, -50, 50)};
-    const double stretch = testing::uni(g, 0.2, 5.0);  // long in x or in y: either slab axis
+    const Vec2 c{test::uni(g, -50, 50), test::uni(g, -50, 50)};
+    const double stretch = test::uni(g, 0.2, 5.0);  // long in x or in y: either slab axis
     for (int i = 0; i < nv; ++i) {
-      const double ang = 6.283185307179586 * i / nv, r = testing::uni(g, 1.0, 10.0);
+      const double ang = 6.283185307179586 * i / nv, r = test::uni(g, 1.0, 10.0);
       v.push_back(c + Vec2{r * std::cos(ang) * stretch, r * std::sin(ang)});
     }
     const DrivableArea area(std::vector<Lanelet>{lanelet_of(1, v)});
     const Aabb2 box = area.bounds();
     for (int m = 0; m < 60; ++m, ++n) {
-      Vec2 p{testing::uni(g, box.lo.x - 1, box.hi.x + 1), testing::uni(g, box.lo.y - 1, box.hi.y + 1)};
-      const int e = testing::uni_int(g, 0, nv - 1);
-      if (m % 3 == 1) p = lerp(v[e], v[(e + 1) % nv], testing::uni(g, 0, 1)) + Vec2{testing::uni(g, -2e-9, 2e-9), 0.0};
+      Vec2 p{test::uni(g, box.lo.x - 1, box.hi.x + 1), test::uni(g, box.lo.y - 1, box.hi.y + 1)};
+      const int e = test::uni_int(g, 0, nv - 1);
+      if (m % 3 == 1) p = lerp(v[e], v[(e + 1) % nv], test::uni(g, 0, 1)) + Vec2{test::uni(g, -2e-9, 2e-9), 0.0};
       if (m % 10 == 2) p = v[e];
       double d2 = 1e300;
       for (int i = 0, j = nv - 1; i < nv; j = i++) d2 = std::min(d2, detail::point_segment_d2(p, v[j], v[i]));

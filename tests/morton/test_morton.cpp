@@ -83,14 +83,14 @@ TEST(Morton, CellMasksLowBits) {
 
 TEST(Quantizer, ClampsBeforeCasting) {
   const Quantizer q{0, 0, 0, 0.5, 0.5, 1.0};
-  EXPECT_EQ(q.quantize({1.0, 1.24, 3.9}), (MortonCoords{2, 2, 3}));
-  EXPECT_EQ(q.quantize({-5.0, -0.1, -1e300}), (MortonCoords{0, 0, 0}));
-  EXPECT_EQ(q.quantize({1e300, 2e6, 1e7}), (MortonCoords{kMortonAxisMax, kMortonAxisMax, kMortonAxisMax}));
+  EXPECT_EQ(q.quantize(1.0, 1.24, 3.9), (MortonCoords{2, 2, 3}));
+  EXPECT_EQ(q.quantize(-5.0, -0.1, -1e300), (MortonCoords{0, 0, 0}));
+  EXPECT_EQ(q.quantize(1e300, 2e6, 1e7), (MortonCoords{kMortonAxisMax, kMortonAxisMax, kMortonAxisMax}));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(q.quantize({nan, inf, -inf}), (MortonCoords{0, kMortonAxisMax, 0}));
+  EXPECT_EQ(q.quantize(nan, inf, -inf), (MortonCoords{0, kMortonAxisMax, 0}));
   const Quantizer shifted{-10, -10, 5, 1, 1, 1};
-  EXPECT_EQ(shifted.quantize({-10, -9.5, 6.5}), (MortonCoords{0, 0, 1}));
+  EXPECT_EQ(shifted.quantize(-10, -9.5, 6.5), (MortonCoords{0, 0, 1}));
 }
 
 }  // namespace

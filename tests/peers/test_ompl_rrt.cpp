@@ -64,9 +64,9 @@ Constraints road_constraints() {
   return c;
 }
 
-PlanResult plan(const Scenario& s, std::uint64_t seed, Constraints c, const testing::ParamOverrides& params = {}) {
+PlanResult plan(const Scenario& s, std::uint64_t seed, Constraints c, const test::ParamOverrides& params = {}) {
   register_ompl_planners();
-  return testing::plan(s, "ompl-rrt", seed, c, params);
+  return test::plan(s, "ompl-rrt", seed, c, params);
 }
 
 double stat(const PlanResult& r, const std::string& name) {

@@ -25,7 +25,7 @@ Constraints road_constraints(double radius = 0.0, double max_speed = 0.0) {
 }
 
 PlanResult plan_rrt(const Scenario& s, const Constraints& c, std::uint64_t seed) {
-  return testing::plan(s, "rrt", seed, c, {{"max-iterations", "20000"}});
+  return test::plan(s, "rrt", seed, c, {{"max-iterations", "20000"}});
 }
 
 bool strictly_increasing_t(const Path& p) {

@@ -9,12 +9,13 @@
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
 #include "mortonplan/planner/steering.hpp"
+#include "support/expect_throw.hpp"
 #include "support/plan.hpp"
 
 namespace mortonplan {
 namespace {
 
-using testing::plan;
+using test::plan;
 
 Constraints synthetic_constraints() {
   Constraints c;
@@ -105,12 +106,7 @@ TEST(Rrt, StopsAtTheDeadline) {
 }
 
 TEST(PlannerTable, UnknownPlannerNamesKnownOnes) {
-  try {
-    find_planner("nope");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("rrt"), std::string::npos);
-  }
+  EXPECT_THROWS_MESSAGE(find_planner("nope"), InputError, "unknown planner 'nope' (known: rrt, ");
 }
 
 // USA_US101-20_1_T-1 with a realistic speed limit (40 m/s); skipped without ../shared.

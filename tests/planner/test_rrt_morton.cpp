@@ -14,7 +14,7 @@
 namespace mortonplan {
 namespace {
 
-using testing::plan;
+using test::plan;
 
 // Safety by construction: with every store and with cells from tiny to huge (huge cells make the
 // collision memo skip most exact checks, so the final check and subtree repair run often), every
@@ -83,8 +83,8 @@ TEST(RrtMorton, CamStoreBuildsTheLinearStoresTree) {
     c.road_keeping = true;
     for (const char* nn : {"best", "newest"}) {
       for (const char* col : {"-1", "6"}) {
-        const testing::ParamOverrides common{{"memo-nn", nn}, {"col-mask-bits", col}, {"max-iterations", "20000"}};
-        testing::ParamOverrides lin = common, cam = common;
+        const test::ParamOverrides common{{"memo-nn", nn}, {"col-mask-bits", col}, {"max-iterations", "20000"}};
+        test::ParamOverrides lin = common, cam = common;
         lin.emplace_back("store", "linear");
         cam.emplace_back("store", "cam");
         cam.emplace_back("cam-latency", "5");

@@ -7,7 +7,7 @@
 
 #include "mortonplan/planner/planner.hpp"
 
-namespace mortonplan::testing {
+namespace mortonplan::test {
 
 using ParamOverrides = std::vector<std::pair<std::string, std::string>>;
 
@@ -23,4 +23,4 @@ inline PlanResult plan(const Scenario& s, const std::string& planner, std::uint6
   return info.make()->solve(req);
 }
 
-}  // namespace mortonplan::testing
+}  // namespace mortonplan::test

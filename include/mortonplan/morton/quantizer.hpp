@@ -1,13 +1,13 @@
 #pragma once
 // Maps a space-time state to integer Morton coordinates: q = clamp((v - origin) / resolution)
 // per axis, clamped in floating point to [0, 2^21 - 1] before the integer cast, so negative,
-// out-of-range and NaN inputs are well defined (NaN maps to 0). Pure, thread-safe.
+// out-of-range and NaN inputs are well defined (NaN maps to 0). Takes plain coordinates (the morton
+// area uses only the standard library; the planner passes a state's x, y, t). Pure, thread-safe.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-#include "mortonplan/core/state.hpp"
 #include "mortonplan/morton/morton_code.hpp"
 
 namespace mortonplan {
@@ -24,14 +24,14 @@ struct Quantizer {
     return static_cast<std::uint32_t>(q);
   }
 
-  MortonCoords quantize(const StateXYT& s) const {
-    return {quantize_axis(s.x, origin_x, res_x), quantize_axis(s.y, origin_y, res_y),
-            quantize_axis(s.t, origin_t, res_t)};
+  /// x, y [map units], t [time steps].
+  MortonCoords quantize(double x, double y, double t) const {
+    return {quantize_axis(x, origin_x, res_x), quantize_axis(y, origin_y, res_y), quantize_axis(t, origin_t, res_t)};
   }
 
   template <class Encoder = MortonMagic>
-  std::uint64_t encode(const StateXYT& s) const {
-    const MortonCoords c = quantize(s);
+  std::uint64_t encode(double x, double y, double t) const {
+    const MortonCoords c = quantize(x, y, t);
     return Encoder::encode(c.x, c.y, c.t);
   }
 };

@@ -68,6 +68,9 @@ const std::vector<ParamSpec>& common_planner_params();
 /// stats (length_xy_unrefined, length_xyt_unrefined) and the refinement time into time_ms and
 /// stats.refine_ms. Every caller (CLI, bench) plans through this.
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request);
+/// run_planner's demangled name as a callgrind pattern: `mortonplan profile` counts only the
+/// instructions inside it (keep in step with the declaration above; a test checks the binary).
+inline constexpr std::string_view kRunPlannerSymbol = "mortonplan::run_planner*";
 /// A ParamSet with common params plus the planner's own, all at their defaults.
 ParamSet default_params(const PlannerInfo& info);
 

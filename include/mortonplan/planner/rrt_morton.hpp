@@ -13,6 +13,7 @@
 // and `morton`.
 // Thread safety: one solve() at a time per instance.
 
+#include <string_view>
 #include <vector>
 
 #include "mortonplan/memo/cam_store.hpp"
@@ -43,6 +44,11 @@ struct MortonParams {
   /// The CAM of the hardware store: line size = 8 bytes x entries.
   CamConfig cam_config(std::uint64_t seed) const;
 };
+
+/// The memo policies (the store, the Morton encoding and the scoring of a line's candidates) live in
+/// the namespace mortonplan::memo_policy, their operations never inlined: `mortonplan profile`
+/// reports the instructions of functions whose demangled names start with this as the store's share.
+inline constexpr std::string_view kMemoPolicyScope = "mortonplan::memo_policy::";
 
 class RrtMortonPlanner final : public Planner {
  public:

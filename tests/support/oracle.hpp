@@ -11,7 +11,7 @@
 
 #include "mortonplan/core/scenario.hpp"
 
-namespace mortonplan::testing {
+namespace mortonplan::test {
 
 /// Distance from the point to obstacle o at time t (+inf when it does not exist at t), via
 /// Obstacle::footprint_at and core distance().
@@ -156,4 +156,4 @@ inline std::pair<StateXYT, StateXYT> random_motion(std::mt19937_64& g, const Sce
   return {a, b};
 }
 
-}  // namespace mortonplan::testing
+}  // namespace mortonplan::test
