@@ -52,15 +52,7 @@ class BenchCommand : public Command {
     req.params = params_.given();
     req.constraints = constraints_.options();
     req.planning_problem = problem_.id();
-    for (const std::string& p : req.planners) {  // unknown names before reading any file
-      try {
-        find_planner(p);
-      } catch (const InputError& e) {
-        std::string what = e.what();
-        if (what.rfind("--planner: ", 0) == 0) what = what.substr(11);
-        throw InputError("--planners: " + what);
-      }
-    }
+    for (const std::string& p : req.planners) find_planner(p, "--planners");  // before reading any file
     std::vector<Scenario> scenarios;
     for (const auto& f : collect_scenario_files(inputs_)) scenarios.push_back(load_scenario(f.string()));
     req.scenarios = scenarios;

@@ -27,7 +27,7 @@ class PlanCommand : public Command {
 
   int run() override {
     const std::uint64_t seed = seed_opt_->count() ? parse_seed(seed_, "--seed") : 1;
-    const PlannerInfo& info = find_planner(planner_);
+    const PlannerInfo& info = find_planner(planner_, "--planner");
     ParamSet params = planner_params(info, params_.given());
     const ConstraintOptions copt = constraints_.options();
     const Scenario scenario = load_scenario(scenario_);

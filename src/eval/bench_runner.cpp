@@ -173,7 +173,7 @@ BenchOutcome run_bench(const BenchRequest& request) {
   std::vector<const PlannerInfo*> infos;
   std::vector<ParamSet> params;
   for (const std::string& name : request.planners) {
-    const PlannerInfo& info = find_planner(name);
+    const PlannerInfo& info = find_planner(name, "--planners");
     for (const PlannerInfo* seen : infos)
       if (seen->name == name) throw InputError("--planners: '" + name + "' listed twice");
     infos.push_back(&info);

@@ -259,13 +259,7 @@ ProfileVariant parse_variant(std::string_view spec) {
   const std::size_t c = rest.find(':');
   v.planner = trim(rest.substr(0, c));
   if (v.planner.empty()) throw InputError("--variant: empty planner name in '" + whole + "'");
-  try {
-    find_planner(v.planner);
-  } catch (const InputError& e) {
-    std::string what = e.what();
-    if (what.rfind("--planner: ", 0) == 0) what = what.substr(11);
-    throw InputError("--variant: " + what);
-  }
+  find_planner(v.planner, "--variant");
   if (c != std::string_view::npos) {
     for (const std::string_view kv : split_on(rest.substr(c + 1), ',')) {
       const std::size_t e = kv.find('=');

@@ -36,12 +36,13 @@ void register_planner(PlannerInfo info) {
   t.push_back(std::move(info));
 }
 
-const PlannerInfo& find_planner(std::string_view name) {
+const PlannerInfo& find_planner(std::string_view name, std::string_view flag) {
   for (const PlannerInfo& p : table())
     if (p.name == name) return p;
   std::string known;
   for (const PlannerInfo& p : table()) known += (known.empty() ? "" : ", ") + p.name;
-  throw InputError("--planner: unknown planner '" + std::string(name) + "' (known: " + known + ")");
+  const std::string prefix = flag.empty() ? std::string() : std::string(flag) + ": ";
+  throw InputError(prefix + "unknown planner '" + std::string(name) + "' (known: " + known + ")");
 }
 
 const std::vector<ParamSpec>& common_planner_params() {

@@ -106,7 +106,9 @@ TEST(Rrt, StopsAtTheDeadline) {
 }
 
 TEST(PlannerTable, UnknownPlannerNamesKnownOnes) {
-  EXPECT_THROWS_MESSAGE(find_planner("nope"), InputError, "unknown planner 'nope' (known: rrt, ");
+  EXPECT_THROWS_MESSAGE(find_planner("nope"), InputError, testing::StartsWith("unknown planner 'nope' (known: rrt, "));
+  EXPECT_THROWS_MESSAGE(find_planner("nope", "--planner"), InputError,
+                        testing::StartsWith("--planner: unknown planner 'nope' (known: rrt, "));
 }
 
 // USA_US101-20_1_T-1 with a realistic speed limit (40 m/s); skipped without ../shared.

@@ -19,7 +19,7 @@ auto message_matcher(M&& m) {
   if constexpr (std::is_convertible_v<M, std::string_view>) {
     return ::testing::HasSubstr(std::string(std::string_view(m)));
   } else {
-    return ::testing::SafeMatcherCast<const std::string&>(std::forward<M>(m));
+    return ::testing::MatcherCast<std::string>(std::forward<M>(m));
   }
 }
 

@@ -59,8 +59,9 @@ const std::vector<PlannerInfo>& planner_table();
 /// Adds a planner built outside the core (e.g. ompl-rrt from the OMPL peer library, see
 /// mortonplan/peers/ompl_rrt.hpp). Throws InputError when the name is already taken.
 void register_planner(PlannerInfo info);
-/// Throws InputError "unknown planner 'x' (known: ...)".
-const PlannerInfo& find_planner(std::string_view name);
+/// The planner called `name`. Throws InputError "unknown planner 'x' (known: a, b, ...)", prefixed
+/// with "<flag>: " when `flag` (the caller's option, e.g. "--planner") is not empty.
+const PlannerInfo& find_planner(std::string_view name, std::string_view flag = "");
 /// Parameters shared by every planner: time-limit, max-iterations, ...
 const std::vector<ParamSpec>& common_planner_params();
 /// Makes the planner, solves, and applies the common post-processing: with `refine` on, the solved
