@@ -55,7 +55,8 @@ mortonplan_area(collision DEPS mortonplan_core)
 mortonplan_area(nn DEPS mortonplan_core nanoflann::nanoflann)
 mortonplan_area(morton DEPS mortonplan_core)
 mortonplan_area(memo DEPS mortonplan_core)
-mortonplan_area(planner DEPS mortonplan_collision mortonplan_nn mortonplan_morton mortonplan_memo)
+mortonplan_area(planner DEPS mortonplan_collision mortonplan_nn mortonplan_morton mortonplan_memo
+  nlohmann_json::nlohmann_json)
 mortonplan_area(eval DEPS mortonplan_planner mortonplan_io Threads::Threads)
 
 target_compile_definitions(mortonplan_planner PRIVATE MORTONPLAN_MORTON_DEFAULT="${MORTONPLAN_MORTON_IMPL}")

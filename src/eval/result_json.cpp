@@ -82,14 +82,7 @@ nlohmann::json result_to_json(const PlanResult& result, const std::string& scena
   j["time_ms"] = result.time_ms;
   j["iterations"] = result.iterations;
   j["tree_nodes"] = result.tree_nodes;
-  nlohmann::json stats = nlohmann::json::object();
-  for (const auto& [name, value] : result.stats) {
-    if (std::isfinite(value))
-      stats[name] = value;
-    else
-      stats[name] = nullptr;
-  }
-  j["stats"] = std::move(stats);
+  j["stats"] = result.stats.to_json();
   j["message"] = result.message;
   return j;
 }

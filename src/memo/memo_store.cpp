@@ -7,23 +7,12 @@
 namespace mortonplan {
 
 Replacement parse_replacement(std::string_view text, std::string_view flag) {
-  if (text == "lru") return Replacement::Lru;
-  if (text == "fifo") return Replacement::Fifo;
-  if (text == "random") return Replacement::Random;
-  throw InputError(std::string(flag) + ": unknown replacement policy '" + std::string(text) +
-                   "' (expected lru, fifo or random)");
+  for (const Choice<Replacement>& c : kReplacementChoices)
+    if (c.name == text) return c.value;
+  throw InputError(std::string(flag) + ": unknown replacement policy '" + std::string(text) + "' (expected " +
+                   choice_list(kReplacementChoices, ", ") + ")");
 }
 
-std::string_view to_string(Replacement r) {
-  switch (r) {
-    case Replacement::Lru:
-      return "lru";
-    case Replacement::Fifo:
-      return "fifo";
-    case Replacement::Random:
-      return "random";
-  }
-  return "unknown";
-}
+std::string_view to_string(Replacement r) { return choice_name(kReplacementChoices, r); }
 
 }  // namespace mortonplan

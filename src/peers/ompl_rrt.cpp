@@ -286,40 +286,27 @@ class SeededRrt final : public og::RRT {
 
 // ---- the planner ------------------------------------------------------------------------------
 
-double real_param(const ParamSet& params, const char* name, double fallback) {
-  return params.has(name) ? params.real(name) : fallback;
-}
-long long integer_param(const ParamSet& params, const char* name, long long fallback) {
-  return params.has(name) ? params.integer(name) : fallback;
-}
+/// ompl-rrt's own parameters (the limits are the common ones, CommonParams).
+struct OmplRrtParams {
+  double step = 1.0;              ///< RRT range [map units]
+  double goal_bias = 0.05;        ///< probability of expanding towards a goal sample
+  double time_weight = 1.0;       ///< w [map units per time step]
+  double segment_fraction = 0.0;  ///< OMPL's longest valid segment fraction; 0 = auto
 
-std::vector<ParamSpec> ompl_rrt_params() {
-  return {
-      {"step",
-       "RRT range: longest tree edge in the (x, y, w*t) metric [map units]",
-       ParamKind::Real,
-       "1.0",
-       1e-6,
-       1e9,
-       {}},
-      {"goal-bias", "probability of expanding towards a goal sample", ParamKind::Real, "0.05", 0.0, 1.0, {}},
-      {"time-weight",
-       "w in the metric sqrt(dx^2 + dy^2 + (w*dt)^2) [map units per time step]",
-       ParamKind::Real,
-       "1.0",
-       1e-6,
-       1e6,
-       {}},
-      {"segment-fraction",
-       "OMPL longest valid segment fraction (states checked every fraction * maximum extent); 0 = auto, "
-       "resolution = step / 20 (OMPL's default range-to-resolution ratio)",
-       ParamKind::Real,
-       "0",
-       0.0,
-       1.0,
-       {}},
-  };
-}
+  static const ParamTable<OmplRrtParams>& table() {
+    using P = OmplRrtParams;
+    static const ParamTable<P> t =
+        ParamTable<P>()
+            .real("step", &P::step, 1e-6, 1e9, "RRT range: longest tree edge in the (x, y, w*t) metric [map units]")
+            .real("goal-bias", &P::goal_bias, 0.0, 1.0, "probability of expanding towards a goal sample")
+            .real("time-weight", &P::time_weight, 1e-6, 1e6,
+                  "w in the metric sqrt(dx^2 + dy^2 + (w*dt)^2) [map units per time step]")
+            .real("segment-fraction", &P::segment_fraction, 0.0, 1.0,
+                  "OMPL longest valid segment fraction (states checked every fraction * maximum extent); 0 = auto, "
+                  "resolution = step / 20 (OMPL's default range-to-resolution ratio)");
+    return t;
+  }
+};
 
 class OmplRrtPlanner final : public Planner {
  public:
@@ -340,19 +327,20 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
   };
 
   const OmplProcessSeed& process_seed = ompl_process_init(request.seed);
-  result.stats["ompl_global_seed"] = process_seed.effective;
-  result.stats["ompl_global_seed_preempted"] = process_seed.preempted ? 1.0 : 0.0;
-  result.stats["ompl_invalid_path"] = 0.0;
+  OmplStats& stats = result.stats.ompl.emplace();
+  stats.global_seed = process_seed.effective;
+  stats.global_seed_preempted = process_seed.preempted;
 
   const PlanningSpace space(request);  // throws InputError on a bad problem index / no goal
   const PlanningProblem& problem = space.problem();
-  const ParamSet& params = request.params;
-  const double step = real_param(params, "step", 1.0);
-  const double goal_bias = real_param(params, "goal-bias", 0.05);
-  const double w = real_param(params, "time-weight", 1.0);
-  const double segment_fraction_param = real_param(params, "segment-fraction", 0.0);  // 0: auto
-  const double time_limit = real_param(params, "time-limit", 0.0);                    // [s], <= 0: none
-  const long long max_iterations = integer_param(params, "max-iterations", 0);        // <= 0: none
+  const OmplRrtParams params = OmplRrtParams::table().read(request.params);
+  const CommonParams limits = CommonParams::from(request.params);
+  const double step = params.step;
+  const double goal_bias = params.goal_bias;
+  const double w = params.time_weight;
+  const double segment_fraction_param = params.segment_fraction;  // 0: auto
+  const double time_limit = limits.time_limit_s;                  // [s]
+  const long long max_iterations = limits.max_iterations;
 
   // OMPL's RRT never tests the start against the goal; a start already in the goal is a
   // one-waypoint path.
@@ -398,8 +386,8 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
         segment_fraction_param > 0.0 ? segment_fraction_param : std::min(1.0, step / (kChecksPerRange * extent));
     si->setStateValidityCheckingResolution(segment_fraction);
     si->setup();
-    result.stats["resolution"] = state_space->getLongestValidSegmentLength();
-    result.stats["segment_fraction"] = segment_fraction;
+    stats.resolution = state_space->getLongestValidSegmentLength();
+    stats.segment_fraction = segment_fraction;
 
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<ob::RealVectorStateSpace> start(state_space);
@@ -428,12 +416,12 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
 
     result.iterations = counters.motion_checks;
     result.tree_nodes = rrt->tree_size();
-    result.stats["validity_checks"] = static_cast<double>(counters.validity_checks);
-    result.stats["motion_checks"] = static_cast<double>(counters.motion_checks);
-    result.stats["motions_rejected_time"] = static_cast<double>(counters.motions_rejected_time);
-    result.stats["motions_rejected_speed"] = static_cast<double>(counters.motions_rejected_speed);
-    result.stats["motions_rejected_state"] = static_cast<double>(counters.motions_rejected_state);
-    result.stats["goal_samples"] = static_cast<double>(counters.goal_samples);
+    stats.validity_checks = counters.validity_checks;
+    stats.motion_checks = counters.motion_checks;
+    stats.motions_rejected_time = counters.motions_rejected_time;
+    stats.motions_rejected_speed = counters.motions_rejected_speed;
+    stats.motions_rejected_state = counters.motions_rejected_state;
+    stats.goal_samples = counters.goal_samples;
 
     if (status == ob::PlannerStatus::INVALID_START) {
       const auto v = space.validator().check_state(problem.initial);
@@ -459,9 +447,9 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
 
     const ValidationReport report = validate_path(space.validator(), problem, path);
     if (!report.valid) {
-      result.stats["ompl_invalid_path"] = 1.0;
-      if (report.waypoint) result.stats["ompl_invalid_waypoint"] = static_cast<double>(*report.waypoint);
-      result.stats["ompl_invalid_path_waypoints"] = static_cast<double>(path.size());
+      stats.invalid_path = true;
+      if (report.waypoint) stats.invalid_waypoint = *report.waypoint;
+      stats.invalid_path_waypoints = path.size();
       return finish(PlanStatus::Failed, "OMPL path invalid under exact semantics: " + report.reason);
     }
     result.path = std::move(path);
@@ -483,7 +471,8 @@ void register_ompl_planners() {
     for (const PlannerInfo& info : planner_table()) {
       if (info.name == kName) return;  // registered by someone else already
     }
-    register_planner({kName, "OMPL 1.5 RRT (GNAT, sampling motion validator)", ompl_rrt_params(), &make_ompl_rrt});
+    register_planner(
+        {kName, "OMPL 1.5 RRT (GNAT, sampling motion validator)", OmplRrtParams::table().specs(), &make_ompl_rrt});
   });
 }
 

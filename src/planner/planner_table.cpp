@@ -15,12 +15,16 @@ namespace {
 
 std::vector<PlannerInfo>& table() {
   static std::vector<PlannerInfo> planners = {
-      {"rrt", "baseline space-time RRT, exact kd-tree nearest neighbour, exact collision checks", RrtParams::specs(),
+      {"rrt", "baseline space-time RRT, exact kd-tree nearest neighbour, exact collision checks",
+       RrtParams::table().specs(),
        []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<KdTreeIndex>>(); }},
-      {"rrt-linear", "baseline RRT with a linear-scan nearest neighbour (oracle for testing)", RrtParams::specs(),
+      {"rrt-linear", "baseline RRT with a linear-scan nearest neighbour (oracle for testing)",
+       RrtParams::table().specs(),
        []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<LinearIndex>>(); }},
-      {"rrt-morton", "RRT with the software Morton store (Luo & Suh, Algorithm 1); exact final check",
-       MortonParams::specs(), []() -> std::unique_ptr<Planner> { return std::make_unique<RrtMortonPlanner>(); }},
+      {"rrt-morton",
+       "RRT over a Morton store (Luo & Suh, Algorithm 1): software (linear, hashed) or the modelled hardware "
+       "CAM; skipped checks verified exactly before a path is returned",
+       rrt_morton_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<RrtMortonPlanner>(); }},
   };
   return planners;
 }
@@ -45,12 +49,19 @@ const PlannerInfo& find_planner(std::string_view name, std::string_view flag) {
   throw InputError(prefix + "unknown planner '" + std::string(name) + "' (known: " + known + ")");
 }
 
+const ParamTable<CommonParams>& CommonParams::table() {
+  static const ParamTable<CommonParams> t = ParamTable<CommonParams>()
+                                                .real("time-limit", &CommonParams::time_limit_s, 1e-3, 86400.0,
+                                                      "wall-clock limit per planning run [s]")
+                                                .integer("max-iterations", &CommonParams::max_iterations, 1,
+                                                         1'000'000'000'000LL, "maximum number of samples")
+                                                .boolean("refine", &CommonParams::refine,
+                                                         "shortcut the solved path (docs/refine.md); any planner");
+  return t;
+}
+
 const std::vector<ParamSpec>& common_planner_params() {
-  static const std::vector<ParamSpec> specs = {
-      {"time-limit", "wall-clock limit per planning run [s]", ParamKind::Real, "10", 1e-3, 86400.0, {}},
-      {"max-iterations", "maximum number of samples", ParamKind::Integer, "200000", 1.0, 1e12, {}},
-      {"refine", "shortcut the solved path (docs/refine.md); any planner", ParamKind::Bool, "false", 0, 0, {}},
-  };
+  static const std::vector<ParamSpec> specs = CommonParams::table().specs();
   return specs;
 }
 
@@ -67,10 +78,7 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   result.path = refine_path(validator, result.path, options, &rs);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.time_ms += ms;
-  result.stats["refine_ms"] = ms;
-  result.stats["refine_checks"] = double(rs.checks);
-  result.stats["length_xy_unrefined"] = rs.length_xy_before;
-  result.stats["length_xyt_unrefined"] = rs.length_xyt_before;
+  result.stats.refine = RefineRunStats{ms, rs.checks, rs.length_xy_before, rs.length_xyt_before};
   return result;
 }
 

@@ -6,22 +6,14 @@
 
 namespace mortonplan {
 
-std::vector<ParamSpec> RrtParams::specs() {
-  return {
-      {"step", "steering step in the (x, y, w*t) metric [map units]", ParamKind::Real, "1", 1e-6, 1e9, {}},
-      {"goal-bias", "probability of sampling the goal region", ParamKind::Real, "0.05", 0.0, 1.0, {}},
-      {"time-weight", "w: weight of time in the metric [map units per time step]", ParamKind::Real, "1", 1e-6, 1e6, {}},
-  };
-}
-
-RrtParams RrtParams::from(const ParamSet& params) {
-  RrtParams p;
-  p.step = params.real("step");
-  p.goal_bias = params.real("goal-bias");
-  p.time_weight = params.real("time-weight");
-  p.max_iterations = params.integer("max-iterations");
-  p.time_limit_s = params.real("time-limit");
-  return p;
+const ParamTable<RrtParams>& RrtParams::table() {
+  static const ParamTable<RrtParams> t =
+      ParamTable<RrtParams>()
+          .real("step", &RrtParams::step, 1e-6, 1e9, "steering step in the (x, y, w*t) metric [map units]")
+          .real("goal-bias", &RrtParams::goal_bias, 0.0, 1.0, "probability of sampling the goal region")
+          .real("time-weight", &RrtParams::time_weight, 1e-6, 1e6,
+                "w: weight of time in the metric [map units per time step]");
+  return t;
 }
 
 template <NearestIndex NN>

@@ -43,7 +43,8 @@ class FakePlanner : public Planner {
     out.time_ms = TimeFactor * static_cast<double>(r.seed);
     out.iterations = r.seed * 10;
     out.tree_nodes = r.seed;
-    out.stats["seed_echo"] = static_cast<double>(r.seed);
+    out.stats.search = SearchStats{};
+    out.stats.search->goal_attempts = r.seed;  // echoed, to see the stats reach the row
     const StateXYT start = r.scenario->problems[r.problem_index].initial;
     if (r.seed % 4 == 2) {
       out.message = "gave up";
@@ -170,6 +171,7 @@ TEST(BenchRunner, SummaryMatchesHandComputedValues) {
         "tree_nodes", "stats", "params", "constraints", "planning_problem", "config", "valid", "validation", "error"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["seed"], 4);
+  EXPECT_EQ(j["stats"]["goal_attempts"], 4);
   EXPECT_EQ(j["valid"], false);
   EXPECT_DOUBLE_EQ(j["constraints"]["max_speed"].get<double>(), 0.0);
 }

@@ -34,7 +34,7 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
     const int n = static_cast<int>(rng() % 20);
     double t = u(rng);
     for (int i = 0; i < n; ++i) r.path.push_back({u(rng), u(rng), t += std::abs(u(rng)) * 1e-7 + 1e-300});
-    r.stats["x"] = u(rng);
+    r.stats.refine = RefineRunStats{u(rng), rng() % 100, u(rng), u(rng)};
     RunRecord rec;
     rec.scenario = "s.xml";
     rec.planner = "rrt";
@@ -65,12 +65,14 @@ TEST(ResultJson, CoreFieldsAndLengths) {
   r.time_ms = 1.5;
   r.iterations = 10;
   r.tree_nodes = 5;
-  r.stats["nan"] = std::nan("");
+  r.stats.refine = RefineRunStats{};
+  r.stats.refine->length_xy_unrefined = std::nan("");
   const nlohmann::json j = result_to_json(r, "a.xml", "rrt", 3, 2.0);
   EXPECT_EQ(j["status"], "solved");
   EXPECT_DOUBLE_EQ(j["length_xy"].get<double>(), 5.0);
   EXPECT_DOUBLE_EQ(j["length_xyt"].get<double>(), std::sqrt(25.0 + 4.0));
-  EXPECT_TRUE(j["stats"]["nan"].is_null());
+  EXPECT_TRUE(j["stats"]["length_xy_unrefined"].is_null());
+  EXPECT_EQ(j["stats"]["refine_checks"], 0);
   EXPECT_EQ(j["seed"], 3);
   EXPECT_EQ(j["path"].size(), 2u);
 }

@@ -69,9 +69,11 @@ PlanResult plan(const Scenario& s, std::uint64_t seed, Constraints c, const test
   return test::plan(s, "ompl-rrt", seed, c, params);
 }
 
-double stat(const PlanResult& r, const std::string& name) {
-  auto it = r.stats.find(name);
-  return it == r.stats.end() ? -1.0 : it->second;
+/// The OMPL group of a result's statistics (every ompl-rrt result has it).
+const OmplStats& ompl_stats(const PlanResult& r) {
+  EXPECT_TRUE(r.stats.ompl.has_value());
+  static const OmplStats none;
+  return r.stats.ompl ? *r.stats.ompl : none;
 }
 
 TEST(OmplRrt, RegistersOnceWithItsParams) {
@@ -100,8 +102,8 @@ TEST(OmplRrt, SolvesSyntheticScenarioAndSolvedPathsAreExactlyValid) {
   for (std::uint64_t seed = 1; seed <= runs; ++seed) {
     const PlanResult r = plan(s, seed, c, {{"max-iterations", "200000"}, {"time-limit", "120"}});
     EXPECT_GT(r.iterations, 0u);
-    EXPECT_EQ(double(r.iterations), stat(r, "motion_checks"));
-    EXPECT_GE(stat(r, "validity_checks"), stat(r, "motions_rejected_state"));
+    EXPECT_EQ(double(r.iterations), double(ompl_stats(r).motion_checks));
+    EXPECT_GE(double(ompl_stats(r).validity_checks), double(ompl_stats(r).motions_rejected_state));
     if (r.status != PlanStatus::Solved) {
       EXPECT_TRUE(r.path.empty());
       EXPECT_FALSE(r.message.empty());
@@ -109,7 +111,7 @@ TEST(OmplRrt, SolvesSyntheticScenarioAndSolvedPathsAreExactlyValid) {
     }
     ++solved;
     EXPECT_TRUE(r.message.empty()) << r.message;
-    EXPECT_EQ(stat(r, "ompl_invalid_path"), 0.0);
+    EXPECT_FALSE(ompl_stats(r).invalid_path);
     ASSERT_GE(r.path.size(), 2u);
     EXPECT_EQ(r.path.front(), s.problems[0].initial);
     EXPECT_TRUE(s.problems[0].goal_reached(r.path.back()).has_value());
@@ -130,7 +132,7 @@ TEST(OmplRrt, DeterministicForASeedWithinOneProcess) {
   EXPECT_EQ(a.iterations, b.iterations);
   EXPECT_EQ(a.tree_nodes, b.tree_nodes);
   EXPECT_EQ(a.path, b.path);
-  EXPECT_EQ(stat(a, "validity_checks"), stat(b, "validity_checks"));
+  EXPECT_EQ(double(ompl_stats(a).validity_checks), double(ompl_stats(b).validity_checks));
   EXPECT_NE(a.iterations, other.iterations);
 }
 
@@ -143,7 +145,7 @@ TEST(OmplRrt, HonoursMaxSpeed) {
   c.max_speed = 10.0;  // [map units per time step]
   const PlanResult r = plan(s, 1, c, {{"max-iterations", "300000"}, {"time-limit", "120"}});
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
-  EXPECT_GT(stat(r, "motions_rejected_speed"), 0.0);
+  EXPECT_GT(double(ompl_stats(r).motions_rejected_speed), 0.0);
   for (std::size_t i = 1; i < r.path.size(); ++i) {
     EXPECT_GT(r.path[i].t, r.path[i - 1].t);
     EXPECT_LE(norm(r.path[i].xy() - r.path[i - 1].xy()), c.max_speed * (r.path[i].t - r.path[i - 1].t) * (1 + 1e-12));
@@ -162,7 +164,7 @@ TEST(OmplRrt, UnreachableGoalFailsAtTheIterationCap) {
   EXPECT_TRUE(r.path.empty());
   EXPECT_EQ(r.iterations, 3000u);
   EXPECT_NE(r.message.find("max-iterations"), std::string::npos) << r.message;
-  EXPECT_EQ(stat(r, "ompl_invalid_path"), 0.0);
+  EXPECT_FALSE(ompl_stats(r).invalid_path);
 }
 
 TEST(OmplRrt, UnreachableGoalFailsAtTheTimeLimit) {
@@ -194,7 +196,7 @@ TEST(OmplRrt, PathThroughAThinWallIsCaughtByExactValidation) {
     const PlanResult r = plan(s, seed, road_constraints(), {{"max-iterations", "200000"}, {"time-limit", "120"}});
     ASSERT_EQ(r.status, PlanStatus::Failed) << "seed " << seed;
     EXPECT_TRUE(r.path.empty());
-    if (stat(r, "ompl_invalid_path") == 1.0) {
+    if (ompl_stats(r).invalid_path) {
       ++caught;
       EXPECT_EQ(r.message.rfind("OMPL path invalid under exact semantics: ", 0), 0u) << r.message;
       EXPECT_NE(r.message.find("collision"), std::string::npos) << r.message;
@@ -214,10 +216,10 @@ TEST(OmplRrt, LiteralOmplResolutionLetsInvalidPathsThroughButNeverReportsThemSol
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const PlanResult r =
         plan(s, seed, c, {{"segment-fraction", "0.01"}, {"max-iterations", "200000"}, {"time-limit", "120"}});
-    EXPECT_NEAR(stat(r, "resolution"), 0.01 * std::sqrt(3.0) * kMap, 1e-9);
+    EXPECT_NEAR(ompl_stats(r).resolution.value_or(-1.0), 0.01 * std::sqrt(3.0) * kMap, 1e-9);
     if (r.status == PlanStatus::Solved) {
       EXPECT_TRUE(validate_path(validator, s.problems[0], r.path).valid) << "seed " << seed;
-    } else if (stat(r, "ompl_invalid_path") == 1.0) {
+    } else if (ompl_stats(r).invalid_path) {
       ++invalid;
       EXPECT_TRUE(r.path.empty());
       EXPECT_EQ(r.message.rfind("OMPL path invalid under exact semantics: ", 0), 0u) << r.message;

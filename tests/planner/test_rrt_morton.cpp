@@ -9,6 +9,8 @@
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/rrt_morton.hpp"
+#include "support/expect_throw.hpp"
+#include "support/oracle.hpp"
 #include "support/plan.hpp"
 
 namespace mortonplan {
@@ -18,7 +20,8 @@ using test::plan;
 
 // Safety by construction: with every store and with cells from tiny to huge (huge cells make the
 // collision memo skip most exact checks, so the final check and subtree repair run often), every
-// solved path is exactly valid.
+// solved path is valid, judged by the dense-sampling oracle (independent of the validator the
+// planner runs before returning).
 TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
   int solved = 0, runs = 0, repaired = 0, memo_nn_hits = 0, skipped = 0;
   int solved_small = 0, runs_small = 0;  // with the paper's small cells and the defaults
@@ -27,27 +30,30 @@ TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
     const Scenario scenario = generate_synthetic(cfg);
     Constraints c;
     c.road_keeping = true;
-    const MotionValidator validator(scenario, c);
-    for (const char* store : {"linear", "hashed"}) {
+    for (const char* store : {"linear", "hashed", "cam"}) {
       // (resolution, col-mask-bits): the paper's small shared cells, the defaults (32-unit node
       // cells, 2-unit collision cells), and huge shared cells.
       for (const auto& [resolution, col_bits] : {std::pair{"0.03125", "-1"}, {"0.5", "6"}, {"1", "-1"}}) {
-        // The paper's final-check-only verification with one store, verify-on-extend with the other.
+        // The paper's final-check-only verification with one store, verify-on-extend with the others.
         const char* verify = std::string(store) == "linear" ? "goal" : "extend";
         ++runs;
         const bool small = std::string(resolution) != "1";
         runs_small += small;
         const PlanResult r = plan(scenario, "rrt-morton", s, c,
-                                  {{"store", store}, {"resolution", resolution}, {"col-mask-bits", col_bits}, {"verify", verify},
+                                  {{"store", store},
+                                   {"resolution", resolution},
+                                   {"col-mask-bits", col_bits},
+                                   {"verify", verify},
                                    {"max-iterations", "20000"}});
-        repaired += r.stats.at("final_check_failures") > 0;
-        memo_nn_hits += int(r.stats.at("memo_nn_hits"));
-        skipped += int(r.stats.at("collision_memo_hits"));
+        ASSERT_TRUE(r.stats.memo.has_value());
+        repaired += r.stats.memo->final_check_failures > 0;
+        memo_nn_hits += int(r.stats.memo->memo_nn_hits);
+        skipped += int(r.stats.memo->collision_memo_hits);
         if (r.status != PlanStatus::Solved) continue;
         ++solved;
         solved_small += small;
-        const ValidationReport v = validate_path(validator, scenario.problems[0], r.path);
-        EXPECT_TRUE(v.valid) << synthetic_name(cfg) << " " << store << " res " << resolution << ": " << v.reason;
+        const auto bad = test::oracle_path_violation(scenario, scenario.problems[0], c, r.path);
+        EXPECT_FALSE(bad) << synthetic_name(cfg) << " " << store << " res " << resolution << ": " << *bad;
       }
     }
   }
@@ -59,6 +65,34 @@ TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
   EXPECT_GT(skipped, 0);
 }
 
+// The oracle itself: it must reject what the planner must never return.
+TEST(RrtMorton, PathOracleRejectsBrokenPaths) {
+  const Scenario s = generate_synthetic({50.0, 20, 8, 3});
+  Constraints c;
+  c.road_keeping = true;
+  const PlanResult r = plan(s, "rrt", 1, c);
+  ASSERT_EQ(r.status, PlanStatus::Solved);
+  const PlanningProblem& pb = s.problems[0];
+  ASSERT_FALSE(test::oracle_path_violation(s, pb, c, r.path));
+  std::vector<StateXYT> p = r.path;
+  p.front().x += 1e-6;
+  EXPECT_TRUE(test::oracle_path_violation(s, pb, c, p));
+  p = r.path;
+  p.pop_back();
+  if (p.size() >= 2) EXPECT_TRUE(test::oracle_path_violation(s, pb, c, p));  // short of the goal
+  p = r.path;
+  p.push_back({p.back().x, p.back().y, p.back().t});  // no time passes
+  EXPECT_TRUE(test::oracle_path_violation(s, pb, c, p));
+  p = r.path;
+  p.back() = {-5.0, -5.0, p.back().t};  // off the map (its square lanelet)
+  EXPECT_TRUE(test::oracle_path_violation(s, pb, c, p));
+  // Straight through every obstacle's position at some step: a collision.
+  const Obstacle& o = s.obstacles.front();
+  const Vec2 at = o.footprint_at(o.first_step).empty() ? Vec2{} : center_of(o.footprint_at(o.first_step).front());
+  const std::vector<StateXYT> through{pb.initial, {at.x, at.y, double(o.first_step)}};
+  if (o.first_step > pb.initial.t) EXPECT_TRUE(test::oracle_path_violation(s, pb, c, through));
+}
+
 TEST(RrtMorton, DeterministicForASeedAndEncoderIndependent) {
   const Scenario s = generate_synthetic({100.0, 100, 10, 4});
   Constraints c;
@@ -67,7 +101,7 @@ TEST(RrtMorton, DeterministicForASeedAndEncoderIndependent) {
   const PlanResult b = plan(s, "rrt-morton", 5, c, {{"morton", "portable"}});
   ASSERT_EQ(a.status, PlanStatus::Solved);
   EXPECT_EQ(a.path, b.path);
-  if (resolve_morton_impl("auto") == "bmi2") {
+  if (resolve_morton_impl(MortonImpl::Auto) == MortonImpl::Bmi2) {
     const PlanResult d = plan(s, "rrt-morton", 5, c, {{"morton", "bmi2"}});
     EXPECT_EQ(a.path, d.path);  // both encoders give identical codes
   }
@@ -76,7 +110,6 @@ TEST(RrtMorton, DeterministicForASeedAndEncoderIndependent) {
 // The hardware store model and the paper's software store are both fully associative with the same
 // rules: they build the same tree; only the CAM reports instruction counts and cycles.
 TEST(RrtMorton, CamStoreBuildsTheLinearStoresTree) {
-  int runs = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const Scenario s = generate_synthetic({seed % 2 ? 30.0 : 100.0, 20, 3 + int(seed), seed});
     Constraints c;
@@ -90,45 +123,108 @@ TEST(RrtMorton, CamStoreBuildsTheLinearStoresTree) {
         cam.emplace_back("cam-latency", "5");
         const PlanResult a = plan(s, "rrt-morton", seed, c, lin);
         const PlanResult b = plan(s, "rrt-morton", seed, c, cam);
-        ++runs;
-        EXPECT_EQ(a.status, b.status);
-        EXPECT_EQ(a.path, b.path) << "seed " << seed << " " << nn << " col " << col;
-        EXPECT_EQ(a.iterations, b.iterations);
-        for (const char* k : {"memo_nn_hits", "collision_memo_hits", "store_evictions", "store_updates",
-                              "final_check_failures"})
-          EXPECT_EQ(a.stats.at(k), b.stats.at(k)) << k;
-        EXPECT_EQ(a.stats.count("cam_cycles"), 0u);
-        ASSERT_GT(b.stats.at("cam_instructions"), 0.0);
-        EXPECT_EQ(b.stats.at("cam_cycles"), 5 * b.stats.at("cam_instructions"));
+        const std::string where = "seed " + std::to_string(seed) + " " + nn + " col " + col;
+        EXPECT_EQ(a.status, b.status) << where;
+        EXPECT_EQ(a.path, b.path) << where;
+        EXPECT_EQ(a.iterations, b.iterations) << where;
+        ASSERT_TRUE(a.stats.memo && b.stats.memo);
+        const MemoSearchStats &ma = *a.stats.memo, &mb = *b.stats.memo;
+        EXPECT_EQ(ma.memo_nn_hits, mb.memo_nn_hits) << where;
+        EXPECT_EQ(ma.collision_memo_hits, mb.collision_memo_hits) << where;
+        EXPECT_EQ(ma.store.evictions, mb.store.evictions) << where;
+        EXPECT_EQ(ma.store.updates, mb.store.updates) << where;
+        EXPECT_EQ(ma.final_check_failures, mb.final_check_failures) << where;
+        EXPECT_FALSE(a.stats.cam) << where;
+        ASSERT_TRUE(b.stats.cam) << where;
+        const CamStats& cam_stats = *b.stats.cam;
+        ASSERT_GT(cam_stats.counts.total(), 0u);
+        EXPECT_EQ(cam_stats.latency, 5u);
+        EXPECT_EQ(cam_stats.cycles, 5 * cam_stats.counts.total());
         // One instruction per store operation: an update per write, a lookup per read.
-        EXPECT_EQ(b.stats.at("cam_update"), b.stats.at("store_updates"));
-        EXPECT_EQ(b.stats.at(std::string(nn) == "best" ? "cam_line" : "cam_nn"), b.stats.at("memo_nn_lookups"));
-        EXPECT_EQ(b.stats.at("cam_col"), b.stats.at("memo_col_lookups"));
+        EXPECT_EQ(cam_stats.counts.update, mb.store.updates);
+        EXPECT_EQ(std::string(nn) == "best" ? cam_stats.counts.line : cam_stats.counts.nn, mb.store.nn_lookups);
+        EXPECT_EQ(cam_stats.counts.col, mb.store.col_lookups);
       }
     }
   }
-  EXPECT_EQ(runs, 24);
 }
 
 TEST(RrtMorton, RejectsBadStoreParameters) {
   const Scenario s = generate_synthetic({100.0, 10, 5, 1});
-  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"store", "cam2"}}), InputError);
-  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"mask-bits", "64"}}), InputError);
-  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"resolution", "0"}}), InputError);
-  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"replacement", "mru"}}), InputError);
-  EXPECT_THROW(plan(s, "rrt-morton", 1, {}, {{"cam-latency", "-1"}}), InputError);
-  try {
-    plan(s, "rrt-morton", 1, {}, {{"store-capacity", "64"}, {"store-entries", "16"}});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--store-capacity"), std::string::npos) << e.what();
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"store", "cam2"}}), InputError,
+                        testing::StrEq("--store: expected one of linear|hashed|cam, got 'cam2'"));
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"mask-bits", "64"}}), InputError,
+                        testing::StartsWith("--mask-bits: 64 is out of range [0, 63]"));
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"resolution", "0"}}), InputError,
+                        testing::StartsWith("--resolution: 0 is out of range"));
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"replacement", "mru"}}), InputError,
+                        testing::StartsWith("--replacement: expected one of lru|fifo|random"));
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"cam-latency", "-1"}}), InputError,
+                        testing::StartsWith("--cam-latency: -1 is out of range"));
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"store-capacity", "64"}, {"store-entries", "16"}}),
+                        InputError, testing::StartsWith("--store-capacity: 64 bytes hold no line"));
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"store-capacity", "128"}, {"store-ways", "64"}}),
+                        InputError, testing::StartsWith("--store-ways: 64 exceeds the 2 lines"));
+}
+
+// Each parameter is declared once: the spec defaults are the struct's initialisers, and reading a
+// set of defaults gives back MortonParams{}; every choice parses into its enum.
+TEST(MortonParams, DefaultsComeFromTheStruct) {
+  ParamSet defaults(MortonParams::table().specs());
+  const MortonParams read = MortonParams::from(defaults);
+  const MortonParams proto{};
+  EXPECT_EQ(read.store, proto.store);
+  EXPECT_EQ(read.mask_bits, proto.mask_bits);
+  EXPECT_EQ(read.col_mask_bits, proto.col_mask_bits);
+  EXPECT_EQ(read.capacity, proto.capacity);
+  EXPECT_EQ(read.entries, proto.entries);
+  EXPECT_EQ(read.ways, proto.ways);
+  EXPECT_EQ(read.cam_latency, proto.cam_latency);
+  EXPECT_EQ(read.replacement, proto.replacement);
+  EXPECT_EQ(read.resolution, proto.resolution);
+  EXPECT_EQ(read.memo_nn, proto.memo_nn);
+  EXPECT_EQ(read.memo_key, proto.memo_key);
+  EXPECT_EQ(read.verify, proto.verify);
+  EXPECT_EQ(read.morton, proto.morton);
+  EXPECT_EQ(defaults.text("store"), "hashed");
+  EXPECT_EQ(defaults.text("resolution"), "0.5");
+  EXPECT_EQ(defaults.text("store-capacity"), "32768");
+  EXPECT_EQ(defaults.text("col-mask-bits"), "6");
+
+  ParamSet set(MortonParams::table().specs());
+  set.set("store", "cam");
+  set.set("memo-nn", "newest");
+  set.set("memo-key", "sample");
+  set.set("verify", "goal");
+  set.set("morton", "portable");
+  set.set("replacement", "fifo");
+  set.set("store-entries", "4");
+  const MortonParams m = MortonParams::from(set);
+  EXPECT_EQ(m.store, StoreKind::Cam);
+  EXPECT_EQ(m.memo_nn, MemoNn::Newest);
+  EXPECT_EQ(m.memo_key, MemoKey::Sample);
+  EXPECT_EQ(m.verify, Verify::Goal);
+  EXPECT_EQ(m.morton, MortonImpl::Portable);
+  EXPECT_EQ(m.replacement, Replacement::Fifo);
+  EXPECT_EQ(m.entries, 4u);
+  EXPECT_EQ(m.cam_config(7).seed, 7u);
+  EXPECT_EQ(m.cam_config(7).line_bytes, 32u);
+}
+
+// `morton=auto` never fails: the build's default applies where the CPU supports it; only an explicit
+// bmi2 on a CPU without BMI2 is an error.
+TEST(MortonParams, ResolvesTheEncoder) {
+  using M = MortonImpl;
+  for (const M build : {M::Auto, M::Bmi2, M::Portable}) {
+    EXPECT_EQ(resolve_morton_impl(M::Auto, build, true), build == M::Portable ? M::Portable : M::Bmi2);
+    EXPECT_EQ(resolve_morton_impl(M::Auto, build, false), M::Portable);
+    EXPECT_EQ(resolve_morton_impl(M::Portable, build, true), M::Portable);
+    EXPECT_EQ(resolve_morton_impl(M::Portable, build, false), M::Portable);
+    EXPECT_EQ(resolve_morton_impl(M::Bmi2, build, true), M::Bmi2);
+    EXPECT_THROWS_MESSAGE(resolve_morton_impl(M::Bmi2, build, false), InputError,
+                          testing::StrEq("--morton: bmi2 requested but this CPU has no BMI2"));
   }
-  try {
-    plan(s, "rrt-morton", 1, {}, {{"store-capacity", "128"}, {"store-ways", "64"}});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--store-ways"), std::string::npos) << e.what();
-  }
+  EXPECT_NE(resolve_morton_impl(M::Auto), M::Auto);
 }
 
 // Every shared CommonRoad scenario the baseline solves: rrt-morton's solved paths are valid.
@@ -142,12 +238,12 @@ TEST(RrtMorton, SharedScenariosGiveValidPaths) {
     Constraints c;
     c.road_keeping = !s.lanelets.empty();
     if (plan(s, "rrt", 1, c, {{"time-limit", "5"}}).status != PlanStatus::Solved) continue;
-    const MotionValidator validator(s, c);
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const PlanResult r = plan(s, "rrt-morton", seed, c, {{"time-limit", "5"}});
       if (r.status != PlanStatus::Solved) continue;
       ++checked;
-      EXPECT_TRUE(validate_path(validator, s.problems[0], r.path).valid) << e.path();
+      const auto bad = test::oracle_path_violation(s, s.problems[0], c, r.path, 50);
+      EXPECT_FALSE(bad) << e.path() << " seed " << seed << ": " << *bad;
     }
   }
   EXPECT_GT(checked, 0);

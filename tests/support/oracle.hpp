@@ -7,8 +7,10 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/scenario.hpp"
 
 namespace mortonplan::test {
@@ -154,6 +156,55 @@ inline std::pair<StateXYT, StateXYT> random_motion(std::mt19937_64& g, const Sce
   }
   if (uni_int(g, 0, 4) == 0) a.t = std::round(a.t), b.t = std::max(b.t, a.t);
   return {a, b};
+}
+
+/// Why `path` breaks a rule of docs/semantics.md, judged independently of the validator and the
+/// collision world: start, increasing time and speed exactly; bounds, road keeping (distance to the
+/// nearest lanelet polygon at most the 1e-4 seam tolerance), the goal and collisions at dense
+/// samples (oracle_first_collision: `samples` instants per motion plus every integer step). nullopt
+/// when every check passes. A sampled check can miss a graze shorter than the sample spacing; it
+/// never flags a path that is exactly valid (up to floating-point ties at touching).
+inline std::optional<std::string> oracle_path_violation(const Scenario& sc, const PlanningProblem& problem,
+                                                        const Constraints& c, const std::vector<StateXYT>& path,
+                                                        int samples = 200) {
+  if (path.empty()) return "empty path";
+  const StateXYT& s0 = path.front();
+  if (std::abs(s0.x - problem.initial.x) > 1e-9 || std::abs(s0.y - problem.initial.y) > 1e-9 ||
+      std::abs(s0.t - problem.initial.t) > 1e-9)
+    return "does not start at the initial state";
+  auto where = [](std::size_t i) { return "motion " + std::to_string(i) + " -> " + std::to_string(i + 1); };
+  auto point_ok = [&](Vec2 p) -> std::optional<std::string> {
+    if (c.keep_in_bounds && sc.bounds && !(p.x >= sc.bounds->lo.x && p.x <= sc.bounds->hi.x &&
+                                           p.y >= sc.bounds->lo.y && p.y <= sc.bounds->hi.y))
+      return std::string("leaves the map bounds");
+    if (c.road_keeping && !sc.lanelets.empty()) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const Lanelet& l : sc.lanelets) d = std::min(d, distance(Shape{l.polygon()}, p));
+      if (d > 1e-4) return "leaves the drivable area by " + std::to_string(d);
+    }
+    return std::nullopt;
+  };
+  if (auto v = point_ok(s0.xy())) return "waypoint 0 " + *v;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const StateXYT& a = path[i];
+    const StateXYT& b = path[i + 1];
+    if (!(b.t > a.t)) return where(i) + ": time does not increase";
+    if (c.max_speed > 0 && std::hypot(b.x - a.x, b.y - a.y) / (b.t - a.t) > c.max_speed + 1e-9)
+      return where(i) + ": faster than the speed limit";
+    for (int k = 0; k <= samples; ++k) {
+      if (auto v = point_ok(lerp(a.xy(), b.xy(), double(k) / samples))) return where(i) + " " + *v;
+    }
+    if (auto t = oracle_first_collision(sc, a, b, c.radius, samples)) return where(i) + ": collision at t=" + std::to_string(*t);
+  }
+  const StateXYT& last = path.back();
+  bool in_goal = false;
+  for (const GoalState& g : problem.goals) {
+    bool pos = g.position.empty();
+    for (const Shape& shape : g.position) pos = pos || distance(shape, last.xy()) <= 0.0;
+    in_goal = in_goal || (pos && last.t >= g.time.lo && last.t <= g.time.hi);
+  }
+  if (!in_goal) return std::string("the last waypoint is not in a goal region");
+  return std::nullopt;
 }
 
 }  // namespace mortonplan::test

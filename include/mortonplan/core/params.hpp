@@ -1,11 +1,27 @@
 #pragma once
 // Parameters registered by name with a type and a range, so that the CLI, `bench` and the
-// planner factories set them the same way. Not thread-safe for writes; const reads are.
+// planner factories set them the same way:
+//  - ParamSpec describes one parameter (name, kind, range or choices, default, help);
+//  - ParamSet holds the values of a list of specs as validated text (what the CLI and the result
+//    JSON see);
+//  - ParamTable<T> binds each parameter to a member of a configuration struct T, declared once:
+//    name, range, help, and the default taken from the member's initialiser in T{}. It gives the
+//    specs and reads a ParamSet into a T, choices parsed into their enums there (core/choice.hpp).
+// Not thread-safe for writes; const reads are.
 
+#include <array>
+#include <concepts>
+#include <cstddef>
+#include <functional>
+#include <limits>
 #include <map>
+#include <stdexcept>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "mortonplan/core/choice.hpp"
 
 namespace mortonplan {
 
@@ -51,5 +67,105 @@ class ParamSet {
 /// Strict number parsing for config boundaries: whole string, finite. Throws InputError with `what`.
 double parse_finite_double(std::string_view text, std::string_view what);
 long long parse_integer(std::string_view text, std::string_view what);
+
+/// The shortest text that reads back as exactly v ("1", "0.05", "1e-06"): spec defaults and ranges.
+std::string param_number_text(double v);
+
+template <class T>
+class ParamTable {
+ public:
+  /// A real parameter in [min, max] bound to `member`.
+  ParamTable& real(std::string name, double T::*member, double min, double max, std::string help) {
+    add({std::move(name), std::move(help), ParamKind::Real, "", min, max, {}},
+        [member](const ParamSet& p, const std::string& n, T& out) { out.*member = p.real(n); },
+        [member](const T& t) { return param_number_text(t.*member); });
+    return *this;
+  }
+
+  /// An integer parameter in [min, max] bound to `member` of any integral type that holds the range.
+  template <std::integral I>
+  ParamTable& integer(std::string name, I T::*member, long long min, long long max, std::string help) {
+    check_integer_range<I>(name, min, max);
+    add({std::move(name), std::move(help), ParamKind::Integer, "", double(min), double(max), {}},
+        [member](const ParamSet& p, const std::string& n, T& out) { out.*member = static_cast<I>(p.integer(n)); },
+        [member](const T& t) { return std::to_string(t.*member); });
+    return *this;
+  }
+
+  ParamTable& boolean(std::string name, bool T::*member, std::string help) {
+    add({std::move(name), std::move(help), ParamKind::Bool, "", 0, 0, {}},
+        [member](const ParamSet& p, const std::string& n, T& out) { out.*member = p.boolean(n); },
+        [member](const T& t) { return std::string(t.*member ? "true" : "false"); });
+    return *this;
+  }
+
+  /// A choice among the names of `table` (a constant next to the enum, so it outlives every
+  /// ParamTable), parsed into the enum when read.
+  template <class E, std::size_t N>
+  ParamTable& choice(std::string name, E T::*member, const std::array<Choice<E>, N>& table, std::string help) {
+    const std::span<const Choice<E>> names(table);
+    add({std::move(name), std::move(help), ParamKind::Choice, "", 0, 0, choice_names(names)},
+        [member, names](const ParamSet& p, const std::string& n, T& out) {
+          out.*member = parse_choice(names, p.text(n), "--" + n);
+        },
+        [member, names](const T& t) { return std::string(choice_name(names, t.*member)); });
+    return *this;
+  }
+
+  /// Every parameter of `table`, bound to the struct `member` of T; the defaults are those of T{}'s
+  /// member (T's initialiser of the member wins over S{}).
+  template <class S>
+  ParamTable& nested(S T::*member, const ParamTable<S>& table) {
+    for (std::size_t i = 0; i < table.bindings_.size(); ++i) {
+      const typename ParamTable<S>::Binding& b = table.bindings_[i];
+      add(b.spec, [member, read = b.read](const ParamSet& p, const std::string& n, T& out) { read(p, n, out.*member); },
+          [member, text = b.default_text](const T& t) { return text(t.*member); });
+    }
+    return *this;
+  }
+
+  /// The specs in declaration order, each default the member's value in T{}.
+  std::vector<ParamSpec> specs() const {
+    std::vector<ParamSpec> out;
+    for (const Binding& b : bindings_) out.push_back(b.spec);
+    return out;
+  }
+
+  /// T{} with every bound member read from `params`, which must hold each name (a ParamSet made from
+  /// specs(), or more). Throws InputError (from ParamSet) for a missing name.
+  T read(const ParamSet& params) const {
+    T out{};
+    for (const Binding& b : bindings_) b.read(params, b.spec.name, out);
+    return out;
+  }
+
+ private:
+  template <class>
+  friend class ParamTable;
+
+  struct Binding {
+    ParamSpec spec;
+    std::function<void(const ParamSet&, const std::string&, T&)> read;
+    std::function<std::string(const T&)> default_text;
+  };
+
+  void add(ParamSpec spec, decltype(Binding::read) read, decltype(Binding::default_text) default_text) {
+    for (const Binding& b : bindings_)
+      if (b.spec.name == spec.name) throw std::logic_error("parameter '" + spec.name + "' declared twice");
+    spec.default_value = default_text(T{});
+    bindings_.push_back({std::move(spec), std::move(read), std::move(default_text)});
+  }
+
+  template <class I>
+  static void check_integer_range(const std::string& name, long long min, long long max) {
+    using L = std::numeric_limits<I>;
+    const bool low_ok = L::is_signed ? min >= static_cast<long long>(L::min()) : min >= 0;
+    const bool high_ok = static_cast<unsigned long long>(max) <= static_cast<unsigned long long>(L::max());
+    if (!(min <= max && low_ok && (max < 0 || high_ok)))
+      throw std::logic_error("parameter '" + name + "': range does not fit the member's type");
+  }
+
+  std::vector<Binding> bindings_;
+};
 
 }  // namespace mortonplan

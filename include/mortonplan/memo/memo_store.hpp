@@ -21,6 +21,7 @@
 //  - reads and writes both count as references for LRU; a read miss changes nothing.
 // Thread safety: none; one store per planning run.
 
+#include <array>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -29,6 +30,8 @@
 #include <string>
 #include <string_view>
 
+#include "mortonplan/core/choice.hpp"
+
 namespace mortonplan {
 
 enum class CollisionState : std::uint8_t { NoCollision = 0, Collision = 1, Miss = 2 };
@@ -36,6 +39,9 @@ enum class CollisionState : std::uint8_t { NoCollision = 0, Collision = 1, Miss 
 inline constexpr std::uint32_t kNoNode = 0xffffffffu;
 
 enum class Replacement : std::uint8_t { Lru, Fifo, Random };
+
+inline constexpr std::array<Choice<Replacement>, 3> kReplacementChoices{
+    {{"lru", Replacement::Lru}, {"fifo", Replacement::Fifo}, {"random", Replacement::Random}}};
 
 /// Parses "lru" | "fifo" | "random"; throws InputError naming `flag`.
 Replacement parse_replacement(std::string_view text, std::string_view flag);

@@ -2,8 +2,8 @@
 // 3-D Morton (Z-order) codes of (x, y, t): 21 bits per axis interleaved into 64 bits, x in bit 0,
 // y in bit 1, t in bit 2 (then x in bit 3, ...). Bit 63 is always 0.
 //
-// Three encoders with one static interface, chosen at compile time by the planners' templates
-// and at run time through MortonImpl (CPU detection, overridable):
+// Three encoders with one static interface, chosen at compile time by the planners' templates; a
+// planner's run-time choice among the fast two is a MortonImpl (Auto = BMI2 when the CPU has it):
 //   MortonReference - bit by bit, the obviously correct oracle;
 //   MortonMagic     - portable shift-and-mask ("magic bits");
 //   MortonBmi2      - BMI2 pdep/pext (fast on Intel since Haswell and AMD since Zen 3; some
@@ -17,6 +17,10 @@ namespace mortonplan {
 
 inline constexpr int kMortonBitsPerAxis = 21;
 inline constexpr std::uint32_t kMortonAxisMax = (1u << kMortonBitsPerAxis) - 1;  // 0x1fffff
+
+/// The run-time choice of encoder (the planners' `morton` parameter; planner/morton_params.hpp
+/// resolves Auto against the build's default and the CPU).
+enum class MortonImpl : std::uint8_t { Auto, Bmi2, Portable };
 
 struct MortonCoords {
   std::uint32_t x = 0, y = 0, t = 0;  ///< each in [0, kMortonAxisMax]

@@ -13,6 +13,7 @@
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
+#include "mortonplan/planner/planner_stats.hpp"
 
 namespace mortonplan {
 
@@ -33,8 +34,8 @@ struct PlanResult {
   double time_ms = 0.0;  ///< wall time of solve(), including the final validation
   std::size_t iterations = 0;
   std::size_t tree_nodes = 0;
-  /// Planner-specific counters (nn queries, exact checks, ...), by name.
-  std::map<std::string, double> stats;
+  /// Planner counters, typed, by group (PlannerStats::to_json gives the documented names).
+  PlannerStats stats;
   std::string message;  ///< why it failed, or empty
 };
 
@@ -44,6 +45,16 @@ class Planner {
   /// Plans; deterministic for (request, seed) apart from the deadline. Returned paths in
   /// Solved results have passed validate_path().
   virtual PlanResult solve(const PlanRequest& request) = 0;
+};
+
+/// The parameters every planner has (common_planner_params()).
+struct CommonParams {
+  double time_limit_s = 10.0;         ///< wall-clock limit per planning run [s]
+  long long max_iterations = 200000;  ///< samples drawn at most
+  bool refine = false;                ///< shortcut the solved path (run_planner)
+
+  static const ParamTable<CommonParams>& table();
+  static CommonParams from(const ParamSet& params) { return table().read(params); }
 };
 
 struct PlannerInfo {
@@ -62,7 +73,7 @@ void register_planner(PlannerInfo info);
 /// The planner called `name`. Throws InputError "unknown planner 'x' (known: a, b, ...)", prefixed
 /// with "<flag>: " when `flag` (the caller's option, e.g. "--planner") is not empty.
 const PlannerInfo& find_planner(std::string_view name, std::string_view flag = "");
-/// Parameters shared by every planner: time-limit, max-iterations, ...
+/// Parameters shared by every planner: CommonParams::table().specs().
 const std::vector<ParamSpec>& common_planner_params();
 /// Makes the planner, solves, and applies the common post-processing: with `refine` on, the solved
 /// path is shortcut (refine_path, exact: the result stays valid); the unrefined lengths go into

@@ -19,17 +19,15 @@
 
 namespace mortonplan {
 
+/// The RRT loop's own parameters (the limits are the common ones, CommonParams).
 struct RrtParams {
-  double step = 1.0;
-  double goal_bias = 0.05;
-  double time_weight = 1.0;
-  long long max_iterations = 200000;
-  double time_limit_s = 10.0;
+  double step = 1.0;         ///< steering step in the (x, y, w*t) metric [map units]
+  double goal_bias = 0.05;   ///< probability of sampling the goal region
+  double time_weight = 1.0;  ///< w [map units per time step]
 
-  /// Parameters as registered in the planner table: step, goal-bias, time-weight.
-  static std::vector<ParamSpec> specs();
-  /// Reads step, goal-bias, time-weight and the common max-iterations, time-limit.
-  static RrtParams from(const ParamSet& params);
+  /// step, goal-bias, time-weight.
+  static const ParamTable<RrtParams>& table();
+  static RrtParams from(const ParamSet& params) { return table().read(params); }
 };
 
 template <NearestIndex NN>

@@ -31,7 +31,7 @@ struct NoMemo {
   void record_collision(const StateXYT&) {}
   void record_node(const StateXYT&, const StateXYT&, std::uint32_t) {}
   void mark_collision(const StateXYT&) {}
-  void add_stats(std::map<std::string, double>&) const {}
+  void add_stats(PlannerStats&) const {}
   bool verify_on_extend() const { return false; }
 };
 
@@ -41,14 +41,16 @@ struct NoMemo {
 /// motion of the path is checked exactly, and a bad one removes that node's subtree, marks its
 /// cell COLLISION and the search goes on (with verify_on_extend, an unverified branch is verified
 /// the first time the search extends it). These deferred checks are counted as final_checks.
-/// A returned path has always passed validate_path.
-/// make_memo(const PlanningSpace&) builds the memo policy once the space is known.
+/// A returned path has always passed validate_path. The limits (time-limit, max-iterations) are the
+/// request's common parameters. make_memo(const PlanningSpace&) builds the memo policy once the
+/// space is known; the policy adds its own statistics (add_stats).
 template <class NN, class MakeMemo>
 PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
   using Clock = std::chrono::steady_clock;
   const auto start_time = Clock::now();
+  const CommonParams limits = CommonParams::from(request.params);
   const auto deadline =
-      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params.time_limit_s));
+      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s));
   const PlanningSpace space(request);
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();
@@ -62,22 +64,18 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   auto finish = [&](PlanStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
-    auto& st = result.stats;
-    st["nn_queries"] = double(nn_queries + memo_nn_hits);
-    st["kd_queries"] = double(nn_queries);
-    st["exact_checks"] = double(exact_checks);
-    st["motion_checks"] = double(exact_checks);
-    st["kinematic_rejects"] = double(kinematic_rejects);
-    st["collision_rejects"] = double(collision_rejects);
-    st["goal_attempts"] = double(goal_attempts);
+    result.stats.search =
+        SearchStats{nn_queries + memo_nn_hits, nn_queries,       exact_checks, kinematic_rejects,
+                    collision_rejects,         goal_attempts};
     if constexpr (Memo::enabled) {
-      st["memo_nn_hits"] = double(memo_nn_hits);
-      st["collision_memo_hits"] = double(skipped_checks);
-      st["final_checks"] = double(final_checks);
-      st["final_check_failures"] = double(final_failures);
-      st["repairs"] = double(final_failures);  // subtree removals, one per failed deferred check
-      st["removed_nodes"] = double(removed_nodes);
-      memo.add_stats(st);
+      MemoSearchStats m;
+      m.memo_nn_hits = memo_nn_hits;
+      m.collision_memo_hits = skipped_checks;
+      m.final_checks = final_checks;
+      m.final_check_failures = final_failures;
+      m.removed_nodes = removed_nodes;
+      result.stats.memo = m;
+      memo.add_stats(result.stats);
     }
     result.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start_time).count();
     return result;
@@ -168,7 +166,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
 
   std::optional<std::uint32_t> goal_leaf;
   if (problem.goal_reached(root)) goal_leaf = 0;
-  for (long long it = 0; !goal_leaf && it < params.max_iterations; ++it) {
+  for (long long it = 0; !goal_leaf && it < limits.max_iterations; ++it) {
     if ((it & 63) == 0 && Clock::now() >= deadline) break;
     ++result.iterations;
     const StateXYT sample = unit_uniform(rng) < params.goal_bias ? space.sample_goal(rng) : space.sample_uniform(rng);
