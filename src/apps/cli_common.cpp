@@ -1,12 +1,12 @@
 #include "cli_common.hpp"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <set>
@@ -15,28 +15,13 @@
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/params.hpp"
+#include "mortonplan/core/text.hpp"
+#include "mortonplan/eval/process.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan::cli {
 namespace {
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "'\\''";
-    else
-      q += c;
-  }
-  return q + "'";
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 std::optional<std::filesystem::path> find_plot_script() {
   std::vector<std::filesystem::path> dirs;
@@ -54,20 +39,13 @@ std::optional<std::filesystem::path> find_plot_script() {
   return std::nullopt;
 }
 
-std::string last_line_of(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
-  return last;
-}
-
 }  // namespace
 
 double parse_real(const std::string& text, const std::string& flag, double min, double max) {
   const double v = parse_finite_double(text, flag);
   if (v < min || v > max)
-    throw InputError(flag + ": " + text + " is out of range [" + num(min) + ", " + num(max) + "]");
+    throw InputError(flag + ": " + text + " is out of range [" + format_general(min) + ", " + format_general(max) +
+                     "]");
   return v;
 }
 
@@ -193,13 +171,21 @@ void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& o
   const std::string stem = "mortonplan-plot-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   const std::filesystem::path data = tmp / (stem + ".json");
   const std::filesystem::path err = tmp / (stem + ".err");
+  struct TempFiles {  // removed on every way out
+    std::filesystem::path data, err;
+    ~TempFiles() {
+      std::error_code ec;
+      std::filesystem::remove(data, ec);
+      std::filesystem::remove(err, ec);
+    }
+  } temp{data, err};
   {
     std::ofstream f(data, std::ios::binary);
     if (!f || !(f << plot_data.dump()) || !f.flush())
       throw InputError("plot: cannot write temporary file " + data.string());
   }
   // MORTONPLAN_PYTHON, else python3 from PATH, then the system /usr/bin/python3 (where Debian's
-  // python3-matplotlib lives) when the first lacks matplotlib (plot.py exit 3) or is missing (127).
+  // python3-matplotlib lives) when the first lacks matplotlib (plot.py exit 3) or is missing.
   std::vector<std::string> pythons;
   if (const char* env = std::getenv("MORTONPLAN_PYTHON"); env && *env)
     pythons.emplace_back(env);
@@ -208,34 +194,28 @@ void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& o
   std::string error;
   bool ok = false;
   for (const std::string& python : pythons) {
-    const std::string cmd = shell_quote(python) + " " + shell_quote(script->string()) + " " +
-                            shell_quote(data.string()) + " " + shell_quote(out.string()) + " </dev/null >/dev/null 2>" +
-                            shell_quote(err.string());
-    const int status = std::system(cmd.c_str());
-    const std::string msg = last_line_of(err);
-    if (status == -1) {
-      error = "cannot start " + python;
+    const std::vector<std::string> argv{python, script->string(), data.string(), out.string()};
+    const ProcessStatus st = run_process(argv, "/dev/null", err);
+    if (st.kind == ProcessStatus::Kind::NotStarted) {
+      if (st.code != ENOENT && st.code != ENOTDIR)
+        error = "cannot start " + python + " (" + std::strerror(st.code) + ")";
+      else if (error.empty())
+        error = python + " not found (install python3 and python3-matplotlib)";
       continue;
     }
-    if (!WIFEXITED(status)) {
-      error = python + " was killed";
+    if (st.kind == ProcessStatus::Kind::Signalled) {
+      error = python + " " + st.describe();
       break;
     }
-    const int code = WEXITSTATUS(status);
-    if (code == 0) {
+    if (st.code == 0) {
       ok = true;
       break;
     }
-    if (code == 127) {
-      if (error.empty()) error = python + " not found (install python3 and python3-matplotlib)";
-      continue;
-    }
-    error = msg.empty() ? python + " " + script->string() + " exited with status " + std::to_string(code) : msg;
-    if (code != 3) break;  // only a missing matplotlib is worth another interpreter
+    // plot.py's own one-line message (whitespace-only lines, also "\r", are skipped).
+    const std::string msg = last_nonblank_line(err, " \t\r");
+    error = msg.empty() ? python + " " + script->string() + " exited with status " + std::to_string(st.code) : msg;
+    if (st.code != 3) break;  // only a missing matplotlib is worth another interpreter
   }
-  std::error_code ec;
-  std::filesystem::remove(data, ec);
-  std::filesystem::remove(err, ec);
   if (!ok) throw InputError("plot: " + error);
 }
 

@@ -7,21 +7,18 @@
 
 #include "cli_common.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/bench_runner.hpp"
 
 namespace mortonplan::cli {
 namespace {
 
-std::vector<std::string> split_commas(const std::string& s) {
+/// --planners A,B,...: the names between commas, none empty.
+std::vector<std::string> planner_names(const std::string& s) {
   std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = s.find(',', start);
-    std::string item = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  for (const std::string_view item : split(s, ',')) {
     if (item.empty()) throw InputError("--planners: empty planner name in '" + s + "'");
-    out.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+    out.emplace_back(item);
   }
   return out;
 }
@@ -31,8 +28,7 @@ class BenchCommand : public Command {
   void add_to(CLI::App& app) override {
     sub = app.add_subcommand("bench", "run scenarios x planners x seeds 1..R on a thread pool; summary table");
     sub->add_option("inputs", inputs_, "scenario files and/or directories (all *.xml inside, sorted)")->required();
-    std::string names;
-    for (const PlannerInfo& info : planner_table()) names += (names.empty() ? "" : ", ") + info.name;
+    const std::string names = join(planner_table(), ", ", &PlannerInfo::name);
     sub->add_option("--planners", planners_,
                     "comma-separated planner names (" + names + "); the first is the baseline (default rrt)");
     seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and planner, 1..1000000 (default 1)");
@@ -46,7 +42,7 @@ class BenchCommand : public Command {
 
   int run() override {
     BenchRequest req;
-    req.planners = split_commas(planners_);
+    req.planners = planner_names(planners_);
     req.seeds = seeds_opt_->count() ? static_cast<std::uint64_t>(parse_int(seeds_, "--seeds", 1, 1000000)) : 1;
     req.threads = threads_opt_->count() ? static_cast<unsigned>(parse_int(threads_, "--threads", 1, 1024)) : 0;
     req.params = params_.given();

@@ -4,6 +4,7 @@
 #include "cli_common.hpp"
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/planner/planner.hpp"
 
@@ -15,8 +16,7 @@ class PlanCommand : public Command {
   void add_to(CLI::App& app) override {
     sub = app.add_subcommand("plan", "plan a path for one planning problem of a CommonRoad scenario");
     sub->add_option("scenario", scenario_, "CommonRoad XML file")->required();
-    std::string names;
-    for (const PlannerInfo& info : planner_table()) names += (names.empty() ? "" : ", ") + info.name;
+    const std::string names = join(planner_table(), ", ", &PlannerInfo::name);
     sub->add_option("--planner", planner_, "planner name: " + names + " (default rrt)");
     seed_opt_ = sub->add_option("--seed", seed_, "random seed, integer >= 0 (default 1)");
     sub->add_option("--json", json_, "write the result as one JSON object to FILE ('-' = stdout, no summary)");

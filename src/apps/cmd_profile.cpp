@@ -1,4 +1,4 @@
-// `mortonplan profile`: the cycle-level evaluation (src/eval/profile.cpp, docs/hardware.md).
+// `mortonplan profile`: the cycle-level evaluation (include/mortonplan/eval/profile.hpp, docs/hardware.md).
 #include <unistd.h>
 
 #include <cstdio>
@@ -8,6 +8,7 @@
 
 #include "cli_common.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/bench_runner.hpp"
 #include "mortonplan/eval/profile.hpp"
 
@@ -94,11 +95,7 @@ class ProfileCommand : public Command {
     for (const auto& kv : rq.params) has_limit = has_limit || kv.first == "time-limit";
     if (!has_limit) rq.params.emplace_back("time-limit", "86400");
     const ConstraintOptions c = constraints_.options();
-    auto exact = [](double v) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", v);
-      return std::string(buf);
-    };
+    auto exact = [](double v) { return format_general(v, 17); };  // reads back as the same double
     if (c.radius) rq.extra_args.insert(rq.extra_args.end(), {"--radius", exact(*c.radius)});
     if (c.max_speed_mps) rq.extra_args.insert(rq.extra_args.end(), {"--max-speed", exact(*c.max_speed_mps)});
     if (c.off_road) rq.extra_args.push_back("--off-road");

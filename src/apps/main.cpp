@@ -5,6 +5,7 @@
 
 #include "cli_common.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 #ifdef MORTONPLAN_HAVE_OMPL
 #include "mortonplan/peers/ompl_rrt.hpp"
 #endif
@@ -12,11 +13,8 @@
 namespace {
 
 /// Prints "mortonplan: <what>" as exactly one line on stderr and returns 2.
-int usage_error(std::string what) {
-  for (char& c : what)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!what.empty() && what.back() == ' ') what.pop_back();
-  std::cerr << "mortonplan: " << what << std::endl;
+int usage_error(const std::string& what) {
+  std::cerr << "mortonplan: " << mortonplan::trim_right(mortonplan::one_line(what), " ") << std::endl;
   return 2;
 }
 

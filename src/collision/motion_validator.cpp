@@ -7,6 +7,8 @@
 namespace mortonplan {
 namespace {
 
+// Kept here rather than in core/text.hpp: the planner runs this inside run_planner, whose
+// instruction count is what `mortonplan profile` reports, so it stays as it was measured.
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);

@@ -9,6 +9,8 @@ namespace {
 
 constexpr double kStartTol = 1e-9;
 
+// Kept here rather than in core/text.hpp: the planner runs this inside run_planner, whose
+// instruction count is what `mortonplan profile` reports, so it stays as it was measured.
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);

@@ -3,20 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <sstream>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 
 namespace mortonplan {
-namespace {
-
-std::string trim_number(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
-}  // namespace
 
 std::string param_number_text(double v) {
   char buf[64];
@@ -62,8 +53,7 @@ bool ParamSet::has(std::string_view name) const { return values_.find(name) != v
 const ParamSpec& ParamSet::spec(std::string_view name) const {
   auto it = std::find_if(specs_.begin(), specs_.end(), [&](const ParamSpec& s) { return s.name == name; });
   if (it == specs_.end()) {
-    std::string known;
-    for (const ParamSpec& s : specs_) known += (known.empty() ? "" : ", ") + s.name;
+    const std::string known = join(specs_, ", ", &ParamSpec::name);
     throw InputError("--" + std::string(name) + ": unknown parameter (known: " + known + ")");
   }
   return *it;
@@ -77,13 +67,15 @@ void ParamSet::set(std::string_view name, std::string_view value) {
     case ParamKind::Real: {
       const double v = parse_finite_double(value, flag);
       if (v < s.min || v > s.max)
-        throw InputError(flag + ": " + text + " is out of range [" + trim_number(s.min) + ", " + trim_number(s.max) + "]");
+        throw InputError(flag + ": " + text + " is out of range [" + format_general(s.min) + ", " +
+                         format_general(s.max) + "]");
       break;
     }
     case ParamKind::Integer: {
       const long long v = parse_integer(value, flag);
       if (double(v) < s.min || double(v) > s.max)
-        throw InputError(flag + ": " + text + " is out of range [" + trim_number(s.min) + ", " + trim_number(s.max) + "]");
+        throw InputError(flag + ": " + text + " is out of range [" + format_general(s.min) + ", " +
+                         format_general(s.max) + "]");
       break;
     }
     case ParamKind::Bool:
@@ -93,8 +85,7 @@ void ParamSet::set(std::string_view name, std::string_view value) {
       break;
     case ParamKind::Choice:
       if (std::find(s.choices.begin(), s.choices.end(), text) == s.choices.end()) {
-        std::string known;
-        for (const std::string& c : s.choices) known += (known.empty() ? "" : "|") + c;
+        const std::string known = join(s.choices, "|");
         throw InputError(flag + ": expected one of " + known + ", got '" + text + "'");
       }
       break;

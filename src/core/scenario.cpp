@@ -4,14 +4,14 @@
 #include <string>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 
 namespace mortonplan {
 
 std::size_t Scenario::problem_index(std::int64_t id) const {
   for (std::size_t i = 0; i < problems.size(); ++i)
     if (problems[i].id == id) return i;
-  std::string known;
-  for (const PlanningProblem& p : problems) known += (known.empty() ? "" : ", ") + std::to_string(p.id);
+  const std::string known = join(problems, ", ", [](const PlanningProblem& p) { return std::to_string(p.id); });
   throw InputError((source_file.empty() ? info.benchmark_id : source_file) + ": no planning problem with id " +
                    std::to_string(id) + " (known: " + known + ")");
 }

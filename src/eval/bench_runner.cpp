@@ -1,13 +1,10 @@
 #include "mortonplan/eval/bench_runner.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -16,6 +13,9 @@
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
+#include "mortonplan/eval/detail/job_pool.hpp"
+#include "mortonplan/eval/detail/text_table.hpp"
 
 namespace mortonplan {
 namespace {
@@ -39,13 +39,8 @@ struct ScenarioJob {
   std::unique_ptr<MotionValidator> validator;
 };
 
-
-std::string fmt(double v, int precision) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  return buf;
-}
+/// The summary's number text: "-" unless finite, else printf "%.<decimals>f".
+std::string fmt(double v, int decimals) { return std::isfinite(v) ? format_fixed(v, decimals) : "-"; }
 
 }  // namespace
 
@@ -182,11 +177,8 @@ BenchOutcome run_bench(const BenchRequest& request) {
   for (const auto& [name, value] : request.params) {
     bool used = false;
     for (const ParamSet& p : params) used = used || p.has(name);
-    if (!used) {
-      std::string list;
-      for (const std::string& n : request.planners) list += (list.empty() ? "" : ", ") + n;
-      throw InputError("--" + name + ": not a parameter of any chosen planner (" + list + ")");
-    }
+    if (!used)
+      throw InputError("--" + name + ": not a parameter of any chosen planner (" + join(request.planners, ", ") + ")");
   }
 
   // Scenarios in label order (stable for equal labels).
@@ -246,25 +238,8 @@ BenchOutcome run_bench(const BenchRequest& request) {
     }
   };
 
-  unsigned threads = request.threads ? request.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(total, 1)));
-  std::atomic<std::size_t> next{0};
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  {
-    std::vector<std::jthread> pool;
-    pool.reserve(threads);
-    for (unsigned t = 0; t < threads; ++t) {
-      pool.emplace_back([&] {
-        for (std::size_t job = next.fetch_add(1); job < total; job = next.fetch_add(1)) {
-          run_job(job);
-          std::lock_guard lock(progress_mutex);
-          ++done;
-          if (request.progress) request.progress(done, total);
-        }
-      });
-    }
-  }  // joins
+  const unsigned threads = request.threads ? request.threads : std::max(1u, std::thread::hardware_concurrency());
+  detail::for_each_job(total, threads, run_job, request.progress);
 
   BenchOutcome out;
   out.summary = summarize(rows, request.planners);
@@ -283,42 +258,43 @@ nlohmann::json bench_row_to_json(const BenchRow& row) {
 }
 
 std::string format_summary(const BenchSummary& s) {
-  std::ostringstream os;
+  using Align = detail::TableColumn::Align;
   std::size_t wc = 6, wp = 7;
   for (const std::string& c : s.configs) wc = std::max(wc, c.size());
   for (const std::string& p : s.planners) wp = std::max(wp, p.size());
-  char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %-*s %6s %7s %8s %11s %11s %11s %7s %6s\n", int(wc), "config", int(wp),
-                "planner", "runs", "solved", "success", "median_ms", "geomean_ms", "median_len", "invalid", "errors");
-  os << line;
-  for (const BenchCell& c : s.cells) {
-    std::snprintf(line, sizeof line, "%-*s  %-*s %6zu %7zu %7s%% %11s %11s %11s %7zu %6zu\n", int(wc), c.config.c_str(),
-                  int(wp), c.planner.c_str(), c.runs, c.solved, fmt(100.0 * c.success_rate, 1).c_str(),
-                  fmt(c.median_time_ms, 3).c_str(), fmt(c.geomean_time_ms, 3).c_str(),
-                  fmt(c.median_length_xy, 2).c_str(), c.invalid, c.errors);
-    os << line;
-  }
+  // Fixed widths (a longer cell overflows its row only); the names' widths span every planner.
+  auto col = [](Align a, std::size_t width, std::string gap) { return detail::TableColumn{a, width, false, gap}; };
+  const std::vector<detail::TableColumn> runs_cols{
+      col(Align::Left, wc, ""),       col(Align::Left, wp, "  "),     col(Align::Right, 6, " "),
+      col(Align::Right, 7, " "),      col(Align::Right, 8, " "),      col(Align::Right, 11, " "),
+      col(Align::Right, 11, " "),     col(Align::Right, 11, " "),     col(Align::Right, 7, " "),
+      col(Align::Right, 6, " ")};
+  std::vector<std::vector<std::string>> rows{
+      {"config", "planner", "runs", "solved", "success", "median_ms", "geomean_ms", "median_len", "invalid", "errors"}};
+  for (const BenchCell& c : s.cells)
+    rows.push_back({c.config, c.planner, std::to_string(c.runs), std::to_string(c.solved),
+                    fmt(100.0 * c.success_rate, 1) + "%", fmt(c.median_time_ms, 3), fmt(c.geomean_time_ms, 3),
+                    fmt(c.median_length_xy, 2), std::to_string(c.invalid), std::to_string(c.errors)});
+  std::ostringstream os;
+  os << detail::format_table(runs_cols, rows);
   if (s.planners.size() >= 2) {
     const std::string& base = s.planners[0];
     os << "\nmedian time ratio vs " << base << " (planner / " << base << "; > 1 means " << base << " is faster)\n";
-    std::snprintf(line, sizeof line, "%-*s", int(wc), "config");
-    os << line;
+    std::vector<detail::TableColumn> ratio_cols{col(Align::Left, wc, "")};
+    std::vector<std::vector<std::string>> ratios{{"config"}};
     for (std::size_t p = 1; p < s.planners.size(); ++p) {
-      std::snprintf(line, sizeof line, "  %*s", int(std::max<std::size_t>(wp, 8)), s.planners[p].c_str());
-      os << line;
+      ratio_cols.push_back(col(Align::Right, std::max<std::size_t>(wp, 8), "  "));
+      ratios[0].push_back(s.planners[p]);
     }
-    os << "\n";
     for (std::size_t c = 0; c < s.configs.size(); ++c) {
-      std::snprintf(line, sizeof line, "%-*s", int(wc), s.configs[c].c_str());
-      os << line;
+      std::vector<std::string> row{s.configs[c]};
       for (std::size_t p = 1; p < s.planners.size(); ++p) {
         const double r = s.median_time_ratio[c][p];
-        std::snprintf(line, sizeof line, "  %*s", int(std::max<std::size_t>(wp, 8)),
-                      std::isfinite(r) ? (fmt(r, 2) + "x").c_str() : "-");
-        os << line;
+        row.push_back(std::isfinite(r) ? fmt(r, 2) + "x" : "-");
       }
-      os << "\n";
+      ratios.push_back(std::move(row));
     }
+    os << detail::format_table(ratio_cols, ratios);
     for (std::size_t p = 1; p < s.planners.size(); ++p) {
       const double g = s.overall_speedup[p];
       os << "overall geometric-mean speedup of " << base << " over " << s.planners[p] << ": "

@@ -5,17 +5,12 @@
 #include <sstream>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan {
 namespace {
-
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  return s;
-}
 
 [[noreturn]] void fail(const std::filesystem::path& file, const std::string& what) {
   throw InputError(file.string() + ": " + one_line(what));

@@ -4,14 +4,13 @@
 #include <regex>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 
 namespace mortonplan {
 namespace {
 
 std::string param_names(const ParamSet& p) {
-  std::string names;
-  for (const ParamSpec& s : p.specs()) names += (names.empty() ? "--" : ", --") + s.name;
-  return names;
+  return join(p.specs(), ", ", [](const ParamSpec& s) { return "--" + s.name; });
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <pugixml.hpp>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 
 namespace mortonplan {
@@ -162,15 +163,8 @@ class Writer {
 
   void write_tags() {
     std::vector<std::string_view> seen;
-    std::string_view tags = s_.info.tags;
     open(1, "scenarioTags");
-    while (!tags.empty()) {
-      const std::size_t b = tags.find_first_not_of(" \t\n\r,");
-      if (b == std::string_view::npos) break;
-      tags.remove_prefix(b);
-      const std::size_t e = std::min(tags.find_first_of(" \t\n\r,"), tags.size());
-      const std::string_view tag = tags.substr(0, e);
-      tags.remove_prefix(e);
+    for (const std::string_view tag : split_tokens(s_.info.tags, " \t\n\r,")) {
       if (!among(kTags, tag) || std::find(seen.begin(), seen.end(), tag) != seen.end()) continue;
       seen.push_back(tag);
       open(2, tag);

@@ -6,22 +6,9 @@
 #include <cmath>
 #include <system_error>
 
+#include "mortonplan/core/text.hpp"
+
 namespace mortonplan::detail {
-namespace {
-
-std::string_view trim(std::string_view s) {
-  auto ws = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
-  while (!s.empty() && ws(s.front())) s.remove_prefix(1);
-  while (!s.empty() && ws(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::string_view strip_plus(std::string_view s) {
-  if (s.size() > 1 && s.front() == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
-  return s;
-}
-
-}  // namespace
 
 void append_decimal(std::string& out, double v) {
   assert(std::isfinite(v));
@@ -39,7 +26,7 @@ std::string format_decimal(double v) {
 }
 
 std::optional<double> parse_decimal(std::string_view text) {
-  text = strip_plus(trim(text));
+  text = strip_leading_plus(trim(text, kXmlWhitespace));
   if (text.empty()) return std::nullopt;
   // from_chars accepts "inf"/"nan"; reject anything that is not a digit, sign or point first.
   const char c0 = text.front() == '-' && text.size() > 1 ? text[1] : text.front();
@@ -51,7 +38,7 @@ std::optional<double> parse_decimal(std::string_view text) {
 }
 
 std::optional<long long> parse_integer_text(std::string_view text) {
-  text = strip_plus(trim(text));
+  text = strip_leading_plus(trim(text, kXmlWhitespace));
   if (text.empty()) return std::nullopt;
   long long v = 0;
   const auto res = std::from_chars(text.data(), text.data() + text.size(), v, 10);

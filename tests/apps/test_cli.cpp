@@ -334,6 +334,29 @@ TEST_F(Cli, PlotWithoutPythonIsOneLineExitTwo) {
   EXPECT_NE(r.err.find("python3"), std::string::npos) << r.err;
 }
 
+// python3 is run without a shell: its own one-line message comes through, a first interpreter
+// without matplotlib (plot.py exits 3) gives way to /usr/bin/python3, and a directory as the
+// interpreter cannot be started.
+TEST_F(Cli, PlotInterpreterFallbackAndMessages) {
+  const fs::path bin = dir / "fake-bin";
+  fs::create_directories(bin);
+  std::ofstream(bin / "python3") << "#!/bin/sh\necho 'plot.py: no matplotlib here' >&2\nexit 3\n";
+  fs::permissions(bin / "python3", fs::perms::owner_all);
+  ASSERT_EQ(run("plan " + p("a.xml") + " --json " + p("rf.json")).rc, 0);
+  const std::string plot = "plot " + p("a.xml") + " " + p("rf.json") + " -o ";
+  const CliRun fake = run(plot + p("f.png"), "MORTONPLAN_PYTHON=" + (bin / "python3").string());
+  EXPECT_EQ(fake.rc, 2);
+  EXPECT_EQ(fake.err, "mortonplan: plot: plot.py: no matplotlib here\n");
+  const CliRun directory = run(plot + p("f.png"), "MORTONPLAN_PYTHON=" + bin.string());
+  EXPECT_EQ(directory.rc, 2);
+  EXPECT_EQ(directory.err, "mortonplan: plot: cannot start " + bin.string() + " (Permission denied)\n");
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no matplotlib for /usr/bin/python3";
+  const CliRun fallback = run(plot + p("f.png"), "PATH=" + bin.string() + ":$PATH");
+  EXPECT_EQ(fallback.rc, 0) << fallback.err;
+  EXPECT_GT(fs::file_size(dir / "f.png"), 1000u);
+}
+
 TEST_F(Cli, DemoWritesItsFolder) {
   const CliRun r = run("demo --out " + p("demo") + " --seed 1");
   ASSERT_EQ(r.rc, 0) << r.err << r.out;

@@ -11,6 +11,7 @@
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/io/synthetic.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
@@ -178,13 +179,8 @@ TEST(BenchRunner, SummaryMatchesHandComputedValues) {
 
 TEST(BenchRunner, ParameterOfAnotherPlannerIsRejectedByName) {
   register_fakes();
-  try {
-    planner_params(find_planner("test-fake"), {{"step", "1"}});
-    ADD_FAILURE() << "accepted --step for test-fake";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--step: not a parameter of planner 'test-fake'"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_THROWS_MESSAGE(planner_params(find_planner("test-fake"), {{"step", "1"}}), InputError,
+                        "--step: not a parameter of planner 'test-fake'");
   // In a bench, a parameter is set on the planners that have it and skipped for the others.
   std::vector<Scenario> sc = {empty_world("A")};
   BenchRequest req;
@@ -222,12 +218,7 @@ TEST(BenchRunner, RejectsBadRequestsBeforeRunning) {
   std::vector<Scenario> sc = {empty_world("A")};
   auto expect_error = [&](BenchRequest req, const std::string& needle) {
     req.scenarios = sc;
-    try {
-      run_bench(req);
-      ADD_FAILURE() << "no error for " << needle;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
+    EXPECT_THROWS_MESSAGE(run_bench(req), InputError, needle);
   };
   BenchRequest r;
   r.planners = {"nope"};

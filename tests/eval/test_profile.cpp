@@ -6,10 +6,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <type_traits>
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/synthetic.hpp"
+#include "mortonplan/planner/rrt_morton.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
@@ -28,12 +31,7 @@ TEST(ProfileConfig, CacheGeometry) {
   EXPECT_EQ(g.valgrind_arg(), "262144,8,64");
   for (const char* bad : {"", "262144,8", "262144,8,64,1", "262144,0,64", "262144,8,48", "300000,8,64", "x,8,64",
                           "262144,-8,64", "0,8,64", "262144,8,8"}) {
-    try {
-      parse_cache_geometry(bad, "--l2");
-      ADD_FAILURE() << "accepted '" << bad << "'";
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("--l2: ", 0), 0u) << e.what();
-    }
+    EXPECT_THROWS_MESSAGE(parse_cache_geometry(bad, "--l2"), InputError, testing::StartsWith("--l2: ")) << bad;
   }
 }
 
@@ -53,12 +51,7 @@ TEST(ProfileConfig, Variants) {
   EXPECT_EQ(c.label, "rrt-morton:store=linear");
   EXPECT_FALSE(c.uses_cam());
   for (const char* bad : {"", "=rrt", "x=", "nosuch", "rrt-morton:store", "rrt-morton:=cam", "rrt-morton:"}) {
-    try {
-      parse_variant(bad);
-      ADD_FAILURE() << "accepted '" << bad << "'";
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("--variant: ", 0), 0u) << e.what();
-    }
+    EXPECT_THROWS_MESSAGE(parse_variant(bad), InputError, testing::StartsWith("--variant: ")) << bad;
   }
   const auto d = default_variants();
   ASSERT_EQ(d.size(), 4u);
@@ -66,23 +59,80 @@ TEST(ProfileConfig, Variants) {
   EXPECT_TRUE(d[3].uses_cam());
 }
 
-TEST(ProfileModel, CyclesAddMissLatencies) {
+// Which pass's counts go into which term: instructions and L1 / L2 misses from the pass whose last
+// level is the L2, L3 misses from the one whose last level is the L3, the CAM from the run's stats.
+// Every count and latency differs, so a count taken from the wrong pass or multiplied by the wrong
+// latency changes a term.
+TEST(ProfileModel, EachTermComesFromItsPass) {
   MachineModel m;
-  m.l2_latency = 20;
-  m.l3_latency = 30;
-  m.memory_latency = 100;
-  const CycleBreakdown c = model_cycles(m, 1000, 10, 4, 2, 16);
-  EXPECT_EQ(c.instructions, 1000u);
-  EXPECT_EQ(c.l2_access, 200u);
-  EXPECT_EQ(c.l3_access, 120u);
-  EXPECT_EQ(c.memory, 200u);
-  EXPECT_EQ(c.cam, 16u);
-  EXPECT_EQ(c.total(), 1536u);
+  m.clock_ghz = 4.0;
+  m.l2_latency = 3;
+  m.l3_latency = 5;
+  m.memory_latency = 7;
+  CallgrindCounts l2;
+  l2.ir = 100000;
+  l2.dr = 11;
+  l2.dw = 13;
+  l2.i1mr = 1, l2.d1mr = 2, l2.d1mw = 4;         // L1: 7
+  l2.llimr = 10, l2.lldmr = 20, l2.lldmw = 40;   // L2: 70
+  l2.scope_ir = 500;
+  CallgrindCounts l3 = l2;
+  l3.i1mr = 1000, l3.d1mr = 2000, l3.d1mw = 4000;  // a different L1 count: must not be used
+  l3.llimr = 100, l3.lldmr = 200, l3.lldmw = 400;  // L3: 700
+  l3.scope_ir = 9;
+  ProfileRecord r;
+  r.stats = {{"cam_instructions", 16.0}, {"cam_cycles", 48.0}};
+  record_passes(r, l2, l3, m);
+  EXPECT_EQ(r.l2_pass.ir, 100000u);
+  EXPECT_EQ(r.l2_pass.scope_ir, 500u);
+  EXPECT_EQ(r.l2_pass.dr, 11u);
+  EXPECT_EQ(r.l3_misses, 700u);
+  EXPECT_EQ(r.cam_instructions, 16u);
+  EXPECT_EQ(r.cycles.instructions, 100000u);
+  EXPECT_EQ(r.cycles.l2_access, 7u * 3);
+  EXPECT_EQ(r.cycles.l3_access, 70u * 5);
+  EXPECT_EQ(r.cycles.memory, 700u * 7);
+  EXPECT_EQ(r.cycles.cam, 48u);
+  EXPECT_DOUBLE_EQ(r.modelled_ms, (100000.0 + 21 + 350 + 4900 + 48) / 4e6);
+  const nlohmann::json j = profile_record_to_json(r);
+  EXPECT_EQ(j["l1i_misses"], 1);
+  EXPECT_EQ(j["l1d_misses"], 6);
+  EXPECT_EQ(j["l2_misses"], 70);
+  EXPECT_EQ(j["l3_misses"], 700);
+  EXPECT_EQ(j["cycles"]["total"], 100000 + 21 + 350 + 4900 + 48);
+
+  // A software run has no CAM stats: nothing is charged for it.
+  ProfileRecord sw;
+  sw.stats = nlohmann::json::object();
+  record_passes(sw, l2, l3, m);
+  EXPECT_EQ(sw.cam_instructions, 0u);
+  EXPECT_EQ(sw.cycles.cam, 0u);
+}
+
+// Passes that executed different instruction counts are a property of the binary, not bad input:
+// the run becomes an error row (run_job catches it), never an InputError, and the record is kept.
+TEST(ProfileModel, DifferentInstructionCountsAreNotDeterministic) {
+  static_assert(!std::is_base_of_v<InputError, NondeterministicRun>);
+  static_assert(std::is_base_of_v<std::runtime_error, NondeterministicRun>);
+  CallgrindCounts l2, l3;
+  l2.ir = 1000;
+  l3.ir = 1001;
+  ProfileRecord r;
+  r.scenario = "a.xml";
+  r.seed = 3;
+  r.variant = "hw";
+  EXPECT_THROWS_MESSAGE(record_passes(r, l2, l3, MachineModel{}), NondeterministicRun,
+                        testing::StrEq("a.xml seed 3 hw: the two cache passes executed different instruction counts "
+                                       "(1000 vs 1001): the run is not deterministic"));
+  EXPECT_EQ(r.cycles.total(), 0u);
+  EXPECT_EQ(r.l3_misses, 0u);
 }
 
 // A hand-written callgrind file: main calls two policy functions; one of them calls the other and
 // a helper outside the scope. Instructions inside the scope: self costs of both policy functions
-// plus the helper's call cost, each counted once.
+// plus the helper's call cost, each counted once. A policy's function template (its demangled name
+// begins with the return type) is in the scope too; a function outside it that merely takes a
+// policy type as a template argument is not.
 TEST(ProfileCallgrind, ParsesTotalsAndScopedInstructions) {
   const auto f = scratch("cg.out");
   std::ofstream(f) << "version: 1\ncreator: callgrind-3.19.0\npositions: line\n"
@@ -94,21 +144,55 @@ TEST(ProfileCallgrind, ParsesTotalsAndScopedInstructions) {
                       "cfn=mortonplan::HashedStore::nodes(unsigned long)\ncalls=4 9\n6 25 3 4\n"
                       "fn=mortonplan::memo_policy::A::helper(int)\n7 15 1\n"
                       "fn=mortonplan::HashedStore::nodes(unsigned long)\n9 25 3 4\n"
-                      "totals: 170 27 17 3 4 5 1 2 3\n";
+                      "fn=std::optional<unsigned int> mortonplan::memo_policy::A::pick<main::{lambda(int)#1}>(int)\n"
+                      "3 40\n"
+                      "fn=void mortonplan::loop<int, mortonplan::memo_policy::A>(mortonplan::memo_policy::A&)\n4 1000\n"
+                      "totals: 1210 27 17 3 4 5 1 2 3\n";
   const CallgrindCounts c = parse_callgrind(f, "mortonplan::memo_policy::");
-  EXPECT_EQ(c.ir, 170u);
+  EXPECT_EQ(c.ir, 1210u);
   EXPECT_EQ(c.dr, 27u);
   EXPECT_EQ(c.dw, 17u);
   EXPECT_EQ(c.l1_misses(), 12u);
   EXPECT_EQ(c.ll_misses(), 6u);
-  EXPECT_EQ(c.scope_ir, 30u + 15u + 25u);
+  EXPECT_EQ(c.scope_ir, 30u + 15u + 25u + 40u);
   EXPECT_EQ(parse_callgrind(f).scope_ir, 0u);
 
   std::ofstream(f) << "events: Ir\nfn=x\n1 zz\ntotals: 1\n";
-  EXPECT_THROW(parse_callgrind(f, "x"), InputError);
+  EXPECT_THROWS_MESSAGE(parse_callgrind(f, "x"), InputError,
+                        testing::StrEq(f.string() + ":3: malformed cost 'zz'"));
   std::ofstream(f) << "not a callgrind file\n";
-  EXPECT_THROW(parse_callgrind(f), InputError);
-  EXPECT_THROW(parse_callgrind(scratch("missing.out")), InputError);
+  EXPECT_THROWS_MESSAGE(parse_callgrind(f), InputError, "not a callgrind output file");
+  EXPECT_THROWS_MESSAGE(parse_callgrind(scratch("missing.out")), InputError, "missing.out: cannot read");
+}
+
+TEST(ProfileCallgrind, ScopeOfDemangledNames) {
+  const std::string_view scope = "mortonplan::memo_policy::";
+  EXPECT_TRUE(in_callgrind_scope("mortonplan::memo_policy::CamMemo::collision(mortonplan::StateXYT const&)", scope));
+  EXPECT_TRUE(in_callgrind_scope(
+      "std::optional<unsigned int> mortonplan::memo_policy::MortonMemo<mortonplan::LinearStore, "
+      "mortonplan::MortonBmi2>::nearest<mortonplan::(anonymous namespace)::f()::{lambda(unsigned int)#1}>(int)",
+      scope));
+  EXPECT_TRUE(in_callgrind_scope("unsigned long mortonplan::memo_policy::f<int>()", scope));
+  EXPECT_FALSE(in_callgrind_scope("mortonplan::run<int, mortonplan::memo_policy::A>(int)", scope));
+  EXPECT_FALSE(in_callgrind_scope("void mortonplan::run(mortonplan::memo_policy::A&, mortonplan::memo_policy::B&)",
+                                  scope));
+  EXPECT_FALSE(in_callgrind_scope("mortonplan::KdTreeIndex::nearest_before(mortonplan::StateXYT const&) const", scope));
+  EXPECT_FALSE(in_callgrind_scope("mortonplan::memo_policy::A::f()", ""));
+}
+
+TEST(ProfileCallgrind, ArgvCountsInsideTheToggledFunctions) {
+  CallgrindPass p;
+  p.valgrind = "/opt/valgrind";
+  p.l1i = {32768, 4, 64};
+  p.l1d = {32768, 8, 64};
+  p.last_level = {262144, 8, 64};
+  p.toggles = {"a::f*", "b::g*"};
+  p.out_file = "/tmp/x/cg.out";
+  EXPECT_EQ(callgrind_argv(p),
+            (std::vector<std::string>{"/opt/valgrind", "--tool=callgrind", "--cache-sim=yes", "--I1=32768,4,64",
+                                      "--D1=32768,8,64", "--LL=262144,8,64", "--collect-atstart=no",
+                                      "--toggle-collect=a::f*", "--toggle-collect=b::g*", "--compress-strings=no",
+                                      "--compress-pos=no", "--callgrind-out-file=/tmp/x/cg.out"}));
 }
 
 bool have_valgrind() { return std::system("valgrind --version > /dev/null 2>&1") == 0; }
@@ -137,8 +221,6 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
     EXPECT_GT(r.l2_pass.ir, 0u);
     EXPECT_GE(r.l2_pass.l1_misses(), r.l2_pass.ll_misses());
     EXPECT_EQ(r.config, "l30_T20_N3");
-    EXPECT_EQ(r.cycles.total(),
-              r.cycles.instructions + r.cycles.l2_access + r.cycles.l3_access + r.cycles.memory + r.cycles.cam);
   }
   const ProfileRecord &base = a.records[0], &sw = a.records[1], &hw = a.records[2];
   auto count_store = [](const ProfileRecord& r, const std::string& value) {
@@ -190,20 +272,16 @@ TEST(ProfileRun, BadRequestsFailBeforeRunning) {
   rq.mortonplan = MORTONPLAN_CLI;
   rq.work_dir = scratch("work2");
   rq.variants = {parse_variant("rrt"), parse_variant("rrt")};
-  EXPECT_THROW(run_profile(rq), InputError);  // duplicate label
+  EXPECT_THROWS_MESSAGE(run_profile(rq), InputError, testing::StrEq("--variant: duplicate label 'rrt'"));
   rq.variants = {parse_variant("rrt"), parse_variant("m=rrt-morton:store=floppy")};
-  EXPECT_THROW(run_profile(rq), InputError);  // bad parameter value
+  EXPECT_THROWS_MESSAGE(run_profile(rq), InputError, testing::StartsWith("--variant m: --store: "));
   rq.variants = {parse_variant("rrt")};
   rq.params = {{"store", "cam"}};
-  EXPECT_THROW(run_profile(rq), InputError);  // no profiled planner takes it
+  EXPECT_THROWS_MESSAGE(run_profile(rq), InputError,
+                        testing::StrEq("--store: not a parameter of any profiled planner"));
   rq.params = {};
   rq.valgrind = "/nonexistent/valgrind";
-  try {
-    run_profile(rq);
-    ADD_FAILURE();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("--valgrind: ", 0), 0u) << e.what();
-  }
+  EXPECT_THROWS_MESSAGE(run_profile(rq), InputError, testing::StartsWith("--valgrind: "));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
@@ -96,15 +97,9 @@ TEST(ResultJson, MalformedFilesNameTheFile) {
   };
   for (const auto& [text, needle] : cases) {
     write(file, text);
-    try {
-      read_result_file(file);
-      ADD_FAILURE() << "accepted: " << text;
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(file.filename().string()), std::string::npos) << what;
-      EXPECT_NE(what.find(needle), std::string::npos) << text << " -> " << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
+    EXPECT_THROWS_MESSAGE(read_result_file(file), InputError,
+                          testing::AllOf(testing::HasSubstr(file.filename().string()), testing::HasSubstr(needle)))
+        << text;
   }
   std::filesystem::remove(file);
   EXPECT_THROW(read_result_file(file), InputError);  // missing file

@@ -1,23 +1,18 @@
 #pragma once
 // The cycle-level evaluation behind `mortonplan profile` (docs/hardware.md): each (scenario, seed,
 // variant) job runs `mortonplan plan` under valgrind's callgrind with a cache model like the paper's
-// gem5 set-up, and the counts become cycles with a documented model:
-//
-//   cycles = Ir                                   one cycle per instruction (2 GHz in-order CPU)
-//          + (I1 + D1 misses)  * l2_latency       an L1 miss is answered by L2
-//          + L2 misses         * l3_latency       an L2 miss goes on to L3
-//          + L3 misses         * memory_latency   an L3 miss goes to DDR3-1600 memory
-//          + CAM instructions  * cam latency      (the hardware store only; from the run's stats)
+// gem5 set-up (eval/callgrind.hpp), and the counts become cycles with a documented model
+// (eval/cycle_model.hpp).
 //
 // valgrind simulates two cache levels (I1/D1 and one last level), so each job runs twice: the last
 // level configured as the L2 (misses = L2 misses) and as the L3 (misses = L3 misses); both passes
-// see the same L1 miss stream. Only instructions inside mortonplan::run_planner are counted (not
-// reading the scenario or writing JSON). For the hardware store, the functions that emulate the CAM
-// (mortonplan::CamStore::morton_*) are switched off (callgrind --toggle-collect) and each of its
-// instructions is charged the CAM latency instead. Instructions inside the memo policy
-// (functions whose names start with "mortonplan::memo_policy::", which includes the software
-// store, the Morton encodings and the scoring of a line's candidates) are reported as
-// store_instructions. Deterministic: the same binary and inputs give the same counts.
+// see the same L1 miss stream. Only instructions inside run_planner (kRunPlannerSymbol) are counted
+// (not reading the scenario or writing JSON). For the hardware store, the functions that emulate the
+// CAM (CamStore::kInstructionSymbols) are switched off (callgrind --toggle-collect) and each of its
+// instructions is charged the CAM latency instead. Instructions inside the memo policy (functions
+// whose names start with kMemoPolicyScope, which includes the software store, the Morton encodings
+// and the scoring of a line's candidates) are reported as store_instructions. Deterministic: the
+// same binary and inputs give the same counts.
 // Thread safety: run_profile runs jobs on its own worker threads; the functions are reentrant.
 
 #include <cstdint>
@@ -25,81 +20,16 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <span>
+#include <stdexcept>
 #include <string>
-#include <string_view>
 #include <vector>
 
+#include "mortonplan/eval/callgrind.hpp"
+#include "mortonplan/eval/cycle_model.hpp"
+#include "mortonplan/eval/profile_variant.hpp"
 #include "mortonplan/eval/run_config.hpp"
 
 namespace mortonplan {
-
-struct CacheGeometry {
-  std::uint64_t bytes = 0;
-  unsigned ways = 0;
-  unsigned line = 64;  ///< [bytes]
-  /// valgrind's "--X1=bytes,ways,line" value.
-  std::string valgrind_arg() const;
-};
-
-/// The modelled machine (defaults: the paper's gem5 configuration, issue 4).
-struct MachineModel {
-  double clock_ghz = 2.0;
-  CacheGeometry l1i{32 * 1024, 4, 64};
-  CacheGeometry l1d{32 * 1024, 8, 64};
-  CacheGeometry l2{256 * 1024, 8, 64};
-  CacheGeometry l3{8 * 1024 * 1024, 16, 64};
-  unsigned l2_latency = 20;       ///< [cycles] added per L1 miss
-  unsigned l3_latency = 20;       ///< [cycles] added per L2 miss
-  unsigned memory_latency = 100;  ///< [cycles] added per L3 miss: DDR3-1600, ~50 ns at 2 GHz
-};
-
-/// Parses "BYTES,WAYS,LINE" (valgrind's cache syntax); throws InputError naming `flag`.
-CacheGeometry parse_cache_geometry(std::string_view text, std::string_view flag);
-
-/// One column of the evaluation: a planner and its parameters under a label.
-struct ProfileVariant {
-  std::string label;
-  std::string planner;
-  ParamOverrides params;  ///< on top of the request's common parameters
-  /// What-if analysis: functions (callgrind patterns on demangled names, e.g.
-  /// "mortonplan::KdTreeIndex::nearest_before*") whose instructions are not counted, as if they
-  /// were free. They must not call one another (each entry toggles counting).
-  std::vector<std::string> free_functions;
-  /// True when the run uses the hardware store (store=cam).
-  bool uses_cam() const;
-};
-
-/// "[LABEL=]PLANNER[:KEY=VALUE[,KEY=VALUE...]]"; LABEL defaults to the text. Throws InputError
-/// "--variant: ..." on an empty part or an unknown planner.
-ProfileVariant parse_variant(std::string_view spec);
-
-/// rrt (the baseline), sw-linear (the paper's software store), sw-hashed, hw-cam.
-std::vector<ProfileVariant> default_variants();
-
-/// Event totals of one callgrind output file.
-struct CallgrindCounts {
-  std::uint64_t ir = 0, dr = 0, dw = 0;           ///< instructions, data reads, data writes
-  std::uint64_t i1mr = 0, d1mr = 0, d1mw = 0;     ///< L1 misses
-  std::uint64_t llimr = 0, lldmr = 0, lldmw = 0;  ///< last-level misses
-  std::uint64_t scope_ir = 0;                     ///< instructions inside functions named scope*
-  std::uint64_t l1_misses() const { return i1mr + d1mr + d1mw; }
-  std::uint64_t ll_misses() const { return llimr + lldmr + lldmw; }
-};
-
-/// Reads a callgrind output file written with --compress-strings=no --compress-pos=no. scope_ir
-/// counts the instructions executed inside any function whose name starts with `scope` (its own
-/// and those of everything it calls, counted once). Throws InputError naming the file when it is
-/// missing or malformed.
-CallgrindCounts parse_callgrind(const std::filesystem::path& file, std::string_view scope = "");
-
-struct CycleBreakdown {
-  std::uint64_t instructions = 0, l2_access = 0, l3_access = 0, memory = 0, cam = 0;
-  std::uint64_t total() const { return instructions + l2_access + l3_access + memory + cam; }
-};
-
-/// The cycle model above. cam_cycles: the CAM's charged cycles (0 for software runs).
-CycleBreakdown model_cycles(const MachineModel& m, std::uint64_t ir, std::uint64_t l1_misses, std::uint64_t l2_misses,
-                            std::uint64_t l3_misses, std::uint64_t cam_cycles);
 
 struct ProfileRecord {
   std::string scenario;      ///< the file as given
@@ -124,6 +54,21 @@ struct ProfileRecord {
   double speedup = 0.0;       ///< baseline cycles / cycles for the same scenario and seed; 0 when undefined
   double length_ratio = 0.0;  ///< length / baseline length; 0 when undefined
 };
+
+/// A run whose two cache passes executed different instruction counts: not bad input, the binary
+/// or the planner is not deterministic. run_profile reports it as the run's error.
+class NondeterministicRun : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Fills a record's counts and cycles from its two passes: instructions, data accesses, L1 misses
+/// and L2 misses (the last level's) from `l2_pass`; L3 misses (the last level's) from `l3_pass`;
+/// the CAM's instructions and charged cycles from r.stats ("cam_instructions", "cam_cycles"; 0
+/// when absent); modelled_ms = total cycles / clock. Throws NondeterministicRun (naming r.scenario,
+/// r.seed and r.variant) when the passes' instruction counts differ, leaving r unchanged.
+void record_passes(ProfileRecord& r, const CallgrindCounts& l2_pass, const CallgrindCounts& l3_pass,
+                   const MachineModel& m);
 
 struct ProfileRequest {
   std::vector<std::filesystem::path> scenarios;

@@ -1,0 +1,97 @@
+#include "mortonplan/core/text.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace mortonplan {
+namespace {
+
+using Views = std::vector<std::string_view>;
+
+TEST(Text, TrimTakesTheCharacterSet) {
+  EXPECT_EQ(trim("  a b\t ", kBlank), "a b");
+  EXPECT_EQ(trim("\r\n a \n", kBlank), "\r\n a \n");  // kBlank is space and tab only
+  EXPECT_EQ(trim("\r\n a \n", kXmlWhitespace), "a");
+  EXPECT_EQ(trim(" \t ", kBlank), "");
+  EXPECT_EQ(trim("", kBlank), "");
+  EXPECT_EQ(trim_right("  a  ", " "), "  a");
+  EXPECT_EQ(trim_right("   ", " "), "");
+  EXPECT_TRUE(is_blank(" \t", kBlank));
+  EXPECT_TRUE(is_blank("", kBlank));
+  EXPECT_FALSE(is_blank(" \r", kBlank));
+  EXPECT_TRUE(is_blank(" \r", " \t\r"));
+}
+
+TEST(Text, SplitKeepsEmptyParts) {
+  EXPECT_EQ(split("a,,b", ','), (Views{"a", "", "b"}));
+  EXPECT_EQ(split("", ','), (Views{""}));
+  EXPECT_EQ(split(",", ','), (Views{"", ""}));
+  EXPECT_EQ(split("abc", ','), (Views{"abc"}));
+  EXPECT_EQ(split_tokens(" a, b,,\tc ", " ,\t"), (Views{"a", "b", "c"}));
+  EXPECT_TRUE(split_tokens(" ,, ", " ,").empty());
+  EXPECT_TRUE(split_tokens("", " ,").empty());
+}
+
+struct Item {
+  std::string name;
+  int id;
+};
+
+TEST(Text, JoinWithProjection) {
+  const std::vector<std::string> names{"a", "b", "c"};
+  EXPECT_EQ(join(names, ", "), "a, b, c");
+  EXPECT_EQ(join(std::vector<std::string>{}, ", "), "");
+  EXPECT_EQ(join(std::vector<std::string>{"x"}, "|"), "x");
+  const std::vector<Item> items{{"p", 1}, {"q", 22}};
+  EXPECT_EQ(join(items, ", ", &Item::name), "p, q");
+  EXPECT_EQ(join(items, "/", [](const Item& i) { return std::to_string(i.id); }), "1/22");
+}
+
+TEST(Text, OneLine) {
+  EXPECT_EQ(one_line("a\nb\r\nc"), "a b  c");
+  EXPECT_EQ(one_line("plain"), "plain");
+}
+
+TEST(Text, LeadingPlus) {
+  EXPECT_EQ(strip_leading_plus("+1.5"), "1.5");
+  EXPECT_EQ(strip_leading_plus("+"), "+");
+  EXPECT_EQ(strip_leading_plus("+-1"), "+-1");
+  EXPECT_EQ(strip_leading_plus("++1"), "++1");
+  EXPECT_EQ(strip_leading_plus("-1"), "-1");
+}
+
+TEST(Text, ParseUnsignedIsDigitsOnly) {
+  EXPECT_EQ(parse_unsigned("0"), 0u);
+  EXPECT_EQ(parse_unsigned("262144"), 262144u);
+  EXPECT_EQ(parse_unsigned("18446744073709551615"), std::numeric_limits<std::uint64_t>::max());
+  for (const char* bad : {"", "18446744073709551616", "-1", "+1", " 1", "1 ", "1x", "0x10", "1.0"})
+    EXPECT_FALSE(parse_unsigned(bad).has_value()) << bad;
+}
+
+TEST(Text, NumbersAsPrintfAndOstreamWriteThem) {
+  for (const double v : {0.0, -0.0, 1.0, 1e300, 1e-300, 0.1, 123456.0, 1234567.0, 86400.0, -2.5, 1.0 / 3.0,
+                         std::numeric_limits<double>::infinity(), std::nan("")}) {
+    std::ostringstream os;
+    os << v;
+    EXPECT_EQ(format_general(v), os.str()) << v;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    EXPECT_EQ(format_general(v, 17), buf);
+    std::snprintf(buf, sizeof buf, "%.3f", v);
+    if (std::abs(v) < 1e40) {
+      EXPECT_EQ(format_fixed(v, 3), buf);
+    }
+  }
+  EXPECT_EQ(format_general(0.1, 17), "0.10000000000000001");
+  EXPECT_EQ(format_fixed(2.345, 1), "2.3");
+  EXPECT_EQ(format_fixed(1e300, 0).size(), 301u);  // no truncation
+}
+
+}  // namespace
+}  // namespace mortonplan
