@@ -9,12 +9,14 @@
 #include <iterator>
 #include <limits>
 #include <pugixml.hpp>
+#include <ranges>
 #include <sstream>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 
 namespace mortonplan {
@@ -155,8 +157,7 @@ class Reader {
         fail_at(static_cast<std::ptrdiff_t>(i), "document", "malformed XML: text outside the root element");
       }
     }
-    std::size_t end = x.size();
-    while (end > 0 && (x[end - 1] == ' ' || x[end - 1] == '\t' || x[end - 1] == '\n' || x[end - 1] == '\r')) --end;
+    const std::size_t end = trim_right(x, kXmlWhitespace).size();
     if (end == 0 || x[end - 1] != '>')
       fail_at(static_cast<std::ptrdiff_t>(end), "document", "malformed XML: text outside the root element");
   }
@@ -185,12 +186,7 @@ class Reader {
       parts.push_back(std::move(p));
     }
     if (parts.empty()) return "commonRoad";
-    std::string out;
-    for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
-      if (!out.empty()) out += '/';
-      out += *it;
-    }
-    return out;
+    return join(parts | std::views::reverse, "/");
   }
 
   [[noreturn]] void fail_at(std::ptrdiff_t offset, std::string_view path, std::string_view what) const {
