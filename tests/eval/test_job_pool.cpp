@@ -43,16 +43,20 @@ TEST(JobPool, UsesAtMostOneWorkerPerJob) {
 }
 
 TEST(JobPool, FirstExceptionIsRethrownAfterTheWorkersStop) {
-  std::atomic<int> ran{0};
-  EXPECT_THROW(detail::for_each_job(
-                   1000, 2,
-                   [&](std::size_t i) {
-                     ++ran;
-                     if (i == 3) throw std::runtime_error("job 3");
-                   },
-                   {}),
-               std::runtime_error);
-  EXPECT_LT(ran.load(), 1000);  // no new job after the failure
+  for (const unsigned threads : {1u, 2u}) {
+    std::atomic<int> ran{0};
+    auto job = [&](std::size_t i) {
+      if (i == 3) throw std::runtime_error("job 3");
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      ++ran;
+    };
+    EXPECT_THROW(detail::for_each_job(1000, threads, job, {}), std::runtime_error);
+    if (threads == 1) {
+      EXPECT_EQ(ran.load(), 3);  // jobs 0..2, then no new one
+    } else {
+      EXPECT_LT(ran.load(), 500);  // the other worker stops too (its 1000 jobs would take >= 1 s)
+    }
+  }
 }
 
 }  // namespace
