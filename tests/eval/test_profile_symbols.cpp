@@ -18,7 +18,7 @@
 #include "mortonplan/eval/process.hpp"
 #include "mortonplan/memo/cam_store.hpp"
 #include "mortonplan/planner/planner.hpp"
-#include "mortonplan/planner/rrt_morton.hpp"
+#include "mortonplan/planner/memo_policy.hpp"
 
 namespace mortonplan {
 namespace {

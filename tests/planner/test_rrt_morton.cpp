@@ -79,7 +79,9 @@ TEST(RrtMorton, PathOracleRejectsBrokenPaths) {
   EXPECT_TRUE(test::oracle_path_violation(s, pb, c, p));
   p = r.path;
   p.pop_back();
-  if (p.size() >= 2) EXPECT_TRUE(test::oracle_path_violation(s, pb, c, p));  // short of the goal
+  if (p.size() >= 2) {
+    EXPECT_TRUE(test::oracle_path_violation(s, pb, c, p));  // short of the goal
+  }
   p = r.path;
   p.push_back({p.back().x, p.back().y, p.back().t});  // no time passes
   EXPECT_TRUE(test::oracle_path_violation(s, pb, c, p));
@@ -90,7 +92,9 @@ TEST(RrtMorton, PathOracleRejectsBrokenPaths) {
   const Obstacle& o = s.obstacles.front();
   const Vec2 at = o.footprint_at(o.first_step).empty() ? Vec2{} : center_of(o.footprint_at(o.first_step).front());
   const std::vector<StateXYT> through{pb.initial, {at.x, at.y, double(o.first_step)}};
-  if (o.first_step > pb.initial.t) EXPECT_TRUE(test::oracle_path_violation(s, pb, c, through));
+  if (o.first_step > pb.initial.t) {
+    EXPECT_TRUE(test::oracle_path_violation(s, pb, c, through));
+  }
 }
 
 TEST(RrtMorton, DeterministicForASeedAndEncoderIndependent) {
