@@ -30,12 +30,24 @@ struct Job {
 };
 
 /// The --toggle-collect patterns of a variant's passes: count inside run_planner, except inside the
-/// CAM's emulation (hardware store) and the variant's free functions.
+/// CAM's emulation and the variant's free functions. The CAM's toggle is given to every variant: a
+/// run without the hardware store never enters those functions, so it changes nothing there, and a
+/// run with it is handled whichever way `store=cam` reached it (the variant or the common flags).
 std::vector<std::string> counting_toggles(const ProfileVariant& v) {
-  std::vector<std::string> t{std::string(kRunPlannerSymbol)};
-  if (v.uses_cam()) t.emplace_back(CamStore::kInstructionSymbols);
+  std::vector<std::string> t{std::string(kRunPlannerSymbol), std::string(CamStore::kInstructionSymbols)};
   t.insert(t.end(), v.free_functions.begin(), v.free_functions.end());
   return t;
+}
+
+/// What a failed `plan` said: its own one-line error ("mortonplan: ...", printed before valgrind's
+/// summary) when there is one, else the last non-blank line of its stderr.
+std::string plan_error(const std::filesystem::path& stderr_file) {
+  std::ifstream in(stderr_file);
+  std::string line, own;
+  while (std::getline(in, line))
+    if (line.rfind("mortonplan: ", 0) == 0) own = line;
+  const std::string text = own.empty() ? last_nonblank_line(stderr_file, kBlank) : own;
+  return std::string(trim(text, kBlank));
 }
 
 ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t index) {
@@ -46,6 +58,10 @@ ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t inde
   r.variant = v.label;
   r.planner = v.planner;
   r.params = run_params(v, rq.params);
+  // The group of the scenario by its file name until the run's JSON names its benchmark, so that a
+  // run that fails before writing one still counts in its group's errors.
+  const std::string stem = std::filesystem::path(r.scenario).stem().string();
+  r.config = config_key(stem, stem);
   const std::filesystem::path dir = rq.work_dir / ("job-" + std::to_string(index));
   std::filesystem::create_directories(dir);
   const std::filesystem::path json = dir / "plan.json";
@@ -69,8 +85,7 @@ ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t inde
     const ProcessStatus st = run_process(argv, dir / (name + ".stdout"), dir / (name + ".stderr"));
     if (!st.exited_with(0) && !st.exited_with(1)) {  // 1: not solved, still a measurement
       r.error = true;
-      const std::string last = last_nonblank_line(dir / (name + ".stderr"), kBlank);
-      r.message = "plan " + st.describe() + ": " + std::string(trim(last, kBlank));
+      r.message = "plan " + st.describe() + ": " + plan_error(dir / (name + ".stderr"));
       return std::nullopt;
     }
     return parse_callgrind(p.out_file, kMemoPolicyScope);
@@ -183,6 +198,7 @@ ProfileOutcome run_profile(const ProfileRequest& rq) {
 ProfileSummary summarize_profile(std::span<const ProfileRecord> records, const std::vector<std::string>& variants) {
   ProfileSummary s;
   s.variants = variants;
+  for (const ProfileRecord& r : records) s.errors += r.error;  // every failed run, in a group or not
   std::set<std::string> cfgs;
   for (const ProfileRecord& r : records)
     if (!r.config.empty()) cfgs.insert(r.config);
@@ -215,7 +231,6 @@ ProfileSummary summarize_profile(std::span<const ProfileRecord> records, const s
           share.push_back(double(r.l2_pass.scope_ir) / double(r.l2_pass.ir));
         if (r.cycles.total() > 0) cyc.push_back(double(r.cycles.total()));
       }
-      s.errors += cell.errors;
       cell.speedup = geomean_or_nan(speed);
       cell.store_share = geomean_or_nan(share);
       cell.length_ratio = geomean_or_nan(len);

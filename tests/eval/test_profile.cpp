@@ -40,23 +40,20 @@ TEST(ProfileConfig, Variants) {
   EXPECT_EQ(a.label, "rrt");
   EXPECT_EQ(a.planner, "rrt");
   EXPECT_TRUE(a.params.empty());
-  EXPECT_FALSE(a.uses_cam());
   const ProfileVariant b = parse_variant("hw=rrt-morton:store=cam,store-capacity=8192");
   EXPECT_EQ(b.label, "hw");
   EXPECT_EQ(b.planner, "rrt-morton");
   ASSERT_EQ(b.params.size(), 2u);
   EXPECT_EQ(b.params[1], (std::pair<std::string, std::string>{"store-capacity", "8192"}));
-  EXPECT_TRUE(b.uses_cam());
   const ProfileVariant c = parse_variant("rrt-morton:store=linear");
   EXPECT_EQ(c.label, "rrt-morton:store=linear");
-  EXPECT_FALSE(c.uses_cam());
   for (const char* bad : {"", "=rrt", "x=", "nosuch", "rrt-morton:store", "rrt-morton:=cam", "rrt-morton:"}) {
     EXPECT_THROWS_MESSAGE(parse_variant(bad), InputError, testing::StartsWith("--variant: ")) << bad;
   }
   const auto d = default_variants();
   ASSERT_EQ(d.size(), 4u);
   EXPECT_EQ(d[0].planner, "rrt");
-  EXPECT_TRUE(d[3].uses_cam());
+  EXPECT_EQ(d[3].params, (ParamOverrides{{"store", "cam"}}));
 }
 
 // Which pass's counts go into which term: instructions and L1 / L2 misses from the pass whose last
@@ -253,6 +250,17 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
   EXPECT_LT(free_nn.l2_pass.ir, base.l2_pass.ir * 9 / 10);
   EXPECT_GT(free_nn.speedup, 1.1);
 
+  // The hardware store reached through the common flags is profiled the same way (its emulation
+  // is not counted either).
+  ProfileRequest common_cam = rq;
+  common_cam.variants = {parse_variant("hw2=rrt-morton:cam-latency=3")};
+  common_cam.params = {{"time-limit", "86400"}, {"store", "cam"}};
+  const ProfileOutcome c = run_profile(common_cam);
+  ASSERT_EQ(c.records.size(), 1u);
+  ASSERT_FALSE(c.records[0].error) << c.records[0].message;
+  EXPECT_EQ(c.records[0].l2_pass.ir, hw.l2_pass.ir);
+  EXPECT_EQ(c.records[0].cycles.cam, hw.cycles.cam);
+
   const ProfileOutcome b = run_profile(rq);
   for (std::size_t i = 0; i < a.records.size(); ++i) {
     EXPECT_EQ(a.records[i].l2_pass.ir, b.records[i].l2_pass.ir) << a.records[i].variant;
@@ -264,6 +272,31 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
   EXPECT_NE(format_profile_summary(s, rq.machine).find("l30_T20_N3"), std::string::npos);
   EXPECT_EQ(profile_record_to_json(hw)["cycles"]["cam"], hw.cycles.cam);
   std::filesystem::remove_all(scratch("").parent_path());
+}
+
+// A run that fails before writing its JSON (here: a planning problem the scenario lacks) is an
+// error row of its scenario's group, counted in the summary, with the planner's own message.
+TEST(ProfileRun, FailedRunsCountAsErrors) {
+  if (!have_valgrind()) GTEST_SKIP() << "valgrind absent";
+  const auto file = scratch("ZAM_Synthetic-l30_T20_N3_s2.xml");
+  write_commonroad(generate_synthetic({30.0, 20, 3, 2}), file);
+  ProfileRequest rq;
+  rq.scenarios = {file};
+  rq.variants = {parse_variant("rrt")};
+  rq.mortonplan = MORTONPLAN_CLI;
+  rq.extra_args = {"--planning-problem", "999"};
+  rq.work_dir = scratch("work-failed");
+  const ProfileOutcome out = run_profile(rq);
+  ASSERT_EQ(out.records.size(), 1u);
+  const ProfileRecord& r = out.records[0];
+  EXPECT_TRUE(r.error);
+  EXPECT_EQ(r.config, "l30_T20_N3");
+  EXPECT_THAT(r.message, testing::StartsWith("plan exited with 2: mortonplan: "));
+  EXPECT_THAT(r.message, testing::HasSubstr("999"));
+  EXPECT_EQ(out.summary.errors, 1u);
+  ASSERT_EQ(out.summary.cells.size(), 1u);
+  EXPECT_EQ(out.summary.cells[0].errors, 1u);
+  EXPECT_THAT(format_profile_summary(out.summary, rq.machine), testing::HasSubstr("1 runs failed with an error"));
 }
 
 TEST(ProfileRun, BadRequestsFailBeforeRunning) {

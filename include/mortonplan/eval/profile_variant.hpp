@@ -19,8 +19,6 @@ struct ProfileVariant {
   /// "mortonplan::KdTreeIndex::nearest_before*") whose instructions are not counted, as if they
   /// were free. They must not call one another (each entry toggles counting).
   std::vector<std::string> free_functions;
-  /// True when the run uses the hardware store (its last store=VALUE is cam).
-  bool uses_cam() const;
 };
 
 /// "[LABEL=]PLANNER[:KEY=VALUE[,KEY=VALUE...]]", each part trimmed of spaces and tabs; LABEL
