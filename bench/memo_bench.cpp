@@ -1,15 +1,15 @@
 // Cost per operation of the Morton stores by capacity [KB] (paper: 32 KB = 512 lines of eight
-// 8-byte entries): LinearStore scans every line's tag (O(lines)), HashedStore one set (O(ways)),
-// CamStore (the hardware model, functionally a LinearStore) a hash index: its native cost is that of
-// the simulation, not of the modelled CAM (which is charged a fixed latency, docs/hardware.md).
+// 8-byte entries): SetAssociativeStore in its linear configuration scans every line's tag (O(lines)),
+// in its hashed one one set (O(ways)); CamStore (the hardware model, functionally the linear store) a
+// hash index: its native cost is that of the simulation, not of the modelled CAM (which is charged a
+// fixed latency, docs/hardware.md).
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <vector>
 
 #include "mortonplan/memo/cam_store.hpp"
-#include "mortonplan/memo/hashed_store.hpp"
-#include "mortonplan/memo/linear_store.hpp"
+#include "mortonplan/memo/set_associative_store.hpp"
 
 namespace {
 
@@ -22,23 +22,23 @@ MemoConfig config_kb(std::int64_t kb, Replacement r = Replacement::Lru) {
   return c;
 }
 
-// The CAM with the same lines, entries and policy as a MemoConfig.
+// The stores built from a MemoConfig: the two configurations of the software store, and the CAM with
+// the same lines, entries and policy.
+struct Linear : SetAssociativeStore {
+  explicit Linear(const MemoConfig& m) : SetAssociativeStore(m, SetLayout::Linear) {}
+};
+struct Hashed : SetAssociativeStore {
+  explicit Hashed(const MemoConfig& m) : SetAssociativeStore(m, SetLayout::Hashed) {}
+};
 struct Cam : CamStore {
-  explicit Cam(const MemoConfig& m) : CamStore(to_cam(m)) {}
-  static CamConfig to_cam(const MemoConfig& m) {
-    CamConfig c;
-    c.capacity_bytes = m.capacity_bytes;
-    c.line_bytes = m.entries_per_line * 8;
-    c.replacement = m.replacement;
-    return c;
-  }
+  explicit Cam(const MemoConfig& m) : CamStore(CamConfig{m}) {}
 };
 
 // Masked cells (paper: k = 18 low bits cleared).
 std::uint64_t cell(std::uint64_t i) { return (i + 1) << 18; }
 
 // Fills the store with one write per line; returns the cells that are present (all of them for
-// LinearStore, those that survived set conflicts for HashedStore).
+// the linear store and the CAM, those that survived set conflicts for the hashed store).
 template <class Store>
 std::vector<std::uint64_t> fill(Store& s, std::size_t lines) {
   for (std::uint64_t i = 0; i < lines; ++i) s.update(cell(i), std::uint32_t(i), CollisionState::NoCollision);
@@ -116,24 +116,24 @@ void BM_UpdateEvict(benchmark::State& state) {
 
 #define MEMO_SIZES ->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64)
 
-BENCHMARK(BM_NearestHit<LinearStore>) MEMO_SIZES;
-BENCHMARK(BM_NearestHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_NearestHit<Linear>) MEMO_SIZES;
+BENCHMARK(BM_NearestHit<Hashed>) MEMO_SIZES;
 BENCHMARK(BM_NearestHit<Cam>) MEMO_SIZES;
-BENCHMARK(BM_NearestMiss<LinearStore>) MEMO_SIZES;
-BENCHMARK(BM_NearestMiss<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_NearestMiss<Linear>) MEMO_SIZES;
+BENCHMARK(BM_NearestMiss<Hashed>) MEMO_SIZES;
 BENCHMARK(BM_NearestMiss<Cam>) MEMO_SIZES;
-BENCHMARK(BM_CollisionHit<LinearStore>) MEMO_SIZES;
-BENCHMARK(BM_CollisionHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_CollisionHit<Linear>) MEMO_SIZES;
+BENCHMARK(BM_CollisionHit<Hashed>) MEMO_SIZES;
 BENCHMARK(BM_CollisionHit<Cam>) MEMO_SIZES;
-BENCHMARK(BM_UpdateHit<LinearStore>) MEMO_SIZES;
-BENCHMARK(BM_UpdateHit<HashedStore>) MEMO_SIZES;
+BENCHMARK(BM_UpdateHit<Linear>) MEMO_SIZES;
+BENCHMARK(BM_UpdateHit<Hashed>) MEMO_SIZES;
 BENCHMARK(BM_UpdateHit<Cam>) MEMO_SIZES;
-BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Lru>) MEMO_SIZES;
-BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Fifo>) MEMO_SIZES;
-BENCHMARK(BM_UpdateEvict<LinearStore, Replacement::Random>) MEMO_SIZES;
-BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Lru>) MEMO_SIZES;
-BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Fifo>) MEMO_SIZES;
-BENCHMARK(BM_UpdateEvict<HashedStore, Replacement::Random>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Linear, Replacement::Lru>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Linear, Replacement::Fifo>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Linear, Replacement::Random>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Hashed, Replacement::Lru>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Hashed, Replacement::Fifo>) MEMO_SIZES;
+BENCHMARK(BM_UpdateEvict<Hashed, Replacement::Random>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<Cam, Replacement::Lru>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<Cam, Replacement::Fifo>) MEMO_SIZES;
 BENCHMARK(BM_UpdateEvict<Cam, Replacement::Random>) MEMO_SIZES;

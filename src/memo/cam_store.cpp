@@ -4,7 +4,8 @@
 #include <bit>
 #include <string>
 
-#include "mortonplan/core/error.hpp"
+#include "detail_config.hpp"
+#include "mortonplan/core/splitmix64.hpp"
 #include "mortonplan/morton/morton_code.hpp"
 
 namespace mortonplan {
@@ -13,34 +14,24 @@ namespace {
 
 // Validates the config; returns its number of lines.
 std::size_t checked_lines(const CamConfig& c) {
-  if (c.line_bytes == 0) throw InputError("--store-entries: line_bytes is 0 (expected a positive multiple of 8)");
-  if (c.line_bytes % 8 != 0) {
-    throw InputError("--store-entries: line_bytes " + std::to_string(c.line_bytes) +
-                     " is not a multiple of the 8-byte entry (expected a positive multiple of 8)");
+  constexpr std::string_view kWho = "cam config";
+  if (c.memo.entry_bytes != 8) {
+    detail::reject(kWho, "entry_bytes",
+                   "entry_bytes " + std::to_string(c.memo.entry_bytes) + " is not the 8-byte entry word (expected 8)");
   }
-  if (c.entries_per_line() > 0xffffffffu) {
-    throw InputError("--store-entries: line_bytes " + std::to_string(c.line_bytes) +
-                     " gives more than 2^32 - 1 entries per line");
-  }
-  const std::size_t lines = c.lines();
-  if (lines == 0) {
-    throw InputError("--store-capacity: capacity_bytes " + std::to_string(c.capacity_bytes) +
-                     " holds no line (expected >= line_bytes = " + std::to_string(c.line_bytes) + ")");
-  }
+  const std::size_t lines = detail::checked_lines(c.memo, kWho);
   if (lines > (std::size_t{1} << 31)) {
-    throw InputError("--store-capacity: capacity_bytes " + std::to_string(c.capacity_bytes) + " gives " +
-                     std::to_string(lines) + " lines (expected at most 2^31)");
+    detail::reject(kWho, "capacity_bytes",
+                   "capacity_bytes " + std::to_string(c.memo.capacity_bytes) + " gives " + std::to_string(lines) +
+                       " lines (expected at most 2^31)");
   }
   if (c.mask_bits < 0 || c.mask_bits > 63) {
-    throw InputError("--mask-bits: mask_bits " + std::to_string(c.mask_bits) + " is out of range (expected 0..63)");
+    detail::reject(kWho, "mask_bits", "mask_bits " + std::to_string(c.mask_bits) + " is out of range (expected 0..63)");
   }
   if (c.col_mask_bits < -1 || c.col_mask_bits > 63) {
-    throw InputError("--col-mask-bits: col_mask_bits " + std::to_string(c.col_mask_bits) +
-                     " is out of range (expected -1 for the node cells, or 0..63)");
-  }
-  if (c.replacement != Replacement::Lru && c.replacement != Replacement::Fifo && c.replacement != Replacement::Random) {
-    throw InputError("--replacement: replacement " + std::to_string(int(c.replacement)) +
-                     " is not a policy (expected lru, fifo or random)");
+    detail::reject(kWho, "col_mask_bits",
+                   "col_mask_bits " + std::to_string(c.col_mask_bits) +
+                       " is out of range (expected -1 for the node cells, or 0..63)");
   }
   return lines;
 }
@@ -55,11 +46,13 @@ constexpr std::uint64_t kBit63 = std::uint64_t{1} << 63;
 
 }  // namespace
 
+void CamStore::check(const CamConfig& config) { checked_lines(config); }
+
 CamStore::CamStore(const CamConfig& config)
     : config_(config),
       lines_(checked_lines(config)),
       entries_(config.entries_per_line()),
-      rng_(config.seed),
+      rng_(config.memo.seed),
       tags_(lines_, 0),
       count_(lines_, 0),
       start_(lines_, 0),
@@ -93,12 +86,8 @@ std::uint64_t CamStore::col_cell(std::uint64_t xy, std::uint64_t t) const { retu
 // ---- hash index ------------------------------------------------------------------------------------
 
 inline std::size_t CamStore::home(std::uint64_t cell) const {
-  // splitmix64 finaliser: masked cells have many zero low bits, so all bits are mixed; the high bits index.
-  std::uint64_t z = cell + 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return std::size_t(z >> table_shift_);
+  // Masked cells have many zero low bits, so all bits are mixed; the high bits index.
+  return std::size_t(splitmix64(cell) >> table_shift_);
 }
 
 inline std::uint32_t CamStore::find(std::uint64_t cell) const {
@@ -162,7 +151,7 @@ inline void CamStore::list_push_back(std::uint32_t s) {
 }
 
 inline void CamStore::reference(std::uint32_t s) {
-  if (config_.replacement != Replacement::Lru || s == tail_) return;
+  if (config_.memo.replacement != Replacement::Lru || s == tail_) return;
   list_unlink(s);
   list_push_back(s);
 }
@@ -181,7 +170,7 @@ inline std::uint32_t CamStore::take_free_slot() {
 }
 
 inline std::uint32_t CamStore::victim() {
-  if (config_.replacement == Replacement::Random) return std::uint32_t(rng_() % std::uint64_t(lines_));
+  if (config_.memo.replacement == Replacement::Random) return std::uint32_t(rng_() % std::uint64_t(lines_));
   return head_;  // Lru: least recently referenced; Fifo: oldest allocated
 }
 
@@ -246,7 +235,7 @@ inline void CamStore::do_update(std::uint64_t cell, std::uint64_t word) {
     if (s == kNil) {
       s = victim();
       index_erase(tags_[s]);
-      if (config_.replacement != Replacement::Random) list_unlink(s);
+      if (config_.memo.replacement != Replacement::Random) list_unlink(s);
       ++stats_.evictions;
     } else {
       ++stats_.occupancy;
@@ -255,7 +244,7 @@ inline void CamStore::do_update(std::uint64_t cell, std::uint64_t word) {
     count_[s] = 0;
     start_[s] = 0;
     index_insert(cell, s);
-    if (config_.replacement != Replacement::Random) list_push_back(s);  // newest allocation and reference
+    if (config_.memo.replacement != Replacement::Random) list_push_back(s);  // newest allocation and reference
   } else {
     reference(s);
   }
@@ -275,7 +264,7 @@ inline void CamStore::do_invalidate(std::uint64_t cell) {
   const std::uint32_t s = find(cell);
   if (s == kNil) return;
   index_erase(cell);
-  if (config_.replacement != Replacement::Random) list_unlink(s);
+  if (config_.memo.replacement != Replacement::Random) list_unlink(s);
   count_[s] = 0;
   start_[s] = 0;
   free_[s / 64] |= std::uint64_t{1} << (s % 64);
@@ -356,7 +345,7 @@ void CamStore::clear() {
   if (lines_ % 64 != 0) free_.back() = (std::uint64_t{1} << (lines_ % 64)) - 1;
   free_hint_ = 0;
   std::fill(table_.begin(), table_.end(), kNil);
-  rng_.seed(config_.seed);
+  rng_.seed(config_.memo.seed);
   stats_ = MemoStats{};
   stats_.capacity = lines_;
   counts_ = CamCounts{};

@@ -39,6 +39,7 @@
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/splitmix64.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
 
@@ -59,13 +60,6 @@ constexpr double kOmplDefaultSegmentFraction = 0.01;
 constexpr double kChecksPerRange = kOmplDefaultRangeFraction / kOmplDefaultSegmentFraction;  // 20
 
 // ---- seeding ----------------------------------------------------------------------------------
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
 
 /// Independent seed streams derived from the request seed.
 enum class SeedStream : std::uint64_t { Global = 0, Sampler = 1, Rrt = 2, Goal = 3 };

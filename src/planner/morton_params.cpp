@@ -1,8 +1,12 @@
 #include "mortonplan/planner/morton_params.hpp"
 
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/memo/config_error.hpp"
+#include "mortonplan/memo/set_associative_store.hpp"
 
 #ifndef MORTONPLAN_MORTON_DEFAULT
 #define MORTONPLAN_MORTON_DEFAULT "auto"
@@ -16,6 +20,17 @@ constexpr MortonImpl build_default_impl() {
   constexpr std::string_view d = MORTONPLAN_MORTON_DEFAULT;
   static_assert(d == "auto" || d == "bmi2" || d == "portable", "MORTONPLAN_MORTON_IMPL must be auto, bmi2 or portable");
   return d == "bmi2" ? MortonImpl::Bmi2 : (d == "portable" ? MortonImpl::Portable : MortonImpl::Auto);
+}
+
+/// The parameter that sets a store config field (ConfigError::field()), or "" for none.
+std::string_view param_of_field(std::string_view field) {
+  static constexpr std::pair<std::string_view, std::string_view> kFields[] = {
+      {"capacity_bytes", "store-capacity"}, {"entries_per_line", "store-entries"}, {"entry_bytes", "store-entries"},
+      {"ways", "store-ways"},               {"replacement", "replacement"},       {"mask_bits", "mask-bits"},
+      {"col_mask_bits", "col-mask-bits"},   {"latency_cycles", "cam-latency"}};
+  for (const auto& [f, p] : kFields)
+    if (f == field) return p;
+  return {};
 }
 
 }  // namespace
@@ -55,13 +70,18 @@ const ParamTable<MortonParams>& MortonParams::table() {
 
 MortonParams MortonParams::from(const ParamSet& params) {
   const MortonParams m = table().read(params);
-  const std::size_t lines = m.memo_config(1).lines();
-  if (lines == 0)
-    throw InputError("--store-capacity: " + std::to_string(m.capacity) + " bytes hold no line of --store-entries " +
-                     std::to_string(m.entries) + " (expected >= " + std::to_string(m.entries * 8) + ")");
-  if (m.store == StoreKind::Hashed && m.ways > lines)
-    throw InputError("--store-ways: " + std::to_string(m.ways) + " exceeds the " + std::to_string(lines) +
-                     " lines of --store-capacity " + std::to_string(m.capacity));
+  // The store's own checks (without building it), its ConfigError named by our parameter.
+  try {
+    if (m.store == StoreKind::Cam) {
+      CamStore::check(m.cam_config(1));
+    } else {
+      SetAssociativeStore::check(m.memo_config(1), m.store == StoreKind::Linear ? SetLayout::Linear : SetLayout::Hashed);
+    }
+  } catch (const ConfigError& e) {
+    const std::string_view param = param_of_field(e.field());
+    if (param.empty()) throw;
+    throw InputError("--" + std::string(param) + ": " + e.what());
+  }
   return m;
 }
 
@@ -77,11 +97,8 @@ MemoConfig MortonParams::memo_config(std::uint64_t seed) const {
 
 CamConfig MortonParams::cam_config(std::uint64_t seed) const {
   CamConfig c;
-  c.capacity_bytes = capacity;
-  c.line_bytes = entries * 8;
+  c.memo = memo_config(seed);
   c.latency_cycles = cam_latency;
-  c.replacement = replacement;
-  c.seed = seed;
   c.mask_bits = mask_bits;
   c.col_mask_bits = col_mask_bits;
   return c;

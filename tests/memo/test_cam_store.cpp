@@ -1,6 +1,8 @@
-// CamStore, the hardware Morton store model: against the obviously-correct ReferenceStore (one set)
-// and LinearStore on long random operation sequences, its instruction interface against a bit-by-bit
-// Morton reference, entry words, line semantics, the latency model and config checks.
+// CamStore, the hardware Morton store model: through the random differential driver (differential.hpp)
+// against the obviously-correct ReferenceStore (one set) and the linear configuration of
+// SetAssociativeStore, through both its cell interface and its instructions; its instruction interface
+// against a bit-by-bit Morton reference, entry words, line semantics, the latency model and config checks.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,15 +14,21 @@
 #include <utility>
 #include <vector>
 
+#include "differential.hpp"
+#include "memo_config.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/memo/cam_store.hpp"
-#include "mortonplan/memo/linear_store.hpp"
+#include "mortonplan/memo/config_error.hpp"
+#include "mortonplan/memo/set_associative_store.hpp"
 #include "mortonplan/morton/morton_code.hpp"
-#include "memo_config.hpp"
 #include "reference_store.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
+
+using test::stats_eq;
+using test::stats_str;
 
 constexpr CollisionState kFree = CollisionState::NoCollision;
 constexpr CollisionState kHit = CollisionState::Collision;
@@ -30,116 +38,78 @@ constexpr Replacement kPolicies[] = {Replacement::Lru, Replacement::Fifo, Replac
 CamConfig cam_config(std::size_t lines, std::size_t entries, Replacement r, std::uint64_t seed = 1,
                      std::uint32_t latency = 2) {
   CamConfig c;
-  c.line_bytes = entries * 8;
-  c.capacity_bytes = lines * c.line_bytes;
-  c.replacement = r;
-  c.seed = seed;
+  c.memo = test::memo_config(lines, entries, r, 1, seed);
   c.latency_cycles = latency;
   return c;
 }
 
-MemoConfig memo_config(std::size_t lines, std::size_t entries, Replacement r, std::uint64_t seed) {
-  return test::memo_config(lines, entries, r, 1, seed);
-}
+// The linear configuration of the software store with the CAM's organisation.
+SetAssociativeStore linear_twin(const CamConfig& c) { return SetAssociativeStore(c.memo, SetLayout::Linear); }
 
 test::ReferenceStore one_set_reference(std::size_t lines, std::size_t entries, Replacement r, std::uint64_t seed) {
   return test::ReferenceStore(1, lines, entries, r, seed, [](std::uint64_t) { return std::size_t{0}; });
-}
-
-bool stats_eq(const MemoStats& a, const MemoStats& b) {
-  return a.nn_lookups == b.nn_lookups && a.nn_hits == b.nn_hits && a.col_lookups == b.col_lookups &&
-         a.col_hits == b.col_hits && a.updates == b.updates && a.evictions == b.evictions &&
-         a.invalidations == b.invalidations && a.occupancy == b.occupancy && a.capacity == b.capacity;
-}
-
-std::string stats_str(const MemoStats& s) {
-  return "{nn " + std::to_string(s.nn_lookups) + "/" + std::to_string(s.nn_hits) + ", col " +
-         std::to_string(s.col_lookups) + "/" + std::to_string(s.col_hits) + ", upd " + std::to_string(s.updates) +
-         ", evict " + std::to_string(s.evictions) + ", inval " + std::to_string(s.invalidations) + ", occ " +
-         std::to_string(s.occupancy) + "/" + std::to_string(s.capacity) + "}";
 }
 
 bool counts_eq(const CamCounts& a, const CamCounts& b) {
   return a.update == b.update && a.col == b.col && a.nn == b.nn && a.line == b.line && a.inval == b.inval;
 }
 
-// What a random run exercised.
-struct RunTally {
-  CamCounts ops;               // operations issued, per kind
-  std::size_t full_lines = 0;  // nodes() answers that filled a whole line of node entries
-  MemoStats total;             // the stats summed over the run (clear() resets the store's own)
-};
-
-void add_stats(MemoStats& sum, const MemoStats& s) {
-  sum.nn_lookups += s.nn_lookups;
-  sum.nn_hits += s.nn_hits;
-  sum.col_lookups += s.col_lookups;
-  sum.col_hits += s.col_hits;
-  sum.updates += s.updates;
-  sum.evictions += s.evictions;
-  sum.invalidations += s.invalidations;
+// The instructions a differential run issued since its last clear(), as CAM counts.
+CamCounts counts_of(const test::DifferentialTally& t) {
+  return {t.updates, t.collision, t.nearest, t.nodes, t.invalidate};
 }
 
-// Runs `ops` random cell-interface operations on `a` and `b`, comparing every result and the stats after
-// every operation. Cells: 70% from a hot pool of lines / 2 + 1 cells (they stay resident, so lines fill up
-// and overflow), 30% from a wide pool of 3 * lines + 2 masked-looking cells plus 0 and the all-ones value
-// (misses and evictions).
-template <class A, class B>
-void run_pair(A& a, B& b, std::size_t lines, std::size_t entries, std::uint64_t seed, std::size_t ops,
-              const std::string& name, RunTally* tally = nullptr) {
-  std::mt19937_64 rng(seed * 104729 + 7);
-  std::vector<std::uint64_t> pool;
-  for (std::size_t i = 0; i < 3 * lines + 2; ++i) pool.push_back(std::uint64_t(i + 1) << 18);
-  pool.push_back(0);
-  pool.push_back(~std::uint64_t{0});
-  const std::size_t hot = lines / 2 + 1;
-  auto pick = [&](std::size_t m) { return std::size_t(rng() % m); };
-  RunTally t;
-  std::vector<std::uint32_t> oa(entries + 2), ob(entries + 2);
-  for (std::size_t i = 0; i < ops; ++i) {
-    const std::uint64_t cell = pick(10) < 7 ? pool[pick(hot)] : pool[pick(pool.size())];
-    const std::size_t op = pick(10000);
-    if (op < 4000) {
-      const std::uint32_t node = pick(6) == 0 ? kNoNode : std::uint32_t(pick(1000));
-      const std::size_t s = pick(10);
-      const CollisionState st = s < 6 ? kFree : (s < 9 ? kHit : kMiss);
-      a.update(cell, node, st);
-      b.update(cell, node, st);
-      ++t.ops.update;
-    } else if (op < 5500) {
-      const auto ra = a.nearest(cell);
-      const auto rb = b.nearest(cell);
-      ASSERT_EQ(ra, rb) << name << " op " << i << " nearest";
-      ++t.ops.nn;
-    } else if (op < 6500) {
-      const std::size_t m = 1 + pick(entries + 1);
-      const std::size_t na = a.nodes(cell, std::span(oa).first(m)), nb = b.nodes(cell, std::span(ob).first(m));
-      ASSERT_EQ(na, nb) << name << " op " << i << " nodes";
-      for (std::size_t k = 0; k < na; ++k) ASSERT_EQ(oa[k], ob[k]) << name << " op " << i << " nodes[" << k << "]";
-      if (m >= entries && na == entries) ++t.full_lines;
-      ++t.ops.line;
-    } else if (op < 9000) {
-      ASSERT_EQ(a.collision(cell), b.collision(cell)) << name << " op " << i << " collision";
-      ++t.ops.col;
-    } else if (op < 9998) {
-      a.invalidate(cell);
-      b.invalidate(cell);
-      ++t.ops.inval;
-    } else {
-      add_stats(t.total, a.stats());
-      a.clear();
-      b.clear();
-      t.ops = CamCounts{};  // clear() resets the CAM's counts too
-    }
-    if (!stats_eq(a.stats(), b.stats())) {
-      FAIL() << name << " op " << i << ": stats differ: " << stats_str(a.stats()) << " vs " << stats_str(b.stats());
-    }
+std::string run_name(const char* what, Replacement r, std::size_t lines, std::size_t entries) {
+  return std::string(what) + " " + std::string(to_string(r)) + " " + std::to_string(lines) + "x" +
+         std::to_string(entries);
+}
+
+// The cell interface through the CAM's instructions, for a CAM whose collision cells are its node cells
+// (col_mask_bits -1): a cell with its mask bits clear and bit 63 clear is the node cell of its own decoded
+// coordinates, so each cell operation is exactly one instruction on those operands.
+class InstructionPort {
+ public:
+  explicit InstructionPort(CamStore& cam) : cam_(cam) {}
+
+  std::optional<std::uint32_t> nearest(std::uint64_t cell) {
+    const auto [xy, t] = operands(cell);
+    const std::uint64_t a = cam_.morton_nn(xy, t);
+    if (a == CamStore::kNoAddress) return std::nullopt;
+    return std::uint32_t(a);
   }
-  add_stats(t.total, a.stats());
-  if (tally) *tally = t;
-}
+  std::size_t nodes(std::uint64_t cell, std::span<std::uint32_t> out) {
+    const auto [xy, t] = operands(cell);
+    return cam_.morton_line(xy, t, out);
+  }
+  CollisionState collision(std::uint64_t cell) {
+    const auto [xy, t] = operands(cell);
+    return static_cast<CollisionState>(cam_.morton_col(xy, t));
+  }
+  void update(std::uint64_t cell, std::uint32_t node, CollisionState state) {
+    const auto [xy, t] = operands(cell);
+    cam_.morton_update(xy, t, CamStore::entry_word(node, state));
+  }
+  void invalidate(std::uint64_t cell) {
+    const auto [xy, t] = operands(cell);
+    cam_.morton_inval(xy, t);
+  }
+  void clear() { cam_.clear(); }
+  MemoStats stats() const { return cam_.stats(); }
 
-// ---- CAM vs the reference model and vs LinearStore --------------------------------------------------
+  struct Operands {
+    std::uint64_t xy, t;
+  };
+  static Operands operands(std::uint64_t cell) {
+    const MortonCoords c = MortonReference::decode(cell);
+    return {CamStore::pack_xy(c.x, c.y), c.t};
+  }
+
+ private:
+  CamStore& cam_;
+};
+static_assert(MemoStore<InstructionPort>);
+
+// ---- CAM vs the reference model and vs the linear store ----------------------------------------------
 
 struct Shape {
   std::size_t lines, entries;
@@ -148,55 +118,70 @@ const Shape kShapes[] = {{1, 1},  {1, 2},  {1, 8},  {3, 1},   {3, 2},   {3, 8},
                          {16, 1}, {16, 2}, {16, 8}, {512, 1}, {512, 2}, {512, 8}};
 
 TEST(CamStoreRandom, MatchesOneSetReference) {
-  constexpr std::size_t kOpsPerShape = 20000;  // 12 shapes: 240k operations per policy (512 lines: 60k)
+  constexpr std::size_t kStepsPerShape = 20000;  // 12 shapes: 240k operations per policy (512 lines: 60k)
   for (Replacement r : kPolicies) {
     std::size_t total = 0;
     for (const Shape& sh : kShapes) {
       const std::uint64_t seed = 11 + sh.lines * 3 + sh.entries;
       CamStore cam(cam_config(sh.lines, sh.entries, r, seed));
       auto ref = one_set_reference(sh.lines, sh.entries, r, seed);
-      const std::string name =
-          std::string(to_string(r)) + " " + std::to_string(sh.lines) + "x" + std::to_string(sh.entries);
-      RunTally t;
-      const std::size_t ops = sh.lines == 512 ? 3 * kOpsPerShape : kOpsPerShape;
-      run_pair(cam, ref, sh.lines, sh.entries, seed, ops, name, &t);
-      if (HasFailure()) return;
-      total += ops;
-      // The sequence exercised what it is meant to: hits, misses, evictions, full lines.
-      const MemoStats& st = t.total;
-      EXPECT_GT(st.evictions, 0u) << name;
-      EXPECT_GT(st.invalidations, 0u) << name;
-      EXPECT_GT(st.nn_hits, 0u) << name;
-      EXPECT_LT(st.nn_hits, st.nn_lookups) << name;
-      EXPECT_GT(st.col_hits, 0u) << name;
-      EXPECT_LT(st.col_hits, st.col_lookups) << name;
-      EXPECT_GT(t.full_lines, 0u) << name;
-      EXPECT_TRUE(counts_eq(cam.counts(), t.ops)) << name;
+      const std::string name = run_name("cells", r, sh.lines, sh.entries);
+      const std::size_t steps = sh.lines == 512 ? 3 * kStepsPerShape : kStepsPerShape;
+      test::DifferentialTally t;
+      ASSERT_TRUE(test::run_differential(cam, ref, {name, sh.lines, sh.entries, seed, steps}, &t));
+      total += steps;
+      EXPECT_TRUE(test::exercised(t)) << name;
+      EXPECT_TRUE(counts_eq(cam.counts(), counts_of(t))) << name;
     }
     EXPECT_GE(total, 100000u);
   }
 }
 
-TEST(CamStoreRandom, MatchesLinearStore) {
+// The same through the instructions (morton_update / _nn / _line / _col / _inval).
+TEST(CamStoreRandom, InstructionsMatchOneSetReference) {
+  for (Replacement r : kPolicies) {
+    for (const Shape& sh : kShapes) {
+      const std::uint64_t seed = 23 + sh.lines * 5 + sh.entries;
+      CamStore cam(cam_config(sh.lines, sh.entries, r, seed));
+      ASSERT_EQ(cam.config().col_mask_bits, -1);
+      InstructionPort port(cam);
+      auto ref = one_set_reference(sh.lines, sh.entries, r, seed);
+      const std::string name = run_name("instructions", r, sh.lines, sh.entries);
+      const test::DifferentialRun run{name, sh.lines, sh.entries, seed, sh.lines == 512 ? 60000u : 20000u, false};
+      const test::OpGenerator gen(run);
+      for (const std::uint64_t cell : gen.pool()) {
+        const auto [xy, t] = InstructionPort::operands(cell);
+        ASSERT_EQ(cam.node_cell(xy, t), cell) << name;  // the operands address exactly the cell
+        ASSERT_EQ(cam.col_cell(xy, t), cell) << name;
+      }
+      test::DifferentialTally t;
+      ASSERT_TRUE(test::run_differential(port, ref, run, &t));
+      EXPECT_TRUE(test::exercised(t)) << name;
+      EXPECT_TRUE(counts_eq(cam.counts(), counts_of(t))) << name;
+    }
+  }
+}
+
+TEST(CamStoreRandom, MatchesLinearConfiguration) {
   const Shape shapes[] = {{1, 8}, {3, 2}, {16, 8}, {512, 8}};
   for (Replacement r : kPolicies) {
     for (const Shape& sh : shapes) {
       const std::uint64_t seed = 5 + sh.lines;
-      CamStore cam(cam_config(sh.lines, sh.entries, r, seed));
-      LinearStore lin(memo_config(sh.lines, sh.entries, r, seed));
-      const std::string name =
-          "vs linear " + std::string(to_string(r)) + " " + std::to_string(sh.lines) + "x" + std::to_string(sh.entries);
-      RunTally t;
-      run_pair(cam, lin, sh.lines, sh.entries, seed, sh.lines == 512 ? 60000 : 20000, name, &t);
-      if (HasFailure()) return;
-      EXPECT_GT(t.total.evictions, 0u) << name;
+      const CamConfig c = cam_config(sh.lines, sh.entries, r, seed);
+      CamStore cam(c);
+      SetAssociativeStore lin = linear_twin(c);
+      const std::string name = run_name("vs linear", r, sh.lines, sh.entries);
+      test::DifferentialTally t;
+      ASSERT_TRUE(
+          test::run_differential(cam, lin, {name, sh.lines, sh.entries, seed, sh.lines == 512 ? 60000u : 20000u}, &t));
+      EXPECT_TRUE(test::exercised(t)) << name;
       EXPECT_TRUE(stats_eq(cam.stats(), lin.stats())) << name;
     }
   }
   // The paper's defaults on both sides.
   CamStore cam{CamConfig{}};
-  LinearStore lin{MemoConfig{}};
-  run_pair(cam, lin, 512, 8, 99, 60000, "vs linear paper defaults");
+  SetAssociativeStore lin(MemoConfig{}, SetLayout::Linear);
+  EXPECT_TRUE(test::run_differential(cam, lin, {"vs linear paper defaults", 512, 8, 99, 60000}));
   EXPECT_EQ(cam.stats().capacity, 512u);
 }
 
@@ -212,18 +197,8 @@ TEST(CamStoreRandom, DifferencesAreDetected) {
   for (const Case& c : cases) {
     CamStore cam(cam_config(4, 2, c.cam, c.cam_seed));
     auto ref = one_set_reference(4, 2, c.ref, c.ref_seed);
-    bool differs = false;
-    std::mt19937_64 rng(3);
-    for (int i = 0; i < 20000 && !differs; ++i) {
-      const std::uint64_t cell = (rng() % 12 + 1) << 18;
-      if (rng() % 2) {
-        cam.update(cell, std::uint32_t(i), kFree);
-        ref.update(cell, std::uint32_t(i), kFree);
-      } else {
-        differs = cam.nearest(cell) != ref.nearest(cell) || !stats_eq(cam.stats(), ref.stats());
-      }
-    }
-    EXPECT_TRUE(differs) << to_string(c.cam) << " vs " << to_string(c.ref);
+    EXPECT_FALSE(test::run_differential(cam, ref, {"differs", 4, 2, 3, 20000}))
+        << to_string(c.cam) << " vs " << to_string(c.ref);
   }
 }
 
@@ -584,12 +559,12 @@ TEST(CamTiming, CountsPerKind) {
 
 TEST(CamTiming, RandomSequenceAndClear) {
   for (std::uint32_t lat : {0u, 1u, 2u, 7u, 100u}) {
-    CamStore cam(cam_config(8, 2, Replacement::Lru, 1, lat));
-    LinearStore lin(memo_config(8, 2, Replacement::Lru, 1));
-    RunTally t;
-    run_pair(cam, lin, 8, 2, lat + 1, 5000, "timing", &t);
-    if (HasFailure()) return;
-    EXPECT_TRUE(counts_eq(cam.counts(), t.ops)) << lat;
+    const CamConfig c = cam_config(8, 2, Replacement::Lru, 1, lat);
+    CamStore cam(c);
+    SetAssociativeStore lin = linear_twin(c);
+    test::DifferentialTally t;
+    ASSERT_TRUE(test::run_differential(cam, lin, {"timing", 8, 2, lat + 1, 5000}, &t));
+    EXPECT_TRUE(counts_eq(cam.counts(), counts_of(t))) << lat;
     EXPECT_EQ(cam.cycles(), cam.counts().total() * lat);
     EXPECT_GT(cam.counts().total(), 0u);
     cam.clear();
@@ -624,7 +599,9 @@ TEST(CamConfigCheck, PaperDefaults) {
   EXPECT_EQ(c.latency_cycles, 2u);
   EXPECT_EQ(c.mask_bits, 18);
   EXPECT_EQ(c.col_mask_bits, -1);
-  EXPECT_EQ(c.replacement, Replacement::Lru);
+  EXPECT_EQ(c.memo.replacement, Replacement::Lru);
+  EXPECT_EQ(c.memo.entry_bytes, 8u);
+  EXPECT_EQ(c.line_bytes(), 64u);
   CamStore cam(c);
   EXPECT_EQ(cam.stats().capacity, 512u);
   // 512 distinct cells fit without eviction.
@@ -636,42 +613,53 @@ TEST(CamConfigCheck, PaperDefaults) {
   EXPECT_EQ(cam.nearest(0), std::nullopt);  // the least recently referenced
 }
 
-void expect_input_error(const CamConfig& c, const std::string& names, const std::string& what) {
-  try {
-    CamStore s(c);
-    ADD_FAILURE() << what << ": no throw";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find(names), std::string::npos) << what << ": " << m;
-    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-  }
-}
+// A config and the ConfigError it must raise.
+struct BadConfig {
+  const char* what;
+  std::function<void(CamConfig&)> edit;  // applied to the paper's default config
+  const char* field;
+  std::string message;  // the message after "cam config: "
+};
 
-TEST(CamConfigCheck, BadConfigsThrow) {
-  CamConfig c;
-  c.line_bytes = 0;
-  expect_input_error(c, "--store-entries", "line_bytes 0");
-  c.line_bytes = 12;
-  expect_input_error(c, "--store-entries", "line_bytes 12");
-  c = CamConfig{};
-  c.capacity_bytes = 63;
-  expect_input_error(c, "--store-capacity", "capacity 63");
-  c.capacity_bytes = 0;
-  expect_input_error(c, "capacity_bytes", "capacity 0");
-  c = CamConfig{};
-  c.mask_bits = 64;
-  expect_input_error(c, "--mask-bits", "mask_bits 64");
-  c.mask_bits = -1;
-  expect_input_error(c, "mask_bits", "mask_bits -1");
-  c = CamConfig{};
-  c.col_mask_bits = -2;
-  expect_input_error(c, "--col-mask-bits", "col_mask_bits -2");
-  c.col_mask_bits = 64;
-  expect_input_error(c, "col_mask_bits", "col_mask_bits 64");
-  c = CamConfig{};
-  c.replacement = Replacement(7);
-  expect_input_error(c, "--replacement", "replacement 7");
+TEST(CamConfigCheck, BadConfigsThrowConfigErrorsNamingTheField) {
+  const BadConfig bad[] = {
+      {"no entries", [](CamConfig& c) { c.memo.entries_per_line = 0; }, "entries_per_line",
+       "entries_per_line is 0 (expected >= 1)"},
+      {"4-byte entries", [](CamConfig& c) { c.memo.entry_bytes = 4; }, "entry_bytes",
+       "entry_bytes 4 is not the 8-byte entry word (expected 8)"},
+      {"0-byte entries", [](CamConfig& c) { c.memo.entry_bytes = 0; }, "entry_bytes", "entry_bytes 0 is not"},
+      {"2^32 entries",
+       [](CamConfig& c) {
+         c.memo.entries_per_line = std::size_t{1} << 32;
+         c.memo.capacity_bytes = std::size_t{1} << 36;  // 2 lines
+       },
+       "entries_per_line", "entries_per_line exceeds 2^32 - 1"},
+      {"capacity < one line", [](CamConfig& c) { c.memo.capacity_bytes = 63; }, "capacity_bytes",
+       "capacity_bytes 63 gives 0 lines (expected >= entries_per_line * entry_bytes = 64)"},
+      {"capacity 0", [](CamConfig& c) { c.memo.capacity_bytes = 0; }, "capacity_bytes",
+       "capacity_bytes 0 gives 0 lines"},
+      {"2^31 + 1 lines", [](CamConfig& c) { c.memo.capacity_bytes = ((std::size_t{1} << 31) + 1) * 64; },
+       "capacity_bytes", "capacity_bytes 137438953536 gives 2147483649 lines (expected at most 2^31)"},
+      {"no policy", [](CamConfig& c) { c.memo.replacement = Replacement(7); }, "replacement",
+       "replacement 7 is not a policy (expected lru, fifo or random)"},
+      {"mask_bits 64", [](CamConfig& c) { c.mask_bits = 64; }, "mask_bits",
+       "mask_bits 64 is out of range (expected 0..63)"},
+      {"mask_bits -1", [](CamConfig& c) { c.mask_bits = -1; }, "mask_bits", "mask_bits -1 is out of range"},
+      {"col_mask_bits -2", [](CamConfig& c) { c.col_mask_bits = -2; }, "col_mask_bits",
+       "col_mask_bits -2 is out of range (expected -1 for the node cells, or 0..63)"},
+      {"col_mask_bits 64", [](CamConfig& c) { c.col_mask_bits = 64; }, "col_mask_bits",
+       "col_mask_bits 64 is out of range"},
+  };
+  for (const BadConfig& b : bad) {
+    CamConfig c;
+    b.edit(c);
+    EXPECT_THROWS_MESSAGE(CamStore{c}, ConfigError, ::testing::StartsWith("cam config: " + b.message)) << b.what;
+    EXPECT_THAT([&] { CamStore s(c); },
+                ::testing::Throws<ConfigError>(::testing::Property(&ConfigError::field, ::testing::StrEq(b.field))))
+        << b.what;
+  }
   // The edges are accepted.
+  CamConfig c;
   for (int k : {0, 63}) {
     c = CamConfig{};
     c.mask_bits = k;
@@ -679,12 +667,16 @@ TEST(CamConfigCheck, BadConfigsThrow) {
     EXPECT_NO_THROW(CamStore{c});
   }
   c = CamConfig{};
-  c.line_bytes = 8;  // one entry per line
-  c.capacity_bytes = 8;
+  c.memo.ways = 0;  // unused by the CAM
+  EXPECT_NO_THROW(CamStore{c});
+  c = cam_config(1, 1, Replacement::Lru);  // one line of one entry
   c.latency_cycles = 0;
   EXPECT_NO_THROW(CamStore{c});
   EXPECT_EQ(c.lines(), 1u);
   EXPECT_EQ(c.entries_per_line(), 1u);
+  EXPECT_EQ(c.line_bytes(), 8u);
+  c.memo.entries_per_line = 0;
+  EXPECT_EQ(c.lines(), 0u);
 }
 
 }  // namespace

@@ -1,23 +1,26 @@
-// LinearStore and HashedStore against the obviously-correct ReferenceStore on long random operation
-// sequences, plus directed tests of the line semantics of memo_store.hpp.
+// SetAssociativeStore, in its linear and hashed configurations, against the obviously-correct
+// ReferenceStore through the random differential driver (differential.hpp), plus directed tests of the
+// line semantics of memo_store.hpp and of the config checks.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <map>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "mortonplan/core/error.hpp"
-#include "mortonplan/memo/hashed_store.hpp"
-#include "mortonplan/memo/linear_store.hpp"
+#include "differential.hpp"
 #include "memo_config.hpp"
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/memo/config_error.hpp"
+#include "mortonplan/memo/set_associative_store.hpp"
 #include "reference_store.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
 
-static_assert(MemoStore<LinearStore>);
-static_assert(MemoStore<HashedStore>);
+static_assert(MemoStore<SetAssociativeStore>);
 static_assert(MemoStore<test::ReferenceStore>);
 
 constexpr CollisionState kFree = CollisionState::NoCollision;
@@ -28,75 +31,16 @@ MemoConfig config(std::size_t lines, std::size_t entries, Replacement r, std::si
   return test::memo_config(lines, entries, r, ways, seed);
 }
 
-void expect_stats_eq(const MemoStats& a, const MemoStats& b, const std::string& where) {
-  EXPECT_EQ(a.nn_lookups, b.nn_lookups) << where;
-  EXPECT_EQ(a.nn_hits, b.nn_hits) << where;
-  EXPECT_EQ(a.col_lookups, b.col_lookups) << where;
-  EXPECT_EQ(a.col_hits, b.col_hits) << where;
-  EXPECT_EQ(a.updates, b.updates) << where;
-  EXPECT_EQ(a.evictions, b.evictions) << where;
-  EXPECT_EQ(a.invalidations, b.invalidations) << where;
-  EXPECT_EQ(a.occupancy, b.occupancy) << where;
-  EXPECT_EQ(a.capacity, b.capacity) << where;
+test::ReferenceStore one_set_reference(std::size_t lines, std::size_t entries, Replacement r, std::uint64_t seed) {
+  return test::ReferenceStore(1, lines, entries, r, seed, [](std::uint64_t) { return std::size_t{0}; });
 }
 
-bool stats_eq(const MemoStats& a, const MemoStats& b) {
-  return a.nn_lookups == b.nn_lookups && a.nn_hits == b.nn_hits && a.col_lookups == b.col_lookups &&
-         a.col_hits == b.col_hits && a.updates == b.updates && a.evictions == b.evictions &&
-         a.invalidations == b.invalidations && a.occupancy == b.occupancy && a.capacity == b.capacity;
+std::string run_name(const char* what, Replacement r, std::size_t lines, std::size_t entries) {
+  return std::string(what) + " " + std::string(to_string(r)) + " " + std::to_string(lines) + "x" +
+         std::to_string(entries);
 }
 
-// Runs `ops` random operations on `store` and `ref`, comparing every returned value and the stats after
-// every operation. Cells come from a pool of about 3x the capacity (masked-looking codes, plus 0 and the
-// all-ones value), so misses, evictions, line fills and invalidations are all frequent.
-template <class Store>
-void run_random(Store& store, test::ReferenceStore& ref, std::size_t capacity_lines, std::uint64_t seed,
-                std::size_t ops, const std::string& name, MemoStats* out = nullptr) {
-  std::mt19937_64 rng(seed * 7919 + 13);
-  std::vector<std::uint64_t> pool;
-  const std::size_t n = 3 * capacity_lines + 2;
-  for (std::size_t i = 0; i < n; ++i) pool.push_back(std::uint64_t(i + 1) << 18);
-  pool.push_back(0);
-  pool.push_back(~std::uint64_t{0});
-  auto pick = [&](std::size_t m) { return std::size_t(rng() % m); };
-  for (std::size_t i = 0; i < ops; ++i) {
-    const std::uint64_t cell = pool[pick(pool.size())];
-    const std::size_t op = pick(10000);
-    const std::string where = name + " seed " + std::to_string(seed) + " op " + std::to_string(i);
-    if (op < 4000) {
-      const std::uint32_t node = pick(6) == 0 ? kNoNode : std::uint32_t(pick(1000));
-      const std::size_t s = pick(10);
-      const CollisionState st = s < 6 ? kFree : (s < 9 ? kHit : kMiss);
-      store.update(cell, node, st);
-      ref.update(cell, node, st);
-    } else if (op < 5500) {
-      const auto a = store.nearest(cell);
-      const auto b = ref.nearest(cell);
-      ASSERT_EQ(a, b) << where;
-    } else if (op < 6500) {
-      std::vector<std::uint32_t> a(1 + pick(4)), b(a.size());
-      const std::size_t na = store.nodes(cell, a), nb = ref.nodes(cell, b);
-      ASSERT_EQ(na, nb) << where;
-      a.resize(na);
-      b.resize(nb);
-      ASSERT_EQ(a, b) << where;
-    } else if (op < 9000) {
-      ASSERT_EQ(store.collision(cell), ref.collision(cell)) << where;
-    } else if (op < 9998) {
-      store.invalidate(cell);
-      ref.invalidate(cell);
-    } else {
-      store.clear();
-      ref.clear();
-    }
-    if (!stats_eq(store.stats(), ref.stats())) {
-      expect_stats_eq(store.stats(), ref.stats(), where);
-      ADD_FAILURE() << "stats differ at " << where;
-      return;
-    }
-  }
-  if (out) *out = store.stats();
-}
+// ---- random differential runs against the reference model -------------------------------------------
 
 struct Shape {
   std::size_t lines, entries;
@@ -104,58 +48,53 @@ struct Shape {
 // Small capacities: evictions, line fills and invalidations are frequent.
 const Shape kShapes[] = {{1, 1}, {2, 2}, {3, 1}, {5, 3}, {8, 2}, {16, 4}};
 constexpr Replacement kPolicies[] = {Replacement::Lru, Replacement::Fifo, Replacement::Random};
-constexpr std::size_t kOps = 100000;
+constexpr std::size_t kSteps = 100000;
 
-TEST(LinearStoreRandom, MatchesFullyAssociativeReference) {
+TEST(SetAssociativeRandom, LinearMatchesFullyAssociativeReference) {
   for (Replacement r : kPolicies) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const Shape sh = kShapes[(seed * 2 + std::size_t(r)) % std::size(kShapes)];
-      const MemoConfig c = config(sh.lines, sh.entries, r, 1, seed);
-      LinearStore store(c);
-      test::ReferenceStore ref(1, sh.lines, sh.entries, r, seed, [](std::uint64_t) { return 0; });
-      MemoStats st;
-      run_random(store, ref, sh.lines, seed, kOps, "linear " + std::string(to_string(r)), &st);
-      if (HasFailure()) return;
-      // The sequence exercised what it is meant to.
-      EXPECT_GT(st.evictions, 0u);
-      EXPECT_GT(st.invalidations, 0u);
-      EXPECT_GT(st.nn_hits, 0u);
-      EXPECT_LT(st.nn_hits, st.nn_lookups);
-      EXPECT_GT(st.col_hits, 0u);
+      SetAssociativeStore store(config(sh.lines, sh.entries, r, 1, seed), SetLayout::Linear);
+      ASSERT_EQ(store.sets(), 1u);
+      ASSERT_EQ(store.ways(), sh.lines);
+      auto ref = one_set_reference(sh.lines, sh.entries, r, seed);
+      test::DifferentialTally t;
+      ASSERT_TRUE(test::run_differential(
+          store, ref, {run_name("linear", r, sh.lines, sh.entries), sh.lines, sh.entries, seed, kSteps}, &t));
+      EXPECT_TRUE(test::exercised(t)) << run_name("linear", r, sh.lines, sh.entries);
     }
   }
 }
 
-TEST(LinearStoreRandom, ManyShapesShorterRuns) {
+TEST(SetAssociativeRandom, LinearManyShapesShorterRuns) {
   for (Replacement r : kPolicies) {
     for (const Shape& sh : kShapes) {
-      const MemoConfig c = config(sh.lines, sh.entries, r, 1, 42);
-      LinearStore store(c);
-      test::ReferenceStore ref(1, sh.lines, sh.entries, r, 42, [](std::uint64_t) { return 0; });
-      run_random(store, ref, sh.lines, 42 + sh.lines, 20000, "linear shapes " + std::string(to_string(r)));
-      if (HasFailure()) return;
+      SetAssociativeStore store(config(sh.lines, sh.entries, r, 1, 42), SetLayout::Linear);
+      auto ref = one_set_reference(sh.lines, sh.entries, r, 42);
+      test::DifferentialTally t;
+      const std::string name = run_name("linear shapes", r, sh.lines, sh.entries);
+      ASSERT_TRUE(test::run_differential(store, ref, {name, sh.lines, sh.entries, 42 + sh.lines, 20000}, &t));
+      EXPECT_TRUE(test::exercised(t)) << name;
     }
   }
 }
 
-TEST(HashedStoreRandom, OneSetMatchesFullyAssociativeReference) {
+TEST(SetAssociativeRandom, HashedOneSetMatchesFullyAssociativeReference) {
   for (Replacement r : kPolicies) {
     for (std::uint64_t seed = 4; seed <= 6; ++seed) {
       const Shape sh = kShapes[(seed + std::size_t(r)) % std::size(kShapes)];
-      const MemoConfig c = config(sh.lines, sh.entries, r, sh.lines, seed);
-      HashedStore store(c);
+      SetAssociativeStore store(config(sh.lines, sh.entries, r, sh.lines, seed), SetLayout::Hashed);
       ASSERT_EQ(store.sets(), 1u);
-      test::ReferenceStore ref(1, sh.lines, sh.entries, r, seed, [](std::uint64_t) { return 0; });
-      MemoStats st;
-      run_random(store, ref, sh.lines, seed, kOps, "hashed/1 " + std::string(to_string(r)), &st);
-      if (HasFailure()) return;
-      EXPECT_GT(st.evictions, 0u);
-      EXPECT_GT(st.invalidations, 0u);
+      auto ref = one_set_reference(sh.lines, sh.entries, r, seed);
+      test::DifferentialTally t;
+      const std::string name = run_name("hashed/1", r, sh.lines, sh.entries);
+      ASSERT_TRUE(test::run_differential(store, ref, {name, sh.lines, sh.entries, seed, kSteps}, &t));
+      EXPECT_TRUE(test::exercised(t)) << name;
     }
   }
 }
 
-TEST(HashedStoreRandom, SeveralSetsMatchPerSetReference) {
+TEST(SetAssociativeRandom, HashedSeveralSetsMatchPerSetReference) {
   struct HShape {
     std::size_t lines, ways, entries;
   };
@@ -164,59 +103,65 @@ TEST(HashedStoreRandom, SeveralSetsMatchPerSetReference) {
   for (Replacement r : kPolicies) {
     for (std::uint64_t seed = 7; seed <= 9; ++seed) {
       const HShape sh = shapes[(seed + std::size_t(r)) % std::size(shapes)];
-      const MemoConfig c = config(sh.lines, sh.entries, r, sh.ways, seed);
-      HashedStore store(c);
+      SetAssociativeStore store(config(sh.lines, sh.entries, r, sh.ways, seed), SetLayout::Hashed);
       const std::size_t sets = sh.lines / sh.ways;
       ASSERT_EQ(store.sets(), sets);
+      ASSERT_EQ(store.ways(), sh.ways);
       test::ReferenceStore ref(sets, sh.ways, sh.entries, r, seed,
                                [sets](std::uint64_t cell) { return detail::memo_set_index(cell, sets); });
-      MemoStats st;
-      run_random(store, ref, sets * sh.ways, seed, kOps, "hashed/sets " + std::string(to_string(r)), &st);
-      if (HasFailure()) return;
-      EXPECT_EQ(st.capacity, sets * sh.ways);
-      EXPECT_GT(st.evictions, 0u);
-      EXPECT_GT(st.invalidations, 0u);
+      test::DifferentialTally t;
+      const std::string name = run_name("hashed/sets", r, sh.lines, sh.entries);
+      ASSERT_TRUE(test::run_differential(store, ref, {name, sets * sh.ways, sh.entries, seed, kSteps}, &t));
+      EXPECT_EQ(store.stats().capacity, sets * sh.ways);
+      EXPECT_TRUE(test::exercised(t)) << name;
     }
   }
 }
 
-// A reference that got the set function wrong must be caught: the comparison is not vacuous.
-TEST(HashedStoreRandom, WrongSetFunctionIsDetected) {
-  const MemoConfig c = config(8, 2, Replacement::Lru, 2, 1);
-  HashedStore store(c);
-  test::ReferenceStore ref(4, 2, 2, Replacement::Lru, 1,
-                           [](std::uint64_t cell) { return std::size_t(cell >> 18) % 4; });
-  bool differs = false;
-  std::mt19937_64 rng(5);
-  for (int i = 0; i < 20000 && !differs; ++i) {
-    const std::uint64_t cell = (rng() % 30 + 1) << 18;
-    if (rng() % 2) {
-      store.update(cell, 1, kFree);
-      ref.update(cell, 1, kFree);
-    } else {
-      differs = store.nearest(cell) != ref.nearest(cell) || !stats_eq(store.stats(), ref.stats());
+// The comparison is not vacuous: a reference with the wrong set function, another policy or another
+// Random seed is told apart.
+TEST(SetAssociativeRandom, DifferencesAreDetected) {
+  {
+    SetAssociativeStore store(config(8, 2, Replacement::Lru, 2, 1), SetLayout::Hashed);
+    test::ReferenceStore ref(4, 2, 2, Replacement::Lru, 1,
+                             [](std::uint64_t cell) { return std::size_t(cell >> 18) % 4; });
+    EXPECT_FALSE(test::run_differential(store, ref, {"wrong set function", 8, 2, 1, 20000}));
+  }
+  struct Case {
+    Replacement store, ref;
+    std::uint64_t store_seed, ref_seed;
+  };
+  const Case cases[] = {{Replacement::Random, Replacement::Random, 1, 2},
+                        {Replacement::Lru, Replacement::Fifo, 1, 1},
+                        {Replacement::Fifo, Replacement::Random, 1, 1}};
+  for (SetLayout layout : {SetLayout::Linear, SetLayout::Hashed}) {
+    for (const Case& c : cases) {
+      SetAssociativeStore store(config(4, 2, c.store, 4, c.store_seed), layout);
+      auto ref = one_set_reference(4, 2, c.ref, c.ref_seed);
+      EXPECT_FALSE(test::run_differential(store, ref, {"differs", 4, 2, 3, 20000}))
+          << to_string(layout) << " " << to_string(c.store) << " vs " << to_string(c.ref);
     }
   }
-  EXPECT_TRUE(differs);
 }
 
-// ---- directed tests, for both stores ------------------------------------------------------------
+// ---- directed tests, for both configurations ------------------------------------------------------
 
-template <class S>
-class StoreTest : public ::testing::Test {
+class StoreTest : public ::testing::TestWithParam<SetLayout> {
  protected:
-  // A fully associative store of `lines` lines (HashedStore with one set).
-  static S make(std::size_t lines, std::size_t entries, Replacement r = Replacement::Lru) {
-    return S(config(lines, entries, r, lines));
+  // A fully associative store of `lines` lines (hashed: one set of ways == lines).
+  SetAssociativeStore make(std::size_t lines, std::size_t entries, Replacement r = Replacement::Lru) const {
+    return SetAssociativeStore(config(lines, entries, r, lines), GetParam());
   }
 };
-using Stores = ::testing::Types<LinearStore, HashedStore>;
-TYPED_TEST_SUITE(StoreTest, Stores);
+INSTANTIATE_TEST_SUITE_P(Layouts, StoreTest, ::testing::Values(SetLayout::Linear, SetLayout::Hashed),
+                         [](const ::testing::TestParamInfo<SetLayout>& info) {
+                           return std::string(to_string(info.param));
+                         });
 
 constexpr std::uint64_t A = 1ull << 18, B = 2ull << 18, C = 3ull << 18, D = 4ull << 18;
 
-TYPED_TEST(StoreTest, MissOnMiss) {
-  auto s = TestFixture::make(4, 2);
+TEST_P(StoreTest, MissOnMiss) {
+  auto s = make(4, 2);
   EXPECT_EQ(s.nearest(A), std::nullopt);
   EXPECT_EQ(s.collision(A), kMiss);
   const MemoStats st = s.stats();
@@ -228,8 +173,8 @@ TYPED_TEST(StoreTest, MissOnMiss) {
   EXPECT_EQ(st.capacity, 4u);
 }
 
-TYPED_TEST(StoreTest, CollisionIsAnOrOverEntries) {
-  auto s = TestFixture::make(4, 4);
+TEST_P(StoreTest, CollisionIsAnOrOverEntries) {
+  auto s = make(4, 4);
   s.update(A, 1, kFree);
   EXPECT_EQ(s.collision(A), kFree);
   s.update(A, 2, kHit);
@@ -240,8 +185,8 @@ TYPED_TEST(StoreTest, CollisionIsAnOrOverEntries) {
   EXPECT_EQ(s.stats().col_hits, 3u);
 }
 
-TYPED_TEST(StoreTest, NoCollisionOnlyWhenAllEntriesSaySo) {
-  auto s = TestFixture::make(4, 4);
+TEST_P(StoreTest, NoCollisionOnlyWhenAllEntriesSaySo) {
+  auto s = make(4, 4);
   s.update(A, 1, kFree);
   s.update(A, 2, kFree);
   EXPECT_EQ(s.collision(A), kFree);
@@ -252,8 +197,8 @@ TYPED_TEST(StoreTest, NoCollisionOnlyWhenAllEntriesSaySo) {
   EXPECT_EQ(s.collision(A), kHit);
 }
 
-TYPED_TEST(StoreTest, FullLineReplacesItsOldestEntry) {
-  auto s = TestFixture::make(2, 2);
+TEST_P(StoreTest, FullLineReplacesItsOldestEntry) {
+  auto s = make(2, 2);
   s.update(A, 1, kHit);
   s.update(A, 2, kFree);
   EXPECT_EQ(s.collision(A), kHit);
@@ -268,8 +213,8 @@ TYPED_TEST(StoreTest, FullLineReplacesItsOldestEntry) {
   EXPECT_EQ(s.stats().evictions, 0u);
 }
 
-TYPED_TEST(StoreTest, NoNodeEntriesRecordOnlyAState) {
-  auto s = TestFixture::make(4, 4);
+TEST_P(StoreTest, NoNodeEntriesRecordOnlyAState) {
+  auto s = make(4, 4);
   s.update(A, kNoNode, kFree);
   EXPECT_EQ(s.nearest(A), std::nullopt);
   EXPECT_EQ(s.collision(A), kFree);
@@ -283,8 +228,8 @@ TYPED_TEST(StoreTest, NoNodeEntriesRecordOnlyAState) {
   EXPECT_EQ(st.nn_hits, 2u);
 }
 
-TYPED_TEST(StoreTest, NodesListsTheLineNewestFirst) {
-  auto s = TestFixture::make(4, 3);
+TEST_P(StoreTest, NodesListsTheLineNewestFirst) {
+  auto s = make(4, 3);
   std::vector<std::uint32_t> out(8, 0);
   EXPECT_EQ(s.nodes(A, out), 0u);  // miss
   s.update(A, 1, kFree);
@@ -306,8 +251,8 @@ TYPED_TEST(StoreTest, NodesListsTheLineNewestFirst) {
   EXPECT_EQ(st.nn_hits, 4u);
 }
 
-TYPED_TEST(StoreTest, ReadMissChangesNothing) {
-  auto s = TestFixture::make(2, 1, Replacement::Lru);
+TEST_P(StoreTest, ReadMissChangesNothing) {
+  auto s = make(2, 1, Replacement::Lru);
   s.update(A, 1, kFree);
   s.update(B, 2, kFree);
   EXPECT_EQ(s.nearest(C), std::nullopt);  // read misses: no allocation, no reference
@@ -320,9 +265,9 @@ TYPED_TEST(StoreTest, ReadMissChangesNothing) {
   EXPECT_EQ(s.stats().evictions, 1u);
 }
 
-TYPED_TEST(StoreTest, ReadHitIsAReferenceForLru) {
+TEST_P(StoreTest, ReadHitIsAReferenceForLru) {
   for (bool by_collision : {false, true}) {
-    auto s = TestFixture::make(2, 1, Replacement::Lru);
+    auto s = make(2, 1, Replacement::Lru);
     s.update(A, kNoNode, kFree);
     s.update(B, 2, kFree);
     // A hit counts as a reference even when it returns nothing (A has no node).
@@ -337,9 +282,9 @@ TYPED_TEST(StoreTest, ReadHitIsAReferenceForLru) {
   }
 }
 
-TYPED_TEST(StoreTest, LruAndFifoDiffer) {
-  auto lru = TestFixture::make(2, 1, Replacement::Lru);
-  auto fifo = TestFixture::make(2, 1, Replacement::Fifo);
+TEST_P(StoreTest, LruAndFifoDiffer) {
+  auto lru = make(2, 1, Replacement::Lru);
+  auto fifo = make(2, 1, Replacement::Fifo);
   for (auto* s : {&lru, &fifo}) {
     s->update(A, 1, kFree);
     s->update(B, 2, kFree);
@@ -355,9 +300,9 @@ TYPED_TEST(StoreTest, LruAndFifoDiffer) {
   EXPECT_EQ(fifo.nearest(C), 3u);
 }
 
-TYPED_TEST(StoreTest, RandomIsDeterministicFromTheSeed) {
-  auto run = [](std::uint64_t seed) {
-    TypeParam s(config(4, 1, Replacement::Random, 4, seed));
+TEST_P(StoreTest, RandomIsDeterministicFromTheSeed) {
+  auto run = [this](std::uint64_t seed) {
+    SetAssociativeStore s(config(4, 1, Replacement::Random, 4, seed), GetParam());
     std::vector<int> present;
     for (std::uint64_t i = 1; i <= 200; ++i) s.update(i << 18, std::uint32_t(i), kFree);
     for (std::uint64_t i = 1; i <= 200; ++i) present.push_back(s.nearest(i << 18).has_value());
@@ -367,8 +312,8 @@ TYPED_TEST(StoreTest, RandomIsDeterministicFromTheSeed) {
   EXPECT_NE(run(3), run(4));
 }
 
-TYPED_TEST(StoreTest, Invalidate) {
-  auto s = TestFixture::make(2, 2);
+TEST_P(StoreTest, Invalidate) {
+  auto s = make(2, 2);
   s.update(A, 1, kHit);
   s.update(B, 2, kFree);
   s.invalidate(A);
@@ -389,18 +334,18 @@ TYPED_TEST(StoreTest, Invalidate) {
   EXPECT_EQ(s.collision(A), kFree);
 }
 
-TYPED_TEST(StoreTest, Clear) {
-  auto s = TestFixture::make(2, 2, Replacement::Random);
+TEST_P(StoreTest, Clear) {
+  auto s = make(2, 2, Replacement::Random);
   for (std::uint64_t i = 1; i <= 10; ++i) s.update(i << 18, std::uint32_t(i), kHit);
   s.nearest(A);
   s.invalidate(10ull << 18);
   s.clear();
   const MemoStats st = s.stats();
-  EXPECT_TRUE(stats_eq(st, MemoStats{0, 0, 0, 0, 0, 0, 0, 0, 2}));
+  EXPECT_TRUE(test::stats_eq(st, MemoStats{0, 0, 0, 0, 0, 0, 0, 0, 2}));
   for (std::uint64_t i = 1; i <= 10; ++i) EXPECT_EQ(s.collision(i << 18), kMiss);
   // After clear the store replays exactly like a fresh one (rng reset too).
   s.clear();
-  auto fresh = TestFixture::make(2, 2, Replacement::Random);
+  auto fresh = make(2, 2, Replacement::Random);
   for (std::uint64_t i = 1; i <= 50; ++i) {
     s.update((i % 7 + 1) << 18, std::uint32_t(i), kFree);
     fresh.update((i % 7 + 1) << 18, std::uint32_t(i), kFree);
@@ -408,9 +353,9 @@ TYPED_TEST(StoreTest, Clear) {
   }
 }
 
-TYPED_TEST(StoreTest, AllOnesCellIsAnOrdinaryCell) {
+TEST_P(StoreTest, AllOnesCellIsAnOrdinaryCell) {
   constexpr std::uint64_t kOnes = ~std::uint64_t{0};
-  auto s = TestFixture::make(2, 1);
+  auto s = make(2, 1);
   EXPECT_EQ(s.nearest(kOnes), std::nullopt);
   s.update(A, 1, kFree);
   EXPECT_EQ(s.nearest(kOnes), std::nullopt);
@@ -422,12 +367,13 @@ TYPED_TEST(StoreTest, AllOnesCellIsAnOrdinaryCell) {
   EXPECT_EQ(s.nearest(A), 1u);
 }
 
-TYPED_TEST(StoreTest, PaperDefaultIs512Lines) {
-  TypeParam s{MemoConfig{}};
+TEST_P(StoreTest, PaperDefaultIs512Lines) {
+  SetAssociativeStore s(MemoConfig{}, GetParam());
   EXPECT_EQ(s.stats().capacity, 512u);
+  EXPECT_EQ(s.sets() * s.ways(), 512u);
   // 512 distinct cells fit in the linear store without eviction.
   for (std::uint64_t i = 0; i < 512; ++i) s.update(i << 18, std::uint32_t(i), kFree);
-  if constexpr (std::is_same_v<TypeParam, LinearStore>) {
+  if (GetParam() == SetLayout::Linear) {
     EXPECT_EQ(s.stats().evictions, 0u);
     EXPECT_EQ(s.stats().occupancy, 512u);
   } else {
@@ -435,47 +381,90 @@ TYPED_TEST(StoreTest, PaperDefaultIs512Lines) {
   }
 }
 
-TYPED_TEST(StoreTest, BadConfigsThrow) {
+// A config and the ConfigError it must raise.
+struct BadConfig {
+  const char* what;
+  std::function<void(MemoConfig&)> edit;  // applied to the paper's default config
+  const char* field;
+  std::string message;  // the message after "memo config (<layout>): "
+};
+
+void expect_rejected(SetLayout layout, const BadConfig& bad) {
   MemoConfig c;
-  c.capacity_bytes = 63;  // < one 64-byte line
-  EXPECT_THROW(TypeParam{c}, InputError);
-  c = MemoConfig{};
-  c.entries_per_line = 0;
-  EXPECT_THROW(TypeParam{c}, InputError);
-  c = MemoConfig{};
-  c.entry_bytes = 0;
-  EXPECT_THROW(TypeParam{c}, InputError);
-  try {
-    c = MemoConfig{};
-    c.capacity_bytes = 0;
-    TypeParam s{c};
-    ADD_FAILURE() << "no throw";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("capacity_bytes"), std::string::npos) << e.what();
+  bad.edit(c);
+  const std::string prefix = "memo config (" + std::string(to_string(layout)) + "): ";
+  EXPECT_THROWS_MESSAGE(SetAssociativeStore(c, layout), ConfigError, ::testing::StartsWith(prefix + bad.message))
+      << bad.what;
+  EXPECT_THAT([&] { SetAssociativeStore s(c, layout); },
+              ::testing::Throws<ConfigError>(::testing::Property(&ConfigError::field, ::testing::StrEq(bad.field))))
+      << bad.what;
+}
+
+TEST_P(StoreTest, BadConfigsThrowConfigErrorsNamingTheField) {
+  const BadConfig bad[] = {
+      {"capacity < one line", [](MemoConfig& c) { c.capacity_bytes = 63; }, "capacity_bytes",
+       "capacity_bytes 63 gives 0 lines (expected >= entries_per_line * entry_bytes = 64)"},
+      {"capacity 0", [](MemoConfig& c) { c.capacity_bytes = 0; }, "capacity_bytes", "capacity_bytes 0 gives 0 lines"},
+      {"no entries", [](MemoConfig& c) { c.entries_per_line = 0; }, "entries_per_line", "entries_per_line is 0"},
+      {"0-byte entries", [](MemoConfig& c) { c.entry_bytes = 0; }, "entry_bytes", "entry_bytes is 0"},
+      {"2^32 entries",
+       [](MemoConfig& c) {
+         c.entries_per_line = std::size_t{1} << 32;
+         c.capacity_bytes = std::size_t{1} << 36;  // 2 lines
+       },
+       "entries_per_line", "entries_per_line exceeds 2^32 - 1"},
+      {"no policy", [](MemoConfig& c) { c.replacement = Replacement(7); }, "replacement",
+       "replacement 7 is not a policy"},
+  };
+  for (const BadConfig& b : bad) expect_rejected(GetParam(), b);
+  EXPECT_NO_THROW(SetAssociativeStore(config(1, 1, Replacement::Lru, 1), GetParam()));
+}
+
+TEST(SetAssociativeStore, HashedBadWaysThrow) {
+  const BadConfig bad[] = {
+      {"0 ways", [](MemoConfig& c) { c = config(8, 2, Replacement::Lru, 0); }, "ways", "ways is 0 (expected 1..lines)"},
+      {"ways > lines", [](MemoConfig& c) { c = config(8, 2, Replacement::Lru, 9); }, "ways",
+       "ways 9 exceeds the 8 lines (expected 1..lines)"},
+      {"2^33 sets", [](MemoConfig& c) { c = config(std::size_t{1} << 33, 8, Replacement::Lru, 1); }, "ways",
+       "more than 2^32 sets"},
+  };
+  for (const BadConfig& b : bad) expect_rejected(SetLayout::Hashed, b);
+  EXPECT_NO_THROW(SetAssociativeStore(config(8, 2, Replacement::Lru, 8), SetLayout::Hashed));
+  // The linear configuration ignores `ways`.
+  for (std::size_t ways : {0, 9}) {
+    SetAssociativeStore s(config(8, 2, Replacement::Lru, ways), SetLayout::Linear);
+    EXPECT_EQ(s.sets(), 1u);
+    EXPECT_EQ(s.ways(), 8u);
   }
 }
 
-TEST(HashedStore, BadWaysThrow) {
-  MemoConfig c = config(8, 2, Replacement::Lru, 0);
-  EXPECT_THROW(HashedStore{c}, InputError);
-  c.ways = 9;
-  EXPECT_THROW(HashedStore{c}, InputError);
-  c.ways = 8;
-  EXPECT_NO_THROW(HashedStore{c});
-  // LinearStore ignores `ways` (HashedStore only).
-  c.ways = 0;
-  EXPECT_NO_THROW(LinearStore{c});
-}
-
-TEST(HashedStore, SetsRoundDown) {
-  HashedStore s(config(18, 1, Replacement::Lru, 4));
+TEST(SetAssociativeStore, HashedSetsRoundDown) {
+  SetAssociativeStore s(config(18, 1, Replacement::Lru, 4), SetLayout::Hashed);
   EXPECT_EQ(s.sets(), 4u);
+  EXPECT_EQ(s.ways(), 4u);
   EXPECT_EQ(s.stats().capacity, 16u);
-  HashedStore paper{MemoConfig{}};
+  SetAssociativeStore paper(MemoConfig{}, SetLayout::Hashed);
   EXPECT_EQ(paper.sets(), 64u);
+  EXPECT_EQ(paper.ways(), 8u);
+  EXPECT_EQ(paper.layout(), SetLayout::Hashed);
 }
 
-TEST(HashedStore, SetIndexSpreadsMaskedCells) {
+TEST(SetAssociativeStore, LayoutNames) {
+  EXPECT_EQ(to_string(SetLayout::Linear), "linear");
+  EXPECT_EQ(to_string(SetLayout::Hashed), "hashed");
+}
+
+TEST(MemoConfig, LinesOfTheConfig) {
+  EXPECT_EQ(MemoConfig{}.lines(), 512u);
+  MemoConfig c;
+  c.entries_per_line = 0;  // a 0-byte line holds no line rather than dividing by zero
+  EXPECT_EQ(c.lines(), 0u);
+  c = MemoConfig{};
+  c.entry_bytes = 0;
+  EXPECT_EQ(c.lines(), 0u);
+}
+
+TEST(SetAssociativeStore, SetIndexSpreadsMaskedCells) {
   // Masked cells (paper: k = 18 low bits zero) of a small region must spread over the sets.
   constexpr std::size_t kSets = 64, kPerSet = 100;
   std::vector<std::size_t> load(kSets, 0);
@@ -496,16 +485,10 @@ TEST(Replacement, ParseAndToString) {
   EXPECT_EQ(to_string(Replacement::Lru), "lru");
   EXPECT_EQ(to_string(Replacement::Fifo), "fifo");
   EXPECT_EQ(to_string(Replacement::Random), "random");
-  try {
-    parse_replacement("LRU2", "--memo-replacement");
-    ADD_FAILURE() << "no throw";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("--memo-replacement"), std::string::npos) << m;
-    EXPECT_NE(m.find("LRU2"), std::string::npos) << m;
-    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-  }
-  EXPECT_THROW(parse_replacement("", "x"), InputError);
+  EXPECT_THROWS_MESSAGE(
+      parse_replacement("LRU2", "--memo-replacement"), InputError,
+      ::testing::AllOf(::testing::StartsWith("--memo-replacement: "), ::testing::HasSubstr("'LRU2'")));
+  EXPECT_THROWS_MESSAGE(parse_replacement("", "x"), InputError, "x: unknown replacement policy ''");
 }
 
 }  // namespace

@@ -2,15 +2,17 @@
 // CamStore: a model of the paper's hardware Morton store (Luo & Suh), a fully associative
 // content-addressable memory (CAM) next to the CPU, driven by Morton instructions.
 //
-// Organisation (paper defaults): capacity_bytes / line_bytes lines (32 KB / 64 B = 512 lines), any
-// line may hold any tag (fully associative). A line's tag is a cell (a Morton code with its low
-// mask bits cleared); its data is line_bytes / 8 entries of 8 bytes (paper: eight). An entry word is
+// Organisation (config.memo, paper defaults): capacity_bytes / (entries_per_line * 8) lines (32 KB / 64 B =
+// 512 lines), any line may hold any tag (fully associative; memo.ways is unused). A line's tag is a cell (a
+// Morton code with its low mask bits cleared); its data is entries_per_line entries of 8 bytes (paper:
+// eight; memo.entry_bytes must be 8). An entry word is
 //     bits 56..63: the collision state (CollisionState: 0 NoCollision, 1 Collision, 2 Miss = unknown),
 //     bits  0..55: the address, a tree node index, or kNoAddress for an entry that records only a state.
 //
 // Line semantics: exactly those of memo_store.hpp with the placement rules of detail/memo_lines.hpp,
-// over the whole store (one set), so that CamStore behaves EXACTLY like a LinearStore of the same
-// lines, entries per line, replacement policy and seed: same answers, same victims, same MemoStats.
+// over the whole store (one set), so that CamStore behaves EXACTLY like the linear configuration of
+// SetAssociativeStore (set_associative_store.hpp) with the same MemoConfig (lines, entries per line,
+// replacement policy and seed): same answers, same victims, same MemoStats.
 //  - a read miss changes nothing (no allocation, no reference);
 //  - a write miss allocates a line: the lowest free slot, else a victim: Lru (default) the least
 //    recently referenced line, Fifo the oldest allocated line, Random slot rng() % lines with
@@ -20,7 +22,7 @@
 //  - collision lookup: COLLISION if any entry says Collision, NO_COLLISION if all entries say
 //    NoCollision, MISS on a miss or when an entry is unknown (Miss) and none says Collision;
 //  - morton_nn returns the NEWEST node entry of the line (state-only entries skipped).
-// Only the implementation differs from LinearStore: a hash index from tag to slot (open addressing,
+// Only the implementation differs from the linear store: a hash index from tag to slot (open addressing,
 // linear probing, sized at construction) replaces the sequential tag scan, and the LRU / FIFO orders
 // are intrusive lists, so every operation is O(1) expected in native runs (a write miss with free
 // slots left scans a free-slot bitmap). Allocation-free after construction.
@@ -39,7 +41,7 @@
 // (address kNoAddress) and morton_col / morton_inval use the collision cells (col_cell()).
 //
 // The cell interface (nearest / nodes / collision / update / invalidate on precomputed cells) is the
-// MemoStore concept with LinearStore's semantics; it shares the lines, stats and counts with the
+// MemoStore concept with the linear store's semantics; it shares the lines, stats and counts with the
 // instructions, each call counting as its instruction.
 //
 // Latency model: every operation, through either interface, costs exactly latency_cycles (paper: 2
@@ -60,18 +62,20 @@
 namespace mortonplan {
 
 struct CamConfig {
-  std::size_t capacity_bytes = 32 * 1024;  ///< paper: 32 KB; at least one line
-  std::size_t line_bytes = 64;             ///< paper: 64-byte lines; a positive multiple of 8 (8-byte entries)
-  std::uint32_t latency_cycles = 2;        ///< cycles per instruction (paper: 2); any value, 0 included
-  Replacement replacement = Replacement::Lru;
-  std::uint64_t seed = 1;  ///< Random replacement only
-  int mask_bits = 18;      ///< k: low Morton bits masked to form a node cell (paper: 18), 0..63
-  int col_mask_bits = -1;  ///< cells of state-only entries: -1 = the node cells (paper), else 0..63
+  /// The store's organisation, shared with the software store: capacity_bytes (paper: 32 KB; at least
+  /// one line, at most 2^31 lines), entries_per_line (paper: 8, so 64-byte lines), entry_bytes (must be
+  /// 8: the entry word), replacement and seed. memo.ways is unused (the CAM is fully associative).
+  MemoConfig memo;
+  std::uint32_t latency_cycles = 2;  ///< cycles per instruction (paper: 2); any value, 0 included
+  int mask_bits = 18;                ///< k: low Morton bits masked to form a node cell (paper: 18), 0..63
+  int col_mask_bits = -1;            ///< cells of state-only entries: -1 = the node cells (paper), else 0..63
 
-  /// capacity_bytes / line_bytes (paper: 512); 0 when line_bytes is 0.
-  std::size_t lines() const { return line_bytes == 0 ? 0 : capacity_bytes / line_bytes; }
-  /// line_bytes / 8 (paper: 8).
-  std::size_t entries_per_line() const { return line_bytes / 8; }
+  /// memo.lines() (paper: 512); 0 when a line has 0 bytes.
+  std::size_t lines() const { return memo.lines(); }
+  /// memo.entries_per_line (paper: 8).
+  std::size_t entries_per_line() const { return memo.entries_per_line; }
+  /// Bytes per line, entries_per_line * entry_bytes (paper: 64).
+  std::size_t line_bytes() const { return memo.entries_per_line * memo.entry_bytes; }
 };
 
 /// Operations executed, per instruction kind (cell-interface calls count as their instruction).
@@ -89,10 +93,12 @@ class CamStore {
   /// Address of a state-only entry (56 bits all ones).
   static constexpr std::uint64_t kNoAddress = 0x00ff'ffff'ffff'ffffULL;
 
-  /// Throws InputError naming the field (and its flag) when line_bytes is 0 or not a multiple of 8,
-  /// lines() == 0 (capacity smaller than a line), lines() > 2^31, entries per line > 2^32 - 1,
-  /// mask_bits outside 0..63, col_mask_bits outside -1..63 or replacement not a known policy.
+  /// Throws ConfigError naming the field when memo.entry_bytes != 8, memo.entries_per_line is 0 or
+  /// > 2^32 - 1, lines() == 0 (capacity smaller than a line), lines() > 2^31, memo.replacement is not
+  /// a policy, mask_bits is outside 0..63 or col_mask_bits outside -1..63.
   explicit CamStore(const CamConfig& config);
+  /// The constructor's checks alone (allocates nothing): throws the ConfigError it would throw.
+  static void check(const CamConfig& config);
 
   // ---- entry words ---------------------------------------------------------------------------
   /// (uint64(state) << 56) | address, address = node, or kNoAddress when node == kNoNode.
@@ -134,7 +140,7 @@ class CamStore {
   /// Beyond the paper: drops the collision cell's line, if present.
   void morton_inval(std::uint64_t xy, std::uint64_t t);
 
-  // ---- MemoStore on precomputed cells (LinearStore semantics) --------------------------------------
+  // ---- MemoStore on precomputed cells (the linear store's semantics) -------------------------------
   std::optional<std::uint32_t> nearest(std::uint64_t cell);
   std::size_t nodes(std::uint64_t cell, std::span<std::uint32_t> out);
   CollisionState collision(std::uint64_t cell);

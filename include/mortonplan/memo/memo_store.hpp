@@ -1,9 +1,10 @@
 #pragma once
 // The Morton store of Luo & Suh: a small, bounded memo from a Morton cell (a masked Morton code)
 // to recent tree nodes and their collision state. One interface, several implementations:
-//   LinearStore  - the paper's software store: a fixed array of lines scanned sequentially;
-//   HashedStore  - set-associative: constant-time lookup;
-//   CamStore     - the paper's hardware store: a modelled content-addressable memory (cam_store.hpp).
+//   SetAssociativeStore (set_associative_store.hpp), the software store, in two configurations:
+//     linear - the paper's software store: one set of all lines, scanned sequentially (O(lines));
+//     hashed - sets of `ways` lines, the set chosen by a bit mixer: O(ways), independent of capacity;
+//   CamStore - the paper's hardware store: a modelled content-addressable memory (cam_store.hpp).
 // Planners are templates over the MemoStore concept (compile-time hot path); the store is picked
 // at run time by name through the planner's parameters.
 //
@@ -61,16 +62,21 @@ constexpr CollisionState combine_line_states(std::size_t n, StateOf&& state_of) 
   return all_free ? CollisionState::NoCollision : CollisionState::Miss;
 }
 
+/// The organisation every store shares: capacity, line shape, replacement. A store rejects a config
+/// it cannot build with a ConfigError naming the field (config_error.hpp).
 struct MemoConfig {
   std::size_t capacity_bytes = 32 * 1024;  ///< paper: 32 KB
   std::size_t entries_per_line = 8;        ///< paper: eight 8-byte node addresses per 64-byte line
-  std::size_t entry_bytes = 8;             ///< bytes per node entry
-  std::size_t ways = 8;                    ///< HashedStore only: lines per set
+  std::size_t entry_bytes = 8;             ///< bytes per node entry (the CAM requires 8: its entry word)
+  std::size_t ways = 8;                    ///< the hashed set-associative store only: lines per set
   Replacement replacement = Replacement::Lru;
-  std::uint64_t seed = 1;                  ///< Random replacement only
+  std::uint64_t seed = 1;  ///< Random replacement only
 
-  /// capacity_bytes / (entries_per_line * entry_bytes); paper: 512 lines.
-  std::size_t lines() const { return capacity_bytes / (entries_per_line * entry_bytes); }
+  /// capacity_bytes / (entries_per_line * entry_bytes); paper: 512 lines. 0 when a line has 0 bytes.
+  std::size_t lines() const {
+    const std::size_t line_bytes = entries_per_line * entry_bytes;
+    return line_bytes == 0 ? 0 : capacity_bytes / line_bytes;
+  }
 };
 
 struct MemoStats {

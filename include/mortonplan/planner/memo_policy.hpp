@@ -15,12 +15,12 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "mortonplan/memo/cam_store.hpp"
-#include "mortonplan/memo/hashed_store.hpp"
-#include "mortonplan/memo/linear_store.hpp"
 #include "mortonplan/memo/memo_store.hpp"
+#include "mortonplan/memo/set_associative_store.hpp"
 #include "mortonplan/morton/morton_code.hpp"
 #include "mortonplan/morton/quantizer.hpp"
 #include "mortonplan/planner/morton_params.hpp"
@@ -70,13 +70,14 @@ class MortonMemo {
 
   /// mp.col_mask_bits < 0: collision states use the same cells as nodes (the paper). Otherwise they
   /// are kept in cells of their own (bit 63, never set in a Morton code, tells them apart).
-  MortonMemo(const MemoConfig& config, const Quantizer& q, const MortonParams& mp)
+  /// `entries_per_line`: the store's line size (the most nodes one lookup returns).
+  MortonMemo(S store, std::size_t entries_per_line, const Quantizer& q, const MortonParams& mp)
       : opt_(mp),
-        store_(config),
+        store_(std::move(store)),
         q_(q),
         k_(mp.mask_bits),
         kc_(mp.col_mask_bits),
-        buf_(config.entries_per_line) {}
+        buf_(entries_per_line) {}
 
   /// The paper's morton_nn (the line's newest node) or, with best_of_line, the line's node of
   /// lowest finite score; nullopt when the candidate(s) score infinity (unusable).
@@ -211,13 +212,17 @@ inline Quantizer morton_quantizer(const PlanningSpace& space, const MortonParams
 
 /// Calls run(make) with make(const PlanningSpace&) building the memo policy that mp names (its store
 /// and encoder) for a run with `seed` and `time_weight`, and returns run's result. run is
-/// instantiated once per policy type, so the planner's loop is compiled for each.
+/// instantiated once per store configuration and encoder, so the planner's loop is compiled for each
+/// (the store's layout a compile-time constant of each copy: passing it at run time through one
+/// copy changed GCC's inlining of the loop and cost about 0.3 % of the instructions on every store).
 template <class Run>
 auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_weight, Run&& run) {
-  auto software = [&]<class S>() {
+  auto software = [&]<SetLayout L>() {
     auto make = [&]<class E>() {
       return [&, seed, time_weight](const PlanningSpace& space) {
-        return memo_policy::MortonMemo<S, E>(mp.memo_config(seed), morton_quantizer(space, mp, time_weight), mp);
+        const MemoConfig config = mp.memo_config(seed);
+        return memo_policy::MortonMemo<SetAssociativeStore, E>(SetAssociativeStore(config, L), config.entries_per_line,
+                                                               morton_quantizer(space, mp, time_weight), mp);
       };
     };
     if (resolve_morton_impl(mp.morton) == MortonImpl::Bmi2) return run(make.template operator()<MortonBmi2>());
@@ -225,9 +230,9 @@ auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_we
   };
   switch (mp.store) {
     case StoreKind::Linear:
-      return software.template operator()<LinearStore>();
+      return software.template operator()<SetLayout::Linear>();
     case StoreKind::Hashed:
-      return software.template operator()<HashedStore>();
+      return software.template operator()<SetLayout::Hashed>();
     case StoreKind::Cam:
       break;
   }

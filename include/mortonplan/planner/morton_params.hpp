@@ -58,8 +58,10 @@ struct MortonParams {
   MortonImpl morton = MortonImpl::Auto;
 
   static const ParamTable<MortonParams>& table();
-  /// table().read(params), then the checks across fields: the capacity holds at least one line, and
-  /// the hashed store's ways fit its lines. Throws InputError naming the parameter ("--store-ways: ...").
+  /// table().read(params), then the store's own checks across fields (SetAssociativeStore::check,
+  /// CamStore::check: the capacity holds at least one line, the hashed store's ways fit its lines,
+  /// ...), whose ConfigError is rethrown as an InputError naming the parameter that sets the field:
+  /// "--store-ways: memo config (hashed): ways 64 exceeds the 2 lines (expected 1..lines)".
   static MortonParams from(const ParamSet& params);
   /// The software store's configuration (ways = all lines for the linear store).
   MemoConfig memo_config(std::uint64_t seed) const;

@@ -1,8 +1,9 @@
 #pragma once
-// Shared line logic of the software Morton stores (LinearStore, HashedStore): a fixed array of
-// `slots` lines, each with a tag (cell), up to `entries` (node, state) entries kept as a ring, a
+// The line logic of the software Morton store (SetAssociativeStore): a fixed array of `slots`
+// lines, each with a tag (cell), up to `entries` (node, state) entries kept as a ring, a
 // last-reference stamp (LRU) and an allocation stamp (FIFO). Every operation works on a slot range
-// [begin, end): the whole array for LinearStore (a sequential tag scan), one set for HashedStore.
+// [begin, end), one set: the whole array in the linear configuration (a sequential tag scan), a set
+// of `ways` slots in the hashed one.
 //
 // Placement rules (so that every store, and the test reference models, agree exactly):
 //  - a write miss takes the lowest free slot of the range; when the range is full it evicts a victim:
@@ -20,30 +21,27 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <span>
 #include <random>
+#include <span>
 #include <vector>
 
+#include "mortonplan/core/splitmix64.hpp"
 #include "mortonplan/memo/memo_store.hpp"
 
 namespace mortonplan::detail {
 
 inline constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
 
-/// The set of `cell` among `sets` sets: a splitmix64 finaliser (masked cells have zero low bits,
-/// so all bits are mixed first), then the high 32 bits are mapped to [0, sets) by multiply-shift.
-/// Requires 1 <= sets <= 2^32.
+/// The set of `cell` among `sets` sets: splitmix64 (masked cells have zero low bits, so all bits
+/// are mixed first), then the high 32 bits are mapped to [0, sets) by multiply-shift.
+/// Requires 1 <= sets <= 2^32; one set gives 0.
 constexpr std::size_t memo_set_index(std::uint64_t cell, std::size_t sets) {
-  std::uint64_t z = cell + 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return static_cast<std::size_t>(((z >> 32) * static_cast<std::uint64_t>(sets)) >> 32);
+  return static_cast<std::size_t>(((splitmix64(cell) >> 32) * static_cast<std::uint64_t>(sets)) >> 32);
 }
 
 class MemoLines {
  public:
-  /// `slots` >= 1 lines of `entries` >= 1 entries (checked by the stores).
+  /// `slots` >= 1 lines of `entries` >= 1 entries (checked by the store).
   MemoLines(std::size_t slots, std::size_t entries, Replacement policy, std::uint64_t seed);
 
   std::size_t slots() const { return tags_.size(); }
