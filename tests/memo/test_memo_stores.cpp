@@ -98,8 +98,8 @@ TEST(SetAssociativeRandom, HashedSeveralSetsMatchPerSetReference) {
   struct HShape {
     std::size_t lines, ways, entries;
   };
-  // {18, 4}: 4 sets, 2 lines unused (rounding down).
-  const HShape shapes[] = {{8, 2, 2}, {12, 3, 1}, {18, 4, 3}, {16, 1, 2}};
+  // {18, 4}: 4 sets, 2 lines unused (rounding down); {6, 3}: 2 sets, the smallest shape that needs a set index.
+  const HShape shapes[] = {{8, 2, 2}, {12, 3, 1}, {18, 4, 3}, {16, 1, 2}, {6, 3, 2}};
   for (Replacement r : kPolicies) {
     for (std::uint64_t seed = 7; seed <= 9; ++seed) {
       const HShape sh = shapes[(seed + std::size_t(r)) % std::size(shapes)];
