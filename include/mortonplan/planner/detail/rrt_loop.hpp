@@ -59,13 +59,13 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   using Memo = decltype(memo);
 
   PlanResult result;
-  std::size_t nn_queries = 0, memo_nn_hits = 0, exact_checks = 0, skipped_checks = 0, kinematic_rejects = 0,
+  std::size_t nn_queries = 0, memo_nn_hits = 0, motion_checks = 0, skipped_checks = 0, kinematic_rejects = 0,
               collision_rejects = 0, goal_attempts = 0, final_checks = 0, final_failures = 0, removed_nodes = 0;
   auto finish = [&](PlanStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
     result.stats.search =
-        SearchStats{nn_queries + memo_nn_hits, nn_queries,       exact_checks, kinematic_rejects,
+        SearchStats{nn_queries + memo_nn_hits, nn_queries,       motion_checks, kinematic_rejects,
                     collision_rejects,         goal_attempts};
     if constexpr (Memo::enabled) {
       MemoSearchStats m;
@@ -113,13 +113,13 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   std::mt19937_64 rng(request.seed);
 
   auto exact = [&](std::uint32_t parent, const StateXYT& to) {
-    ++exact_checks;
+    ++motion_checks;
     auto v = validator.check_motion(nodes[parent].state, to);
     if (v) ++(v->kind == ViolationKind::Collision ? collision_rejects : kinematic_rejects);
     return !v;
   };
   auto exact_collision = [&](std::uint32_t parent, const StateXYT& to) {
-    ++exact_checks;
+    ++motion_checks;
     const bool free = validator.collision().motion_free(nodes[parent].state, to);
     if (!free) ++collision_rejects;
     return free;
