@@ -9,11 +9,6 @@
 
 namespace mortonplan {
 
-std::string param_number_text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 double parse_finite_double(std::string_view text, std::string_view what) {
   double v = 0.0;

@@ -78,4 +78,10 @@ std::string format_fixed(double v, int decimals) {
   return buf;
 }
 
+std::string format_shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 }  // namespace mortonplan

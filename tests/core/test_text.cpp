@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -91,6 +93,19 @@ TEST(Text, NumbersAsPrintfAndOstreamWriteThem) {
   EXPECT_EQ(format_general(0.1, 17), "0.10000000000000001");
   EXPECT_EQ(format_fixed(2.345, 1), "2.3");
   EXPECT_EQ(format_fixed(1e300, 0).size(), 301u);  // no truncation
+}
+
+TEST(Text, FormatShortestReadsBack) {
+  EXPECT_EQ(format_shortest(1.0), "1");
+  EXPECT_EQ(format_shortest(0.05), "0.05");
+  EXPECT_EQ(format_shortest(1e-6), "1e-06");
+  EXPECT_EQ(format_shortest(-32768.0), "-32768");
+  for (const double v : {0.1, 1.0 / 3.0, 6.02214076e23, 5e-324, 1.7976931348623157e308}) {
+    const std::string text = format_shortest(v);
+    double back = 0.0;
+    std::from_chars(text.data(), text.data() + text.size(), back);
+    EXPECT_EQ(back, v) << text;
+  }
 }
 
 }  // namespace

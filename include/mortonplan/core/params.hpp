@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "mortonplan/core/choice.hpp"
+#include "mortonplan/core/text.hpp"
 
 namespace mortonplan {
 
@@ -68,8 +69,6 @@ class ParamSet {
 double parse_finite_double(std::string_view text, std::string_view what);
 long long parse_integer(std::string_view text, std::string_view what);
 
-/// The shortest text that reads back as exactly v ("1", "0.05", "1e-06"): spec defaults and ranges.
-std::string param_number_text(double v);
 
 template <class T>
 class ParamTable {
@@ -78,7 +77,7 @@ class ParamTable {
   ParamTable& real(std::string name, double T::*member, double min, double max, std::string help) {
     add({std::move(name), std::move(help), ParamKind::Real, "", min, max, {}},
         [member](const ParamSet& p, const std::string& n, T& out) { out.*member = p.real(n); },
-        [member](const T& t) { return param_number_text(t.*member); });
+        [member](const T& t) { return format_shortest(t.*member); });
     return *this;
   }
 

@@ -61,5 +61,7 @@ std::optional<std::uint64_t> parse_unsigned(std::string_view text);
 std::string format_general(double v, int significant = 6);
 /// printf's "%.<decimals>f" (no special text for NaN or infinity: callers choose their own).
 std::string format_fixed(double v, int decimals);
+/// The shortest text that reads back as exactly v (std::to_chars): "1", "0.05", "1e-06".
+std::string format_shortest(double v);
 
 }  // namespace mortonplan
