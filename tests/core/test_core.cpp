@@ -9,6 +9,7 @@
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/planning_problem.hpp"
 #include "mortonplan/core/scenario.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
@@ -148,12 +149,7 @@ TEST(Params, ValidatesOnSet) {
   set.set("refine", "on");
   EXPECT_EQ(set.text("store"), "hashed");
   EXPECT_TRUE(set.boolean("refine"));
-  try {
-    set.set("step", "abc");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--step"), std::string::npos);
-  }
+  EXPECT_THROWS_MESSAGE(set.set("step", "abc"), InputError, "--step");
 }
 
 TEST(Scenario, ProblemIndexNamesKnownIds) {
@@ -162,12 +158,7 @@ TEST(Scenario, ProblemIndexNamesKnownIds) {
   s.problems.push_back({});
   s.problems.back().id = 12;
   EXPECT_EQ(s.problem_index(12), 0u);
-  try {
-    s.problem_index(3);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("known: 12"), std::string::npos);
-  }
+  EXPECT_THROWS_MESSAGE(s.problem_index(3), InputError, "known: 12");
 }
 
 }  // namespace

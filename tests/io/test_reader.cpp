@@ -9,6 +9,7 @@
 #include "io_test_util.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
@@ -192,13 +193,8 @@ TEST(Reader, EnvironmentObstacleIsStatic) {
 }
 
 TEST(Reader, MissingFileIsInputError) {
-  try {
-    read_commonroad("/nonexistent/dir/none.xml");
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/none.xml:0: file: cannot be opened"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_THROWS_MESSAGE(read_commonroad("/nonexistent/dir/none.xml"), InputError,
+                        "/nonexistent/dir/none.xml:0: file: cannot be opened");
   EXPECT_THROW(read_commonroad(MORTONPLAN_FIXTURES), InputError);  // a directory
 }
 
@@ -490,14 +486,8 @@ TEST(BadInputs, Uncertain2018bIsAcceptedButBadRoleIsNot) {
   std::string xml = slurp(fixture("io_uncertain_2018b.xml"));
   ASSERT_NO_THROW(read_commonroad_string(xml, "u.xml"));
   xml.replace(xml.find("<role>static</role>"), 19, "<role>parked</role>");
-  try {
-    read_commonroad_string(xml, "u.xml");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("obstacle[id=2]/role: role \"parked\": expected static or dynamic"),
-              std::string::npos)
-        << e.what();
-  }
+  EXPECT_THROWS_MESSAGE(read_commonroad_string(xml, "u.xml"), InputError,
+                        "obstacle[id=2]/role: role \"parked\": expected static or dynamic");
 }
 
 TEST(BadInputs, EveryTruncationIsRejectedOrConsistent) {

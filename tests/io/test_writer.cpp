@@ -11,6 +11,7 @@
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 #include "mortonplan/io/synthetic.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
@@ -214,12 +215,9 @@ TEST(Writer, RejectsUnwritableValues) {
   EXPECT_THROW(write_commonroad_string(s), InputError);
   s = all_shapes_scenario();
   s.obstacles[0].static_pose.position.x = std::nan("");
-  try {
-    write_commonroad_string(s);
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "write_commonroad: staticObstacle[id=10]/point x: cannot write a non-finite number");
-  }
+  EXPECT_THROWS_MESSAGE(
+      write_commonroad_string(s), InputError,
+      testing::StrEq("write_commonroad: staticObstacle[id=10]/point x: cannot write a non-finite number"));
   s = all_shapes_scenario();
   s.dt = std::numeric_limits<double>::infinity();
   EXPECT_THROW(write_commonroad_string(s), InputError);
