@@ -26,8 +26,27 @@ find_package(CLI11 REQUIRED)
 
 set(MORTONPLAN_WARNINGS -Wall -Wextra -Wpedantic)
 
-# One static library per area; `mortonplan` links them all. Areas:
-#   core -> io, collision, nn, morton, memo -> planner -> eval -> apps
+# One static library per area; `mortonplan` links them all. Dependencies (each arrow a PUBLIC link):
+#   apps (the CLI) -> eval -> {planner, io}
+#   planner -> {memo, nn, collision, morton};  memo -> {core, morton};  nn, collision, io -> core
+#   peers (mortonplan_ompl, not installed) -> planner
+#   morton -> nothing (standard library only);  core -> nothing
+# The layering is enforced: in the build tree each area gets its own include root
+# build/include/<area>/ holding only mortonplan/<area> (a symlink to include/mortonplan/<area>), so
+# a target sees the headers of its own area and of the areas it links, and an include that goes
+# against the arrows fails to compile (tests/layering checks this). Installed, the headers are in
+# one include/ as before.
+set(MORTONPLAN_INCLUDE_ROOTS ${PROJECT_BINARY_DIR}/include)
+function(mortonplan_include_root area out)
+  set(root ${MORTONPLAN_INCLUDE_ROOTS}/${area})
+  file(MAKE_DIRECTORY ${root}/mortonplan)
+  if(NOT IS_SYMLINK ${root}/mortonplan/${area})
+    file(REMOVE_RECURSE ${root}/mortonplan/${area})
+  endif()
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include/mortonplan/${area} ${root}/mortonplan/${area} SYMBOLIC)
+  set(${out} ${root} PARENT_SCOPE)
+endfunction()
+
 function(mortonplan_area name)
   cmake_parse_arguments(A "" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -40,8 +59,9 @@ function(mortonplan_area name)
     set(scope PUBLIC)
   endif()
   add_library(mortonplan::${name} ALIAS mortonplan_${name})
+  mortonplan_include_root(${name} root)
   target_include_directories(mortonplan_${name} ${scope}
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${root}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(mortonplan_${name} ${scope} ${A_DEPS})
   set_target_properties(mortonplan_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
@@ -50,14 +70,17 @@ function(mortonplan_area name)
 endfunction()
 
 mortonplan_area(core)
+mortonplan_area(morton)
 mortonplan_area(io DEPS mortonplan_core pugixml::pugixml nlohmann_json::nlohmann_json)
 mortonplan_area(collision DEPS mortonplan_core)
 mortonplan_area(nn DEPS mortonplan_core nanoflann::nanoflann)
-mortonplan_area(morton DEPS mortonplan_core)
-mortonplan_area(memo DEPS mortonplan_core)
-mortonplan_area(planner DEPS mortonplan_collision mortonplan_nn mortonplan_morton mortonplan_memo
+mortonplan_area(memo DEPS mortonplan_core mortonplan_morton)
+mortonplan_area(planner DEPS mortonplan_memo mortonplan_nn mortonplan_collision mortonplan_morton
   nlohmann_json::nlohmann_json)
 mortonplan_area(eval DEPS mortonplan_planner mortonplan_io Threads::Threads)
+
+# mortonplan/version.hpp (the project version) is generated into core's include root.
+configure_file(cmake/version.hpp.in ${MORTONPLAN_INCLUDE_ROOTS}/core/mortonplan/version.hpp @ONLY)
 
 target_compile_definitions(mortonplan_planner PRIVATE MORTONPLAN_MORTON_DEFAULT="${MORTONPLAN_MORTON_IMPL}")
 
@@ -71,12 +94,15 @@ if(MORTONPLAN_WITH_OMPL)
 endif()
 if(MORTONPLAN_HAVE_OMPL)
   add_library(mortonplan_ompl STATIC ${PROJECT_SOURCE_DIR}/src/peers/ompl_rrt.cpp)
-  target_include_directories(mortonplan_ompl PRIVATE ${OMPL_INCLUDE_DIRS})
+  mortonplan_include_root(peers peers_root)
+  target_include_directories(mortonplan_ompl PUBLIC ${peers_root} PRIVATE ${OMPL_INCLUDE_DIRS})
   # Debian's omplConfig lists boost/ode dev links that are not installed; libompl itself pulls
   # in its runtime dependencies, so link only it (the first entry).
   list(GET OMPL_LIBRARIES 0 MORTONPLAN_OMPL_LIBRARY)
   target_link_libraries(mortonplan_ompl PUBLIC mortonplan_planner PRIVATE ${MORTONPLAN_OMPL_LIBRARY})
-  target_compile_definitions(mortonplan_planner PUBLIC MORTONPLAN_HAVE_OMPL=1)
+  # Only what links the peer (the CLI, test_peers) sees the macro; the installed libraries and
+  # headers do not depend on it.
+  target_compile_definitions(mortonplan_ompl INTERFACE MORTONPLAN_HAVE_OMPL=1)
   message(STATUS "mortonplan: OMPL ${OMPL_VERSION} found, building ompl-rrt")
 endif()
 
@@ -89,7 +115,7 @@ if(NOT app_srcs)
   set(app_srcs ${PROJECT_SOURCE_DIR}/src/apps/main.cpp)
 endif()
 add_executable(mortonplan_cli ${app_srcs})
-target_link_libraries(mortonplan_cli PRIVATE mortonplan CLI11::CLI11)
+target_link_libraries(mortonplan_cli PRIVATE mortonplan_eval CLI11::CLI11)
 if(MORTONPLAN_HAVE_OMPL)
   target_link_libraries(mortonplan_cli PRIVATE mortonplan_ompl)
 endif()
@@ -99,7 +125,9 @@ target_compile_options(mortonplan_cli PRIVATE ${MORTONPLAN_WARNINGS})
 set_target_properties(mortonplan_cli PROPERTIES OUTPUT_NAME mortonplan)
 
 # ---- install + exported package -------------------------------------------------------------
-install(DIRECTORY include/mortonplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The peer's header stays out: mortonplan_ompl is not installed.
+install(DIRECTORY include/mortonplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN peers EXCLUDE)
+install(FILES ${MORTONPLAN_INCLUDE_ROOTS}/core/mortonplan/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mortonplan)
 install(TARGETS ${MORTONPLAN_AREA_TARGETS} mortonplan EXPORT mortonplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mortonplan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

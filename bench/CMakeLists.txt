@@ -1,7 +1,17 @@
 find_package(benchmark REQUIRED)
+# Each program links the areas it measures (and so sees only their headers); a new bench/*.cpp
+# names its areas here.
+set(collision_bench_DEPS mortonplan_collision)
+set(memo_bench_DEPS mortonplan_memo)
+set(morton_bench_DEPS mortonplan_morton mortonplan_core)
+set(nn_bench_DEPS mortonplan_nn)
+set(planner_bench_DEPS mortonplan_planner mortonplan_io)
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
+  if(NOT DEFINED ${name}_DEPS)
+    message(FATAL_ERROR "bench/${name}.cpp: set ${name}_DEPS (the areas it links) in bench/CMakeLists.txt")
+  endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE mortonplan benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ${${name}_DEPS} benchmark::benchmark)
 endforeach()

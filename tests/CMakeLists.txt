@@ -1,10 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test executable per area: tests/<area>/*.cpp -> test_<area>.
+# One test executable per area: tests/<area>/*.cpp -> test_<area>, linking the area it tests and
+# what the test itself needs (the include roots follow the links, see ../CMakeLists.txt).
+#   VALGRIND <gtest patterns>  tests that run the CLI under valgrind: CTest label `valgrind`
+#   LONG <gtest patterns>      tests too slow for the sanitizer build: CTest label `long`
+# The sanitizer test preset (CMakePresets.json) leaves both labels out; docs/testing.md says why.
 set(MORTONPLAN_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared CommonRoad data (optional)")
 function(mortonplan_area_tests area)
-  cmake_parse_arguments(A "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(A "" "" "DEPS;VALGRIND;LONG" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(NOT srcs)
     return()
@@ -18,7 +22,22 @@ function(mortonplan_area_tests area)
     MORTONPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MORTONPLAN_CLI="$<TARGET_FILE:mortonplan_cli>")
   target_compile_options(test_${area} PRIVATE ${MORTONPLAN_WARNINGS})
-  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Labelled tests are discovered apart (gtest filters) so that each group gets its label.
+  set(labelled ${A_VALGRIND} ${A_LONG})
+  set(rest)
+  if(labelled)
+    list(JOIN labelled ":" rest)
+    set(rest TEST_FILTER "-${rest}")
+  endif()
+  gtest_discover_tests(test_${area} ${rest} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  foreach(label valgrind long)
+    string(TOUPPER ${label} key)
+    if(A_${key})
+      list(JOIN A_${key} ":" filter)
+      gtest_discover_tests(test_${area} TEST_FILTER ${filter} DISCOVERY_TIMEOUT 60
+        PROPERTIES TIMEOUT 600 LABELS ${label})
+    endif()
+  endforeach()
 endfunction()
 
 mortonplan_area_tests(core DEPS mortonplan_core)
@@ -28,7 +47,8 @@ mortonplan_area_tests(nn DEPS mortonplan_nn)
 mortonplan_area_tests(morton DEPS mortonplan_morton)
 mortonplan_area_tests(memo DEPS mortonplan_memo)
 mortonplan_area_tests(planner DEPS mortonplan_planner mortonplan_io)
-mortonplan_area_tests(eval DEPS mortonplan_eval)
+mortonplan_area_tests(eval DEPS mortonplan_eval
+  VALGRIND ProfileRun.SmallScenarioUnderValgrind)
 mortonplan_area_tests(apps DEPS mortonplan_io nlohmann_json::nlohmann_json)
 if(MORTONPLAN_HAVE_OMPL)
   mortonplan_area_tests(peers DEPS mortonplan_ompl mortonplan_io)
@@ -38,7 +58,14 @@ foreach(t test_apps test_eval)  # these run the CLI binary
     add_dependencies(${t} mortonplan_cli)
   endif()
 endforeach()
+if(TARGET test_apps)
+  target_compile_definitions(test_apps PRIVATE MORTONPLAN_EXPECTED_VERSION="${PROJECT_VERSION}")
+endif()
 
-# The installed package works for a downstream CMake project.
-add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# The installed package works for a downstream CMake project (built with this build's flags).
+add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+  "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+# The layering: an include against the area arrows fails to compile, a permitted one compiles.
+add_subdirectory(layering)

@@ -6,6 +6,7 @@
 #include "cli_common.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
+#include "mortonplan/version.hpp"
 #ifdef MORTONPLAN_HAVE_OMPL
 #include "mortonplan/peers/ompl_rrt.hpp"
 #endif
@@ -35,7 +36,7 @@ int run(int argc, char** argv) {
   commands.push_back(make_bench_command());
   commands.push_back(make_profile_command());
   for (auto& c : commands) c->add_to(app);
-  app.set_version_flag("--version", "mortonplan 0.1.0");
+  app.set_version_flag("--version", std::string("mortonplan ") + mortonplan::kVersion);
   bool known = false;
   for (auto& c : commands) known = known || (argc >= 2 && c->sub->get_name() == argv[1]);
   if (argc >= 2 && argv[1][0] != '-' && !known)

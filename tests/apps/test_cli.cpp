@@ -81,6 +81,14 @@ class Cli : public ::testing::Test {
 };
 fs::path Cli::dir;
 
+// The version is CMake's project(mortonplan VERSION ...), passed to this test by tests/CMakeLists.txt.
+TEST_F(Cli, VersionIsTheProjectVersion) {
+  const CliRun r = run("--version");
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.out, "mortonplan " MORTONPLAN_EXPECTED_VERSION "\n");
+  EXPECT_EQ(r.err, "");
+}
+
 TEST_F(Cli, PlanJsonToStdoutIsOneObjectAndValidates) {
   const CliRun r = run("plan " + p("a.xml") + " --planner rrt --seed 3 --json -");
   ASSERT_EQ(r.rc, 0) << r.err;

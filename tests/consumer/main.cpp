@@ -5,6 +5,7 @@
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/version.hpp"
 
 int main() {
   using namespace mortonplan;
@@ -18,6 +19,7 @@ int main() {
   if (result.status != PlanStatus::Solved) return 1;
   const MotionValidator validator(scenario, request.constraints);
   const ValidationReport report = validate_path(validator, scenario.problems[0], result.path);
-  std::cout << "consumer: " << report.reason << " in " << result.path.size() << " waypoints\n";
+  std::cout << "consumer (mortonplan " << kVersion << "): " << report.reason << " in " << result.path.size()
+            << " waypoints\n";
   return report.valid ? 0 : 1;
 }
