@@ -1,15 +1,25 @@
 #!/usr/bin/env bash
 # mortonplan setup: installs missing Debian packages, builds, then runs the main job or the tests.
 #   scripts/setup.sh          install + Release build + `mortonplan demo` (the quick start)
-#   scripts/setup.sh test     install + Release build + every test (ctest); what .ci/run runs
-# Environment: BUILD_DIR (default build/release), JOBS (default nproc).
+#   scripts/setup.sh test     install + every check (what .ci/run runs), in this order:
+#     1. Release build (build/release), then ctest: every test
+#     2. sanitizer build (preset asan: Debug, AddressSanitizer + UndefinedBehaviorSanitizer,
+#        build/asan), then `ctest --preset asan`: every test but the labels valgrind, long,
+#        layering and format (docs/testing.md says why)
+#     3. scripts/check-format.sh (clang-format over include/ src/ tests/ bench/), last so that it
+#        never hides a test result
+#     A failed step does not stop the later ones (a failed build skips its own tests); the summary
+#     names what failed and the exit status is 1.
+# Environment: BUILD_DIR (Release build, default build/release), JOBS (default nproc),
+#   MORTONPLAN_SANITIZE=0 skips step 2, MORTONPLAN_FORMAT_CHECK=0 skips step 3.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-demo}"
 case "$mode" in demo|test) ;; *) echo "setup.sh: unknown mode '$mode' (expected demo or test)" >&2; exit 2 ;; esac
 
 packages=(build-essential cmake pkg-config libnanoflann-dev libpugixml-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib libxml2-utils)
+  libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib libxml2-utils
+  clang-format)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -28,6 +38,40 @@ cmake --build "$build" -j "$jobs"
 
 if [ "$mode" = demo ]; then
   "$build/mortonplan" demo
-else
-  ctest --test-dir "$build" --output-on-failure -j "$jobs"
+  exit 0
 fi
+
+failed=()
+step() {  # step NAME COMMAND...: runs it, timed, and records a failure
+  local name="$1" start=$SECONDS
+  shift
+  echo "setup.sh: == $name"
+  if "$@"; then
+    echo "setup.sh: == $name: passed ($((SECONDS - start)) s)"
+  else
+    echo "setup.sh: == $name: FAILED ($((SECONDS - start)) s)"
+    failed+=("$name")
+    return 1
+  fi
+}
+
+step "Release tests" ctest --test-dir "$build" --output-on-failure -j "$jobs" || true
+if [ "${MORTONPLAN_SANITIZE:-1}" != 0 ]; then
+  if step "sanitizer build" bash -c "cmake --preset asan >/dev/null && cmake --build --preset asan -j $jobs"; then
+    step "sanitizer tests" ctest --preset asan -j "$jobs" || true
+  fi
+else
+  echo "setup.sh: sanitizer build and tests skipped (MORTONPLAN_SANITIZE=0)"
+fi
+if [ "${MORTONPLAN_FORMAT_CHECK:-1}" != 0 ]; then
+  step "format check" scripts/check-format.sh || true
+else
+  echo "setup.sh: format check skipped (MORTONPLAN_FORMAT_CHECK=0)"
+fi
+
+if ((${#failed[@]})); then
+  printf -v list '%s, ' "${failed[@]}"
+  echo "setup.sh: FAILED: ${list%, }"
+  exit 1
+fi
+echo "setup.sh: every step passed"

@@ -69,3 +69,7 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
 
 # The layering: an include against the area arrows fails to compile, a permitted one compiles.
 add_subdirectory(layering)
+
+# scripts/check-format.sh fails on an unformatted file and passes on a formatted one.
+add_test(NAME format_check_selftest COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/selftest.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_check_selftest PROPERTIES LABELS format SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -80,7 +80,8 @@ TEST(Rrt, HonoursMaxSpeed) {
   const Scenario s = generate_synthetic({100.0, 100, 5, 2});
   Constraints c = synthetic_constraints();
   c.max_speed = 2.0;  // map units per time step: 141 units in <= 100 steps needs >= 1.41
-  const PlanResult r = plan(s, "rrt", 3, c);
+  // Bounded by iterations, not the 10 s wall clock: a slow build (the sanitizer one) must not fail it.
+  const PlanResult r = plan(s, "rrt", 3, c, {{"time-limit", "86400"}});
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
   for (std::size_t i = 1; i < r.path.size(); ++i)
     EXPECT_LE(norm(r.path[i].xy() - r.path[i - 1].xy()), 2.0 * (r.path[i].t - r.path[i - 1].t) + 1e-9);
