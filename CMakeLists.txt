@@ -32,10 +32,11 @@ set(MORTONPLAN_WARNINGS -Wall -Wextra -Wpedantic)
 #   peers (mortonplan_ompl, not installed) -> planner
 #   morton -> nothing (standard library only);  core -> nothing
 # The layering is enforced: in the build tree each area gets its own include root
-# build/include/<area>/ holding only mortonplan/<area> (a symlink to include/mortonplan/<area>), so
-# a target sees the headers of its own area and of the areas it links, and an include that goes
+# <build dir>/include/<area>/ holding only mortonplan/<area> (a symlink to
+# include/mortonplan/<area>; core's root also holds the generated mortonplan/version.hpp), so a
+# target sees the headers of its own area and of the areas it links, and an include that goes
 # against the arrows fails to compile (tests/layering checks this). Installed, the headers are in
-# one include/ as before.
+# one include/ as before (without the peer's).
 set(MORTONPLAN_INCLUDE_ROOTS ${PROJECT_BINARY_DIR}/include)
 function(mortonplan_include_root area out)
   set(root ${MORTONPLAN_INCLUDE_ROOTS}/${area})
