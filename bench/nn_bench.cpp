@@ -14,8 +14,9 @@ using namespace mortonplan;
 std::vector<StateXYT> random_states(std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<StateXYT> out(n);
-  for (auto& s : out) s = {double(rng() >> 11) * 0x1.0p-53 * 100, double(rng() >> 11) * 0x1.0p-53 * 100,
-                           double(rng() >> 11) * 0x1.0p-53 * 100};
+  for (auto& s : out)
+    s = {double(rng() >> 11) * 0x1.0p-53 * 100, double(rng() >> 11) * 0x1.0p-53 * 100,
+         double(rng() >> 11) * 0x1.0p-53 * 100};
   return out;
 }
 

@@ -38,13 +38,13 @@ struct Prim {
 /// A space-time piece: an obstacle over a closed time interval in which its reference point moves
 /// linearly and its orientation changes linearly.
 struct Piece {
-  Aabb3 box;        ///< conservative space-time bounds, inflated by the vehicle radius
-  double t0, t1;    ///< closed existence interval of the piece [time steps]
-  double tref;      ///< time of p0 / th0 (0 for static pieces)
-  Vec2 p0, dp;      ///< reference point at tref [map units] and its velocity [map units per step]
-  double th0, w;    ///< orientation at tref [rad] and angular rate [rad per step]
-  double c0, s0;    ///< cos/sin of th0 (used when w == 0)
-  double rmax;      ///< max distance of the shape from the reference point [map units]
+  Aabb3 box;                     ///< conservative space-time bounds, inflated by the vehicle radius
+  double t0, t1;                 ///< closed existence interval of the piece [time steps]
+  double tref;                   ///< time of p0 / th0 (0 for static pieces)
+  Vec2 p0, dp;                   ///< reference point at tref [map units] and its velocity [map units per step]
+  double th0, w;                 ///< orientation at tref [rad] and angular rate [rad per step]
+  double c0, s0;                 ///< cos/sin of th0 (used when w == 0)
+  double rmax;                   ///< max distance of the shape from the reference point [map units]
   std::uint32_t a0, a1, b0, b1;  ///< prim ranges [a0, a1) and [b0, b1)
   std::int64_t id;
 };
@@ -55,7 +55,7 @@ Vec2 to_frame(double c, double s, Vec2 v) { return {c * v.x + s * v.y, -s * v.x 
 
 struct CollisionWorld::Impl {
   double radius = 0.0;
-  double rr = 0.0;  ///< radius + kContactEps
+  double rr = 0.0;            ///< radius + kContactEps
   std::vector<Piece> pieces;  ///< in BVH slot order
   std::vector<Prim> prims;
   std::vector<Vec2> verts;
@@ -133,7 +133,8 @@ struct CollisionWorld::Impl {
       }
     }
     const double rot = std::abs(pc.w) * len * 0.5 * pc.rmax;
-    const double scale = 1.0 + std::max({std::abs(box.lo.x), std::abs(box.lo.y), std::abs(box.hi.x), std::abs(box.hi.y)});
+    const double scale =
+        1.0 + std::max({std::abs(box.lo.x), std::abs(box.lo.y), std::abs(box.hi.x), std::abs(box.hi.y)});
     pc.box.xy = box.inflated(radius + rot + 1e-9 * scale + kContactEps);
     pc.box.t0 = pc.t0;
     pc.box.t1 = pc.t1;
@@ -253,7 +254,8 @@ struct CollisionWorld::Impl {
           return;
         }
         for (std::uint32_t k = 0, j = pr.nv - 1; k < pr.nv; j = k++)
-          if (segment_segment_d2(p, q, v[j], v[k]) <= r2) best = std::min(best, first_edge_contact(p, q, v[j], v[k], r2));
+          if (segment_segment_d2(p, q, v[j], v[k]) <= r2)
+            best = std::min(best, first_edge_contact(p, q, v[j], v[k], r2));
       }
     };
     range(pc.a0, pc.a1);

@@ -29,18 +29,14 @@ Violation collision_violation(const CollisionHit& h) {
 }  // namespace
 
 MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& constraints)
-    : scenario_(&scenario),
-      constraints_(constraints),
-      world_(scenario, constraints.radius),
-      area_(scenario.lanelets) {}
+    : scenario_(&scenario), constraints_(constraints), world_(scenario, constraints.radius), area_(scenario.lanelets) {}
 
 std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
   if (constraints_.keep_in_bounds && scenario_->bounds && !scenario_->bounds->contains(s.xy()))
     return Violation{ViolationKind::OutOfBounds, std::nullopt, s.t,
                      point_text(s.x, s.y) + " is outside the map bounds"};
   if (constraints_.road_keeping && !area_.empty() && !area_.contains(s.xy()))
-    return Violation{ViolationKind::OffRoad, std::nullopt, s.t,
-                     point_text(s.x, s.y) + " is outside the drivable area"};
+    return Violation{ViolationKind::OffRoad, std::nullopt, s.t, point_text(s.x, s.y) + " is outside the drivable area"};
   if (const auto hit = world_.check_state(s)) return collision_violation(*hit);
   return std::nullopt;
 }

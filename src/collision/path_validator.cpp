@@ -35,10 +35,12 @@ ValidationReport fail(std::optional<std::size_t> waypoint, Violation v, std::str
 
 ValidationReport validate_path(const MotionValidator& validator, const PlanningProblem& problem,
                                std::span<const StateXYT> path) {
-  if (path.empty()) return fail(std::nullopt, {ViolationKind::Empty, std::nullopt, std::nullopt, "empty path"}, "empty path");
+  if (path.empty())
+    return fail(std::nullopt, {ViolationKind::Empty, std::nullopt, std::nullopt, "empty path"}, "empty path");
   const StateXYT& s0 = path.front();
   const StateXYT& init = problem.initial;
-  if (std::abs(s0.x - init.x) > kStartTol || std::abs(s0.y - init.y) > kStartTol || std::abs(s0.t - init.t) > kStartTol) {
+  if (std::abs(s0.x - init.x) > kStartTol || std::abs(s0.y - init.y) > kStartTol ||
+      std::abs(s0.t - init.t) > kStartTol) {
     std::string d = "waypoint 0 " + state_text(s0) + " is not the initial state " + state_text(init);
     return fail(0, {ViolationKind::NotAtStart, std::nullopt, s0.t, d}, d);
   }

@@ -9,7 +9,6 @@
 
 namespace mortonplan {
 
-
 double parse_finite_double(std::string_view text, std::string_view what) {
   double v = 0.0;
   const char* first = text.data();
@@ -18,7 +17,8 @@ double parse_finite_double(std::string_view text, std::string_view what) {
   auto [ptr, ec] = std::from_chars(first, last, v);
   if (text.empty() || ec != std::errc() || ptr != last)
     throw InputError(std::string(what) + ": expected a number, got '" + std::string(text) + "'");
-  if (!std::isfinite(v)) throw InputError(std::string(what) + ": expected a finite number, got '" + std::string(text) + "'");
+  if (!std::isfinite(v))
+    throw InputError(std::string(what) + ": expected a finite number, got '" + std::string(text) + "'");
   return v;
 }
 
@@ -74,9 +74,12 @@ void ParamSet::set(std::string_view name, std::string_view value) {
       break;
     }
     case ParamKind::Bool:
-      if (text == "1" || text == "true" || text == "on") text = "true";
-      else if (text == "0" || text == "false" || text == "off") text = "false";
-      else throw InputError(flag + ": expected true or false, got '" + text + "'");
+      if (text == "1" || text == "true" || text == "on")
+        text = "true";
+      else if (text == "0" || text == "false" || text == "off")
+        text = "false";
+      else
+        throw InputError(flag + ": expected true or false, got '" + text + "'");
       break;
     case ParamKind::Choice:
       if (std::find(s.choices.begin(), s.choices.end(), text) == s.choices.end()) {

@@ -1,10 +1,10 @@
 #include "mortonplan/core/shape.hpp"
 
-#include "mortonplan/core/detail/overloaded.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "mortonplan/core/detail/overloaded.hpp"
 
 namespace mortonplan {
 namespace {
@@ -40,7 +40,8 @@ bool polygon_contains(const std::vector<Vec2>& v, Vec2 p) {
 double polygon_distance(const std::vector<Vec2>& v, Vec2 p) {
   if (polygon_contains(v, p)) return 0.0;
   double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) d = std::min(d, segment_point_distance(v[j], v[i], p));
+  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
+    d = std::min(d, segment_point_distance(v[j], v[i], p));
   return d;
 }
 
@@ -122,18 +123,20 @@ bool contains(const ShapeSet& s, Vec2 p) {
 }
 
 Shape transformed(const Shape& s, const Pose& pose) {
-  return std::visit(Overloaded{[&](const Rectangle& r) -> Shape {
-                                 return Rectangle{r.length, r.width, to_world(pose, r.center),
-                                                  r.orientation + pose.orientation};
-                               },
-                               [&](const Circle& c) -> Shape { return Circle{c.radius, to_world(pose, c.center)}; },
-                               [&](const Polygon& p) -> Shape {
-                                 Polygon out;
-                                 out.vertices.reserve(p.vertices.size());
-                                 for (Vec2 v : p.vertices) out.vertices.push_back(to_world(pose, v));
-                                 return out;
-                               }},
-                    s);
+  return std::visit(
+      Overloaded{[&](const Rectangle& r) -> Shape {
+                   return Rectangle{r.length, r.width, to_world(pose, r.center), r.orientation + pose.orientation};
+                 },
+                 [&](const Circle& c) -> Shape {
+                   return Circle{c.radius, to_world(pose, c.center)};
+                 },
+                 [&](const Polygon& p) -> Shape {
+                   Polygon out;
+                   out.vertices.reserve(p.vertices.size());
+                   for (Vec2 v : p.vertices) out.vertices.push_back(to_world(pose, v));
+                   return out;
+                 }},
+      s);
 }
 
 ShapeSet transformed(const ShapeSet& s, const Pose& pose) {

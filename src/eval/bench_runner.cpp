@@ -265,10 +265,9 @@ std::string format_summary(const BenchSummary& s) {
   // Fixed widths (a longer cell overflows its row only); the names' widths span every planner.
   auto col = [](Align a, std::size_t width, std::string gap) { return detail::TableColumn{a, width, false, gap}; };
   const std::vector<detail::TableColumn> runs_cols{
-      col(Align::Left, wc, ""),       col(Align::Left, wp, "  "),     col(Align::Right, 6, " "),
-      col(Align::Right, 7, " "),      col(Align::Right, 8, " "),      col(Align::Right, 11, " "),
-      col(Align::Right, 11, " "),     col(Align::Right, 11, " "),     col(Align::Right, 7, " "),
-      col(Align::Right, 6, " ")};
+      col(Align::Left, wc, ""),  col(Align::Left, wp, "  "), col(Align::Right, 6, " "),  col(Align::Right, 7, " "),
+      col(Align::Right, 8, " "), col(Align::Right, 11, " "), col(Align::Right, 11, " "), col(Align::Right, 11, " "),
+      col(Align::Right, 7, " "), col(Align::Right, 6, " ")};
   std::vector<std::vector<std::string>> rows{
       {"config", "planner", "runs", "solved", "success", "median_ms", "geomean_ms", "median_len", "invalid", "errors"}};
   for (const BenchCell& c : s.cells)

@@ -19,7 +19,6 @@ std::string trimmed(std::string_view s) { return std::string(trim(s, kBlank)); }
 
 }  // namespace
 
-
 ProfileVariant parse_variant(std::string_view spec) {
   const std::string whole(spec);
   ProfileVariant v;

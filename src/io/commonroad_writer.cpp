@@ -3,16 +3,15 @@
 #include "mortonplan/io/commonroad_writer.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <fstream>
+#include <pugixml.hpp>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
-
-#include <pugixml.hpp>
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
@@ -152,9 +151,7 @@ class Writer {
   void element(int level, std::string_view tag, double v, std::string_view what) {
     text_element(level, tag, num(v, what));
   }
-  void integer_element(int level, std::string_view tag, long long v) {
-    text_element(level, tag, std::to_string(v));
-  }
+  void integer_element(int level, std::string_view tag, long long v) { text_element(level, tag, std::to_string(v)); }
   void ref(int level, std::string_view tag, std::int64_t id) {
     at(level).append_child(std::string(tag).c_str()).append_attribute("ref") = static_cast<long long>(id);
   }
@@ -380,7 +377,7 @@ class Writer {
   const Scenario& s_;
   pugi::xml_document doc_;
   std::vector<pugi::xml_node> stack_;  ///< stack_[k] is the element open at level k - 1 (stack_[0]: the document)
-  std::string ctx_;  ///< "dynamicObstacle[id=11]/" etc., for error messages
+  std::string ctx_;                    ///< "dynamicObstacle[id=11]/" etc., for error messages
   std::unordered_map<std::int64_t, const Lanelet*> lanelets_;
 };
 

@@ -3,7 +3,6 @@
 #include <array>
 #include <cassert>
 #include <limits>
-
 #include <nanoflann.hpp>
 
 namespace mortonplan {

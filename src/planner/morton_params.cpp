@@ -25,8 +25,9 @@ constexpr MortonImpl build_default_impl() {
 /// The parameter that sets a store config field (ConfigError::field()), or "" for none.
 std::string_view param_of_field(std::string_view field) {
   static constexpr std::pair<std::string_view, std::string_view> kFields[] = {
-      {"capacity_bytes", "store-capacity"}, {"entries_per_line", "store-entries"}, {"entry_bytes", "store-entries"},
-      {"ways", "store-ways"},               {"replacement", "replacement"},       {"mask_bits", "mask-bits"},
+      {"capacity_bytes", "store-capacity"}, {"entries_per_line", "store-entries"},
+      {"entry_bytes", "store-entries"},     {"ways", "store-ways"},
+      {"replacement", "replacement"},       {"mask_bits", "mask-bits"},
       {"col_mask_bits", "col-mask-bits"},   {"latency_cycles", "cam-latency"}};
   for (const auto& [f, p] : kFields)
     if (f == field) return p;
@@ -75,7 +76,8 @@ MortonParams MortonParams::from(const ParamSet& params) {
     if (m.store == StoreKind::Cam) {
       CamStore::check(m.cam_config(1));
     } else {
-      SetAssociativeStore::check(m.memo_config(1), m.store == StoreKind::Linear ? SetLayout::Linear : SetLayout::Hashed);
+      SetAssociativeStore::check(m.memo_config(1),
+                                 m.store == StoreKind::Linear ? SetLayout::Linear : SetLayout::Hashed);
     }
   } catch (const ConfigError& e) {
     const std::string_view param = param_of_field(e.field());

@@ -50,13 +50,11 @@ const PlannerInfo& find_planner(std::string_view name, std::string_view flag) {
 }
 
 const ParamTable<CommonParams>& CommonParams::table() {
-  static const ParamTable<CommonParams> t = ParamTable<CommonParams>()
-                                                .real("time-limit", &CommonParams::time_limit_s, 1e-3, 86400.0,
-                                                      "wall-clock limit per planning run [s]")
-                                                .integer("max-iterations", &CommonParams::max_iterations, 1,
-                                                         1'000'000'000'000LL, "maximum number of samples")
-                                                .boolean("refine", &CommonParams::refine,
-                                                         "shortcut the solved path (docs/refine.md); any planner");
+  static const ParamTable<CommonParams> t =
+      ParamTable<CommonParams>()
+          .real("time-limit", &CommonParams::time_limit_s, 1e-3, 86400.0, "wall-clock limit per planning run [s]")
+          .integer("max-iterations", &CommonParams::max_iterations, 1, 1'000'000'000'000LL, "maximum number of samples")
+          .boolean("refine", &CommonParams::refine, "shortcut the solved path (docs/refine.md); any planner");
   return t;
 }
 

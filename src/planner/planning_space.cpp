@@ -46,8 +46,8 @@ PlanningSpace::PlanningSpace(const PlanRequest& request)
   }
   t_max_ = problem_->latest_goal_time();
   if (!(t_max_ > t0()))
-    throw InputError(s.source_file + ": planning problem " + std::to_string(problem_->id) +
-                     ": latest goal time " + std::to_string(t_max_) + " is not after the initial time");
+    throw InputError(s.source_file + ": planning problem " + std::to_string(problem_->id) + ": latest goal time " +
+                     std::to_string(t_max_) + " is not after the initial time");
 }
 
 StateXYT PlanningSpace::sample_uniform(std::mt19937_64& rng) const {

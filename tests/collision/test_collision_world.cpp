@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
-#include "support/oracle.hpp"
 #include "mortonplan/collision/collision_world.hpp"
 #include "mortonplan/core/error.hpp"
+#include "support/oracle.hpp"
 
 namespace mortonplan {
 namespace {
@@ -42,8 +42,7 @@ void expect_real_contact(const Scenario& sc, const StateXYT& a, const StateXYT& 
   }
 }
 
-void run_oracle_suite(SceneOptions opt, std::uint64_t seed, int scenes, int motions_per_scene,
-                      bool check_earliest) {
+void run_oracle_suite(SceneOptions opt, std::uint64_t seed, int scenes, int motions_per_scene, bool check_earliest) {
   opt.extent = 12.0;
   opt.max_obstacles = std::max(opt.min_obstacles, 6);
   std::mt19937_64 g(seed);
@@ -259,7 +258,7 @@ TEST(CollisionWorldOccupancy, UnionOfNeighbouringSteps) {
   EXPECT_TRUE(world.check_state({20, 0, 1.0}));   // at t = 1: union of steps 0, 1, 2
   EXPECT_TRUE(world.check_state({0, 0, 1.0}));
   EXPECT_FALSE(world.check_state({0, 0, 1.01}));
-  EXPECT_FALSE(world.check_state({5, 0, 0.5}));   // no interpolation between sets
+  EXPECT_FALSE(world.check_state({5, 0, 0.5}));  // no interpolation between sets
   EXPECT_FALSE(world.check_state({20, 0, 2.01}));
   const auto h = world.check_motion({20, 3, 0.0}, {20, -3, 2.0});  // crosses y = 0 at t = 1
   ASSERT_TRUE(h);

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <random>
 
-#include "support/oracle.hpp"
 #include "mortonplan/collision/detail/geometry.hpp"
 #include "mortonplan/collision/drivable_area.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
+#include "support/oracle.hpp"
 
 namespace mortonplan {
 namespace {

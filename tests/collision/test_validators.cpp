@@ -126,9 +126,9 @@ TEST(ValidatePath, ReasonsForEveryKind) {
   EXPECT_EQ(r.violation->kind, ViolationKind::NotAtStart);
   EXPECT_EQ(r.waypoint, 0u);
   EXPECT_EQ(r.reason, "waypoint 0 (1.001, 2, t=0) is not the initial state (1, 2, t=0)");
-  EXPECT_TRUE(validate_path(v, pb, Path{{1 + 1e-10, 2, 0}, {3, 0.4, 2}, {7, 0.4, 4}, {11, 0.4, 6}, {15, 0.4, 8},
-                                       {18.5, 2, 10}})
-                  .valid);
+  EXPECT_TRUE(
+      validate_path(v, pb, Path{{1 + 1e-10, 2, 0}, {3, 0.4, 2}, {7, 0.4, 4}, {11, 0.4, 6}, {15, 0.4, 8}, {18.5, 2, 10}})
+          .valid);
 
   r = validate_path(v, pb, Path{{1, 2, 0}, {2, 2, 1}, {3, 2, 1}});
   EXPECT_EQ(r.violation->kind, ViolationKind::TimeNotIncreasing);

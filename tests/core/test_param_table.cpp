@@ -13,15 +13,15 @@ namespace mortonplan {
 namespace {
 
 enum class Colour : std::uint8_t { Red, Green, Blue };
-constexpr std::array<Choice<Colour>, 3> kColours{{{"red", Colour::Red}, {"green", Colour::Green}, {"blue", Colour::Blue}}};
+constexpr std::array<Choice<Colour>, 3> kColours{
+    {{"red", Colour::Red}, {"green", Colour::Green}, {"blue", Colour::Blue}}};
 
 struct Inner {
   double gain = 0.25;
   bool on = true;
   static const ParamTable<Inner>& table() {
-    static const ParamTable<Inner> t = ParamTable<Inner>()
-                                           .real("gain", &Inner::gain, 0.0, 1.0, "a gain")
-                                           .boolean("on", &Inner::on, "a switch");
+    static const ParamTable<Inner> t =
+        ParamTable<Inner>().real("gain", &Inner::gain, 0.0, 1.0, "a gain").boolean("on", &Inner::on, "a switch");
     return t;
   }
 };
@@ -110,10 +110,10 @@ TEST(ParamTable, DeclarationMistakesAreCaught) {
   };
   ParamTable<S> t;
   t.integer("a", &S::a, 0, 1, "");
-  EXPECT_THROW(t.integer("a", &S::a, 0, 1, ""), std::logic_error);         // the same name twice
-  EXPECT_THROW(t.integer("b", &S::b, 0, 300, ""), std::logic_error);       // 300 does not fit a uint8_t
-  EXPECT_THROW(t.integer("b", &S::b, -1, 3, ""), std::logic_error);        // nor does -1
-  EXPECT_THROW(t.integer("c", &S::a, 5, 1, ""), std::logic_error);         // empty range
+  EXPECT_THROW(t.integer("a", &S::a, 0, 1, ""), std::logic_error);    // the same name twice
+  EXPECT_THROW(t.integer("b", &S::b, 0, 300, ""), std::logic_error);  // 300 does not fit a uint8_t
+  EXPECT_THROW(t.integer("b", &S::b, -1, 3, ""), std::logic_error);   // nor does -1
+  EXPECT_THROW(t.integer("c", &S::a, 5, 1, ""), std::logic_error);    // empty range
   EXPECT_NO_THROW(t.integer("b", &S::b, 0, 255, ""));
 }
 

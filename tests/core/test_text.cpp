@@ -1,15 +1,14 @@
-#include "mortonplan/core/text.hpp"
-
 #include <gtest/gtest.h>
 
 #include <charconv>
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "mortonplan/core/text.hpp"
 
 namespace mortonplan {
 namespace {

@@ -1,7 +1,5 @@
 // Bench runner: summary statistics against brute-force oracles, determinism across thread counts,
 // ordering, validation counting, error rows, and request validation.
-#include "mortonplan/eval/bench_runner.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +8,7 @@
 #include <random>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/eval/bench_runner.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "support/expect_throw.hpp"
 

@@ -1,11 +1,11 @@
-#include "mortonplan/eval/detail/job_pool.hpp"
-
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include "mortonplan/eval/detail/job_pool.hpp"
 
 namespace mortonplan {
 namespace {
@@ -28,16 +28,15 @@ TEST(JobPool, ResultsByIndexWhateverTheThreadCount) {
 
 TEST(JobPool, UsesAtMostOneWorkerPerJob) {
   std::atomic<int> running{0}, most{0};
-  detail::for_each_job(
-      3, 16,
-      [&](std::size_t) {
-        const int now = ++running;
-        for (int m = most; now > m && !most.compare_exchange_weak(m, now);) {
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        --running;
-      },
-      {});
+  detail::for_each_job(3, 16,
+                       [&](std::size_t) {
+                         const int now = ++running;
+                         for (int m = most; now > m && !most.compare_exchange_weak(m, now);) {
+                         }
+                         std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                         --running;
+                       },
+                       {});
   EXPECT_LE(most.load(), 3);
   detail::for_each_job(0, 4, [](std::size_t) { FAIL() << "no job to run"; }, {});
 }

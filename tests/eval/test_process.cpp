@@ -1,5 +1,3 @@
-#include "mortonplan/eval/process.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,6 +8,7 @@
 #include <sstream>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/eval/process.hpp"
 #include "support/expect_throw.hpp"
 
 namespace mortonplan {

@@ -1,5 +1,3 @@
-#include "mortonplan/eval/profile.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,6 +7,7 @@
 #include <type_traits>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/eval/profile.hpp"
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/rrt_morton.hpp"
@@ -70,8 +69,8 @@ TEST(ProfileModel, EachTermComesFromItsPass) {
   l2.ir = 100000;
   l2.dr = 11;
   l2.dw = 13;
-  l2.i1mr = 1, l2.d1mr = 2, l2.d1mw = 4;         // L1: 7
-  l2.llimr = 10, l2.lldmr = 20, l2.lldmw = 40;   // L2: 70
+  l2.i1mr = 1, l2.d1mr = 2, l2.d1mw = 4;        // L1: 7
+  l2.llimr = 10, l2.lldmr = 20, l2.lldmw = 40;  // L2: 70
   l2.scope_ir = 500;
   CallgrindCounts l3 = l2;
   l3.i1mr = 1000, l3.d1mr = 2000, l3.d1mw = 4000;  // a different L1 count: must not be used
@@ -155,8 +154,7 @@ TEST(ProfileCallgrind, ParsesTotalsAndScopedInstructions) {
   EXPECT_EQ(parse_callgrind(f).scope_ir, 0u);
 
   std::ofstream(f) << "events: Ir\nfn=x\n1 zz\ntotals: 1\n";
-  EXPECT_THROWS_MESSAGE(parse_callgrind(f, "x"), InputError,
-                        testing::StrEq(f.string() + ":3: malformed cost 'zz'"));
+  EXPECT_THROWS_MESSAGE(parse_callgrind(f, "x"), InputError, testing::StrEq(f.string() + ":3: malformed cost 'zz'"));
   std::ofstream(f) << "not a callgrind file\n";
   EXPECT_THROWS_MESSAGE(parse_callgrind(f), InputError, "not a callgrind output file");
   EXPECT_THROWS_MESSAGE(parse_callgrind(scratch("missing.out")), InputError, "missing.out: cannot read");
@@ -171,8 +169,8 @@ TEST(ProfileCallgrind, ScopeOfDemangledNames) {
       scope));
   EXPECT_TRUE(in_callgrind_scope("unsigned long mortonplan::memo_policy::f<int>()", scope));
   EXPECT_FALSE(in_callgrind_scope("mortonplan::run<int, mortonplan::memo_policy::A>(int)", scope));
-  EXPECT_FALSE(in_callgrind_scope("void mortonplan::run(mortonplan::memo_policy::A&, mortonplan::memo_policy::B&)",
-                                  scope));
+  EXPECT_FALSE(
+      in_callgrind_scope("void mortonplan::run(mortonplan::memo_policy::A&, mortonplan::memo_policy::B&)", scope));
   EXPECT_FALSE(in_callgrind_scope("mortonplan::KdTreeIndex::nearest_before(mortonplan::StateXYT const&) const", scope));
   EXPECT_FALSE(in_callgrind_scope("mortonplan::memo_policy::A::f()", ""));
 }

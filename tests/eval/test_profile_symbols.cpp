@@ -17,8 +17,8 @@
 #include "mortonplan/eval/callgrind.hpp"
 #include "mortonplan/eval/process.hpp"
 #include "mortonplan/memo/cam_store.hpp"
-#include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
+#include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan {
 namespace {

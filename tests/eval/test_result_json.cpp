@@ -1,6 +1,4 @@
 // Result JSON round trips and malformed result files; plot data.
-#include "mortonplan/eval/result_json.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,6 +9,7 @@
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/eval/plot_data.hpp"
+#include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"

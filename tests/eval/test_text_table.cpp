@@ -1,6 +1,6 @@
-#include "mortonplan/eval/detail/text_table.hpp"
-
 #include <gtest/gtest.h>
+
+#include "mortonplan/eval/detail/text_table.hpp"
 
 namespace mortonplan {
 namespace {

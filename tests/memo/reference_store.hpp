@@ -10,8 +10,8 @@
 #include <functional>
 #include <list>
 #include <optional>
-#include <span>
 #include <random>
+#include <span>
 #include <utility>
 #include <vector>
 

@@ -168,14 +168,18 @@ TEST(RrtMorton, RejectsBadStoreParameters) {
   // The store's own checks, named by the parameter that sets the field (every store kind).
   for (const char* store : {"linear", "hashed", "cam"}) {
     EXPECT_THROWS_MESSAGE(
-        plan(s, "rrt-morton", 1, {}, {{"store", store}, {"store-capacity", "64"}, {"store-entries", "16"}}),
-        InputError, testing::MatchesRegex("--store-capacity: (memo|cam) config.*capacity_bytes 64 gives 0 lines.*"))
+        plan(s, "rrt-morton", 1, {}, {{"store", store}, {"store-capacity", "64"}, {"store-entries", "16"}}), InputError,
+        testing::MatchesRegex("--store-capacity: (memo|cam) config.*capacity_bytes 64 gives 0 lines.*"))
         << store;
   }
-  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"store-capacity", "128"}, {"store-ways", "64"}}), InputError,
-                        testing::StrEq("--store-ways: memo config (hashed): ways 64 exceeds the 2 lines (expected 1..lines)"));
-  EXPECT_NO_THROW(plan(s, "rrt-morton", 1, {}, {{"store", "linear"}, {"store-capacity", "128"}, {"store-ways", "64"},
-                                               {"max-iterations", "10"}}));  // ways: hashed only
+  EXPECT_THROWS_MESSAGE(
+      plan(s, "rrt-morton", 1, {}, {{"store-capacity", "128"}, {"store-ways", "64"}}), InputError,
+      testing::StrEq("--store-ways: memo config (hashed): ways 64 exceeds the 2 lines (expected 1..lines)"));
+  EXPECT_NO_THROW(plan(s, "rrt-morton", 1, {},
+                       {{"store", "linear"},
+                        {"store-capacity", "128"},
+                        {"store-ways", "64"},
+                        {"max-iterations", "10"}}));  // ways: hashed only
 }
 
 // Each parameter is declared once: the spec defaults are the struct's initialisers, and reading a
@@ -218,7 +222,7 @@ TEST(MortonParams, DefaultsComeFromTheStruct) {
   EXPECT_EQ(m.morton, MortonImpl::Portable);
   EXPECT_EQ(m.replacement, Replacement::Fifo);
   EXPECT_EQ(m.entries, 4u);
-  
+
   EXPECT_EQ(m.cam_config(7).line_bytes(), 32u);
   EXPECT_EQ(m.cam_config(7).memo.seed, 7u);
 }

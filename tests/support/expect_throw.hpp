@@ -31,8 +31,8 @@ auto one_line_message(M&& m) {
 
 }  // namespace mortonplan::test
 
-#define EXPECT_THROWS_MESSAGE(statement, Type, message)                                  \
+#define EXPECT_THROWS_MESSAGE(statement, Type, message) \
   EXPECT_THAT([&]() { statement; }, ::testing::ThrowsMessage<Type>(::mortonplan::test::one_line_message(message)))
 
-#define ASSERT_THROWS_MESSAGE(statement, Type, message)                                  \
+#define ASSERT_THROWS_MESSAGE(statement, Type, message) \
   ASSERT_THAT([&]() { statement; }, ::testing::ThrowsMessage<Type>(::mortonplan::test::one_line_message(message)))

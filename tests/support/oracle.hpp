@@ -26,8 +26,8 @@ inline double obstacle_distance(const Obstacle& o, Vec2 p, double t) {
 
 /// First sampled instant at which the disc touches some obstacle: >= samples uniform instants,
 /// every integer step in [a.t, b.t] and both endpoints. nullopt when all samples are free.
-inline std::optional<double> oracle_first_collision(const Scenario& sc, const StateXYT& a, const StateXYT& b,
-                                                    double r, int samples = 2000) {
+inline std::optional<double> oracle_first_collision(const Scenario& sc, const StateXYT& a, const StateXYT& b, double r,
+                                                    int samples = 2000) {
   if (b.t == a.t) {  // a sweep at one instant: sample along the segment
     for (int i = 0; i <= samples; ++i) {
       const Vec2 p = lerp(a.xy(), b.xy(), double(i) / samples);
@@ -59,7 +59,9 @@ struct SceneOptions {
   int horizon = 10;      ///< steps
 };
 
-inline double uni(std::mt19937_64& g, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
+inline double uni(std::mt19937_64& g, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(g);
+}
 inline int uni_int(std::mt19937_64& g, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(g); }
 
 /// A random shape around the origin of its frame: rectangle (offset, orientation), circle,
@@ -174,8 +176,8 @@ inline std::optional<std::string> oracle_path_violation(const Scenario& sc, cons
     return "does not start at the initial state";
   auto where = [](std::size_t i) { return "motion " + std::to_string(i) + " -> " + std::to_string(i + 1); };
   auto point_ok = [&](Vec2 p) -> std::optional<std::string> {
-    if (c.keep_in_bounds && sc.bounds && !(p.x >= sc.bounds->lo.x && p.x <= sc.bounds->hi.x &&
-                                           p.y >= sc.bounds->lo.y && p.y <= sc.bounds->hi.y))
+    if (c.keep_in_bounds && sc.bounds &&
+        !(p.x >= sc.bounds->lo.x && p.x <= sc.bounds->hi.x && p.y >= sc.bounds->lo.y && p.y <= sc.bounds->hi.y))
       return std::string("leaves the map bounds");
     if (c.road_keeping && !sc.lanelets.empty()) {
       double d = std::numeric_limits<double>::infinity();
@@ -194,7 +196,8 @@ inline std::optional<std::string> oracle_path_violation(const Scenario& sc, cons
     for (int k = 0; k <= samples; ++k) {
       if (auto v = point_ok(lerp(a.xy(), b.xy(), double(k) / samples))) return where(i) + " " + *v;
     }
-    if (auto t = oracle_first_collision(sc, a, b, c.radius, samples)) return where(i) + ": collision at t=" + std::to_string(*t);
+    if (auto t = oracle_first_collision(sc, a, b, c.radius, samples))
+      return where(i) + ": collision at t=" + std::to_string(*t);
   }
   const StateXYT& last = path.back();
   bool in_goal = false;

@@ -15,7 +15,16 @@
 
 namespace mortonplan {
 
-enum class ViolationKind { TimeNotIncreasing, Speed, OutOfBounds, OffRoad, Collision, NotAtStart, GoalNotReached, Empty };
+enum class ViolationKind {
+  TimeNotIncreasing,
+  Speed,
+  OutOfBounds,
+  OffRoad,
+  Collision,
+  NotAtStart,
+  GoalNotReached,
+  Empty
+};
 
 struct Violation {
   ViolationKind kind = ViolationKind::Collision;

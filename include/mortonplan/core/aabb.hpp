@@ -27,9 +27,7 @@ struct Aabb2 {
   /// Grows the box by margin on every side.
   Aabb2 inflated(double margin) const { return {lo - Vec2{margin, margin}, hi + Vec2{margin, margin}}; }
   bool contains(Vec2 p) const { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; }
-  bool overlaps(const Aabb2& b) const {
-    return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y;
-  }
+  bool overlaps(const Aabb2& b) const { return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y; }
   Vec2 center() const { return (lo + hi) * 0.5; }
   Vec2 size() const { return hi - lo; }
   bool operator==(const Aabb2&) const = default;

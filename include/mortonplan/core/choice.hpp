@@ -4,7 +4,8 @@
 // and the enum is what the code compares. The table is declared next to its enum:
 //
 //   enum class Verify { Goal, Extend };
-//   inline constexpr std::array<Choice<Verify>, 2> kVerifyChoices{{{"goal", Verify::Goal}, {"extend", Verify::Extend}}};
+//   inline constexpr std::array<Choice<Verify>, 2> kVerifyChoices{{{"goal", Verify::Goal}, {"extend",
+//   Verify::Extend}}};
 //
 // Pure functions, thread-safe.
 
@@ -46,8 +47,7 @@ template <class E>
 E parse_choice(std::span<const Choice<E>> table, std::string_view text, std::string_view what) {
   for (const Choice<E>& c : table)
     if (c.name == text) return c.value;
-  throw InputError(std::string(what) + ": expected one of " + choice_list(table) + ", got '" + std::string(text) +
-                   "'");
+  throw InputError(std::string(what) + ": expected one of " + choice_list(table) + ", got '" + std::string(text) + "'");
 }
 
 /// The name of `value`; "unknown" for a value outside the table (only a cast can make one).

@@ -26,9 +26,9 @@ struct Obstacle {
   ObstacleMotion motion = ObstacleMotion::Static;
   /// Shape in the body frame (Static and Trajectory).
   ShapeSet shape;
-  Pose static_pose;  ///< Static only.
-  int first_step = 0;  ///< [time steps] Trajectory and OccupancySet.
-  std::vector<Pose> poses;  ///< Trajectory: poses[i] is the pose at step first_step + i.
+  Pose static_pose;                   ///< Static only.
+  int first_step = 0;                 ///< [time steps] Trajectory and OccupancySet.
+  std::vector<Pose> poses;            ///< Trajectory: poses[i] is the pose at step first_step + i.
   std::vector<ShapeSet> occupancies;  ///< OccupancySet: world-frame sets per step.
 
   /// Last step at which the obstacle exists (Trajectory / OccupancySet).

@@ -15,8 +15,8 @@
 #include <functional>
 #include <limits>
 #include <map>
-#include <stdexcept>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,8 +33,8 @@ struct ParamSpec {
   std::string description;  ///< one line, with the unit
   ParamKind kind = ParamKind::Real;
   std::string default_value;
-  double min = 0.0;  ///< inclusive (Real, Integer)
-  double max = 0.0;  ///< inclusive (Real, Integer)
+  double min = 0.0;                  ///< inclusive (Real, Integer)
+  double max = 0.0;                  ///< inclusive (Real, Integer)
   std::vector<std::string> choices;  ///< Choice only
 };
 
@@ -69,13 +69,13 @@ class ParamSet {
 double parse_finite_double(std::string_view text, std::string_view what);
 long long parse_integer(std::string_view text, std::string_view what);
 
-
 template <class T>
 class ParamTable {
  public:
   /// A real parameter in [min, max] bound to `member`.
   ParamTable& real(std::string name, double T::*member, double min, double max, std::string help) {
-    add({std::move(name), std::move(help), ParamKind::Real, "", min, max, {}},
+    add(
+        {std::move(name), std::move(help), ParamKind::Real, "", min, max, {}},
         [member](const ParamSet& p, const std::string& n, T& out) { out.*member = p.real(n); },
         [member](const T& t) { return format_shortest(t.*member); });
     return *this;
@@ -85,14 +85,16 @@ class ParamTable {
   template <std::integral I>
   ParamTable& integer(std::string name, I T::*member, long long min, long long max, std::string help) {
     check_integer_range<I>(name, min, max);
-    add({std::move(name), std::move(help), ParamKind::Integer, "", double(min), double(max), {}},
+    add(
+        {std::move(name), std::move(help), ParamKind::Integer, "", double(min), double(max), {}},
         [member](const ParamSet& p, const std::string& n, T& out) { out.*member = static_cast<I>(p.integer(n)); },
         [member](const T& t) { return std::to_string(t.*member); });
     return *this;
   }
 
   ParamTable& boolean(std::string name, bool T::*member, std::string help) {
-    add({std::move(name), std::move(help), ParamKind::Bool, "", 0, 0, {}},
+    add(
+        {std::move(name), std::move(help), ParamKind::Bool, "", 0, 0, {}},
         [member](const ParamSet& p, const std::string& n, T& out) { out.*member = p.boolean(n); },
         [member](const T& t) { return std::string(t.*member ? "true" : "false"); });
     return *this;
@@ -103,7 +105,8 @@ class ParamTable {
   template <class E, std::size_t N>
   ParamTable& choice(std::string name, E T::*member, const std::array<Choice<E>, N>& table, std::string help) {
     const std::span<const Choice<E>> names(table);
-    add({std::move(name), std::move(help), ParamKind::Choice, "", 0, 0, choice_names(names)},
+    add(
+        {std::move(name), std::move(help), ParamKind::Choice, "", 0, 0, choice_names(names)},
         [member, names](const ParamSet& p, const std::string& n, T& out) {
           out.*member = parse_choice(names, p.text(n), "--" + n);
         },
@@ -117,7 +120,8 @@ class ParamTable {
   ParamTable& nested(S T::*member, const ParamTable<S>& table) {
     for (std::size_t i = 0; i < table.bindings_.size(); ++i) {
       const typename ParamTable<S>::Binding& b = table.bindings_[i];
-      add(b.spec, [member, read = b.read](const ParamSet& p, const std::string& n, T& out) { read(p, n, out.*member); },
+      add(
+          b.spec, [member, read = b.read](const ParamSet& p, const std::string& n, T& out) { read(p, n, out.*member); },
           [member, text = b.default_text](const T& t) { return text(t.*member); });
     }
     return *this;

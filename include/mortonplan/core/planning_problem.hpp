@@ -18,8 +18,8 @@ struct GoalState {
   /// Goal lanelets (CommonRoad <lanelet ref>); their polygons are appended to `position`
   /// by the reader, ids kept for output.
   std::vector<std::int64_t> lanelet_ids;
-  Interval time;  ///< [time steps]
-  std::optional<Interval> velocity;  ///< [m/s], informational
+  Interval time;                        ///< [time steps]
+  std::optional<Interval> velocity;     ///< [m/s], informational
   std::optional<Interval> orientation;  ///< [rad], informational
 
   bool has_position() const { return !position.empty(); }
@@ -30,10 +30,10 @@ struct GoalState {
 
 struct PlanningProblem {
   std::int64_t id = 0;
-  StateXYT initial;  ///< initial position and time [time steps]
-  std::optional<double> initial_velocity;  ///< [m/s]
+  StateXYT initial;                           ///< initial position and time [time steps]
+  std::optional<double> initial_velocity;     ///< [m/s]
   std::optional<double> initial_orientation;  ///< [rad]
-  std::vector<GoalState> goals;  ///< alternatives
+  std::vector<GoalState> goals;               ///< alternatives
 
   /// Index of the first goal reached by s, or nullopt.
   std::optional<std::size_t> goal_reached(const StateXYT& s) const;

@@ -80,15 +80,15 @@ struct MemoConfig {
 };
 
 struct MemoStats {
-  std::uint64_t nn_lookups = 0;    ///< nearest() calls
-  std::uint64_t nn_hits = 0;       ///< nearest() that returned a node
-  std::uint64_t col_lookups = 0;   ///< collision() calls
-  std::uint64_t col_hits = 0;      ///< collision() that did not return Miss
+  std::uint64_t nn_lookups = 0;   ///< nearest() calls
+  std::uint64_t nn_hits = 0;      ///< nearest() that returned a node
+  std::uint64_t col_lookups = 0;  ///< collision() calls
+  std::uint64_t col_hits = 0;     ///< collision() that did not return Miss
   std::uint64_t updates = 0;
-  std::uint64_t evictions = 0;     ///< lines evicted to make room
-  std::uint64_t invalidations = 0; ///< lines dropped by invalidate()
-  std::size_t occupancy = 0;       ///< lines in use now
-  std::size_t capacity = 0;        ///< lines in all
+  std::uint64_t evictions = 0;      ///< lines evicted to make room
+  std::uint64_t invalidations = 0;  ///< lines dropped by invalidate()
+  std::size_t occupancy = 0;        ///< lines in use now
+  std::size_t capacity = 0;         ///< lines in all
 };
 
 template <class S>
@@ -97,9 +97,9 @@ concept MemoStore = requires(S s, const S cs, std::uint64_t cell, std::uint32_t 
   { s.nearest(cell) } -> std::same_as<std::optional<std::uint32_t>>;
   { s.nodes(cell, out) } -> std::same_as<std::size_t>;
   { s.collision(cell) } -> std::same_as<CollisionState>;
-  { s.update(cell, node, st) };
-  { s.invalidate(cell) };
-  { s.clear() };
+  {s.update(cell, node, st)};
+  {s.invalidate(cell)};
+  {s.clear()};
   { cs.stats() } -> std::same_as<MemoStats>;
 };
 

@@ -29,7 +29,7 @@ inline double distance2_xyt(const StateXYT& a, const StateXYT& b, double time_we
 template <class T>
 concept NearestIndex = requires(T index, const T cindex, const StateXYT& s, std::uint32_t i) {
   { index.add(s) } -> std::same_as<std::uint32_t>;  ///< returns the new point's index
-  { index.remove(i) };                                ///< later queries skip point i
+  {index.remove(i)};                                ///< later queries skip point i
   { cindex.nearest_before(s) } -> std::same_as<std::optional<NearestResult>>;
   { cindex.size() } -> std::convertible_to<std::size_t>;
 };

@@ -72,12 +72,7 @@ class MortonMemo {
   /// are kept in cells of their own (bit 63, never set in a Morton code, tells them apart).
   /// `entries_per_line`: the store's line size (the most nodes one lookup returns).
   MortonMemo(S store, std::size_t entries_per_line, const Quantizer& q, const MortonParams& mp)
-      : opt_(mp),
-        store_(std::move(store)),
-        q_(q),
-        k_(mp.mask_bits),
-        kc_(mp.col_mask_bits),
-        buf_(entries_per_line) {}
+      : opt_(mp), store_(std::move(store)), q_(q), k_(mp.mask_bits), kc_(mp.col_mask_bits), buf_(entries_per_line) {}
 
   /// The paper's morton_nn (the line's newest node) or, with best_of_line, the line's node of
   /// lowest finite score; nullopt when the candidate(s) score infinity (unusable).
@@ -206,8 +201,8 @@ namespace detail {
 /// time (so every sample maps into range), quantum mp.resolution in x and y and
 /// mp.resolution / time_weight in t.
 inline Quantizer morton_quantizer(const PlanningSpace& space, const MortonParams& mp, double time_weight) {
-  return {space.sampling_box().lo.x, space.sampling_box().lo.y, space.t0(),
-          mp.resolution,             mp.resolution,             mp.resolution / time_weight};
+  return {space.sampling_box().lo.x,  space.sampling_box().lo.y, space.t0(), mp.resolution, mp.resolution,
+          mp.resolution / time_weight};
 }
 
 /// Calls run(make) with make(const PlanningSpace&) building the memo policy that mp names (its store

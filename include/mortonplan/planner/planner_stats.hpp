@@ -38,9 +38,9 @@ struct MemoSearchStats {
 
 /// The modelled hardware store (rrt-morton --store cam).
 struct CamStats {
-  CamCounts counts;             ///< instructions executed, per kind
-  std::uint64_t latency = 0;    ///< cycles charged per instruction
-  std::uint64_t cycles = 0;     ///< counts.total() * latency
+  CamCounts counts;           ///< instructions executed, per kind
+  std::uint64_t latency = 0;  ///< cycles charged per instruction
+  std::uint64_t cycles = 0;   ///< counts.total() * latency
 };
 
 /// The common post-processing of run_planner with refine on.
@@ -53,13 +53,13 @@ struct RefineRunStats {
 
 /// The OMPL peer planners (docs/ompl-peer.md).
 struct OmplStats {
-  std::uint64_t global_seed = 0;       ///< ompl::RNG's process-wide seed in effect
-  bool global_seed_preempted = false;  ///< OMPL was seeded by someone else first
-  bool invalid_path = false;           ///< OMPL returned a path that is invalid under the exact semantics
-  std::optional<std::uint64_t> invalid_waypoint;       ///< the first bad waypoint of such a path
+  std::uint64_t global_seed = 0;                  ///< ompl::RNG's process-wide seed in effect
+  bool global_seed_preempted = false;             ///< OMPL was seeded by someone else first
+  bool invalid_path = false;                      ///< OMPL returned a path that is invalid under the exact semantics
+  std::optional<std::uint64_t> invalid_waypoint;  ///< the first bad waypoint of such a path
   std::optional<std::uint64_t> invalid_path_waypoints;  ///< its length [waypoints]
-  std::optional<double> resolution;        ///< longest valid segment [OMPL state-space units]
-  std::optional<double> segment_fraction;  ///< of the maximum extent
+  std::optional<double> resolution;                     ///< longest valid segment [OMPL state-space units]
+  std::optional<double> segment_fraction;               ///< of the maximum extent
   std::uint64_t validity_checks = 0;
   std::uint64_t motion_checks = 0;
   std::uint64_t motions_rejected_time = 0;

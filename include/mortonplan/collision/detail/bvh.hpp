@@ -74,8 +74,7 @@ class Bvh {
   };
   static double clamp_t(double t) { return std::clamp(t, -1e12, 1e12); }
 
-  std::uint32_t build(std::span<const Aabb3> boxes, std::vector<Centroid>& c, std::uint32_t begin,
-                      std::uint32_t end) {
+  std::uint32_t build(std::span<const Aabb3> boxes, std::vector<Centroid>& c, std::uint32_t begin, std::uint32_t end) {
     const auto index = static_cast<std::uint32_t>(nodes_.size());
     nodes_.emplace_back();
     Aabb3 box;

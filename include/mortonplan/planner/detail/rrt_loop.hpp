@@ -64,9 +64,8 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   auto finish = [&](PlanStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
-    result.stats.search =
-        SearchStats{nn_queries + memo_nn_hits, nn_queries,       motion_checks, kinematic_rejects,
-                    collision_rejects,         goal_attempts};
+    result.stats.search = SearchStats{nn_queries + memo_nn_hits, nn_queries,        motion_checks,
+                                      kinematic_rejects,         collision_rejects, goal_attempts};
     if constexpr (Memo::enabled) {
       MemoSearchStats m;
       m.memo_nn_hits = memo_nn_hits;
