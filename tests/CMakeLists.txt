@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # One test executable per area: tests/<area>/*.cpp -> test_<area>, linking the area it tests and
 # what the test itself needs (the include roots follow the links, see ../CMakeLists.txt).
-#   VALGRIND <gtest patterns>  tests that run the CLI under valgrind: CTest label `valgrind`
+#   VALGRIND <gtest patterns>  tests that run the CLI under valgrind: CTest label `valgrind` (by
+#                              convention their names contain "UnderValgrind")
 #   LONG <gtest patterns>      tests too slow for the sanitizer build: CTest label `long`
 # The sanitizer test preset (CMakePresets.json) leaves both labels out; docs/testing.md says why.
 set(MORTONPLAN_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared CommonRoad data (optional)")
@@ -48,7 +49,7 @@ mortonplan_area_tests(morton DEPS mortonplan_morton)
 mortonplan_area_tests(memo DEPS mortonplan_memo)
 mortonplan_area_tests(planner DEPS mortonplan_planner mortonplan_io)
 mortonplan_area_tests(eval DEPS mortonplan_eval
-  VALGRIND ProfileRun.SmallScenarioUnderValgrind)
+  VALGRIND *UnderValgrind*)
 mortonplan_area_tests(apps DEPS mortonplan_io nlohmann_json::nlohmann_json)
 if(MORTONPLAN_HAVE_OMPL)
   mortonplan_area_tests(peers DEPS mortonplan_ompl mortonplan_io)

@@ -274,7 +274,7 @@ TEST(ProfileRun, SmallScenarioUnderValgrind) {
 
 // A run that fails before writing its JSON (here: a planning problem the scenario lacks) is an
 // error row of its scenario's group, counted in the summary, with the planner's own message.
-TEST(ProfileRun, FailedRunsCountAsErrors) {
+TEST(ProfileRun, FailedRunsUnderValgrindCountAsErrors) {
   if (!have_valgrind()) GTEST_SKIP() << "valgrind absent";
   const auto file = scratch("ZAM_Synthetic-l30_T20_N3_s2.xml");
   write_commonroad(generate_synthetic({30.0, 20, 3, 2}), file);
