@@ -23,7 +23,7 @@
 namespace mortonplan::cli {
 namespace {
 
-std::optional<std::filesystem::path> find_plot_script() {
+std::optional<std::filesystem::path> find_tool_script(const std::string& name) {
   std::vector<std::filesystem::path> dirs;
   if (const char* env = std::getenv("MORTONPLAN_TOOLS"); env && *env) dirs.emplace_back(env);
 #ifdef MORTONPLAN_TOOLS_DIR
@@ -34,7 +34,7 @@ std::optional<std::filesystem::path> find_plot_script() {
 #endif
   for (const auto& d : dirs) {
     std::error_code ec;
-    if (std::filesystem::is_regular_file(d / "plot.py", ec)) return d / "plot.py";
+    if (std::filesystem::is_regular_file(d / name, ec)) return d / name;
   }
   return std::nullopt;
 }
@@ -163,38 +163,32 @@ void check_plot_output(const std::string& out, const std::string& flag) {
     throw InputError(flag + ": " + out + ": expected a file name ending in .png, .svg or .pdf");
 }
 
-void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out) {
-  const auto script = find_plot_script();
-  if (!script) throw InputError("plot: tools/plot.py not found (set MORTONPLAN_TOOLS to the tools directory)");
+void run_python_tool(const std::string& script_name, const std::vector<std::string>& args, const std::string& what) {
+  const auto script = find_tool_script(script_name);
+  if (!script)
+    throw InputError(what + ": tools/" + script_name + " not found (set MORTONPLAN_TOOLS to the tools directory)");
   static std::atomic<int> counter{0};
-  const std::filesystem::path tmp = std::filesystem::temp_directory_path();
-  const std::string stem = "mortonplan-plot-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  const std::filesystem::path data = tmp / (stem + ".json");
-  const std::filesystem::path err = tmp / (stem + ".err");
-  struct TempFiles {  // removed on every way out
-    std::filesystem::path data, err;
-    ~TempFiles() {
+  const std::filesystem::path err =
+      std::filesystem::temp_directory_path() /
+      ("mortonplan-tool-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".err");
+  struct TempFile {  // removed on every way out
+    std::filesystem::path file;
+    ~TempFile() {
       std::error_code ec;
-      std::filesystem::remove(data, ec);
-      std::filesystem::remove(err, ec);
+      std::filesystem::remove(file, ec);
     }
-  } temp{data, err};
-  {
-    std::ofstream f(data, std::ios::binary);
-    if (!f || !(f << plot_data.dump()) || !f.flush())
-      throw InputError("plot: cannot write temporary file " + data.string());
-  }
+  } temp{err};
   // MORTONPLAN_PYTHON, else python3 from PATH, then the system /usr/bin/python3 (where Debian's
-  // python3-matplotlib lives) when the first lacks matplotlib (plot.py exit 3) or is missing.
+  // python3-matplotlib lives) when the first lacks matplotlib (the tools exit 3) or is missing.
   std::vector<std::string> pythons;
   if (const char* env = std::getenv("MORTONPLAN_PYTHON"); env && *env)
     pythons.emplace_back(env);
   else
     pythons = {"python3", "/usr/bin/python3"};
   std::string error;
-  bool ok = false;
   for (const std::string& python : pythons) {
-    const std::vector<std::string> argv{python, script->string(), data.string(), out.string()};
+    std::vector<std::string> argv{python, script->string()};
+    argv.insert(argv.end(), args.begin(), args.end());
     const ProcessStatus st = run_process(argv, "/dev/null", err);
     if (st.kind == ProcessStatus::Kind::NotStarted) {
       if (st.code != ENOENT && st.code != ENOTDIR)
@@ -207,16 +201,40 @@ void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& o
       error = python + " " + st.describe();
       break;
     }
-    if (st.code == 0) {
-      ok = true;
-      break;
-    }
-    // plot.py's own one-line message (whitespace-only lines, also "\r", are skipped).
+    if (st.code == 0) return;
+    // The tool's own one-line message (whitespace-only lines, also "\r", are skipped).
     const std::string msg = last_nonblank_line(err, " \t\r");
     error = msg.empty() ? python + " " + script->string() + " exited with status " + std::to_string(st.code) : msg;
     if (st.code != 3) break;  // only a missing matplotlib is worth another interpreter
   }
-  if (!ok) throw InputError("plot: " + error);
+  throw InputError(what + ": " + error);
+}
+
+void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out) {
+  static std::atomic<int> counter{0};
+  const std::filesystem::path data =
+      std::filesystem::temp_directory_path() /
+      ("mortonplan-plot-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".json");
+  struct TempFile {  // removed on every way out
+    std::filesystem::path file;
+    ~TempFile() {
+      std::error_code ec;
+      std::filesystem::remove(file, ec);
+    }
+  } temp{data};
+  {
+    std::ofstream f(data, std::ios::binary);
+    if (!f || !(f << plot_data.dump()) || !f.flush())
+      throw InputError("plot: cannot write temporary file " + data.string());
+  }
+  run_python_tool("plot.py", {data.string(), out.string()}, "plot");
+}
+
+std::filesystem::path self_binary(const std::string& what) {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw InputError(what + ": cannot locate this binary (/proc/self/exe): " + ec.message());
+  return p;
 }
 
 std::string summary_text(const nlohmann::json& run) {

@@ -80,6 +80,10 @@ class JsonlOutput {
   std::ostream* os_ = nullptr;
 };
 
+/// Runs tools/SCRIPT with python3 (MORTONPLAN_PYTHON, else python3, then /usr/bin/python3 when the
+/// first lacks matplotlib: the tools exit 3 then) and the arguments. Throws InputError "WHAT: ..."
+/// with the tool's last line of stderr when it fails.
+void run_python_tool(const std::string& script_name, const std::vector<std::string>& args, const std::string& what);
 /// Runs tools/plot.py on plot data. Throws InputError "plot: ..." (python3 / matplotlib missing, bad output).
 void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out);
 /// Throws InputError unless out ends in .png, .svg or .pdf.
@@ -104,5 +108,9 @@ std::unique_ptr<Command> make_plot_command();
 std::unique_ptr<Command> make_demo_command();
 std::unique_ptr<Command> make_bench_command();
 std::unique_ptr<Command> make_profile_command();
+std::unique_ptr<Command> make_reproduce_command();
+
+/// This binary (/proc/self/exe), which profile runs under valgrind. Throws InputError "WHAT: ...".
+std::filesystem::path self_binary(const std::string& what);
 
 }  // namespace mortonplan::cli

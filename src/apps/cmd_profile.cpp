@@ -15,13 +15,6 @@
 namespace mortonplan::cli {
 namespace {
 
-std::filesystem::path self_binary() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw InputError("profile: cannot locate this binary (/proc/self/exe): " + ec.message());
-  return p;
-}
-
 class ProfileCommand : public Command {
  public:
   void add_to(CLI::App& app) override {
@@ -105,7 +98,7 @@ class ProfileCommand : public Command {
       load_scenario(f.string());  // a bad file fails here, with its own message, before any valgrind run
       rq.scenarios.push_back(f);
     }
-    rq.mortonplan = self_binary();
+    rq.mortonplan = self_binary("profile");
     // A temp dir of our own is removed on every way out (errors included), unless files are kept
     // or a run failed (its files are then left for inspection).
     struct Scratch {

@@ -35,6 +35,7 @@ int run(int argc, char** argv) {
   commands.push_back(make_demo_command());
   commands.push_back(make_bench_command());
   commands.push_back(make_profile_command());
+  commands.push_back(make_reproduce_command());
   for (auto& c : commands) c->add_to(app);
   app.set_version_flag("--version", std::string("mortonplan ") + mortonplan::kVersion);
   bool known = false;
@@ -42,7 +43,7 @@ int run(int argc, char** argv) {
   if (argc >= 2 && argv[1][0] != '-' && !known)
     return usage_error(std::string(argv[1]) +
                        ": unknown subcommand (expected plan, validate, info, generate, plot, "
-                       "demo, bench or profile; see mortonplan --help)");
+                       "demo, bench, profile or reproduce; see mortonplan --help)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version
@@ -52,7 +53,7 @@ int run(int argc, char** argv) {
   }
   for (auto& c : commands)
     if (c->sub->parsed()) return c->run();
-  return usage_error("expected a subcommand (plan, validate, info, generate, plot, demo, bench, profile)");
+  return usage_error("expected a subcommand (plan, validate, info, generate, plot, demo, bench, profile, reproduce)");
 }
 
 }  // namespace

@@ -1,0 +1,452 @@
+// `mortonplan reproduce`, phase 1: the runs (include/mortonplan/eval/reproduce.hpp).
+#include "mortonplan/eval/reproduce.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
+#include "mortonplan/eval/bench_runner.hpp"
+#include "mortonplan/eval/detail/reproduce_files.hpp"
+#include "mortonplan/eval/profile.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/commonroad_writer.hpp"
+#include "mortonplan/io/synthetic.hpp"
+#include "mortonplan/version.hpp"
+
+namespace mortonplan {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::ReproduceVariant;
+
+const std::vector<std::string>& all_configs() {
+  static const std::vector<std::string> configs = [] {
+    std::vector<std::string> c;
+    for (const SyntheticConfig& s : paper_suite_configs()) c.push_back(synthetic_config_key(s));
+    return c;
+  }();
+  return configs;
+}
+
+SyntheticConfig config_by_key(const std::string& key) {
+  for (const SyntheticConfig& s : paper_suite_configs())
+    if (synthetic_config_key(s) == key) return s;
+  throw InputError("--configs: unknown configuration '" + key + "' (known: " + join(all_configs(), ", ") + ")");
+}
+
+/// One scenario of the run: its file, configuration, and index within the configuration (s1 = 1).
+struct RunScenario {
+  fs::path file;
+  std::string config;
+  unsigned index = 0;  ///< 1.. for synthetic scenarios; 0 for US101
+};
+
+/// Expected cost of one job relative to a native run of the baseline, for the progress estimate only.
+double job_weight(bool cycles, bool paper_rules, bool us101) {
+  const double w = cycles ? (paper_rules ? 1500.0 : 250.0) : (paper_rules ? 10.0 : 1.0);
+  return us101 ? 2.0 * w : w;
+}
+
+/// The part of a run (a run_bench or run_profile call) that progress reports on.
+struct Part {
+  std::string name;
+  std::size_t jobs = 0;
+  double weight = 0.0;  ///< per job
+};
+
+class Progress {
+ public:
+  explicit Progress(const std::function<void(const ReproduceProgress&)>& sink) : sink_(sink) {}
+  void plan(const Part& p) { total_ += double(p.jobs) * p.weight; }
+  /// A callback for run_bench / run_profile that reports the part's progress.
+  std::function<void(std::size_t, std::size_t)> part(const Part& p) {
+    if (!sink_) return {};
+    const double before = done_;
+    done_ += double(p.jobs) * p.weight;
+    return [this, p, before](std::size_t done, std::size_t total) {
+      ReproduceProgress r;
+      r.part = p.name;
+      r.part_done = done;
+      r.part_total = total;
+      const double w = before + double(done) * p.weight;
+      r.fraction = total_ > 0 ? std::min(1.0, w / total_) : 1.0;
+      r.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      if (r.fraction > 0.0 && done > 0) r.eta_s = r.elapsed_s * (1.0 - r.fraction) / r.fraction;
+      sink_(r);
+    };
+  }
+
+ private:
+  const std::function<void(const ReproduceProgress&)>& sink_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double total_ = 0.0, done_ = 0.0;
+};
+
+nlohmann::json tagged(nlohmann::json row, const std::string& part, const ReproduceVariant& v) {
+  row["part"] = part;
+  row["baseline"] = v.baseline;
+  row["rules"] = v.rules;
+  row["variant"] = v.label;
+  return row;
+}
+
+}  // namespace
+
+const std::vector<ReproduceSetting>& reproduce_baselines() {
+  static const std::vector<ReproduceSetting> b = {
+      {"paper", "paper-style baseline (classic kd-tree, FCL)", {{"nn", "classic"}, {"collision", "fcl"}}},
+      {"ours", "our baseline (nanoflann kd-tree, BVH)", {}},
+  };
+  return b;
+}
+
+const std::vector<ReproduceSetting>& reproduce_rules() {
+  static const std::vector<ReproduceSetting> r = {
+      {"paper",
+       "the paper's memo rules (newest node, shared cells, final check only)",
+       {{"memo-nn", "newest"}, {"col-mask-bits", "-1"}, {"verify", "goal"}}},
+      {"ours", "our memo rules (the defaults)", {}},
+  };
+  return r;
+}
+
+Shard parse_shard(std::string_view text) {
+  const std::size_t slash = text.find('/');
+  const std::string t(text);
+  auto number = [&](std::string_view part) -> long long {
+    if (part.empty() || part.size() > 5 ||
+        !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      throw InputError("--shard: expected I/N with 1 <= I <= N <= 10000, got '" + t + "'");
+    return std::stoll(std::string(part));
+  };
+  if (slash == std::string_view::npos) number("");
+  const long long i = number(text.substr(0, slash)), n = number(text.substr(slash + 1));
+  if (i < 1 || n < 1 || n > 10000 || i > n)
+    throw InputError("--shard: expected I/N with 1 <= I <= N <= 10000, got '" + t + "'");
+  return {unsigned(i), unsigned(n)};
+}
+
+ReproduceProtocol ReproduceProtocol::full() {
+  ReproduceProtocol p;
+  p.configs = all_configs();
+  return p;
+}
+
+ReproduceProtocol ReproduceProtocol::quick_set() {
+  ReproduceProtocol p;
+  p.quick = true;
+  p.configs = all_configs();
+  p.native_scenarios = 2;
+  p.native_seeds = 3;
+  p.cycle_scenarios = 1;
+  p.cycle_seeds = 1;
+  // Under the paper's rules a run executes 10-30x the baseline's instructions: two configurations
+  // (the small map with the short horizon, the large one with the long horizon; 10 obstacles) and
+  // the two stores the paper evaluates.
+  p.paper_rules_cycle_configs = {"l100_T10_N10", "l200_T100_N10"};
+  p.paper_rules_cycle_variants = {"sw-linear", "hw-cam"};
+  p.us101_native_seeds = 3;
+  p.us101_cycle_seeds = 1;
+  p.us101_paper_rules_cycles = false;
+  return p;
+}
+
+nlohmann::json ReproduceProtocol::to_json() const {
+  return {{"quick", quick},
+          {"configs", configs},
+          {"native_scenarios", native_scenarios},
+          {"native_seeds", native_seeds},
+          {"cycle_scenarios", cycle_scenarios},
+          {"cycle_seeds", cycle_seeds},
+          {"paper_rules_cycle_configs", paper_rules_cycle_configs},
+          {"paper_rules_cycle_variants", paper_rules_cycle_variants},
+          {"us101_native_seeds", us101_native_seeds},
+          {"us101_cycle_seeds", us101_cycle_seeds},
+          {"us101_paper_rules_cycles", us101_paper_rules_cycles},
+          {"us101_max_speed_mps", us101_max_speed_mps}};
+}
+
+ReproduceProtocol ReproduceProtocol::from_json(const nlohmann::json& j) {
+  ReproduceProtocol p;
+  p.quick = j.at("quick").get<bool>();
+  p.configs = j.at("configs").get<std::vector<std::string>>();
+  p.native_scenarios = j.at("native_scenarios").get<unsigned>();
+  p.native_seeds = j.at("native_seeds").get<unsigned>();
+  p.cycle_scenarios = j.at("cycle_scenarios").get<unsigned>();
+  p.cycle_seeds = j.at("cycle_seeds").get<unsigned>();
+  p.paper_rules_cycle_configs = j.at("paper_rules_cycle_configs").get<std::vector<std::string>>();
+  p.paper_rules_cycle_variants = j.at("paper_rules_cycle_variants").get<std::vector<std::string>>();
+  p.us101_native_seeds = j.at("us101_native_seeds").get<unsigned>();
+  p.us101_cycle_seeds = j.at("us101_cycle_seeds").get<unsigned>();
+  p.us101_paper_rules_cycles = j.at("us101_paper_rules_cycles").get<bool>();
+  p.us101_max_speed_mps = j.at("us101_max_speed_mps").get<double>();
+  return p;
+}
+
+void run_reproduce(const ReproduceRequest& rq) {
+  const ReproduceProtocol& p = rq.protocol;
+  for (const std::string& c : p.configs) config_by_key(c);
+  for (const std::string& c : p.paper_rules_cycle_configs) config_by_key(c);
+  std::error_code ec;
+  fs::create_directories(rq.out / "scenarios", ec);
+  if (ec || !fs::is_directory(rq.out / "scenarios"))
+    throw InputError("--out: cannot create directory " + (rq.out / "scenarios").string() +
+                     (ec ? " (" + ec.message() + ")" : ""));
+  std::optional<Scenario> us101;
+  if (rq.us101) us101 = read_commonroad(*rq.us101);  // a bad file fails here, before any run
+
+  // The scenario list (configuration-major, then index; US101 last) and this shard's part of it.
+  const unsigned per_config = std::max(p.native_scenarios, p.cycle_scenarios);
+  std::vector<RunScenario> mine;
+  std::size_t position = 0;
+  auto take = [&] { return position++ % rq.shard.count == rq.shard.index - 1; };
+  for (const std::string& key : p.configs) {
+    for (unsigned s = 1; s <= per_config; ++s) {
+      if (!take()) continue;
+      SyntheticConfig c = config_by_key(key);
+      c.seed = s;
+      const fs::path file = rq.out / "scenarios" / (synthetic_name(c) + ".xml");
+      write_commonroad(generate_synthetic(c), file);
+      mine.push_back({file, key, s});
+    }
+  }
+  const bool us101_mine = us101 && take();
+
+  detail::ReproduceMeta meta;
+  meta.version = kVersion;
+  meta.machines = {rq.machine};
+  meta.protocol = p;
+  meta.shard = rq.shard;
+  meta.us101 = rq.us101 ? rq.us101->string() : "";
+  meta.complete = false;
+  detail::write_meta(meta, rq.out);
+  const auto started = std::chrono::steady_clock::now();
+
+  const fs::path runs_file = rq.out / detail::kRunsFile;
+  std::ofstream runs(runs_file, std::ios::binary | std::ios::trunc);
+  if (!runs) throw InputError("--out: cannot write " + runs_file.string());
+  auto write_row = [&](const nlohmann::json& row) {
+    runs << row.dump() << '\n';
+    if (!runs) throw InputError("--out: cannot write " + runs_file.string());
+  };
+
+  // The scenarios each part runs.
+  std::vector<Scenario> native_scenarios;
+  std::vector<fs::path> cycle_files, paper_cycle_files;
+  const std::set<std::string> paper_cycle_configs(p.paper_rules_cycle_configs.begin(),
+                                                  p.paper_rules_cycle_configs.end());
+  for (const RunScenario& s : mine) {
+    if (s.index <= p.native_scenarios) native_scenarios.push_back(read_commonroad(s.file));
+    if (s.index <= p.cycle_scenarios) {
+      cycle_files.push_back(s.file);
+      if (paper_cycle_configs.empty() || paper_cycle_configs.count(s.config)) paper_cycle_files.push_back(s.file);
+    }
+  }
+
+  // Parts, planned first so that the progress estimate knows the whole.
+  struct NativePart {
+    Part part;
+    std::span<const Scenario> scenarios;
+    std::uint64_t seeds;
+    ReproduceVariant variant;
+    bool us101;
+  };
+  struct CyclePart {
+    Part part;
+    std::vector<fs::path> files;
+    std::uint64_t seeds;
+    std::vector<ReproduceVariant> variants;
+    bool has_baseline;  ///< the first variant is the baseline (else speedups are left to the report)
+    bool us101;
+  };
+  std::vector<NativePart> native_parts;
+  std::vector<CyclePart> cycle_parts;
+  for (const ReproduceSetting& b : reproduce_baselines()) {
+    const std::vector<ReproduceVariant> vs = detail::reproduce_variants(b.key);
+    auto add_native = [&](std::span<const Scenario> sc, std::uint64_t seeds, bool is_us101) {
+      if (sc.empty()) return;
+      for (const ReproduceVariant& v : vs) {
+        if (v.cycles_only) continue;
+        const std::string where = is_us101 ? "US101" : "suite";
+        native_parts.push_back({{"native " + where + ", " + b.key + " baseline, " + v.title(), sc.size() * seeds,
+                                 job_weight(false, v.rules == "paper", is_us101)},
+                                sc,
+                                seeds,
+                                v,
+                                is_us101});
+      }
+    };
+    add_native(native_scenarios, p.native_seeds, false);
+    if (us101_mine) add_native(std::span<const Scenario>(&*us101, 1), p.us101_native_seeds, true);
+
+    auto add_cycles = [&](const std::vector<fs::path>& files, std::uint64_t seeds, bool paper_rules, bool is_us101,
+                          bool with_baseline) {
+      if (files.empty()) return;
+      std::vector<ReproduceVariant> chosen;
+      for (const ReproduceVariant& v : vs) {
+        const bool is_paper = v.rules == "paper";
+        if (v.rules == "-" && v.free_functions.empty()) {
+          if (with_baseline) chosen.push_back(v);
+        } else if (v.rules == "-") {
+          if (!paper_rules && !is_us101) chosen.push_back(v);  // the perfect-memo bound: the suite only
+        } else if (is_paper == paper_rules &&
+                   (!paper_rules ||
+                    std::count(p.paper_rules_cycle_variants.begin(), p.paper_rules_cycle_variants.end(), v.label))) {
+          chosen.push_back(v);
+        }
+      }
+      const std::string where = is_us101 ? "US101" : "suite";
+      cycle_parts.push_back(
+          {{"cycles " + where + ", " + b.key + " baseline, " + (paper_rules ? "paper's" : "our") + " rules",
+            files.size() * seeds * chosen.size(), job_weight(true, paper_rules, is_us101)},
+           files,
+           seeds,
+           chosen,
+           with_baseline,
+           is_us101});
+    };
+    // When the paper's rules run on every configuration they share the baseline's runs.
+    const bool paper_shares = p.paper_rules_cycle_configs.empty();
+    add_cycles(cycle_files, p.cycle_seeds, false, false, true);
+    if (paper_shares) {
+      // Append the paper-rule variants to the part just added.
+      CyclePart& last = cycle_parts.back();
+      for (const ReproduceVariant& v : vs)
+        if (v.rules == "paper" &&
+            std::count(p.paper_rules_cycle_variants.begin(), p.paper_rules_cycle_variants.end(), v.label))
+          last.variants.push_back(v);
+      last.part.jobs = cycle_files.size() * p.cycle_seeds * last.variants.size();
+      last.part.name = "cycles suite, " + b.key + " baseline, both rule sets";
+      last.part.weight = job_weight(true, true, false) / 2;
+    } else {
+      add_cycles(paper_cycle_files, p.cycle_seeds, true, false, false);
+    }
+    if (us101_mine) {
+      add_cycles({*rq.us101}, p.us101_cycle_seeds, false, true, true);
+      if (p.us101_paper_rules_cycles) {
+        CyclePart& last = cycle_parts.back();
+        for (const ReproduceVariant& v : vs)
+          if (v.rules == "paper") last.variants.push_back(v);
+        last.part.jobs = p.us101_cycle_seeds * last.variants.size();
+      }
+    }
+  }
+
+  Progress progress(rq.progress);
+  for (const NativePart& n : native_parts) progress.plan(n.part);
+  for (const CyclePart& c : cycle_parts) progress.plan(c.part);
+
+  for (const NativePart& n : native_parts) {
+    BenchRequest b;
+    b.scenarios = n.scenarios;
+    b.planners = {n.variant.planner};
+    b.seeds = n.seeds;
+    b.threads = rq.jobs;
+    b.params = n.variant.params;
+    if (n.us101) b.constraints.max_speed_mps = p.us101_max_speed_mps;
+    b.progress = progress.part(n.part);
+    const BenchOutcome out = run_bench(b);
+    for (const BenchRow& row : out.rows) {
+      nlohmann::json j = tagged(bench_row_to_json(row), "native", n.variant);
+      j.erase("path");  // validated here (valid, validation); the paths would make the file 100x larger
+      write_row(j);
+    }
+    runs.flush();
+  }
+
+  const fs::path work = rq.out / "work";
+  for (const CyclePart& c : cycle_parts) {
+    if (c.variants.empty()) continue;
+    ProfileRequest pr;
+    pr.scenarios = c.files;
+    for (const ReproduceVariant& v : c.variants) {
+      ProfileVariant pv;
+      pv.label = v.key();
+      pv.planner = v.planner;
+      pv.params = v.params;
+      pv.free_functions = v.free_functions;
+      pr.variants.push_back(pv);
+    }
+    pr.seeds = c.seeds;
+    pr.jobs = std::max(1u, rq.jobs);
+    pr.valgrind = rq.valgrind;
+    pr.mortonplan = rq.mortonplan;
+    // Under valgrind a run is 50-100x slower: no wall-clock limit (the iteration limit bounds it).
+    pr.params = {{"time-limit", "86400"}};
+    if (c.us101) pr.extra_args = {"--max-speed", format_general(p.us101_max_speed_mps, 17)};
+    pr.work_dir = work;
+    pr.progress = progress.part(c.part);
+    const ProfileOutcome out = run_profile(pr);
+    for (const ProfileRecord& r : out.records) {
+      const auto it = std::find_if(c.variants.begin(), c.variants.end(),
+                                   [&](const ReproduceVariant& v) { return v.key() == r.variant; });
+      nlohmann::json row = tagged(profile_record_to_json(r), "cycles", *it);
+      // Speedups are the report's (against the baseline's run of the same scenario and seed).
+      if (!c.has_baseline) row.erase("speedup"), row.erase("length_ratio");
+      write_row(row);
+    }
+    runs.flush();
+    if (out.summary.errors == 0) fs::remove_all(work, ec);
+  }
+  runs.close();
+  meta.complete = true;
+  meta.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  detail::write_meta(meta, rq.out);
+}
+
+void merge_shards(std::span<const fs::path> dirs, const fs::path& out) {
+  if (dirs.empty()) throw InputError("reproduce merge: no shard directories given");
+  std::vector<detail::ReproduceMeta> metas;
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
+    if (fs::exists(out, ec) && fs::equivalent(d, out, ec))
+      throw InputError("reproduce merge: --out " + out.string() + " is one of the shards");
+    metas.push_back(detail::read_meta(d));
+    if (!metas.back().complete)
+      throw InputError("reproduce merge: " + d.string() + ": the run did not finish (meta.json: complete false)");
+  }
+  const unsigned n = metas[0].shard.count;
+  std::vector<int> by_index(n + 1, -1);
+  for (std::size_t i = 0; i < metas.size(); ++i) {
+    const detail::ReproduceMeta& m = metas[i];
+    if (m.shard.count != n || !(m.protocol == metas[0].protocol) || m.us101 != metas[0].us101)
+      throw InputError("reproduce merge: " + dirs[i].string() +
+                       " belongs to another run (shard count, protocol or "
+                       "US101 file differ from " +
+                       dirs[0].string() + ")");
+    if (by_index[m.shard.index] >= 0)
+      throw InputError("reproduce merge: shard " + std::to_string(m.shard.index) + "/" + std::to_string(n) +
+                       " given twice (" + dirs[by_index[m.shard.index]].string() + ", " + dirs[i].string() + ")");
+    by_index[m.shard.index] = int(i);
+  }
+  for (unsigned k = 1; k <= n; ++k)
+    if (by_index[k] < 0)
+      throw InputError("reproduce merge: shard " + std::to_string(k) + "/" + std::to_string(n) + " is missing");
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (!fs::is_directory(out)) throw InputError("--out: cannot create directory " + out.string());
+  std::ofstream runs(out / detail::kRunsFile, std::ios::binary | std::ios::trunc);
+  detail::ReproduceMeta merged = metas[0];
+  merged.machines.clear();
+  merged.shard = {1, 1};
+  merged.merged_from = n;
+  merged.elapsed_s = 0;
+  for (unsigned k = 1; k <= n; ++k) {
+    const detail::ReproduceMeta& m = metas[by_index[k]];
+    for (const std::string& machine : m.machines)
+      if (std::find(merged.machines.begin(), merged.machines.end(), machine) == merged.machines.end())
+        merged.machines.push_back(machine);
+    merged.elapsed_s += m.elapsed_s;
+    std::ifstream in(dirs[by_index[k]] / detail::kRunsFile, std::ios::binary);
+    if (!in) throw InputError("reproduce merge: cannot read " + (dirs[by_index[k]] / detail::kRunsFile).string());
+    if (in.peek() != std::char_traits<char>::eof()) runs << in.rdbuf();
+  }
+  if (!runs.flush()) throw InputError("--out: cannot write " + (out / detail::kRunsFile).string());
+  detail::write_meta(merged, out);
+}
+
+}  // namespace mortonplan
