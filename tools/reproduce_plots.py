@@ -31,20 +31,22 @@ def bars(ax, configs, series, ylabel, log=False, paper=None, paper_label=None):
     """series: list of (label, colour, {config: value}); one group of bars per configuration."""
     n = max(1, len(series))
     width = 0.8 / n
+    missing = []
     for i, (label, colour, per_config) in enumerate(series):
         xs = [k + (i - (n - 1) / 2) * width for k in range(len(configs))]
         ys = [value(per_config.get(c)) for c in configs]
-        ax.bar(xs, [0 if math.isnan(y) else y for y in ys], width, label=label, color=colour)
-        for x, y in zip(xs, ys):
-            if math.isnan(y):
-                ax.text(x, 0, "n/a", rotation=90, ha="center", va="bottom", fontsize=6, color="#888888")
+        ax.bar(xs, [float("nan") if math.isnan(y) else y for y in ys], width, label=label, color=colour)
+        missing += [x for x, y in zip(xs, ys) if math.isnan(y)]
+    if log:
+        ax.set_yscale("log")
+    bottom = ax.get_ylim()[0]
+    for x in missing:  # not run: marked, so that a gap is not read as a zero
+        ax.text(x, bottom, "n/a", rotation=90, ha="center", va="bottom", fontsize=6, color="#888888")
     if paper is not None:
         ax.axhline(paper, color="black", linestyle=":", linewidth=1, label=paper_label)
     ax.set_xticks(range(len(configs)))
     ax.set_xticklabels(configs, rotation=60, ha="right", fontsize=7)
     ax.set_ylabel(ylabel)
-    if log:
-        ax.set_yscale("log")
     ax.grid(axis="y", alpha=0.3)
     ax.legend(fontsize=7)
 
@@ -109,7 +111,7 @@ def main(argv):
     save(fig, "native_time.png")
 
     # Modelled speedups: baselines x rule sets.
-    fig, axes = plt.subplots(nb, nr, figsize=(7 * nr, 3.8 * nb), squeeze=False)
+    fig, axes = plt.subplots(nb, nr, figsize=(7 * nr, 4.8 * nb), squeeze=False)
     for i, b in enumerate(baselines):
         for j, r in enumerate(rules):
             s = d["modelled_speedup"][b["key"]][r["key"]]
