@@ -23,6 +23,9 @@ find_package(pugixml REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(CLI11 REQUIRED)
+# libkdtree++ (Debian libkdtree++-dev), header-only: the classic kd-tree (nn=classic). Only
+# src/nn/detail/classic_kd_tree.cpp includes it (compiled as C++17, see mortonplan_area's CXX17).
+find_path(MORTONPLAN_KDTREEPP_INCLUDE_DIR kdtree++/kdtree.hpp REQUIRED)
 
 set(MORTONPLAN_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -48,9 +51,19 @@ function(mortonplan_include_root area out)
   set(${out} ${root} PARENT_SCOPE)
 endfunction()
 
+# mortonplan_area(name DEPS ... [CXX17 files... [CXX17_INCLUDES dirs...]]): the static library of
+# src/<name>/. CXX17 names sources (relative to src/<name>/) that must be compiled as C++17 (a
+# dependency that is not valid C++20); they form an object library of their own, which sees only
+# the area's include root and CXX17_INCLUDES (so they include std-only headers of the area), and
+# whose objects go into the area's library.
 function(mortonplan_area name)
-  cmake_parse_arguments(A "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(A "" "" "DEPS;CXX17;CXX17_INCLUDES" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  set(cxx17_srcs)
+  foreach(f ${A_CXX17})
+    list(REMOVE_ITEM srcs ${PROJECT_SOURCE_DIR}/src/${name}/${f})
+    list(APPEND cxx17_srcs ${PROJECT_SOURCE_DIR}/src/${name}/${f})
+  endforeach()
   if(NOT srcs)  # header-only area (or not written yet)
     add_library(mortonplan_${name} INTERFACE)
     set(scope INTERFACE)
@@ -65,6 +78,13 @@ function(mortonplan_area name)
     $<BUILD_INTERFACE:${root}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(mortonplan_${name} ${scope} ${A_DEPS})
+  if(cxx17_srcs)
+    add_library(mortonplan_${name}_cxx17 OBJECT ${cxx17_srcs})
+    target_include_directories(mortonplan_${name}_cxx17 PRIVATE ${root} ${A_CXX17_INCLUDES})
+    target_compile_options(mortonplan_${name}_cxx17 PRIVATE ${MORTONPLAN_WARNINGS})
+    set_target_properties(mortonplan_${name}_cxx17 PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
+    target_sources(mortonplan_${name} PRIVATE $<TARGET_OBJECTS:mortonplan_${name}_cxx17>)
+  endif()
   set_target_properties(mortonplan_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
   list(APPEND MORTONPLAN_AREA_TARGETS mortonplan_${name})
   set(MORTONPLAN_AREA_TARGETS ${MORTONPLAN_AREA_TARGETS} PARENT_SCOPE)
@@ -74,7 +94,8 @@ mortonplan_area(core)
 mortonplan_area(morton)
 mortonplan_area(io DEPS mortonplan_core pugixml::pugixml nlohmann_json::nlohmann_json)
 mortonplan_area(collision DEPS mortonplan_core)
-mortonplan_area(nn DEPS mortonplan_core nanoflann::nanoflann)
+mortonplan_area(nn DEPS mortonplan_core nanoflann::nanoflann
+  CXX17 detail/classic_kd_tree.cpp CXX17_INCLUDES ${MORTONPLAN_KDTREEPP_INCLUDE_DIR})
 mortonplan_area(memo DEPS mortonplan_core mortonplan_morton)
 mortonplan_area(planner DEPS mortonplan_memo mortonplan_nn mortonplan_collision mortonplan_morton
   nlohmann_json::nlohmann_json)

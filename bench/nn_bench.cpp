@@ -1,9 +1,11 @@
-// Nearest-neighbour query cost vs tree size: exact kd-tree (nanoflann) vs linear scan.
+// Nearest-neighbour query cost vs tree size: exact kd-tree (nanoflann), the paper-style classic kd-tree
+// (libkdtree++, unbalanced, arrival order) and the linear scan.
 #include <benchmark/benchmark.h>
 
 #include <random>
 #include <vector>
 
+#include "mortonplan/nn/classic_kd_index.hpp"
 #include "mortonplan/nn/kd_tree_index.hpp"
 #include "mortonplan/nn/linear_index.hpp"
 
@@ -45,8 +47,10 @@ void BM_Insert(benchmark::State& state) {
 }
 
 BENCHMARK(BM_NearestBefore<KdTreeIndex>)->RangeMultiplier(4)->Range(64, 65536)->Complexity();
+BENCHMARK(BM_NearestBefore<ClassicKdIndex>)->RangeMultiplier(4)->Range(64, 65536)->Complexity();
 BENCHMARK(BM_NearestBefore<LinearIndex>)->RangeMultiplier(4)->Range(64, 65536)->Complexity();
 BENCHMARK(BM_Insert<KdTreeIndex>)->Arg(1024)->Arg(16384);
+BENCHMARK(BM_Insert<ClassicKdIndex>)->Arg(1024)->Arg(16384);
 
 }  // namespace
 

@@ -17,9 +17,9 @@ cd "$(dirname "$0")/.."
 mode="${1:-demo}"
 case "$mode" in demo|test) ;; *) echo "setup.sh: unknown mode '$mode' (expected demo or test)" >&2; exit 2 ;; esac
 
-packages=(build-essential cmake pkg-config libnanoflann-dev libpugixml-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib libxml2-utils
-  clang-format)
+packages=(build-essential cmake pkg-config libnanoflann-dev libkdtree++-dev libpugixml-dev nlohmann-json3-dev
+  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib
+  libxml2-utils clang-format)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,7 +1,12 @@
 #include "mortonplan/planner/rrt.hpp"
 
+#include <string>
+#include <type_traits>
+
+#include "mortonplan/core/error.hpp"
 #include "mortonplan/nn/kd_tree_index.hpp"
 #include "mortonplan/nn/linear_index.hpp"
+#include "mortonplan/planner/detail/nn_dispatch.hpp"
 #include "mortonplan/planner/detail/rrt_loop.hpp"
 
 namespace mortonplan {
@@ -12,14 +17,27 @@ const ParamTable<RrtParams>& RrtParams::table() {
           .real("step", &RrtParams::step, 1e-6, 1e9, "steering step in the (x, y, w*t) metric [map units]")
           .real("goal-bias", &RrtParams::goal_bias, 0.0, 1.0, "probability of sampling the goal region")
           .real("time-weight", &RrtParams::time_weight, 1e-6, 1e6,
-                "w: weight of time in the metric [map units per time step]");
+                "w: weight of time in the metric [map units per time step]")
+          .choice("nn", &RrtParams::nn, kNnChoices,
+                  "nearest-neighbour index: kd (nanoflann's dynamic kd-tree, forward time pruned inside the "
+                  "search) or classic (the paper's baseline kind: an unbalanced kd-tree built in arrival order, "
+                  "libkdtree++); both exact, same paths; rrt-linear takes only kd");
   return t;
 }
 
 template <NearestIndex NN>
 PlanResult RrtPlanner<NN>::solve(const PlanRequest& request) {
-  return detail::run_rrt<NN>(request, RrtParams::from(request.params),
-                             [](const PlanningSpace&) { return detail::NoMemo{}; });
+  const RrtParams params = RrtParams::from(request.params);
+  auto no_memo = [](const PlanningSpace&) { return detail::NoMemo{}; };
+  if constexpr (std::is_same_v<NN, KdTreeIndex>) {
+    return detail::with_nn_index(params.nn,
+                                 [&]<class Index>() { return detail::run_rrt<Index>(request, params, no_memo); });
+  } else {
+    if (params.nn != NnKind::Kd)
+      throw InputError("--nn: rrt-linear always scans linearly (the oracle); nn=" +
+                       std::string(choice_name(kNnChoices, params.nn)) + " is for rrt and rrt-morton");
+    return detail::run_rrt<NN>(request, params, no_memo);
+  }
 }
 
 template class RrtPlanner<KdTreeIndex>;

@@ -1,6 +1,6 @@
 #include "mortonplan/planner/rrt_morton.hpp"
 
-#include "mortonplan/nn/kd_tree_index.hpp"
+#include "mortonplan/planner/detail/nn_dispatch.hpp"
 #include "mortonplan/planner/detail/rrt_loop.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/rrt.hpp"
@@ -17,7 +17,7 @@ PlanResult RrtMortonPlanner::solve(const PlanRequest& request) {
   const RrtParams rrt = RrtParams::from(request.params);
   const MortonParams mp = MortonParams::from(request.params);
   PlanResult r = detail::with_memo_policy(mp, request.seed, rrt.time_weight, [&](auto make_policy) {
-    return detail::run_rrt<KdTreeIndex>(request, rrt, make_policy);
+    return detail::with_nn_index(rrt.nn, [&]<class NN>() { return detail::run_rrt<NN>(request, rrt, make_policy); });
   });
   r.stats.memo->mask_bits = mp.mask_bits;
   r.stats.memo->cell_size_xy = mp.resolution * double(1u << (mp.mask_bits / 3));

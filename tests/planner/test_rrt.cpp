@@ -65,6 +65,40 @@ TEST(Rrt, SolvedPathsAreValidAndMatchLinearScanOracle) {
   EXPECT_GE(solved, runs * 9 / 10);
 }
 
+// nn=classic (the paper-style unbalanced kd-tree) is another exact index: the same decisions, so
+// the same paths, iterations and tree as nn=kd for every seed.
+TEST(Rrt, ClassicIndexGivesTheSamePathsAsKd) {
+  int solved = 0;
+  for (std::uint64_t s = 1; s <= 30; ++s) {
+    const SyntheticConfig cfg{s % 2 ? 30.0 : 60.0, s % 3 ? 20 : 40, int(2 + s % 9), s + 100};
+    const Scenario scenario = generate_synthetic(cfg);
+    const Constraints c = synthetic_constraints();
+    for (std::uint64_t seed : {1ull, 2ull, 3ull}) {
+      const PlanResult a = plan(scenario, "rrt", seed, c, {{"max-iterations", "20000"}});
+      const PlanResult b = plan(scenario, "rrt", seed, c, {{"max-iterations", "20000"}, {"nn", "classic"}});
+      ASSERT_EQ(a.status, b.status) << synthetic_name(cfg) << " seed " << seed;
+      EXPECT_EQ(a.iterations, b.iterations) << synthetic_name(cfg) << " seed " << seed;
+      EXPECT_EQ(a.tree_nodes, b.tree_nodes);
+      EXPECT_EQ(a.path, b.path) << synthetic_name(cfg) << " seed " << seed;
+      solved += a.status == PlanStatus::Solved;
+    }
+  }
+  EXPECT_GE(solved, 60);
+}
+
+TEST(Rrt, NnParameterIsChecked) {
+  const Scenario s = generate_synthetic({30.0, 20, 3, 1});
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt", 1, synthetic_constraints(), {{"nn", "foo"}}), InputError,
+                        testing::StrEq("--nn: expected one of kd|classic, got 'foo'"));
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, synthetic_constraints(), {{"nn", "foo"}}), InputError,
+                        testing::StartsWith("--nn: expected one of kd|classic"));
+  // The oracle's index is fixed: it refuses to record a run under an index it did not use.
+  EXPECT_THROWS_MESSAGE(plan(s, "rrt-linear", 1, synthetic_constraints(), {{"nn", "classic"}}), InputError,
+                        testing::StartsWith("--nn: rrt-linear always scans linearly"));
+  EXPECT_EQ(plan(s, "rrt-linear", 1, synthetic_constraints(), {{"nn", "kd"}}).path,
+            plan(s, "rrt-linear", 1, synthetic_constraints()).path);
+}
+
 TEST(Rrt, DeterministicForASeed) {
   const Scenario s = generate_synthetic({100.0, 100, 10, 4});
   const PlanResult a = plan(s, "rrt", 17, synthetic_constraints());

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
 #include <utility>
 
 #include "mortonplan/collision/path_validator.hpp"
@@ -63,6 +64,39 @@ TEST(RrtMorton, EverySolvedPathIsExactlyValid) {
   EXPECT_GT(repaired, 0) << "the final-check repair path was never exercised";
   EXPECT_GT(memo_nn_hits, 0);
   EXPECT_GT(skipped, 0);
+}
+
+// nn=classic replaces the kd-tree query of a memo miss by another exact one: with every store the
+// same paths, iterations and memo statistics as nn=kd.
+TEST(RrtMorton, ClassicIndexGivesTheSamePathsAsKd) {
+  int solved = 0, runs = 0;
+  for (std::uint64_t s = 1; s <= 20; ++s) {
+    const SyntheticConfig cfg{s % 2 ? 30.0 : 50.0, s % 3 ? 20 : 40, int(3 + s % 8), s + 200};
+    const Scenario scenario = generate_synthetic(cfg);
+    Constraints c;
+    c.road_keeping = true;
+    for (const char* store : {"linear", "hashed", "cam"}) {
+      for (std::uint64_t seed : {1ull, 2ull}) {
+        ++runs;
+        const test::ParamOverrides p = {{"store", store}, {"max-iterations", "20000"}};
+        test::ParamOverrides q = p;
+        q.push_back({"nn", "classic"});
+        const PlanResult a = plan(scenario, "rrt-morton", seed, c, p);
+        const PlanResult b = plan(scenario, "rrt-morton", seed, c, q);
+        const std::string what = synthetic_name(cfg) + " " + store + " seed " + std::to_string(seed);
+        ASSERT_EQ(a.status, b.status) << what;
+        EXPECT_EQ(a.iterations, b.iterations) << what;
+        EXPECT_EQ(a.tree_nodes, b.tree_nodes) << what;
+        EXPECT_EQ(a.path, b.path) << what;
+        ASSERT_TRUE(a.stats.memo && b.stats.memo);
+        EXPECT_EQ(a.stats.memo->memo_nn_hits, b.stats.memo->memo_nn_hits) << what;
+        EXPECT_EQ(a.stats.memo->collision_memo_hits, b.stats.memo->collision_memo_hits) << what;
+        EXPECT_EQ(a.stats.memo->removed_nodes, b.stats.memo->removed_nodes) << what;
+        solved += a.status == PlanStatus::Solved;
+      }
+    }
+  }
+  EXPECT_GE(solved, runs * 9 / 10);
 }
 
 // The oracle itself: it must reject what the planner must never return.

@@ -7,13 +7,14 @@
 // the iteration limit or the deadline. Deterministic for a seed (the deadline aside). The path is
 // re-validated with validate_path before it is returned.
 //
-// The nearest-neighbour index is a compile-time choice (NearestIndex concept).
+// The nearest-neighbour index is a compile-time type of the loop (NearestIndex concept).
 // Thread safety: one solve() at a time per instance; separate instances are independent.
 
 #include <vector>
 
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/nn/nearest_index.hpp"
+#include "mortonplan/nn/nn_kind.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/steering.hpp"
 
@@ -24,12 +25,18 @@ struct RrtParams {
   double step = 1.0;         ///< steering step in the (x, y, w*t) metric [map units]
   double goal_bias = 0.05;   ///< probability of sampling the goal region
   double time_weight = 1.0;  ///< w [map units per time step]
+  NnKind nn = NnKind::Kd;    ///< the nearest-neighbour index (nn/nn_kind.hpp)
 
-  /// step, goal-bias, time-weight.
+  /// step, goal-bias, time-weight, nn.
   static const ParamTable<RrtParams>& table();
   static RrtParams from(const ParamSet& params) { return table().read(params); }
 };
 
+/// The RRT over the index NN. RrtPlanner<KdTreeIndex> (`rrt`) takes the index from the parameter
+/// nn at each solve (kd: KdTreeIndex, classic: ClassicKdIndex; detail::with_nn_index). Any other NN
+/// is fixed (RrtPlanner<LinearIndex>, `rrt-linear`, the oracle): nn must be kd (the default), and
+/// solve() throws InputError "--nn: ..." otherwise, so that a run never records an index it did
+/// not use.
 template <NearestIndex NN>
 class RrtPlanner final : public Planner {
  public:
