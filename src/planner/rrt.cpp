@@ -4,10 +4,8 @@
 #include <type_traits>
 
 #include "mortonplan/core/error.hpp"
-#include "mortonplan/nn/kd_tree_index.hpp"
-#include "mortonplan/nn/linear_index.hpp"
 #include "mortonplan/planner/detail/nn_dispatch.hpp"
-#include "mortonplan/planner/detail/rrt_loop.hpp"
+#include "mortonplan/planner/detail/rrt_solve.hpp"
 
 namespace mortonplan {
 
@@ -25,18 +23,19 @@ const ParamTable<RrtParams>& RrtParams::table() {
   return t;
 }
 
+template PlanResult detail::solve_rrt<KdTreeIndex>(const PlanRequest&, const RrtParams&);
+template PlanResult detail::solve_rrt<LinearIndex>(const PlanRequest&, const RrtParams&);
+
 template <NearestIndex NN>
 PlanResult RrtPlanner<NN>::solve(const PlanRequest& request) {
   const RrtParams params = RrtParams::from(request.params);
-  auto no_memo = [](const PlanningSpace&) { return detail::NoMemo{}; };
   if constexpr (std::is_same_v<NN, KdTreeIndex>) {
-    return detail::with_nn_index(params.nn,
-                                 [&]<class Index>() { return detail::run_rrt<Index>(request, params, no_memo); });
+    return detail::with_nn_index(params.nn, [&]<class Index>() { return detail::solve_rrt<Index>(request, params); });
   } else {
     if (params.nn != NnKind::Kd)
       throw InputError("--nn: rrt-linear always scans linearly (the oracle); nn=" +
                        std::string(choice_name(kNnChoices, params.nn)) + " is for rrt and rrt-morton");
-    return detail::run_rrt<NN>(request, params, no_memo);
+    return detail::solve_rrt<NN>(request, params);
   }
 }
 

@@ -1,11 +1,12 @@
 #include "mortonplan/planner/rrt_morton.hpp"
 
 #include "mortonplan/planner/detail/nn_dispatch.hpp"
-#include "mortonplan/planner/detail/rrt_loop.hpp"
-#include "mortonplan/planner/memo_policy.hpp"
+#include "mortonplan/planner/detail/rrt_solve.hpp"
 #include "mortonplan/planner/rrt.hpp"
 
 namespace mortonplan {
+
+template PlanResult detail::solve_rrt_morton<KdTreeIndex>(const PlanRequest&, const RrtParams&, const MortonParams&);
 
 std::vector<ParamSpec> rrt_morton_params() {
   std::vector<ParamSpec> s = RrtParams::table().specs();
@@ -16,12 +17,7 @@ std::vector<ParamSpec> rrt_morton_params() {
 PlanResult RrtMortonPlanner::solve(const PlanRequest& request) {
   const RrtParams rrt = RrtParams::from(request.params);
   const MortonParams mp = MortonParams::from(request.params);
-  PlanResult r = detail::with_memo_policy(mp, request.seed, rrt.time_weight, [&](auto make_policy) {
-    return detail::with_nn_index(rrt.nn, [&]<class NN>() { return detail::run_rrt<NN>(request, rrt, make_policy); });
-  });
-  r.stats.memo->mask_bits = mp.mask_bits;
-  r.stats.memo->cell_size_xy = mp.resolution * double(1u << (mp.mask_bits / 3));
-  return r;
+  return detail::with_nn_index(rrt.nn, [&]<class NN>() { return detail::solve_rrt_morton<NN>(request, rrt, mp); });
 }
 
 }  // namespace mortonplan
