@@ -17,9 +17,8 @@ const ParamTable<RrtParams>& RrtParams::table() {
           .real("time-weight", &RrtParams::time_weight, 1e-6, 1e6,
                 "w: weight of time in the metric [map units per time step]")
           .choice("nn", &RrtParams::nn, kNnChoices,
-                  "nearest-neighbour index: kd (nanoflann's dynamic kd-tree, forward time pruned inside the "
-                  "search) or classic (the paper's baseline kind: an unbalanced kd-tree built in arrival order, "
-                  "libkdtree++); both exact, same paths; rrt-linear takes only kd");
+                  "nearest-neighbour index: kd (nanoflann's dynamic kd-tree) or classic (the paper's kind: an "
+                  "unbalanced kd-tree in arrival order, libkdtree++); both exact, same paths; rrt-linear: kd only");
   return t;
 }
 
