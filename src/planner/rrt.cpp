@@ -1,8 +1,11 @@
 #include "mortonplan/planner/rrt.hpp"
 
-#include "mortonplan/nn/kd_tree_index.hpp"
-#include "mortonplan/nn/linear_index.hpp"
-#include "mortonplan/planner/detail/rrt_loop.hpp"
+#include <string>
+#include <type_traits>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/planner/detail/nn_dispatch.hpp"
+#include "mortonplan/planner/detail/rrt_solve.hpp"
 
 namespace mortonplan {
 
@@ -12,14 +15,27 @@ const ParamTable<RrtParams>& RrtParams::table() {
           .real("step", &RrtParams::step, 1e-6, 1e9, "steering step in the (x, y, w*t) metric [map units]")
           .real("goal-bias", &RrtParams::goal_bias, 0.0, 1.0, "probability of sampling the goal region")
           .real("time-weight", &RrtParams::time_weight, 1e-6, 1e6,
-                "w: weight of time in the metric [map units per time step]");
+                "w: weight of time in the metric [map units per time step]")
+          .choice("nn", &RrtParams::nn, kNnChoices,
+                  "nearest-neighbour index: kd (nanoflann's dynamic kd-tree) or classic (the paper's kind: an "
+                  "unbalanced kd-tree in arrival order, libkdtree++); both exact, same paths; rrt-linear: kd only");
   return t;
 }
 
+template PlanResult detail::solve_rrt<KdTreeIndex>(const PlanRequest&, const RrtParams&);
+template PlanResult detail::solve_rrt<LinearIndex>(const PlanRequest&, const RrtParams&);
+
 template <NearestIndex NN>
 PlanResult RrtPlanner<NN>::solve(const PlanRequest& request) {
-  return detail::run_rrt<NN>(request, RrtParams::from(request.params),
-                             [](const PlanningSpace&) { return detail::NoMemo{}; });
+  const RrtParams params = RrtParams::from(request.params);
+  if constexpr (std::is_same_v<NN, KdTreeIndex>) {
+    return detail::with_nn_index(params.nn, [&]<class Index>() { return detail::solve_rrt<Index>(request, params); });
+  } else {
+    if (params.nn != NnKind::Kd)
+      throw InputError("--nn: rrt-linear always scans linearly (the oracle); nn=" +
+                       std::string(choice_name(kNnChoices, params.nn)) + " is for rrt and rrt-morton");
+    return detail::solve_rrt<NN>(request, params);
+  }
 }
 
 template class RrtPlanner<KdTreeIndex>;
