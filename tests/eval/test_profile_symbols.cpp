@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mortonplan/eval/callgrind.hpp"
+#include "mortonplan/eval/detail/reproduce_files.hpp"
 #include "mortonplan/eval/process.hpp"
 #include "mortonplan/memo/cam_store.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
@@ -136,6 +137,15 @@ TEST_F(ProfileSymbols, MemoPolicyScopeHoldsThePolicyOperations) {
       EXPECT_GT(found, 0u) << "no function " << classes[c] << "..." << op << " in " << MORTONPLAN_CLI;
     }
   }
+}
+
+// reproduce's perfect memo makes these free for each baseline: each pattern must name functions of
+// the binary (out of line, so that callgrind sees their calls), or the bound silently counts them.
+TEST_F(ProfileSymbols, PerfectMemoPatternsNameFunctions) {
+  for (const ReproduceSetting& b : reproduce_baselines())
+    for (const std::string& pattern : detail::perfect_memo_functions(b.key))
+      EXPECT_FALSE(matching(pattern).empty()) << pattern << " (" << b.key << " baseline) matches no function of "
+                                              << MORTONPLAN_CLI;
 }
 
 std::string slurp(const std::filesystem::path& file) {
