@@ -23,6 +23,8 @@ find_package(pugixml REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(CLI11 REQUIRED)
+# FCL (Debian libfcl-dev) backs the `fcl` collision backend; linked privately to the collision area.
+find_package(fcl REQUIRED)
 
 set(MORTONPLAN_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -74,6 +76,9 @@ mortonplan_area(core)
 mortonplan_area(morton)
 mortonplan_area(io DEPS mortonplan_core pugixml::pugixml nlohmann_json::nlohmann_json)
 mortonplan_area(collision DEPS mortonplan_core)
+# Private: no FCL type in a public header (collision/detail/fcl_broad_phase.hpp is a pimpl). The
+# static library still needs libfcl at link time, so the package config finds fcl too.
+target_link_libraries(mortonplan_collision PRIVATE fcl)
 mortonplan_area(nn DEPS mortonplan_core nanoflann::nanoflann)
 mortonplan_area(memo DEPS mortonplan_core mortonplan_morton)
 mortonplan_area(planner DEPS mortonplan_memo mortonplan_nn mortonplan_collision mortonplan_morton

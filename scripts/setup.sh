@@ -18,7 +18,7 @@ mode="${1:-demo}"
 case "$mode" in demo|test) ;; *) echo "setup.sh: unknown mode '$mode' (expected demo or test)" >&2; exit 2 ;; esac
 
 packages=(build-essential cmake pkg-config libnanoflann-dev libpugixml-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib libxml2-utils
+  libfcl-dev libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib libxml2-utils
   clang-format)
 missing=()
 for p in "${packages[@]}"; do

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mortonplan/collision/detail/bvh.hpp"
+#include "mortonplan/collision/detail/fcl_broad_phase.hpp"
 #include "mortonplan/collision/detail/geometry.hpp"
 #include "mortonplan/core/error.hpp"
 
@@ -51,6 +52,20 @@ struct Piece {
 
 Vec2 to_frame(double c, double s, Vec2 v) { return {c * v.x + s * v.y, -s * v.x + c * v.y}; }
 
+// The space-time box of the segment a -> b.
+Aabb3 motion_box(const StateXYT& a, const StateXYT& b) {
+  Aabb3 q;
+  q.xy.expand(a.xy());
+  q.xy.expand(b.xy());
+  q.t0 = a.t;
+  q.t1 = b.t;
+  return q;
+}
+
+void keep_earliest(std::optional<CollisionHit>& best, std::int64_t id, double t) {
+  if (!best || t < best->t || (t == best->t && id < best->obstacle_id)) best = CollisionHit{id, t};
+}
+
 }  // namespace
 
 struct CollisionWorld::Impl {
@@ -59,7 +74,9 @@ struct CollisionWorld::Impl {
   std::vector<Piece> pieces;  ///< in BVH slot order
   std::vector<Prim> prims;
   std::vector<Vec2> verts;
-  detail::Bvh bvh;
+  CollisionBackend backend = CollisionBackend::Bvh;
+  detail::Bvh bvh;            ///< over the pieces' boxes (built for every backend: it fixes the slot order)
+  detail::FclBroadPhase fcl;  ///< Fcl only: FCL's manager over the same boxes, item i = slot i
 
   // ---- construction ------------------------------------------------------------------------
   /// Appends the prims of `set` (in the frame they are given in); returns [begin, end).
@@ -338,14 +355,68 @@ struct CollisionWorld::Impl {
     if (s.t < pc.t0 || s.t > pc.t1) return false;
     return point_hits_at(pc, s.xy(), s.t);
   }
+
+  // ---- the other backends (out of line: the default bvh path above stays as it was) ----------
+  // fcl: FCL's manager proposes the candidates (a superset of the exact box overlaps, see
+  // detail/fcl_broad_phase.hpp); each is decided exactly as with bvh: the piece's own box, then its
+  // narrow phase. brute: every piece's narrow phase, no box test.
+  [[gnu::noinline]] std::optional<CollisionHit> fcl_check_state(const StateXYT& s) const {
+    Aabb3 q;
+    q.xy.expand(s.xy());
+    q.t0 = q.t1 = s.t;
+    std::optional<CollisionHit> hit;
+    fcl.visit(q, [&](std::uint32_t slot) {
+      const Piece& pc = pieces[slot];
+      if (!pc.box.xy.contains(s.xy()) || !state_hits(pc, s)) return false;
+      hit = CollisionHit{pc.id, s.t};
+      return true;
+    });
+    return hit;
+  }
+
+  [[gnu::noinline]] std::optional<CollisionHit> fcl_check_motion(const StateXYT& a, const StateXYT& b) const {
+    const Aabb3 q = motion_box(a, b);
+    std::optional<CollisionHit> hit;
+    fcl.visit(q, [&](std::uint32_t slot) {
+      const Piece& pc = pieces[slot];
+      if (!pc.box.overlaps(q)) return false;
+      double t = a.t;
+      if (!motion_hits(pc, a, b, &t)) return false;
+      hit = CollisionHit{pc.id, t};
+      return true;
+    });
+    return hit;
+  }
+
+  [[gnu::noinline]] std::optional<CollisionHit> fcl_earliest_contact(const StateXYT& a, const StateXYT& b) const {
+    const Aabb3 q = motion_box(a, b);
+    std::optional<CollisionHit> best;
+    fcl.visit(q, [&](std::uint32_t slot) {
+      const Piece& pc = pieces[slot];
+      double t = a.t;
+      if (pc.box.overlaps(q) && motion_hits(pc, a, b, &t)) keep_earliest(best, pc.id, t);
+      return false;
+    });
+    return best;
+  }
+
+  [[gnu::noinline]] std::optional<CollisionHit> brute_check_motion(const StateXYT& a, const StateXYT& b) const {
+    for (const Piece& pc : pieces) {
+      double t = a.t;
+      if (motion_hits(pc, a, b, &t)) return CollisionHit{pc.id, t};
+    }
+    return std::nullopt;
+  }
 };
 
-CollisionWorld::CollisionWorld(const Scenario& scenario, double radius) : impl_(std::make_unique<Impl>()) {
+CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, CollisionBackend backend)
+    : impl_(std::make_unique<Impl>()) {
   if (!(radius >= 0.0) || !std::isfinite(radius))
     throw InputError("collision world: vehicle radius " + std::to_string(radius) + ": expected a finite value >= 0");
   Impl& m = *impl_;
   m.radius = radius;
   m.rr = radius + kContactEps;
+  m.backend = backend;
   for (const Obstacle& o : scenario.obstacles) {
     Piece pc{};
     pc.id = o.id;
@@ -405,6 +476,11 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius) : impl_(
   sorted.reserve(m.pieces.size());
   for (std::uint32_t i : m.bvh.order()) sorted.push_back(m.pieces[i]);
   m.pieces = std::move(sorted);
+  if (backend == CollisionBackend::Fcl) {
+    boxes.clear();
+    for (const Piece& pc : m.pieces) boxes.push_back(pc.box);
+    m.fcl = detail::FclBroadPhase(boxes);
+  }
 }
 
 CollisionWorld::~CollisionWorld() = default;
@@ -413,10 +489,13 @@ CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
 double CollisionWorld::radius() const { return impl_->radius; }
 std::size_t CollisionWorld::piece_count() const { return impl_->pieces.size(); }
+CollisionBackend CollisionWorld::backend() const { return impl_->backend; }
 
 std::optional<CollisionHit> CollisionWorld::check_state(const StateXYT& s) const {
   const Impl& m = *impl_;
   assert(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.t));
+  if (m.backend != CollisionBackend::Bvh) [[unlikely]]
+    return m.backend == CollisionBackend::Fcl ? m.fcl_check_state(s) : check_state_brute_force(s);
   Aabb3 q;
   q.xy.expand(s.xy());
   q.t0 = q.t1 = s.t;
@@ -430,22 +509,12 @@ std::optional<CollisionHit> CollisionWorld::check_state(const StateXYT& s) const
   return hit;
 }
 
-namespace {
-// The space-time box of the segment a -> b.
-Aabb3 motion_box(const StateXYT& a, const StateXYT& b) {
-  Aabb3 q;
-  q.xy.expand(a.xy());
-  q.xy.expand(b.xy());
-  q.t0 = a.t;
-  q.t1 = b.t;
-  return q;
-}
-}  // namespace
-
 std::optional<CollisionHit> CollisionWorld::check_motion(const StateXYT& a, const StateXYT& b) const {
   const Impl& m = *impl_;
   assert(a.t <= b.t);
   assert(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(b.x) && std::isfinite(b.y));
+  if (m.backend != CollisionBackend::Bvh) [[unlikely]]
+    return m.backend == CollisionBackend::Fcl ? m.fcl_check_motion(a, b) : m.brute_check_motion(a, b);
   const Aabb3 q = motion_box(a, b);
   std::optional<CollisionHit> hit;
   m.bvh.visit(q, [&](std::uint32_t slot) {
@@ -459,15 +528,11 @@ std::optional<CollisionHit> CollisionWorld::check_motion(const StateXYT& a, cons
   return hit;
 }
 
-namespace {
-void keep_earliest(std::optional<CollisionHit>& best, std::int64_t id, double t) {
-  if (!best || t < best->t || (t == best->t && id < best->obstacle_id)) best = CollisionHit{id, t};
-}
-}  // namespace
-
 std::optional<CollisionHit> CollisionWorld::earliest_contact(const StateXYT& a, const StateXYT& b) const {
   const Impl& m = *impl_;
   assert(a.t <= b.t);
+  if (m.backend != CollisionBackend::Bvh) [[unlikely]]
+    return m.backend == CollisionBackend::Fcl ? m.fcl_earliest_contact(a, b) : earliest_contact_brute_force(a, b);
   const Aabb3 q = motion_box(a, b);
   std::optional<CollisionHit> best;
   m.bvh.visit(q, [&](std::uint32_t slot) {

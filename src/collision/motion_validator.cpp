@@ -28,8 +28,11 @@ Violation collision_violation(const CollisionHit& h) {
 
 }  // namespace
 
-MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& constraints)
-    : scenario_(&scenario), constraints_(constraints), world_(scenario, constraints.radius), area_(scenario.lanelets) {}
+MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& constraints, CollisionBackend collision)
+    : scenario_(&scenario),
+      constraints_(constraints),
+      world_(scenario, constraints.radius, collision),
+      area_(scenario.lanelets) {}
 
 std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
   if (constraints_.keep_in_bounds && scenario_->bounds && !scenario_->bounds->contains(s.xy()))

@@ -54,8 +54,16 @@ const ParamTable<CommonParams>& CommonParams::table() {
       ParamTable<CommonParams>()
           .real("time-limit", &CommonParams::time_limit_s, 1e-3, 86400.0, "wall-clock limit per planning run [s]")
           .integer("max-iterations", &CommonParams::max_iterations, 1, 1'000'000'000'000LL, "maximum number of samples")
-          .boolean("refine", &CommonParams::refine, "shortcut the solved path (docs/refine.md); any planner");
+          .boolean("refine", &CommonParams::refine, "shortcut the solved path (docs/refine.md); any planner")
+          .choice("collision", &CommonParams::collision, kCollisionBackendChoices,
+                  "collision broad phase: bvh (ours), fcl (FCL's dynamic AABB tree) or brute (none); same answers "
+                  "(docs/collision.md)");
   return t;
+}
+
+CollisionBackend CommonParams::collision_of(const ParamSet& params) {
+  if (!params.has("collision")) return CommonParams{}.collision;
+  return parse_choice(kCollisionBackendChoices, params.text("collision"), "--collision");
 }
 
 const std::vector<ParamSpec>& common_planner_params() {
@@ -68,7 +76,7 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   if (result.status != PlanStatus::Solved || !request.params.has("refine") || !request.params.boolean("refine"))
     return result;
   const auto start = std::chrono::steady_clock::now();
-  const MotionValidator validator(*request.scenario, request.constraints);
+  const MotionValidator validator(*request.scenario, request.constraints, CommonParams::collision_of(request.params));
   RefineOptions options;
   options.seed = request.seed;
   if (request.params.has("time-weight")) options.time_weight = request.params.real("time-weight");

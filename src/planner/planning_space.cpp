@@ -23,7 +23,7 @@ PlanningSpace::PlanningSpace(const PlanRequest& request)
                            " has no goal state");
         return &p;
       }()),
-      validator_(*request.scenario, request.constraints) {
+      validator_(*request.scenario, request.constraints, CommonParams::collision_of(request.params)) {
   const Scenario& s = *scenario_;
   if (s.bounds && request.constraints.keep_in_bounds) {
     box_ = *s.bounds;

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "mortonplan/collision/collision_world.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
 #include "support/oracle.hpp"
 
 namespace mortonplan {
@@ -42,6 +46,51 @@ void expect_real_contact(const Scenario& sc, const StateXYT& a, const StateXYT& 
   }
 }
 
+/// The same scene under every backend (collision=bvh | fcl | brute).
+struct Worlds {
+  Worlds(const Scenario& sc, double r)
+      : bvh(sc, r, CollisionBackend::Bvh), fcl(sc, r, CollisionBackend::Fcl), brute(sc, r, CollisionBackend::Brute) {}
+  CollisionWorld bvh, fcl, brute;
+};
+
+std::string motion_text(const StateXYT& a, const StateXYT& b) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "(" << a.x << "," << a.y << "," << a.t << ")->(" << b.x << "," << b.y << "," << b.t << ")";
+  return os.str();
+}
+
+/// Every backend gives the same answer to check_state, check_motion and earliest_contact (same id
+/// and t), and the same as the brute-force reference methods. Returns the bvh answers.
+std::pair<std::optional<CollisionHit>, std::optional<CollisionHit>> expect_backends_agree(const Worlds& w,
+                                                                                          const StateXYT& a,
+                                                                                          const StateXYT& b) {
+  const auto hit = w.bvh.check_motion(a, b);
+  const auto early = w.bvh.earliest_contact(a, b);
+  const auto ref = w.bvh.earliest_contact_brute_force(a, b);
+  EXPECT_EQ(hit.has_value(), ref.has_value()) << "bvh " << motion_text(a, b);
+  for (const CollisionWorld* o : {&w.fcl, &w.brute}) {
+    const char* name = o == &w.fcl ? "fcl" : "brute";
+    EXPECT_EQ(o->check_motion(a, b).has_value(), hit.has_value()) << name << " " << motion_text(a, b);
+    const auto e = o->earliest_contact(a, b);
+    EXPECT_EQ(e.has_value(), early.has_value()) << name << " " << motion_text(a, b);
+    if (e && early) {
+      EXPECT_EQ(e->obstacle_id, early->obstacle_id) << name << " " << motion_text(a, b);
+      EXPECT_EQ(e->t, early->t) << name << " " << motion_text(a, b);
+    }
+    EXPECT_EQ(o->check_state(a).has_value(), w.bvh.check_state(a).has_value()) << name << " state a";
+  }
+  if (early && ref) {
+    EXPECT_EQ(early->obstacle_id, ref->obstacle_id);
+    EXPECT_EQ(early->t, ref->t);
+  }
+  EXPECT_EQ(w.bvh.check_state(a).has_value(), w.bvh.check_state_brute_force(a).has_value());
+  return {hit, early};
+}
+
+/// The differential driver: random scenes and motions, every backend against the dense-sampling
+/// oracle (never a false free; exact earliest contact for translating shapes when check_earliest)
+/// and against each other (expect_backends_agree).
 void run_oracle_suite(SceneOptions opt, std::uint64_t seed, int scenes, int motions_per_scene, bool check_earliest) {
   opt.extent = 12.0;
   opt.max_obstacles = std::max(opt.min_obstacles, 6);
@@ -50,20 +99,20 @@ void run_oracle_suite(SceneOptions opt, std::uint64_t seed, int scenes, int moti
   for (int s = 0; s < scenes; ++s) {
     const Scenario sc = random_scene(g, opt);
     const double r = test::uni_int(g, 0, 2) == 0 ? 0.0 : test::uni(g, 0.05, 1.5);
-    const CollisionWorld world(sc, r);
+    const Worlds worlds(sc, r);
     for (int m = 0; m < motions_per_scene; ++m) {
       const auto [a, b] = random_motion(g, opt, 6.0);
       const auto oracle = oracle_first_collision(sc, a, b, r);
-      const auto hit = world.check_motion(a, b);
+      const auto [hit, early] = expect_backends_agree(worlds, a, b);
       oracle_hits += oracle.has_value();
       checker_hits += hit.has_value();
       if (oracle && !hit) {
         ++missed;
-        ADD_FAILURE() << "false free: scene " << s << " motion (" << a.x << "," << a.y << "," << a.t << ")->(" << b.x
-                      << "," << b.y << "," << b.t << ") r=" << r << " oracle t=" << *oracle;
+        ADD_FAILURE() << "false free: scene " << s << " motion " << motion_text(a, b) << " r=" << r
+                      << " oracle t=" << *oracle;
       }
       if (hit) expect_real_contact(sc, a, b, r, *hit);
-      const auto early = world.earliest_contact(a, b);
+      if (const auto h = worlds.fcl.check_motion(a, b)) expect_real_contact(sc, a, b, r, *h);
       ASSERT_EQ(early.has_value(), hit.has_value());
       if (early) {
         expect_real_contact(sc, a, b, r, *early);
@@ -107,23 +156,26 @@ TEST(CollisionWorldOracle, CheckStateIsExact) {
   for (int s = 0; s < 200; ++s) {
     const Scenario sc = random_scene(g, opt);
     const double r = test::uni_int(g, 0, 2) == 0 ? 0.0 : test::uni(g, 0.05, 1.5);
-    const CollisionWorld world(sc, r);
+    const Worlds worlds(sc, r);
     for (int m = 0; m < 50; ++m, ++n) {
       StateXYT st{test::uni(g, 0, opt.extent), test::uni(g, 0, opt.extent), test::uni(g, -1, 12)};
       if (m % 3 == 0) st.t = std::round(st.t);  // integer steps: occupancy unions of three steps
       double d = 1e300;
       for (const Obstacle& o : sc.obstacles) d = std::min(d, obstacle_distance(o, st.xy(), st.t));
-      const auto hit = world.check_state(st);
+      const auto hit = worlds.bvh.check_state(st);
       hits += hit.has_value();
-      if (d <= r) {
-        EXPECT_TRUE(hit) << "false free at state, d=" << d << " r=" << r;
+      for (const CollisionWorld* world : {&worlds.bvh, &worlds.fcl, &worlds.brute}) {
+        const bool h = world->check_state(st).has_value();
+        if (d <= r) {
+          EXPECT_TRUE(h) << "false free at state, d=" << d << " r=" << r;
+        }
+        if (d > r + 1e-7) {
+          EXPECT_FALSE(h) << "false hit at state, d=" << d << " r=" << r;
+        }
+        EXPECT_EQ(h, world->check_state_brute_force(st).has_value());
+        // A state is a zero-length motion at one instant.
+        EXPECT_EQ(h, world->check_motion(st, st).has_value());
       }
-      if (d > r + 1e-7) {
-        EXPECT_FALSE(hit) << "false hit at state, d=" << d << " r=" << r;
-      }
-      EXPECT_EQ(hit.has_value(), world.check_state_brute_force(st).has_value());
-      // A state is a zero-length motion at one instant.
-      EXPECT_EQ(hit.has_value(), world.check_motion(st, st).has_value());
     }
   }
   EXPECT_GT(hits, n / 20);
@@ -140,10 +192,12 @@ TEST(CollisionWorldBroadPhase, AgreesWithBruteForce) {
   for (int s = 0; s < 10; ++s) {
     const Scenario sc = random_scene(g, opt);
     const double r = test::uni(g, 0.0, 1.0);
-    const CollisionWorld world(sc, r);
+    const Worlds worlds(sc, r);
+    const CollisionWorld& world = worlds.bvh;
     EXPECT_GT(world.piece_count(), sc.obstacles.size());
     for (int m = 0; m < 500; ++m, ++n) {
       const auto [a, b] = random_motion(g, opt, 5.0);
+      expect_backends_agree(worlds, a, b);
       const auto fast = world.earliest_contact(a, b);
       const auto slow = world.earliest_contact_brute_force(a, b);
       ASSERT_EQ(fast.has_value(), slow.has_value());
@@ -158,6 +212,127 @@ TEST(CollisionWorldBroadPhase, AgreesWithBruteForce) {
   }
   EXPECT_GT(hits, n / 20);
   EXPECT_LT(hits, n * 9 / 10);
+}
+
+/// A point on the boundary of `shape` (world frame) and the outward unit normal there.
+std::pair<Vec2, Vec2> boundary_point(std::mt19937_64& g, const Shape& shape) {
+  if (const auto* c = std::get_if<Circle>(&shape)) {
+    const double ang = test::uni(g, 0, 6.3);
+    const Vec2 n{std::cos(ang), std::sin(ang)};
+    return {c->center + n * c->radius, n};
+  }
+  const std::vector<Vec2> v = std::holds_alternative<Rectangle>(shape) ? corners(std::get<Rectangle>(shape))
+                                                                       : std::get<Polygon>(shape).vertices;
+  const std::size_t k = static_cast<std::size_t>(test::uni_int(g, 0, int(v.size()) - 1));
+  const Vec2 a = v[k], b = v[(k + 1) % v.size()];
+  // An edge point (its midpoint or a random one) or a vertex.
+  const int mode = test::uni_int(g, 0, 2);
+  const Vec2 p = mode == 0 ? a : lerp(a, b, mode == 1 ? 0.5 : test::uni(g, 0.0, 1.0));
+  Vec2 n = b - a;
+  n = Vec2{n.y, -n.x} * (1.0 / std::max(norm(n), 1e-300));
+  if (distance(shape, p + n * 1e-3) < distance(shape, p - n * 1e-3)) n = n * -1.0;
+  return {p, n};
+}
+
+// Touching counts as contact (distance <= r + 1e-9), and every backend decides it the same way:
+// states, standing motions, motions that end on the contact and instant sweeps along the tangent,
+// placed at r + delta from an obstacle's boundary for delta around 0 and around the 1e-9 tolerance.
+TEST(CollisionWorldBackends, AgreeOnTouchingAndGrazingContacts) {
+  SceneOptions opt;
+  opt.extent = 12.0;
+  opt.max_obstacles = 6;
+  std::mt19937_64 g(41);
+  const double deltas[] = {-1e-9, -1e-12, 0.0, 1e-12, 5e-10, 1e-9 - 1e-12, 1e-9, 1e-9 + 1e-12, 2e-9, 1e-7, 1e-3};
+  int n = 0, hits = 0, touching_hits = 0, touching = 0;
+  for (int s = 0; s < 300; ++s) {
+    const Scenario sc = random_scene(g, opt);
+    const double r = test::uni_int(g, 0, 2) == 0 ? 0.0 : test::uni(g, 0.05, 1.5);
+    const Worlds worlds(sc, r);
+    for (int m = 0; m < 10; ++m) {
+      const Obstacle& o = sc.obstacles[static_cast<std::size_t>(test::uni_int(g, 0, int(sc.obstacles.size()) - 1))];
+      double t = test::uni(g, -1.0, opt.horizon + 1.0);
+      if (o.motion != ObstacleMotion::Static) {
+        const double first = double(o.first_step);
+        const double last =
+            first + double(std::max<std::size_t>(o.poses.size(), o.occupancies.size())) - 1.0;  // existence
+        t = test::uni_int(g, 0, 1) ? std::round(test::uni(g, first, last)) : test::uni(g, first, last);
+      }
+      const ShapeSet fp = o.footprint_at(t);
+      if (fp.empty()) continue;
+      const auto [p, nrm] = boundary_point(g, fp[static_cast<std::size_t>(test::uni_int(g, 0, int(fp.size()) - 1))]);
+      for (const double delta : deltas) {
+        const Vec2 q = p + nrm * (r + delta);
+        const StateXYT st{q.x, q.y, t};
+        double d = 1e300;
+        for (const Obstacle& other : sc.obstacles) d = std::min(d, obstacle_distance(other, q, t));
+        const Vec2 tangent{-nrm.y, nrm.x};
+        const Vec2 off = q + nrm * 0.7;
+        const std::pair<StateXYT, StateXYT> motions[] = {
+            {st, st},
+            {st, {q.x, q.y, t + 0.25}},
+            {{off.x, off.y, t - 0.5}, st},
+            {{q.x - tangent.x, q.y - tangent.y, t}, {q.x + tangent.x, q.y + tangent.y, t}},
+        };
+        for (const auto& [a, b] : motions) {
+          const auto [hit, early] = expect_backends_agree(worlds, a, b);
+          ++n;
+          hits += hit.has_value();
+        }
+        const bool h = worlds.bvh.check_state(st).has_value();
+        if (d <= r + 1e-9 - 1e-12) {
+          EXPECT_TRUE(h) << "false free at a touching state, d - r = " << d - r;
+        }
+        if (d > r + 1e-7) {
+          EXPECT_FALSE(h) << "false hit, d - r = " << d - r;
+        }
+        if (std::abs(d - r) <= 1e-9) {
+          ++touching;
+          touching_hits += h;
+        }
+      }
+    }
+  }
+  EXPECT_GT(n, 10000);
+  EXPECT_GT(hits, n / 5);
+  EXPECT_LT(hits, n * 9 / 10);
+  EXPECT_GT(touching, 1000);
+  EXPECT_GT(touching_hits, touching / 2);
+}
+
+// Every shared CommonRoad scenario (skipped when the data is absent): random states and motions
+// inside the scenario's bounds, the three backends against each other and the sampling oracle.
+TEST(CollisionWorldBackends, AgreeOnSharedCommonRoadScenarios) {
+  const std::filesystem::path dir = std::filesystem::path(MORTONPLAN_SHARED_DATA) / "commonroad/scenarios";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared data absent";
+  int files = 0, hits = 0, n = 0;
+  std::mt19937_64 g(43);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.path().extension() != ".xml") continue;
+    const Scenario sc = read_commonroad(e.path());
+    if (sc.obstacles.empty()) continue;
+    ++files;
+    const double r = test::uni_int(g, 0, 1) ? 0.0 : test::uni(g, 0.5, 2.0);
+    const Worlds worlds(sc, r);
+    const Aabb2 box = sc.bounds ? *sc.bounds : sc.lanelet_bounds();
+    const double t_end = double(sc.last_obstacle_step()) + 1.0;
+    for (int m = 0; m < 300; ++m, ++n) {
+      const StateXYT a{test::uni(g, box.lo.x, box.hi.x), test::uni(g, box.lo.y, box.hi.y), test::uni(g, -1.0, t_end)};
+      const double ang = test::uni(g, 0, 6.3), len = test::uni(g, 0, 8.0);
+      StateXYT b{a.x + len * std::cos(ang), a.y + len * std::sin(ang), a.t + test::uni(g, 0.0, 2.0)};
+      if (m % 10 == 0) b.t = a.t;
+      const auto [hit, early] = expect_backends_agree(worlds, a, b);
+      hits += hit.has_value();
+      const auto oracle = oracle_first_collision(sc, a, b, r, 100);
+      if (oracle) {
+        EXPECT_TRUE(hit) << e.path().filename() << " false free " << motion_text(a, b);
+      }
+      if (early) expect_real_contact(sc, a, b, r, *early);
+    }
+  }
+  EXPECT_GT(files, 0);
+  EXPECT_GT(hits, 0);
+  RecordProperty("motions", n);
+  RecordProperty("hits", hits);
 }
 
 // ---- hand-built cases -------------------------------------------------------------------------

@@ -21,5 +21,11 @@ int main() {
   const ValidationReport report = validate_path(validator, scenario.problems[0], result.path);
   std::cout << "consumer (mortonplan " << kVersion << "): " << report.reason << " in " << result.path.size()
             << " waypoints\n";
-  return report.valid ? 0 : 1;
+  if (!report.valid) return 1;
+  // The fcl collision backend (FCL linked privately into the installed static library): same path.
+  request.params.set("collision", "fcl");
+  const PlanResult with_fcl = info.make()->solve(request);
+  if (with_fcl.status != PlanStatus::Solved || with_fcl.path != result.path) return 1;
+  std::cout << "consumer: collision=fcl gives the same path\n";
+  return 0;
 }

@@ -136,6 +136,21 @@ TEST(OmplRrt, DeterministicForASeedWithinOneProcess) {
   EXPECT_NE(a.iterations, other.iterations);
 }
 
+// Its validity checks run on PlanningSpace's validator, so the common `collision` parameter
+// reaches them; every backend gives the same answers, hence the same run.
+TEST(OmplRrt, SameRunWithEveryCollisionBackend) {
+  const Scenario s = synthetic_scenario();
+  const PlanResult a = plan(s, 5, road_constraints(), {{"max-iterations", "200000"}, {"time-limit", "120"}});
+  for (const char* backend : {"fcl", "brute"}) {
+    const PlanResult b =
+        plan(s, 5, road_constraints(), {{"max-iterations", "200000"}, {"time-limit", "120"}, {"collision", backend}});
+    EXPECT_EQ(a.status, b.status) << backend;
+    EXPECT_EQ(a.iterations, b.iterations) << backend;
+    EXPECT_EQ(a.path, b.path) << backend;
+    EXPECT_EQ(double(ompl_stats(a).validity_checks), double(ompl_stats(b).validity_checks)) << backend;
+  }
+}
+
 // A speed limit that binds (RRT edges of length 1 in (x, y, t) can have any planar speed) but that
 // OMPL's RRT still solves here. Tighter limits (2 .. 4 units per step) make plain-nearest RRT
 // reject ~90% of its extensions for backward time and fail at 400k iterations; docs/ompl-peer.md.

@@ -35,8 +35,10 @@ struct Violation {
 
 class MotionValidator {
  public:
-  /// Keeps a reference to scenario: it must outlive the validator.
-  MotionValidator(const Scenario& scenario, const Constraints& constraints);
+  /// Keeps a reference to scenario: it must outlive the validator. collision: the broad phase of
+  /// the collision world (the same answers with each; the default is what `validate` uses).
+  MotionValidator(const Scenario& scenario, const Constraints& constraints,
+                  CollisionBackend collision = CollisionBackend::Bvh);
 
   /// Bounds, road and collision at one state.
   std::optional<Violation> check_state(const StateXYT& s) const;

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mortonplan/collision/collision_backend.hpp"
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
@@ -52,9 +53,14 @@ struct CommonParams {
   double time_limit_s = 10.0;         ///< wall-clock limit per planning run [s]
   long long max_iterations = 200000;  ///< samples drawn at most
   bool refine = false;                ///< shortcut the solved path (run_planner)
+  /// Broad phase of the planner's collision checks (PlanningSpace) and of refine's; the answers are
+  /// the same with each, the cost is not. Validation (`validate`, bench) always uses the default.
+  CollisionBackend collision = CollisionBackend::Bvh;
 
   static const ParamTable<CommonParams>& table();
   static CommonParams from(const ParamSet& params) { return table().read(params); }
+  /// The `collision` parameter of `params`; the default (bvh) when the set has none.
+  static CollisionBackend collision_of(const ParamSet& params);
 };
 
 struct PlannerInfo {

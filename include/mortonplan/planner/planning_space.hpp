@@ -1,6 +1,7 @@
 #pragma once
 // What every planner derives from a request: the sampling box in (x, y, t), the goal sampler, the
-// time metric, and the shared MotionValidator.
+// time metric, and the shared MotionValidator (its collision backend: the request's `collision`
+// parameter, bvh when the request has none).
 //
 // Sampling box: Scenario::bounds when set; else the drivable area's bounding box when road
 // keeping is on; else the box around start, goals, lanelets and obstacles. Time: [t0, t_max],
