@@ -1,4 +1,5 @@
-// Collision query cost vs number of obstacles: BVH broad phase vs brute force (every piece).
+// Collision query cost vs number of obstacles: BVH broad phase vs brute force (every piece), and
+// check_motion / check_state per collision backend (bvh, fcl, brute; docs/collision.md).
 // Synthetic map of edge 100, T = 100 steps, N moving axis-aligned boxes (sides in [5, 10]) on
 // straight lines from a random start to a random end; motions of planar length ~1 map unit and
 // duration ~1 step, as RRT steps are. Built in code (no io dependency).
@@ -53,10 +54,10 @@ Queries make_queries(std::size_t n, std::uint64_t seed) {
 }
 
 template <class F>
-void run(benchmark::State& state, F&& query) {
+void run(benchmark::State& state, F&& query, CollisionBackend backend = CollisionBackend::Bvh) {
   const int n = static_cast<int>(state.range(0));
   const Scenario sc = make_map(n, 7);
-  const CollisionWorld world(sc, 0.5);
+  const CollisionWorld world(sc, 0.5, backend);
   const Queries q = make_queries(4096, 9);
   std::size_t i = 0, hits = 0;
   for (auto _ : state) {
@@ -92,10 +93,24 @@ void BM_MotionCheckBruteForce(benchmark::State& s) {
   });
 }
 
+// The same queries through each backend (the `collision` parameter of every planner).
+template <CollisionBackend B>
+void BM_MotionCheckBackend(benchmark::State& s) {
+  run(
+      s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT& b) { return w.check_motion(a, b).has_value(); },
+      B);
+}
+template <CollisionBackend B>
+void BM_PointCheckBackend(benchmark::State& s) {
+  run(
+      s, [](const CollisionWorld& w, const StateXYT& a, const StateXYT&) { return w.check_state(a).has_value(); }, B);
+}
+
+template <CollisionBackend B = CollisionBackend::Bvh>
 void BM_BuildWorld(benchmark::State& state) {
   const Scenario sc = make_map(static_cast<int>(state.range(0)), 7);
   for (auto _ : state) {
-    CollisionWorld w(sc, 0.5);
+    CollisionWorld w(sc, 0.5, B);
     benchmark::DoNotOptimize(w.piece_count());
   }
 }
@@ -107,6 +122,14 @@ BENCHMARK(BM_MotionCheck) OBSTACLE_COUNTS;
 BENCHMARK(BM_MotionEarliest) OBSTACLE_COUNTS;
 BENCHMARK(BM_MotionCheckBruteForce) OBSTACLE_COUNTS;
 BENCHMARK(BM_BuildWorld) OBSTACLE_COUNTS->Unit(benchmark::kMillisecond);
+#define BACKEND_COUNTS ->Arg(5)->Arg(20)->Arg(80)->Arg(320)
+BENCHMARK(BM_MotionCheckBackend<CollisionBackend::Bvh>) BACKEND_COUNTS;
+BENCHMARK(BM_MotionCheckBackend<CollisionBackend::Fcl>) BACKEND_COUNTS;
+BENCHMARK(BM_MotionCheckBackend<CollisionBackend::Brute>) BACKEND_COUNTS;
+BENCHMARK(BM_PointCheckBackend<CollisionBackend::Bvh>) BACKEND_COUNTS;
+BENCHMARK(BM_PointCheckBackend<CollisionBackend::Fcl>) BACKEND_COUNTS;
+BENCHMARK(BM_PointCheckBackend<CollisionBackend::Brute>) BACKEND_COUNTS;
+BENCHMARK(BM_BuildWorld<CollisionBackend::Fcl>) BACKEND_COUNTS->Unit(benchmark::kMillisecond);
 
 // Road keeping on a curved 3-lane road (one lanelet per lane, state.range(0) points per bound, a
 // 90-degree arc of radius 60): contains_segment on 1-unit segments around the road, with and

@@ -297,6 +297,8 @@ TEST(CollisionWorldBackends, AgreeOnTouchingAndGrazingContacts) {
   EXPECT_LT(hits, n * 9 / 10);
   EXPECT_GT(touching, 1000);
   EXPECT_GT(touching_hits, touching / 2);
+  RecordProperty("queries", n);
+  RecordProperty("touching", touching);
 }
 
 // Every shared CommonRoad scenario (skipped when the data is absent): random states and motions
