@@ -26,6 +26,8 @@ find_package(CLI11 REQUIRED)
 # libkdtree++ (Debian libkdtree++-dev), header-only: the classic kd-tree (nn=classic). Only
 # src/nn/detail/classic_kd_tree.cpp includes it (compiled as C++17, see mortonplan_area's CXX17).
 find_path(MORTONPLAN_KDTREEPP_INCLUDE_DIR kdtree++/kdtree.hpp REQUIRED)
+# FCL (Debian libfcl-dev) backs the `fcl` collision backend; linked privately to the collision area.
+find_package(fcl REQUIRED)
 
 set(MORTONPLAN_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -94,6 +96,9 @@ mortonplan_area(core)
 mortonplan_area(morton)
 mortonplan_area(io DEPS mortonplan_core pugixml::pugixml nlohmann_json::nlohmann_json)
 mortonplan_area(collision DEPS mortonplan_core)
+# Private: no FCL type in a public header (collision/detail/fcl_broad_phase.hpp is a pimpl). The
+# static library still needs libfcl at link time, so the package config finds fcl too.
+target_link_libraries(mortonplan_collision PRIVATE fcl)
 mortonplan_area(nn DEPS mortonplan_core nanoflann::nanoflann
   CXX17 detail/classic_kd_tree.cpp CXX17_INCLUDES ${MORTONPLAN_KDTREEPP_INCLUDE_DIR})
 mortonplan_area(memo DEPS mortonplan_core mortonplan_morton)
