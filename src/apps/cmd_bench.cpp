@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include "cli_common.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/bench_runner.hpp"
+#include "mortonplan/eval/ompl_log.hpp"
 
 namespace mortonplan::cli {
 namespace {
@@ -23,6 +25,40 @@ std::vector<std::string> planner_names(const std::string& s) {
   return out;
 }
 
+/// --ompl-log FILE: the per-scenario log files, opened (created) before any job runs so that an
+/// unwritable path is bad input rather than a lost bench.
+class OmplLogOutput {
+ public:
+  OmplLogOutput(const std::string& file, const std::vector<Scenario>& scenarios) {
+    if (file.empty()) return;
+    if (file == "-") throw InputError("--ompl-log: expected a file name ('-' is not supported: one log per scenario)");
+    std::vector<std::string> labels;
+    for (const Scenario& s : scenarios) labels.push_back(bench_label(s));
+    const std::vector<std::filesystem::path> files = ompl_log_files(file, labels);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      if (index_.count(labels[i])) continue;
+      index_[labels[i]] = outs_.size();
+      files_.push_back(files[i]);
+      outs_.emplace_back(files[i], std::ios::binary);
+      if (!outs_.back()) throw InputError("--ompl-log: cannot write " + files[i].string());
+    }
+  }
+
+  void write(const std::vector<BenchRow>& rows, const OmplLogHeader& header) {
+    if (outs_.empty()) return;  // no --ompl-log
+    for (const std::span<const BenchRow> group : rows_by_scenario(rows)) {
+      const std::size_t i = index_.at(group.front().record.scenario);
+      write_ompl_log(outs_[i], group, header);
+      if (!outs_[i].flush()) throw InputError("--ompl-log: cannot write " + files_[i].string());
+    }
+  }
+
+ private:
+  std::map<std::string, std::size_t> index_;  ///< scenario label -> its file
+  std::vector<std::filesystem::path> files_;
+  std::vector<std::ofstream> outs_;
+};
+
 class BenchCommand : public Command {
  public:
   void add_to(CLI::App& app) override {
@@ -35,6 +71,9 @@ class BenchCommand : public Command {
     threads_opt_ = sub->add_option("--threads", threads_, "worker threads, 1..1024 (default: all cores)");
     sub->add_option("--json", json_,
                     "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");
+    sub->add_option("--ompl-log", ompl_log_,
+                    "write OMPL benchmark logs, one per scenario: FILE with the scenario's stem before its "
+                    "extension (runs.log -> runs.<stem>.log), for ompl_benchmark_statistics.py / Planner Arena");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
     params_.add_to(*sub);
@@ -53,6 +92,7 @@ class BenchCommand : public Command {
     for (const auto& f : collect_scenario_files(inputs_)) scenarios.push_back(load_scenario(f.string()));
     req.scenarios = scenarios;
     JsonlOutput jsonl(json_);
+    OmplLogOutput ompl_logs(ompl_log_, scenarios);
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     if (tty) {
       req.progress = [](std::size_t done, std::size_t total) {
@@ -64,16 +104,18 @@ class BenchCommand : public Command {
         std::fflush(stderr);
       };
     }
+    const OmplLogHeader header = current_ompl_log_header();  // the bench's start
     const BenchOutcome out = run_bench(req);
     for (const BenchRow& row : out.rows) jsonl.write(bench_row_to_json(row));
     jsonl.finish();
+    ompl_logs.write(out.rows, header);
     (jsonl.to_stdout() ? std::cerr : std::cout) << format_summary(out.summary) << std::flush;
     return out.summary.invalid == 0 && out.summary.errors == 0 ? 0 : 1;
   }
 
  private:
   std::vector<std::string> inputs_;
-  std::string planners_ = "rrt", seeds_, threads_, json_;
+  std::string planners_ = "rrt", seeds_, threads_, json_, ompl_log_;
   CLI::Option *seeds_opt_ = nullptr, *threads_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;

@@ -22,11 +22,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string label_of(const Scenario& s) {
-  if (!s.source_file.empty()) return s.source_file;
-  return s.info.benchmark_id;
-}
-
 std::string stem_of(const std::string& label) { return std::filesystem::path(label).stem().string(); }
 
 /// Per scenario: sorted position, chosen problem, constraints and the shared (const, thread-safe) validator.
@@ -43,6 +38,11 @@ struct ScenarioJob {
 std::string fmt(double v, int decimals) { return std::isfinite(v) ? format_fixed(v, decimals) : "-"; }
 
 }  // namespace
+
+std::string bench_label(const Scenario& s) {
+  if (!s.source_file.empty()) return s.source_file;
+  return s.info.benchmark_id;
+}
 
 // "l100_T10_N5" < "l100_T100_N5" < "l200_T10_N5": digit runs compare as numbers.
 bool natural_less(const std::string& a, const std::string& b) {
@@ -185,7 +185,7 @@ BenchOutcome run_bench(const BenchRequest& request) {
   std::vector<ScenarioJob> scen(request.scenarios.size());
   for (std::size_t i = 0; i < request.scenarios.size(); ++i) {
     scen[i].scenario = &request.scenarios[i];
-    scen[i].label = label_of(request.scenarios[i]);
+    scen[i].label = bench_label(request.scenarios[i]);
   }
   std::stable_sort(scen.begin(), scen.end(),
                    [](const ScenarioJob& a, const ScenarioJob& b) { return a.label < b.label; });

@@ -236,6 +236,8 @@ TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
   expect_bad("bench " + a + " --threads x", "--threads");
   expect_bad("bench " + p("nodir"), "nodir");
   expect_bad("bench " + a + " --step nan", "--step");
+  expect_bad("bench " + a + " --ompl-log " + p("nodir/runs.log"), "--ompl-log: cannot write " + p("nodir/runs.a.log"));
+  expect_bad("bench " + a + " --ompl-log -", "--ompl-log");
   expect_bad("profile " + a + " --variant nope", "--variant");
   expect_bad("profile " + a + " --variant 'rrt-morton:store'", "KEY=VALUE");
   expect_bad("profile " + a + " --variant rrt --variant rrt", "duplicate");

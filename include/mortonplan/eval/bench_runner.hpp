@@ -101,6 +101,9 @@ std::string format_summary(const BenchSummary& summary);
 /// InputError on a path that does not exist or a directory without *.xml files.
 std::vector<std::filesystem::path> collect_scenario_files(std::span<const std::string> inputs);
 
+/// The label a scenario's rows carry in record.scenario: its source_file, or its benchmark id when that is empty.
+std::string bench_label(const Scenario& scenario);
+
 /// Natural order: digit runs compare as numbers ("l100_T10_N5" < "l100_T100_N5" < "l200_T10_N5").
 bool natural_less(const std::string& a, const std::string& b);
 
