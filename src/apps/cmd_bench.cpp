@@ -25,8 +25,9 @@ std::vector<std::string> planner_names(const std::string& s) {
   return out;
 }
 
-/// --ompl-log FILE: the per-scenario log files, opened (created) before any job runs so that an
-/// unwritable path is bad input rather than a lost bench.
+/// --ompl-log FILE: the per-scenario log files, created before any job runs so that an unwritable
+/// path is bad input rather than a lost bench, and written (reopened one at a time, so that large
+/// scenario sets do not hold a descriptor each) after it.
 class OmplLogOutput {
  public:
   OmplLogOutput(const std::string& file, const std::vector<Scenario>& scenarios) {
@@ -36,27 +37,24 @@ class OmplLogOutput {
     for (const Scenario& s : scenarios) labels.push_back(bench_label(s));
     const std::vector<std::filesystem::path> files = ompl_log_files(file, labels);
     for (std::size_t i = 0; i < labels.size(); ++i) {
-      if (index_.count(labels[i])) continue;
-      index_[labels[i]] = outs_.size();
-      files_.push_back(files[i]);
-      outs_.emplace_back(files[i], std::ios::binary);
-      if (!outs_.back()) throw InputError("--ompl-log: cannot write " + files[i].string());
+      if (!files_.emplace(labels[i], files[i]).second) continue;
+      if (!std::ofstream(files[i], std::ios::binary)) throw InputError("--ompl-log: cannot write " + files[i].string());
     }
   }
 
   void write(const std::vector<BenchRow>& rows, const OmplLogHeader& header) {
-    if (outs_.empty()) return;  // no --ompl-log
     for (const std::span<const BenchRow> group : rows_by_scenario(rows)) {
-      const std::size_t i = index_.at(group.front().record.scenario);
-      write_ompl_log(outs_[i], group, header);
-      if (!outs_[i].flush()) throw InputError("--ompl-log: cannot write " + files_[i].string());
+      const std::filesystem::path& f = files_.at(group.front().record.scenario);
+      std::ofstream out(f, std::ios::binary);
+      write_ompl_log(out, group, header);
+      if (!out.flush()) throw InputError("--ompl-log: cannot write " + f.string());
     }
   }
 
+  explicit operator bool() const { return !files_.empty(); }
+
  private:
-  std::map<std::string, std::size_t> index_;  ///< scenario label -> its file
-  std::vector<std::filesystem::path> files_;
-  std::vector<std::ofstream> outs_;
+  std::map<std::string, std::filesystem::path> files_;  ///< scenario label -> its log
 };
 
 class BenchCommand : public Command {
@@ -108,7 +106,7 @@ class BenchCommand : public Command {
     const BenchOutcome out = run_bench(req);
     for (const BenchRow& row : out.rows) jsonl.write(bench_row_to_json(row));
     jsonl.finish();
-    ompl_logs.write(out.rows, header);
+    if (ompl_logs) ompl_logs.write(out.rows, header);
     (jsonl.to_stdout() ? std::cerr : std::cout) << format_summary(out.summary) << std::flush;
     return out.summary.invalid == 0 && out.summary.errors == 0 ? 0 : 1;
   }
