@@ -35,8 +35,8 @@ constexpr const char* kStatusEnum =
 // The script keeps the first two tokens' meaning ("<library> version <version>") for the database.
 constexpr const char* kLibrary = "mortonplan";
 
-// OMPL names a geometric planner's configuration "geometric_<name>"; Planner Arena strips the prefix
-// for display.
+// OMPL names a geometric planner's configuration "geometric_<name>"; its tools drop the prefix for
+// display.
 constexpr const char* kPlannerPrefix = "geometric_";
 
 /// Blanks (which end the script's one-token fields) replaced by '_'.
