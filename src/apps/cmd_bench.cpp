@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include "cli_common.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/bench_runner.hpp"
+#include "mortonplan/eval/ompl_log.hpp"
 
 namespace mortonplan::cli {
 namespace {
@@ -23,6 +25,38 @@ std::vector<std::string> planner_names(const std::string& s) {
   return out;
 }
 
+/// --ompl-log FILE: the per-scenario log files, created before any job runs so that an unwritable
+/// path is bad input rather than a lost bench, and written (reopened one at a time, so that large
+/// scenario sets do not hold a descriptor each) after it.
+class OmplLogOutput {
+ public:
+  OmplLogOutput(const std::string& file, const std::vector<Scenario>& scenarios) {
+    if (file.empty()) return;
+    if (file == "-") throw InputError("--ompl-log: expected a file name ('-' is not supported: one log per scenario)");
+    std::vector<std::string> labels;
+    for (const Scenario& s : scenarios) labels.push_back(bench_label(s));
+    const std::vector<std::filesystem::path> files = ompl_log_files(file, labels);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      if (!files_.emplace(labels[i], files[i]).second) continue;
+      if (!std::ofstream(files[i], std::ios::binary)) throw InputError("--ompl-log: cannot write " + files[i].string());
+    }
+  }
+
+  void write(const std::vector<BenchRow>& rows, const OmplLogHeader& header) {
+    for (const std::span<const BenchRow> group : rows_by_scenario(rows)) {
+      const std::filesystem::path& f = files_.at(group.front().record.scenario);
+      std::ofstream out(f, std::ios::binary);
+      write_ompl_log(out, group, header);
+      if (!out.flush()) throw InputError("--ompl-log: cannot write " + f.string());
+    }
+  }
+
+  explicit operator bool() const { return !files_.empty(); }
+
+ private:
+  std::map<std::string, std::filesystem::path> files_;  ///< scenario label -> its log
+};
+
 class BenchCommand : public Command {
  public:
   void add_to(CLI::App& app) override {
@@ -35,6 +69,9 @@ class BenchCommand : public Command {
     threads_opt_ = sub->add_option("--threads", threads_, "worker threads, 1..1024 (default: all cores)");
     sub->add_option("--json", json_,
                     "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");
+    sub->add_option("--ompl-log", ompl_log_,
+                    "write OMPL benchmark logs, one per scenario: FILE with the scenario's stem before its "
+                    "extension (runs.log -> runs.<stem>.log), for ompl_benchmark_statistics.py / Planner Arena");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
     params_.add_to(*sub);
@@ -53,6 +90,7 @@ class BenchCommand : public Command {
     for (const auto& f : collect_scenario_files(inputs_)) scenarios.push_back(load_scenario(f.string()));
     req.scenarios = scenarios;
     JsonlOutput jsonl(json_);
+    OmplLogOutput ompl_logs(ompl_log_, scenarios);
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     if (tty) {
       req.progress = [](std::size_t done, std::size_t total) {
@@ -64,16 +102,18 @@ class BenchCommand : public Command {
         std::fflush(stderr);
       };
     }
+    const OmplLogHeader header = current_ompl_log_header();  // the bench's start
     const BenchOutcome out = run_bench(req);
     for (const BenchRow& row : out.rows) jsonl.write(bench_row_to_json(row));
     jsonl.finish();
+    if (ompl_logs) ompl_logs.write(out.rows, header);
     (jsonl.to_stdout() ? std::cerr : std::cout) << format_summary(out.summary) << std::flush;
     return out.summary.invalid == 0 && out.summary.errors == 0 ? 0 : 1;
   }
 
  private:
   std::vector<std::string> inputs_;
-  std::string planners_ = "rrt", seeds_, threads_, json_;
+  std::string planners_ = "rrt", seeds_, threads_, json_, ompl_log_;
   CLI::Option *seeds_opt_ = nullptr, *threads_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;
