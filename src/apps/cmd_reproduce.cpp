@@ -99,6 +99,9 @@ class ReproduceCommand : public Command {
                                  "$MORTONPLAN_SHARED)");
     configs_opt_ = sub->add_option("--configs", configs_,
                                    "comma-separated subset of the 12 configurations (e.g. l100_T10_N5,l200_T100_N20)");
+    parts_opt_ = sub->add_option("--parts", parts_,
+                                 "native,cycles (default both): the native part (wall time) and/or the cycle-level "
+                                 "part (under valgrind)");
     sub->add_option("--valgrind", valgrind_, "the valgrind binary (default valgrind)");
     merge_ = sub->add_subcommand("merge", "join the directories of --shard runs (all shards 1..N) and draw the report");
     merge_->add_option("dirs", merge_dirs_, "the shard directories")->required();
@@ -107,14 +110,14 @@ class ReproduceCommand : public Command {
 
   int run() override {
     if (merge_->parsed()) {
-      for (CLI::Option* o : {out_opt_, from_opt_, shard_opt_, jobs_opt_, us101_opt_, configs_opt_})
+      for (CLI::Option* o : {out_opt_, from_opt_, shard_opt_, jobs_opt_, us101_opt_, configs_opt_, parts_opt_})
         if (o->count()) throw InputError(o->get_name() + ": not allowed before 'merge' (give merge --out DIR)");
       std::vector<fs::path> dirs(merge_dirs_.begin(), merge_dirs_.end());
       merge_shards(dirs, merge_out_);
       return report(merge_out_, true);
     }
     if (from_opt_->count()) {
-      for (CLI::Option* o : {out_opt_, shard_opt_, jobs_opt_, us101_opt_, configs_opt_})
+      for (CLI::Option* o : {out_opt_, shard_opt_, jobs_opt_, us101_opt_, configs_opt_, parts_opt_})
         if (o->count()) throw InputError(o->get_name() + ": not allowed with --from (it runs nothing)");
       if (quick_) throw InputError("--quick: not allowed with --from (the run directory says what was run)");
       return report(from_, true);
@@ -127,21 +130,18 @@ class ReproduceCommand : public Command {
         if (c.empty()) throw InputError("--configs: empty configuration name in '" + configs_ + "'");
         chosen.emplace_back(c);
       }
-      std::vector<std::string> kept;
-      for (const std::string& c : rq.protocol.configs)
-        if (std::count(chosen.begin(), chosen.end(), c)) kept.push_back(c);
-      for (const std::string& c : chosen)
-        if (!std::count(rq.protocol.configs.begin(), rq.protocol.configs.end(), c))
-          throw InputError("--configs: unknown configuration '" + c + "' (known: " + join(rq.protocol.configs, ", ") +
-                           ")");
-      rq.protocol.configs = kept;
-      std::vector<std::string> paper;
-      for (const std::string& c : rq.protocol.paper_rules_cycle_configs)
-        if (std::count(kept.begin(), kept.end(), c)) paper.push_back(c);
-      // A subset without any of the quick set's paper-rule configurations runs them on the subset.
-      rq.protocol.paper_rules_cycle_configs = paper.empty() && !rq.protocol.paper_rules_cycle_configs.empty()
-                                                  ? std::vector<std::string>{kept.front()}
-                                                  : paper;
+      rq.protocol.restrict_to(chosen);
+    }
+    if (parts_opt_->count()) {
+      rq.protocol.native = rq.protocol.cycles = false;
+      for (std::string_view part : split(parts_, ',')) {
+        if (part == "native")
+          rq.protocol.native = true;
+        else if (part == "cycles")
+          rq.protocol.cycles = true;
+        else
+          throw InputError("--parts: expected native and/or cycles (comma-separated), got '" + parts_ + "'");
+      }
     }
     rq.out = out_opt_->count() ? fs::path(out_) : fs::path("mortonplan-reproduce");
     if (shard_opt_->count()) rq.shard = parse_shard(shard_);
@@ -191,10 +191,10 @@ class ReproduceCommand : public Command {
 
  private:
   bool quick_ = false;
-  std::string out_, from_, shard_, jobs_, us101_, configs_, valgrind_ = "valgrind", merge_out_;
+  std::string out_, from_, shard_, jobs_, us101_, configs_, parts_, valgrind_ = "valgrind", merge_out_;
   std::vector<std::string> merge_dirs_;
   CLI::Option *out_opt_ = nullptr, *from_opt_ = nullptr, *shard_opt_ = nullptr, *jobs_opt_ = nullptr,
-              *us101_opt_ = nullptr, *configs_opt_ = nullptr;
+              *us101_opt_ = nullptr, *configs_opt_ = nullptr, *parts_opt_ = nullptr;
   CLI::App* merge_ = nullptr;
 };
 

@@ -132,7 +132,7 @@ Shard parse_shard(std::string_view text) {
 
 ReproduceProtocol ReproduceProtocol::full() {
   ReproduceProtocol p;
-  p.configs = all_configs();
+  p.configs = p.cycle_configs = p.paper_rules_cycle_configs = all_configs();
   return p;
 }
 
@@ -140,30 +140,47 @@ ReproduceProtocol ReproduceProtocol::quick_set() {
   ReproduceProtocol p;
   p.quick = true;
   p.configs = all_configs();
-  p.native_scenarios = 2;
-  p.native_seeds = 3;
+  p.native_scenarios = 1;
+  p.native_seeds = 2;
+  // Cycle-level: one configuration per map size and horizon (10 obstacles), where the paper-style
+  // baseline's run costs 25-100 s under valgrind; the paper's rules (up to 10x longer again) on
+  // the smallest of them, with the two stores the paper evaluates.
+  p.cycle_configs = {"l100_T10_N10", "l100_T100_N10", "l200_T10_N10", "l200_T100_N10"};
   p.cycle_scenarios = 1;
   p.cycle_seeds = 1;
-  // Under the paper's rules a run executes 10-30x the baseline's instructions: two configurations
-  // (the small map with the short horizon, the large one with the long horizon; 10 obstacles) and
-  // the two stores the paper evaluates.
-  p.paper_rules_cycle_configs = {"l100_T10_N10", "l200_T100_N10"};
-  p.paper_rules_cycle_variants = {"sw-linear", "hw-cam"};
-  p.us101_native_seeds = 3;
+  p.paper_rules_cycle_configs = {"l100_T10_N10"};
+  p.paper_rules_variants = {"sw-linear", "hw-cam"};
+  p.us101_native_seeds = 2;
   p.us101_cycle_seeds = 1;
   p.us101_paper_rules_cycles = false;
   return p;
 }
 
+void ReproduceProtocol::restrict_to(const std::vector<std::string>& subset) {
+  for (const std::string& c : subset)
+    if (!std::count(configs.begin(), configs.end(), c))
+      throw InputError("--configs: unknown configuration '" + c + "' (known: " + join(configs, ", ") + ")");
+  auto keep = [&](std::vector<std::string>& list) {
+    std::erase_if(list, [&](const std::string& c) { return !std::count(subset.begin(), subset.end(), c); });
+  };
+  keep(configs);
+  keep(cycle_configs);
+  keep(paper_rules_cycle_configs);
+  if (cycle_configs.empty() && !configs.empty()) cycle_configs = {configs.front()};
+}
+
 nlohmann::json ReproduceProtocol::to_json() const {
   return {{"quick", quick},
+          {"native", native},
+          {"cycles", cycles},
           {"configs", configs},
           {"native_scenarios", native_scenarios},
           {"native_seeds", native_seeds},
+          {"cycle_configs", cycle_configs},
           {"cycle_scenarios", cycle_scenarios},
           {"cycle_seeds", cycle_seeds},
           {"paper_rules_cycle_configs", paper_rules_cycle_configs},
-          {"paper_rules_cycle_variants", paper_rules_cycle_variants},
+          {"paper_rules_variants", paper_rules_variants},
           {"us101_native_seeds", us101_native_seeds},
           {"us101_cycle_seeds", us101_cycle_seeds},
           {"us101_paper_rules_cycles", us101_paper_rules_cycles},
@@ -173,13 +190,16 @@ nlohmann::json ReproduceProtocol::to_json() const {
 ReproduceProtocol ReproduceProtocol::from_json(const nlohmann::json& j) {
   ReproduceProtocol p;
   p.quick = j.at("quick").get<bool>();
+  p.native = j.at("native").get<bool>();
+  p.cycles = j.at("cycles").get<bool>();
   p.configs = j.at("configs").get<std::vector<std::string>>();
   p.native_scenarios = j.at("native_scenarios").get<unsigned>();
   p.native_seeds = j.at("native_seeds").get<unsigned>();
+  p.cycle_configs = j.at("cycle_configs").get<std::vector<std::string>>();
   p.cycle_scenarios = j.at("cycle_scenarios").get<unsigned>();
   p.cycle_seeds = j.at("cycle_seeds").get<unsigned>();
   p.paper_rules_cycle_configs = j.at("paper_rules_cycle_configs").get<std::vector<std::string>>();
-  p.paper_rules_cycle_variants = j.at("paper_rules_cycle_variants").get<std::vector<std::string>>();
+  p.paper_rules_variants = j.at("paper_rules_variants").get<std::vector<std::string>>();
   p.us101_native_seeds = j.at("us101_native_seeds").get<unsigned>();
   p.us101_cycle_seeds = j.at("us101_cycle_seeds").get<unsigned>();
   p.us101_paper_rules_cycles = j.at("us101_paper_rules_cycles").get<bool>();
@@ -190,7 +210,13 @@ ReproduceProtocol ReproduceProtocol::from_json(const nlohmann::json& j) {
 void run_reproduce(const ReproduceRequest& rq) {
   const ReproduceProtocol& p = rq.protocol;
   for (const std::string& c : p.configs) config_by_key(c);
-  for (const std::string& c : p.paper_rules_cycle_configs) config_by_key(c);
+  auto subset = [](const std::vector<std::string>& part, const std::vector<std::string>& whole, const char* what) {
+    for (const std::string& c : part)
+      if (!std::count(whole.begin(), whole.end(), c))
+        throw std::logic_error(std::string("reproduce protocol: ") + what + " '" + c + "' not in the larger set");
+  };
+  subset(p.cycle_configs, p.configs, "cycle configuration");
+  subset(p.paper_rules_cycle_configs, p.cycle_configs, "paper-rules cycle configuration");
   std::error_code ec;
   fs::create_directories(rq.out / "scenarios", ec);
   if (ec || !fs::is_directory(rq.out / "scenarios"))
@@ -237,17 +263,20 @@ void run_reproduce(const ReproduceRequest& rq) {
   // The scenarios each part runs.
   std::vector<Scenario> native_scenarios;
   std::vector<fs::path> cycle_files, paper_cycle_files;
-  const std::set<std::string> paper_cycle_configs(p.paper_rules_cycle_configs.begin(),
-                                                  p.paper_rules_cycle_configs.end());
+  auto in = [](const std::vector<std::string>& list, const std::string& c) {
+    return std::find(list.begin(), list.end(), c) != list.end();
+  };
   for (const RunScenario& s : mine) {
-    if (s.index <= p.native_scenarios) native_scenarios.push_back(read_commonroad(s.file));
-    if (s.index <= p.cycle_scenarios) {
+    if (p.native && s.index <= p.native_scenarios) native_scenarios.push_back(read_commonroad(s.file));
+    if (p.cycles && s.index <= p.cycle_scenarios && in(p.cycle_configs, s.config)) {
       cycle_files.push_back(s.file);
-      if (paper_cycle_configs.empty() || paper_cycle_configs.count(s.config)) paper_cycle_files.push_back(s.file);
+      if (in(p.paper_rules_cycle_configs, s.config)) paper_cycle_files.push_back(s.file);
     }
   }
 
-  // Parts, planned first so that the progress estimate knows the whole.
+  // Parts, planned first so that the progress estimate knows the whole. Under the paper's rules the
+  // cycle-level runs are a part of their own, without the baseline: their speedups come from the
+  // baseline's runs of the same scenarios and seeds in the part before (the report pairs them).
   struct NativePart {
     Part part;
     std::span<const Scenario> scenarios;
@@ -260,17 +289,17 @@ void run_reproduce(const ReproduceRequest& rq) {
     std::vector<fs::path> files;
     std::uint64_t seeds;
     std::vector<ReproduceVariant> variants;
-    bool has_baseline;  ///< the first variant is the baseline (else speedups are left to the report)
     bool us101;
   };
   std::vector<NativePart> native_parts;
   std::vector<CyclePart> cycle_parts;
+  auto chosen_paper_store = [&](const ReproduceVariant& v) { return in(p.paper_rules_variants, v.label); };
   for (const ReproduceSetting& b : reproduce_baselines()) {
     const std::vector<ReproduceVariant> vs = detail::reproduce_variants(b.key);
     auto add_native = [&](std::span<const Scenario> sc, std::uint64_t seeds, bool is_us101) {
       if (sc.empty()) return;
       for (const ReproduceVariant& v : vs) {
-        if (v.cycles_only) continue;
+        if (v.cycles_only || (v.rules == "paper" && !chosen_paper_store(v))) continue;
         const std::string where = is_us101 ? "US101" : "suite";
         native_parts.push_back({{"native " + where + ", " + b.key + " baseline, " + v.title(), sc.size() * seeds,
                                  job_weight(false, v.rules == "paper", is_us101)},
@@ -281,24 +310,16 @@ void run_reproduce(const ReproduceRequest& rq) {
       }
     };
     add_native(native_scenarios, p.native_seeds, false);
-    if (us101_mine) add_native(std::span<const Scenario>(&*us101, 1), p.us101_native_seeds, true);
+    if (p.native && us101_mine) add_native(std::span<const Scenario>(&*us101, 1), p.us101_native_seeds, true);
 
-    auto add_cycles = [&](const std::vector<fs::path>& files, std::uint64_t seeds, bool paper_rules, bool is_us101,
-                          bool with_baseline) {
-      if (files.empty()) return;
+    auto add_cycles = [&](const std::vector<fs::path>& files, std::uint64_t seeds, bool paper_rules, bool is_us101) {
       std::vector<ReproduceVariant> chosen;
       for (const ReproduceVariant& v : vs) {
-        const bool is_paper = v.rules == "paper";
-        if (v.rules == "-" && v.free_functions.empty()) {
-          if (with_baseline) chosen.push_back(v);
-        } else if (v.rules == "-") {
-          if (!paper_rules && !is_us101) chosen.push_back(v);  // the perfect-memo bound: the suite only
-        } else if (is_paper == paper_rules &&
-                   (!paper_rules ||
-                    std::count(p.paper_rules_cycle_variants.begin(), p.paper_rules_cycle_variants.end(), v.label))) {
-          chosen.push_back(v);
-        }
+        const bool take_it = paper_rules ? v.rules == "paper" && chosen_paper_store(v)
+                                         : v.rules == "ours" || v.key() == "rrt" || (v.cycles_only && !is_us101);
+        if (take_it) chosen.push_back(v);
       }
+      if (files.empty() || chosen.empty()) return;
       const std::string where = is_us101 ? "US101" : "suite";
       cycle_parts.push_back(
           {{"cycles " + where + ", " + b.key + " baseline, " + (paper_rules ? "paper's" : "our") + " rules",
@@ -306,33 +327,13 @@ void run_reproduce(const ReproduceRequest& rq) {
            files,
            seeds,
            chosen,
-           with_baseline,
            is_us101});
     };
-    // When the paper's rules run on every configuration they share the baseline's runs.
-    const bool paper_shares = p.paper_rules_cycle_configs.empty();
-    add_cycles(cycle_files, p.cycle_seeds, false, false, true);
-    if (paper_shares) {
-      // Append the paper-rule variants to the part just added.
-      CyclePart& last = cycle_parts.back();
-      for (const ReproduceVariant& v : vs)
-        if (v.rules == "paper" &&
-            std::count(p.paper_rules_cycle_variants.begin(), p.paper_rules_cycle_variants.end(), v.label))
-          last.variants.push_back(v);
-      last.part.jobs = cycle_files.size() * p.cycle_seeds * last.variants.size();
-      last.part.name = "cycles suite, " + b.key + " baseline, both rule sets";
-      last.part.weight = job_weight(true, true, false) / 2;
-    } else {
-      add_cycles(paper_cycle_files, p.cycle_seeds, true, false, false);
-    }
-    if (us101_mine) {
-      add_cycles({*rq.us101}, p.us101_cycle_seeds, false, true, true);
-      if (p.us101_paper_rules_cycles) {
-        CyclePart& last = cycle_parts.back();
-        for (const ReproduceVariant& v : vs)
-          if (v.rules == "paper") last.variants.push_back(v);
-        last.part.jobs = p.us101_cycle_seeds * last.variants.size();
-      }
+    add_cycles(cycle_files, p.cycle_seeds, false, false);
+    add_cycles(paper_cycle_files, p.cycle_seeds, true, false);
+    if (p.cycles && us101_mine) {
+      add_cycles({*rq.us101}, p.us101_cycle_seeds, false, true);
+      if (p.us101_paper_rules_cycles) add_cycles({*rq.us101}, p.us101_cycle_seeds, true, true);
     }
   }
 
@@ -385,8 +386,9 @@ void run_reproduce(const ReproduceRequest& rq) {
       const auto it = std::find_if(c.variants.begin(), c.variants.end(),
                                    [&](const ReproduceVariant& v) { return v.key() == r.variant; });
       nlohmann::json row = tagged(profile_record_to_json(r), "cycles", *it);
-      // Speedups are the report's (against the baseline's run of the same scenario and seed).
-      if (!c.has_baseline) row.erase("speedup"), row.erase("length_ratio");
+      // Speedups are the report's (against the baseline's run of the same scenario and seed); a
+      // part without the baseline has none of its own.
+      if (c.variants.front().key() != "rrt") row.erase("speedup"), row.erase("length_ratio");
       write_row(row);
     }
     runs.flush();

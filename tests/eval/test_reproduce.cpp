@@ -45,7 +45,15 @@ TEST(Reproduce, ProtocolRoundTripsThroughJson) {
   EXPECT_EQ(full.native_scenarios, 10u);
   EXPECT_EQ(full.native_seeds, 10u);
   EXPECT_GE(full.cycle_scenarios * full.cycle_seeds, 4u);
-  EXPECT_TRUE(full.paper_rules_cycle_configs.empty());
+  EXPECT_EQ(full.cycle_configs, full.configs);
+  EXPECT_EQ(full.paper_rules_cycle_configs, full.configs);
+  // --configs keeps the subset; the cycle-level set falls back to its first configuration.
+  ReproduceProtocol q = ReproduceProtocol::quick_set();
+  q.restrict_to({"l200_T100_N20", "l100_T10_N5"});
+  EXPECT_EQ(q.configs, (std::vector<std::string>{"l100_T10_N5", "l200_T100_N20"}));
+  EXPECT_EQ(q.cycle_configs, (std::vector<std::string>{"l100_T10_N5"}));
+  EXPECT_TRUE(q.paper_rules_cycle_configs.empty());
+  EXPECT_THROWS_MESSAGE(q.restrict_to({"l100_T10_N7"}), InputError, testing::StartsWith("--configs: "));
 }
 
 TEST(Reproduce, VariantsOfABaseline) {
@@ -282,14 +290,6 @@ json read_json(const fs::path& f) {
   return json::parse(in);
 }
 
-/// The summary without what depends on the machine: its name and the native wall-time ratios.
-json deterministic(json s) {
-  s.erase("machine");
-  for (const char* block : {"baselines", "paper_rules"})
-    for (auto& [k, b] : s[block].items()) b.erase("native_sw_speedup");
-  return s;
-}
-
 TEST(ReproduceRun, OneConfigurationQuickUnderValgrind) {
   const fs::path root = scratch("e2e");
   const std::vector<std::string> common = {"--quick", "--configs", "l100_T10_N5", "--us101", "none", "--jobs", "2"};
@@ -323,22 +323,32 @@ TEST(ReproduceRun, OneConfigurationQuickUnderValgrind) {
   EXPECT_EQ(read_json(root / "single" / "summary.json").dump(), before);
   EXPECT_TRUE(fs::exists(root / "single" / "report.md"));
 
-  // Two shards, merged, give the same figures (the counts are deterministic).
+  // Two shards, merged, give the native figures of one run (each shard runs every variant of its
+  // scenarios; without the cycle-level part, which the unit tests above cover for merging).
+  const std::vector<std::string> native = {"--quick", "--configs", "l100_T10_N5,l100_T10_N10", "--us101", "none",
+                                           "--jobs", "2", "--parts", "native"};
+  auto native_with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = native;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ASSERT_TRUE(reproduce(native_with({"--out", (root / "native").string()}), root / "native").status.exited_with(0));
   for (const char* shard : {"1/2", "2/2"}) {
     const std::string name = std::string("shard") + shard[0];
-    const Cli c = reproduce(with({"--out", (root / name).string(), "--shard", shard}), root / name);
+    const Cli c = reproduce(native_with({"--out", (root / name).string(), "--shard", shard}), root / name);
     ASSERT_TRUE(c.status.exited_with(0)) << c.err;
   }
-  std::vector<std::string> argv{MORTONPLAN_CLI,
-                                "reproduce",
-                                "merge",
-                                (root / "shard1").string(),
-                                (root / "shard2").string(),
-                                "--out",
-                                (root / "merged").string()};
+  std::vector<std::string> argv{MORTONPLAN_CLI, "reproduce", "merge", (root / "shard1").string(),
+                                (root / "shard2").string(), "--out", (root / "merged").string()};
   ASSERT_TRUE(run_process(argv, root / "merge.out", root / "merge.err").exited_with(0))
       << last_nonblank_line(root / "merge.err", " \t");
-  EXPECT_EQ(deterministic(read_json(root / "merged" / "summary.json")), deterministic(s));
+  const json one = read_json(root / "native" / "summary.json"), merged = read_json(root / "merged" / "summary.json");
+  for (const char* block : {"baselines", "paper_rules"})
+    for (const char* b : {"paper", "ours"})
+      for (const char* key : {"length_ratio_sw", "length_ratio_hw", "runs", "invalid_paths"})
+        EXPECT_EQ(merged[block][b][key], one[block][b][key]) << block << " " << b << " " << key;
+  EXPECT_TRUE(one["baselines"]["ours"]["length_ratio_sw"].is_number());
+  EXPECT_TRUE(one["baselines"]["ours"]["hw_speedup"].is_null());  // no cycle-level part
 }
 
 TEST(ReproduceRun, BadInputsGiveExitTwoAndOneLine) {
@@ -350,6 +360,7 @@ TEST(ReproduceRun, BadInputsGiveExitTwoAndOneLine) {
   const std::vector<Case> cases = {
       {{"--shard", "3/2"}, "--shard"},
       {{"--configs", "l100_T10_N5,nope"}, "nope"},
+      {{"--parts", "native,gpu"}, "--parts"},
       {{"--jobs", "0"}, "--jobs"},
       {{"--from", (root / "nothing").string()}, "meta.json"},
       {{"--from", root.string(), "--quick"}, "--quick"},

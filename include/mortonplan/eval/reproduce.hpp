@@ -47,19 +47,24 @@ struct Shard {
 /// "I/N" with 1 <= I <= N <= 10000. Throws InputError "--shard: ..." otherwise.
 Shard parse_shard(std::string_view text);
 
-/// Which runs make up an evaluation. full(): the paper's protocol; quick(): every figure on a reduced set.
+/// Which runs make up an evaluation. full(): the paper's protocol; quick_set(): every figure on a
+/// reduced set. The configuration lists are in natural order; cycle_configs is a subset of configs
+/// and paper_rules_cycle_configs of cycle_configs.
 struct ReproduceProtocol {
   bool quick = false;
-  std::vector<std::string> configs;  ///< synthetic configurations ("l100_T10_N5", ...), natural order
+  bool native = true;  ///< run the native part
+  bool cycles = true;  ///< run the cycle-level part
+  std::vector<std::string> configs;  ///< synthetic configurations ("l100_T10_N5", ...), native part
   unsigned native_scenarios = 10;    ///< scenarios s1..sK per configuration, native part
   unsigned native_seeds = 10;        ///< seeds 1..R per scenario, native part
-  unsigned cycle_scenarios = 2;      ///< scenarios s1..sK per configuration, cycle-level part
-  unsigned cycle_seeds = 2;          ///< seeds 1..R, cycle-level part
-  /// Configurations of the cycle-level part under the paper's rules (they run 10-30x longer under
-  /// valgrind); empty = all of `configs`.
+  std::vector<std::string> cycle_configs;  ///< configurations of the cycle-level part (our rules, perfect)
+  unsigned cycle_scenarios = 2;            ///< scenarios s1..sK per configuration, cycle-level part
+  unsigned cycle_seeds = 2;                ///< seeds 1..R, cycle-level part
+  /// Configurations of the cycle-level part under the paper's rules (their runs execute 10-100x the
+  /// baseline's instructions).
   std::vector<std::string> paper_rules_cycle_configs;
-  /// Stores run cycle-level under the paper's rules ("sw-linear", "sw-hashed", "hw-cam").
-  std::vector<std::string> paper_rules_cycle_variants{"sw-linear", "sw-hashed", "hw-cam"};
+  /// Stores run under the paper's rules, in both parts ("sw-linear", "sw-hashed", "hw-cam").
+  std::vector<std::string> paper_rules_variants{"sw-linear", "sw-hashed", "hw-cam"};
   unsigned us101_native_seeds = 10;
   unsigned us101_cycle_seeds = 3;
   bool us101_paper_rules_cycles = true;  ///< US101 cycle-level under the paper's rules too
@@ -69,6 +74,10 @@ struct ReproduceProtocol {
 
   static ReproduceProtocol full();
   static ReproduceProtocol quick_set();
+  /// Keeps only the configurations in `subset` (throws InputError "--configs: ..." for an unknown
+  /// one). When the cycle-level set loses every configuration it falls back to the subset's first,
+  /// so that every figure keeps a point; the paper's rules' cycle-level set may become empty.
+  void restrict_to(const std::vector<std::string>& subset);
   nlohmann::json to_json() const;
   static ReproduceProtocol from_json(const nlohmann::json& j);
   bool operator==(const ReproduceProtocol&) const = default;
