@@ -45,10 +45,10 @@ struct RunScenario {
   unsigned index = 0;  ///< 1.. for synthetic scenarios; 0 for US101
 };
 
-/// Expected cost of one job relative to a native run of the baseline, for the progress estimate only.
-double job_weight(bool cycles, bool paper_rules, bool us101) {
-  const double w = cycles ? (paper_rules ? 1500.0 : 250.0) : (paper_rules ? 10.0 : 1.0);
-  return us101 ? 2.0 * w : w;
+/// Expected cost of one job relative to a native run of our baseline, for the progress estimate
+/// only (measured roughly: valgrind ~250x, the paper-style baseline ~5x, the paper's rules ~10x).
+double job_weight(bool cycles, bool paper_rules, bool paper_baseline, bool us101) {
+  return (cycles ? 250.0 : 1.0) * (paper_rules ? 10.0 : 1.0) * (paper_baseline ? 5.0 : 1.0) * (us101 ? 2.0 : 1.0);
 }
 
 /// The part of a run (a run_bench or run_profile call) that progress reports on.
@@ -140,17 +140,19 @@ ReproduceProtocol ReproduceProtocol::quick_set() {
   ReproduceProtocol p;
   p.quick = true;
   p.configs = all_configs();
+  // Native: one scenario per configuration (the paper-style baseline under the paper's rules takes
+  // 2-10 s a run, half of the native part's time).
   p.native_scenarios = 1;
   p.native_seeds = 2;
-  // Cycle-level: one configuration per map size and horizon (10 obstacles), where the paper-style
-  // baseline's run costs 25-100 s under valgrind; the paper's rules (up to 10x longer again) on
-  // the smallest of them, with the two stores the paper evaluates.
-  p.cycle_configs = {"l100_T10_N10", "l100_T100_N10", "l200_T10_N10", "l200_T100_N10"};
+  // Cycle-level: every configuration once; the paper's rules (whose runs under the paper-style
+  // baseline take minutes to hours under valgrind) on the smallest map with 10 obstacles only, with
+  // the two stores the paper evaluates.
+  p.cycle_configs = all_configs();
   p.cycle_scenarios = 1;
   p.cycle_seeds = 1;
   p.paper_rules_cycle_configs = {"l100_T10_N10"};
   p.paper_rules_variants = {"sw-linear", "hw-cam"};
-  p.us101_native_seeds = 2;
+  p.us101_native_seeds = 3;
   p.us101_cycle_seeds = 1;
   p.us101_paper_rules_cycles = false;
   return p;
@@ -302,7 +304,7 @@ void run_reproduce(const ReproduceRequest& rq) {
         if (v.cycles_only || (v.rules == "paper" && !chosen_paper_store(v))) continue;
         const std::string where = is_us101 ? "US101" : "suite";
         native_parts.push_back({{"native " + where + ", " + b.key + " baseline, " + v.title(), sc.size() * seeds,
-                                 job_weight(false, v.rules == "paper", is_us101)},
+                                 job_weight(false, v.rules == "paper", b.key == "paper", is_us101)},
                                 sc,
                                 seeds,
                                 v,
@@ -323,7 +325,7 @@ void run_reproduce(const ReproduceRequest& rq) {
       const std::string where = is_us101 ? "US101" : "suite";
       cycle_parts.push_back(
           {{"cycles " + where + ", " + b.key + " baseline, " + (paper_rules ? "paper's" : "our") + " rules",
-            files.size() * seeds * chosen.size(), job_weight(true, paper_rules, is_us101)},
+            files.size() * seeds * chosen.size(), job_weight(true, paper_rules, b.key == "paper", is_us101)},
            files,
            seeds,
            chosen,

@@ -271,6 +271,12 @@ const std::vector<Claim>& claims() {
   return c;
 }
 
+/// "paper-style baseline, paper's rules", "our baseline, our rules", ...
+std::string setting_name(const std::string& baseline, const std::string& rules) {
+  return std::string(baseline == "paper" ? "paper-style baseline" : "our baseline") + ", " +
+         (rules == "paper" ? "paper's rules" : "our rules");
+}
+
 double get(const json& block, const char* key) {
   const auto it = block.find(key);
   return it == block.end() || it->is_null() ? kNaN : it->get<double>();
@@ -405,9 +411,9 @@ ReproduceReport build_report(const fs::path& dir) {
   };
   md << "- " << (p.quick ? "**quick run** (a reduced set: compare with a full run before quoting)" : "full run") << ": "
      << configs.size() << " configurations; native part " << p.native_scenarios << " scenario(s) × " << p.native_seeds
-     << " seed(s) per configuration" << (p.native ? "" : " (not run)") << "; cycle-level part "
-     << p.cycle_scenarios << " scenario(s) × " << p.cycle_seeds << " seed(s) on " << list(p.cycle_configs)
-     << (p.cycles ? "" : " (not run)") << ", under the paper's rules on " << list(p.paper_rules_cycle_configs)
+     << " seed(s) per configuration" << (p.native ? "" : " (not run)") << "; cycle-level part " << p.cycle_scenarios
+     << " scenario(s) × " << p.cycle_seeds << " seed(s) on " << list(p.cycle_configs) << (p.cycles ? "" : " (not run)")
+     << ", under the paper's rules on " << list(p.paper_rules_cycle_configs)
      << "; stores under the paper's rules: " << join(p.paper_rules_variants, ", ");
   md << "; USA_US101-20_1_T-1: " << (meta.us101.empty() ? std::string("not run (no file given)") : meta.us101) << "\n";
   if (meta.merged_from > 0) md << "- merged from " << meta.merged_from << " shards\n";
@@ -421,7 +427,7 @@ ReproduceReport build_report(const fs::path& dir) {
 
   md << "## The claims\n\n| claim | paper";
   for (const ReproduceSetting& b : baselines)
-    for (const ReproduceSetting& r : rules) md << " | " << b.key << " baseline, " << r.key << " rules";
+    for (const ReproduceSetting& r : rules) md << " | " << setting_name(b.key, r.key);
   md << " |\n|---|---";
   for (std::size_t i = 0; i < baselines.size() * rules.size(); ++i) md << "|---";
   md << "|\n";
@@ -441,7 +447,10 @@ ReproduceReport build_report(const fs::path& dir) {
   }
   for (const char* key : {"runs", "solved", "invalid_paths"}) {
     const std::string k = key;
-    md << "| " << (k == "runs" ? "runs" : k == "solved" ? "solved runs (the rest hit a limit)" : "invalid paths (must be 0)")
+    md << "| "
+       << (k == "runs"     ? "runs"
+           : k == "solved" ? "solved runs (the rest hit a limit)"
+                           : "invalid paths (must be 0)")
        << " | —";
     for (const ReproduceSetting& b : baselines)
       for (const ReproduceSetting& r : rules) {
@@ -468,7 +477,7 @@ ReproduceReport build_report(const fs::path& dir) {
         const double v = value(b.key, r.key, c.key);
         if (!std::isfinite(v)) continue;
         if (!(lo <= v)) lo = v;
-        if (!(hi >= v)) hi = v, hi_where = b.key + " baseline with " + r.key + " rules";
+        if (!(hi >= v)) hi = v, hi_where = setting_name(b.key, r.key);
       }
     md << "- **" << c.what << "** (paper " << c.paper_text << "): ";
     if (!std::isfinite(hi)) {
@@ -479,9 +488,21 @@ ReproduceReport build_report(const fs::path& dir) {
     md << "here " << show(lo) << " to " << show(hi) << " (highest: " << hi_where << "). ";
     const std::string key = c.key;
     if (key == "fig2_share") {
-      md << "The store's share grows as the rest of an iteration gets cheaper: the paper-style baseline executes "
-         << format_fixed(ipi_paper, 0) << " instructions per iteration, ours " << format_fixed(ipi_ours, 0)
-         << "; the paper's share implies a baseline whose iterations cost more than either.";
+      // With our rules, per baseline: the share falls as the rest of an iteration gets dearer.
+      const double sp = get(S["baselines"]["paper"], "fig2_share"), so = get(S["baselines"]["ours"], "fig2_share");
+      md << "The store's share falls as the rest of an iteration gets more expensive: with our rules " << fmt_pct(sp)
+         << " on the paper-style baseline (" << format_fixed(ipi_paper, 0)
+         << " instructions per baseline iteration) and " << fmt_pct(so) << " on ours (" << format_fixed(ipi_ours, 0)
+         << "). ";
+      if (std::isfinite(sp) && std::isfinite(so))
+        md << ((c.paper - sp) * (c.paper - so) < 0
+                   ? "The paper's share lies between the two: its baseline's iterations cost less than the paper-style "
+                     "one's here and more than ours."
+                   : (c.paper < std::min(sp, so)
+                          ? "The paper's share is below both: its baseline's iterations cost more "
+                            "than either here, or its store less."
+                          : "The paper's share is above both: its baseline's iterations cost less "
+                            "than either here, or its store more."));
     } else if (key.rfind("length", 0) == 0) {
       md << (hi >= c.paper
                  ? "The paper's longer paths are reproduced: they come from its rules (a cell's newest node "

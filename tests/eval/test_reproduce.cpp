@@ -51,6 +51,9 @@ TEST(Reproduce, ProtocolRoundTripsThroughJson) {
   ReproduceProtocol q = ReproduceProtocol::quick_set();
   q.restrict_to({"l200_T100_N20", "l100_T10_N5"});
   EXPECT_EQ(q.configs, (std::vector<std::string>{"l100_T10_N5", "l200_T100_N20"}));
+  EXPECT_EQ(q.cycle_configs, q.configs);
+  q.cycle_configs = {"l200_T100_N20"};
+  q.restrict_to({"l100_T10_N5"});
   EXPECT_EQ(q.cycle_configs, (std::vector<std::string>{"l100_T10_N5"}));
   EXPECT_TRUE(q.paper_rules_cycle_configs.empty());
   EXPECT_THROWS_MESSAGE(q.restrict_to({"l100_T10_N7"}), InputError, testing::StartsWith("--configs: "));
@@ -325,8 +328,8 @@ TEST(ReproduceRun, OneConfigurationQuickUnderValgrind) {
 
   // Two shards, merged, give the native figures of one run (each shard runs every variant of its
   // scenarios; without the cycle-level part, which the unit tests above cover for merging).
-  const std::vector<std::string> native = {"--quick", "--configs", "l100_T10_N5,l100_T10_N10", "--us101", "none",
-                                           "--jobs", "2", "--parts", "native"};
+  const std::vector<std::string> native = {
+      "--quick", "--configs", "l100_T10_N5,l100_T10_N10", "--us101", "none", "--jobs", "2", "--parts", "native"};
   auto native_with = [&](std::vector<std::string> extra) {
     std::vector<std::string> a = native;
     a.insert(a.end(), extra.begin(), extra.end());
@@ -338,8 +341,13 @@ TEST(ReproduceRun, OneConfigurationQuickUnderValgrind) {
     const Cli c = reproduce(native_with({"--out", (root / name).string(), "--shard", shard}), root / name);
     ASSERT_TRUE(c.status.exited_with(0)) << c.err;
   }
-  std::vector<std::string> argv{MORTONPLAN_CLI, "reproduce", "merge", (root / "shard1").string(),
-                                (root / "shard2").string(), "--out", (root / "merged").string()};
+  std::vector<std::string> argv{MORTONPLAN_CLI,
+                                "reproduce",
+                                "merge",
+                                (root / "shard1").string(),
+                                (root / "shard2").string(),
+                                "--out",
+                                (root / "merged").string()};
   ASSERT_TRUE(run_process(argv, root / "merge.out", root / "merge.err").exited_with(0))
       << last_nonblank_line(root / "merge.err", " \t");
   const json one = read_json(root / "native" / "summary.json"), merged = read_json(root / "merged" / "summary.json");

@@ -52,11 +52,11 @@ Shard parse_shard(std::string_view text);
 /// and paper_rules_cycle_configs of cycle_configs.
 struct ReproduceProtocol {
   bool quick = false;
-  bool native = true;  ///< run the native part
-  bool cycles = true;  ///< run the cycle-level part
-  std::vector<std::string> configs;  ///< synthetic configurations ("l100_T10_N5", ...), native part
-  unsigned native_scenarios = 10;    ///< scenarios s1..sK per configuration, native part
-  unsigned native_seeds = 10;        ///< seeds 1..R per scenario, native part
+  bool native = true;                      ///< run the native part
+  bool cycles = true;                      ///< run the cycle-level part
+  std::vector<std::string> configs;        ///< synthetic configurations ("l100_T10_N5", ...), native part
+  unsigned native_scenarios = 10;          ///< scenarios s1..sK per configuration, native part
+  unsigned native_seeds = 10;              ///< seeds 1..R per scenario, native part
   std::vector<std::string> cycle_configs;  ///< configurations of the cycle-level part (our rules, perfect)
   unsigned cycle_scenarios = 2;            ///< scenarios s1..sK per configuration, cycle-level part
   unsigned cycle_seeds = 2;                ///< seeds 1..R, cycle-level part
