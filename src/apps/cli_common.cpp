@@ -39,6 +39,23 @@ std::optional<std::filesystem::path> find_tool_script(const std::string& name) {
   return std::nullopt;
 }
 
+/// A file name of this process's own in the temp dir ("mortonplan-KIND-PID-N.EXT"), removed on
+/// every way out of the scope.
+struct TempFile {
+  std::filesystem::path path;
+  TempFile(const std::string& kind, const std::string& ext) {
+    static std::atomic<int> counter{0};
+    path = std::filesystem::temp_directory_path() /
+           ("mortonplan-" + kind + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ext);
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+};
+
 }  // namespace
 
 double parse_real(const std::string& text, const std::string& flag, double min, double max) {
@@ -167,17 +184,8 @@ void run_python_tool(const std::string& script_name, const std::vector<std::stri
   const auto script = find_tool_script(script_name);
   if (!script)
     throw InputError(what + ": tools/" + script_name + " not found (set MORTONPLAN_TOOLS to the tools directory)");
-  static std::atomic<int> counter{0};
-  const std::filesystem::path err =
-      std::filesystem::temp_directory_path() /
-      ("mortonplan-tool-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".err");
-  struct TempFile {  // removed on every way out
-    std::filesystem::path file;
-    ~TempFile() {
-      std::error_code ec;
-      std::filesystem::remove(file, ec);
-    }
-  } temp{err};
+  const TempFile temp("tool", ".err");
+  const std::filesystem::path& err = temp.path;
   // MORTONPLAN_PYTHON, else python3 from PATH, then the system /usr/bin/python3 (where Debian's
   // python3-matplotlib lives) when the first lacks matplotlib (the tools exit 3) or is missing.
   std::vector<std::string> pythons;
@@ -211,17 +219,8 @@ void run_python_tool(const std::string& script_name, const std::vector<std::stri
 }
 
 void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out) {
-  static std::atomic<int> counter{0};
-  const std::filesystem::path data =
-      std::filesystem::temp_directory_path() /
-      ("mortonplan-plot-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".json");
-  struct TempFile {  // removed on every way out
-    std::filesystem::path file;
-    ~TempFile() {
-      std::error_code ec;
-      std::filesystem::remove(file, ec);
-    }
-  } temp{data};
+  const TempFile temp("plot", ".json");
+  const std::filesystem::path& data = temp.path;
   {
     std::ofstream f(data, std::ios::binary);
     if (!f || !(f << plot_data.dump()) || !f.flush())

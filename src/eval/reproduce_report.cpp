@@ -515,12 +515,16 @@ ReproduceReport build_report(const fs::path& dir) {
     } else {
       md << "Below the paper's value under every setting. A memo that keeps RRT's tree cannot beat the perfect-memo "
             "bound (every nearest-neighbour query and insertion and every exact motion check free): "
-         << fmt_x(bound_paper) << " on the paper-style baseline, " << fmt_x(bound_ours) << " on ours"
-         << (std::isfinite(bound_paper) && bound_paper < c.paper
-                 ? ", itself below the paper's figure: what holds the rest is the part of an iteration no memo removes "
-                   "(sampling, steering, the static checks, the tree's bookkeeping)."
-                 : "; the gap to the bound is what the real memo does not answer (samples far from the tree, cells not "
-                   "known free) and the iterations its answers add.");
+         << fmt_x(bound_paper) << " on the paper-style baseline, " << fmt_x(bound_ours)
+         << " on ours (geometric means over the suite)";
+      // Only an average over the suite compares with the bound's average.
+      const bool average = key == "sw_linear_speedup" || key == "hw_speedup" || key == "native_sw_speedup";
+      if (average && std::isfinite(bound_paper) && bound_paper < c.paper)
+        md << ", itself below the paper's figure: what holds the rest is the part of an iteration no memo removes "
+              "(sampling, steering, the static checks, the tree's bookkeeping).";
+      else
+        md << "; the gap to the bound is what the real memo does not answer (samples far from the tree, cells not "
+              "known free) and the iterations its answers add.";
     }
     md << "\n";
   }
