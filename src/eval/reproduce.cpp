@@ -417,7 +417,8 @@ void merge_shards(std::span<const fs::path> dirs, const fs::path& out) {
   std::vector<int> by_index(n + 1, -1);
   for (std::size_t i = 0; i < metas.size(); ++i) {
     const detail::ReproduceMeta& m = metas[i];
-    if (m.shard.count != n || !(m.protocol == metas[0].protocol) || m.us101 != metas[0].us101)
+    if (m.shard.count != n || !(m.protocol == metas[0].protocol) ||
+        fs::path(m.us101).filename() != fs::path(metas[0].us101).filename())
       throw InputError("reproduce merge: " + dirs[i].string() +
                        " belongs to another run (shard count, protocol or "
                        "US101 file differ from " +
