@@ -122,7 +122,8 @@ TEST(OmplLog, FixedRowsGiveTheExactText) {
                                "2 planners\n"
                                // rrt
                                "geometric_rrt\n"
-                               "3 common properties\n"
+                               "4 common properties\n"
+                               "collision = bvh\n"
                                "max-iterations = 200000\n"
                                "refine = false\n"
                                "time-limit = 2.5\n"
@@ -150,7 +151,8 @@ TEST(OmplLog, FixedRowsGiveTheExactText) {
                                ".\n"
                                // rrt-morton
                                "geometric_rrt-morton\n"
-                               "3 common properties\n"
+                               "4 common properties\n"
+                               "collision = bvh\n"
                                "max-iterations = 200000\n"
                                "refine = false\n"
                                "time-limit = 10\n"

@@ -144,8 +144,8 @@ TEST_F(ProfileSymbols, MemoPolicyScopeHoldsThePolicyOperations) {
 TEST_F(ProfileSymbols, PerfectMemoPatternsNameFunctions) {
   for (const ReproduceSetting& b : reproduce_baselines())
     for (const std::string& pattern : detail::perfect_memo_functions(b.key))
-      EXPECT_FALSE(matching(pattern).empty()) << pattern << " (" << b.key << " baseline) matches no function of "
-                                              << MORTONPLAN_CLI;
+      EXPECT_FALSE(matching(pattern).empty())
+          << pattern << " (" << b.key << " baseline) matches no function of " << MORTONPLAN_CLI;
 }
 
 std::string slurp(const std::filesystem::path& file) {

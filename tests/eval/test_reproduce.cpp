@@ -310,7 +310,9 @@ TEST(ReproduceRun, OneConfigurationQuickUnderValgrind) {
       ASSERT_TRUE(s[block].contains(b)) << block << " " << b;
       EXPECT_EQ(s[block][b]["invalid_paths"], 0);
       EXPECT_GT(s[block][b]["runs"].get<int>(), 0);
-      EXPECT_TRUE(s[block][b]["sw_linear_speedup"].is_number()) << block << " " << b;
+      // The paper's rules run cycle-level on l100_T10_N10 only: not in this subset, so null there.
+      EXPECT_EQ(s[block][b]["sw_linear_speedup"].is_number(), std::string(block) == "baselines") << block << " " << b;
+      EXPECT_TRUE(s[block][b]["length_ratio_sw"].is_number()) << block << " " << b;
       EXPECT_TRUE(s[block][b]["us101_sw_speedup"].is_null());  // --us101 none
     }
   EXPECT_TRUE(s["baselines"]["paper"]["perfect_memo_bound"].get<double>() > 1.0);
