@@ -103,6 +103,9 @@ class ReproduceCommand : public Command {
                                  "native,cycles (default both): the native part (wall time) and/or the cycle-level "
                                  "part (under valgrind)");
     sub->add_option("--valgrind", valgrind_, "the valgrind binary (default valgrind)");
+    resume_opt_ = sub->add_flag("--resume", resume_,
+                                "continue an interrupted run in --out (same options and binary): keep its finished "
+                                "runs, run the rest");
     merge_ = sub->add_subcommand("merge", "join the directories of --shard runs (all shards 1..N) and draw the report");
     merge_->add_option("dirs", merge_dirs_, "the shard directories")->required();
     merge_->add_option("--out", merge_out_, "the merged directory")->required();
@@ -110,14 +113,15 @@ class ReproduceCommand : public Command {
 
   int run() override {
     if (merge_->parsed()) {
-      for (CLI::Option* o : {out_opt_, from_opt_, shard_opt_, jobs_opt_, us101_opt_, configs_opt_, parts_opt_})
+      for (CLI::Option* o :
+           {out_opt_, from_opt_, shard_opt_, jobs_opt_, us101_opt_, configs_opt_, parts_opt_, resume_opt_})
         if (o->count()) throw InputError(o->get_name() + ": not allowed before 'merge' (give merge --out DIR)");
       std::vector<fs::path> dirs(merge_dirs_.begin(), merge_dirs_.end());
       merge_shards(dirs, merge_out_);
       return report(merge_out_, true);
     }
     if (from_opt_->count()) {
-      for (CLI::Option* o : {out_opt_, shard_opt_, jobs_opt_, us101_opt_, configs_opt_, parts_opt_})
+      for (CLI::Option* o : {out_opt_, shard_opt_, jobs_opt_, us101_opt_, configs_opt_, parts_opt_, resume_opt_})
         if (o->count()) throw InputError(o->get_name() + ": not allowed with --from (it runs nothing)");
       if (quick_) throw InputError("--quick: not allowed with --from (the run directory says what was run)");
       return report(from_, true);
@@ -159,6 +163,7 @@ class ReproduceCommand : public Command {
                      "its figures are left out (give --us101 FILE)\n";
     }
     rq.valgrind = valgrind_;
+    rq.resume = resume_;
     rq.mortonplan = self_binary("reproduce");
     rq.machine = describe_machine();
     const bool tty = ::isatty(STDERR_FILENO) == 1;
@@ -190,11 +195,11 @@ class ReproduceCommand : public Command {
   }
 
  private:
-  bool quick_ = false;
+  bool quick_ = false, resume_ = false;
   std::string out_, from_, shard_, jobs_, us101_, configs_, parts_, valgrind_ = "valgrind", merge_out_;
   std::vector<std::string> merge_dirs_;
   CLI::Option *out_opt_ = nullptr, *from_opt_ = nullptr, *shard_opt_ = nullptr, *jobs_opt_ = nullptr,
-              *us101_opt_ = nullptr, *configs_opt_ = nullptr, *parts_opt_ = nullptr;
+              *us101_opt_ = nullptr, *configs_opt_ = nullptr, *parts_opt_ = nullptr, *resume_opt_ = nullptr;
   CLI::App* merge_ = nullptr;
 };
 

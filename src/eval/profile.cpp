@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -22,12 +24,6 @@ namespace mortonplan {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-struct Job {
-  std::size_t scenario = 0;
-  std::uint64_t seed = 1;
-  std::size_t variant = 0;
-};
 
 /// The --toggle-collect patterns of a variant's passes: count inside run_planner, except inside the
 /// CAM's emulation and the variant's free functions. The CAM's toggle is given to every variant: a
@@ -50,7 +46,7 @@ std::string plan_error(const std::filesystem::path& stderr_file) {
   return std::string(trim(text, kBlank));
 }
 
-ProfileRecord run_job(const ProfileRequest& rq, const Job& job, std::size_t index) {
+ProfileRecord run_job(const ProfileRequest& rq, const ProfileJob& job, std::size_t index) {
   const ProfileVariant& v = rq.variants[job.variant];
   ProfileRecord r;
   r.scenario = rq.scenarios[job.scenario].string();
@@ -170,24 +166,37 @@ ProfileOutcome run_profile(const ProfileRequest& rq) {
   if (!std::filesystem::exists(rq.mortonplan))
     throw InputError("profile: the mortonplan binary " + rq.mortonplan.string() + " does not exist");
 
-  std::vector<Job> jobs;
+  std::vector<ProfileJob> jobs;
   for (std::size_t s = 0; s < rq.scenarios.size(); ++s)
     for (std::uint64_t seed = 1; seed <= rq.seeds; ++seed)
-      for (std::size_t v = 0; v < rq.variants.size(); ++v) jobs.push_back({s, seed, v});
+      for (std::size_t v = 0; v < rq.variants.size(); ++v)
+        if (!rq.select || rq.select({s, seed, v})) jobs.push_back({s, seed, v});
   ProfileOutcome out;
+  std::mutex record_mutex;
   out.records = detail::map_jobs(
-      jobs.size(), rq.jobs, [&](std::size_t i) { return run_job(rq, jobs[i], i); }, rq.progress);
+      jobs.size(), rq.jobs,
+      [&](std::size_t i) {
+        ProfileRecord r = run_job(rq, jobs[i], i);
+        if (rq.on_record) {
+          const std::lock_guard lock(record_mutex);
+          rq.on_record(r);
+        }
+        return r;
+      },
+      rq.progress);
 
   // Speedups and length ratios against the baseline (variant 0) of the same scenario and seed.
-  const std::size_t nv = rq.variants.size();
-  for (std::size_t i = 0; i < jobs.size(); i += nv) {
-    const ProfileRecord& base = out.records[i];
-    for (std::size_t v = 0; v < nv; ++v) {
-      ProfileRecord& r = out.records[i + v];
-      if (r.error || base.error || !r.solved || !base.solved || r.cycles.total() == 0) continue;
-      r.speedup = double(base.cycles.total()) / double(r.cycles.total());
-      if (base.length_xy > 0) r.length_ratio = r.length_xy / base.length_xy;
-    }
+  std::map<std::pair<std::size_t, std::uint64_t>, std::size_t> baseline_of;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (jobs[i].variant == 0) baseline_of[{jobs[i].scenario, jobs[i].seed}] = i;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const auto it = baseline_of.find({jobs[i].scenario, jobs[i].seed});
+    if (it == baseline_of.end()) continue;
+    const ProfileRecord& base = out.records[it->second];
+    ProfileRecord& r = out.records[i];
+    if (r.error || base.error || !r.solved || !base.solved || r.cycles.total() == 0) continue;
+    r.speedup = double(base.cycles.total()) / double(r.cycles.total());
+    if (base.length_xy > 0) r.length_ratio = r.length_xy / base.length_xy;
   }
   std::vector<std::string> names;
   for (const ProfileVariant& v : rq.variants) names.push_back(v.label);

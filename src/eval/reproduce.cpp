@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -92,6 +93,84 @@ nlohmann::json tagged(nlohmann::json row, const std::string& part, const Reprodu
   row["rules"] = v.rules;
   row["variant"] = v.label;
   return row;
+}
+
+/// "fnv1a64:<16 hex digits>" of a file's bytes: which build of mortonplan made a run's cycle-level
+/// records (their counts are deterministic for one binary, not across builds). "" when unreadable.
+std::string file_digest(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "";
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 0x100000001b3ull;
+    if (!in) break;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return std::string("fnv1a64:") + hex;
+}
+
+/// What identifies one job's record in runs.jsonl: part, baseline, rules, variant, scenario file name,
+/// seed.
+std::string job_key(const std::string& part, const ReproduceVariant& v, const fs::path& scenario, std::uint64_t seed) {
+  return part + "|" + v.baseline + "|" + v.rules + "|" + v.label + "|" + scenario.filename().string() + "|" +
+         std::to_string(seed);
+}
+std::string job_key(const nlohmann::json& row) {
+  ReproduceVariant v;
+  v.baseline = row.at("baseline").get<std::string>();
+  v.rules = row.at("rules").get<std::string>();
+  v.label = row.at("variant").get<std::string>();
+  return job_key(row.at("part").get<std::string>(), v, fs::path(row.at("scenario").get<std::string>()),
+                 row.at("seed").get<std::uint64_t>());
+}
+
+/// The records an interrupted run left (--resume): each kept line by its job key. Cycle-level error
+/// records are dropped (a run killed with the process, or worth retrying); so is a line cut short
+/// by the kill.
+struct EarlierRecords {
+  std::map<std::string, std::string> lines;
+  std::size_t dropped = 0;
+};
+
+EarlierRecords read_earlier_records(const fs::path& file) {
+  EarlierRecords e;
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    try {
+      const nlohmann::json row = nlohmann::json::parse(line);
+      if (row.value("part", "") == "cycles" && row.value("error", false)) {
+        ++e.dropped;
+        continue;
+      }
+      e.lines[job_key(row)] = line;
+    } catch (const nlohmann::json::exception&) {
+      ++e.dropped;
+    }
+  }
+  return e;
+}
+
+/// --resume: the earlier run must be the same evaluation (protocol but for its parts, shard, US101
+/// file, build of mortonplan); the parts become the union of both.
+void check_resumable(const detail::ReproduceMeta& old, const detail::ReproduceMeta& now, const fs::path& dir) {
+  ReproduceProtocol a = old.protocol, b = now.protocol;
+  a.native = b.native = a.cycles = b.cycles = false;
+  std::string what;
+  if (!(a == b))
+    what = "protocol (--quick, --configs)";
+  else if (!(old.shard == now.shard))
+    what = "shard";
+  else if (fs::path(old.us101).filename() != fs::path(now.us101).filename())
+    what = "US101 file";
+  else if (old.binary != now.binary)
+    what = "build of mortonplan (" + old.binary + ", now " + now.binary + ")";
+  if (!what.empty())
+    throw InputError("--resume: " + dir.string() + " was started with a different " + what +
+                     "; resume with the same options and binary, or start a new --out");
 }
 
 }  // namespace
@@ -250,27 +329,34 @@ void run_reproduce(const ReproduceRequest& rq) {
   meta.protocol = p;
   meta.shard = rq.shard;
   meta.us101 = rq.us101 ? rq.us101->string() : "";
+  meta.binary = file_digest(rq.mortonplan);
   meta.complete = false;
-  detail::write_meta(meta, rq.out);
-  const auto started = std::chrono::steady_clock::now();
-
+  EarlierRecords earlier;
+  double earlier_elapsed_s = 0.0;
   const fs::path runs_file = rq.out / detail::kRunsFile;
-  std::ofstream runs(runs_file, std::ios::binary | std::ios::trunc);
-  if (!runs) throw InputError("--out: cannot write " + runs_file.string());
-  auto write_row = [&](const nlohmann::json& row) {
-    runs << row.dump() << '\n';
-    if (!runs) throw InputError("--out: cannot write " + runs_file.string());
-  };
+  if (rq.resume && fs::exists(rq.out / detail::kMetaFile)) {
+    const detail::ReproduceMeta old = detail::read_meta(rq.out);
+    check_resumable(old, meta, rq.out);
+    meta.protocol.native = old.protocol.native || p.native;
+    meta.protocol.cycles = old.protocol.cycles || p.cycles;
+    for (const std::string& m : old.machines)
+      if (std::find(meta.machines.begin(), meta.machines.end(), m) == meta.machines.end()) meta.machines.push_back(m);
+    earlier = read_earlier_records(runs_file);
+    earlier_elapsed_s = old.elapsed_s;
+  }
+  const ReproduceProtocol& parts = meta.protocol;  // what this run completes: native, cycles
+  const auto started = std::chrono::steady_clock::now();
 
   // The scenarios each part runs.
   std::vector<Scenario> native_scenarios;
-  std::vector<fs::path> cycle_files, paper_cycle_files;
+  std::vector<fs::path> native_files, cycle_files, paper_cycle_files;
   auto in = [](const std::vector<std::string>& list, const std::string& c) {
     return std::find(list.begin(), list.end(), c) != list.end();
   };
   for (const RunScenario& s : mine) {
-    if (p.native && s.index <= p.native_scenarios) native_scenarios.push_back(read_commonroad(s.file));
-    if (p.cycles && s.index <= p.cycle_scenarios && in(p.cycle_configs, s.config)) {
+    if (parts.native && s.index <= p.native_scenarios)
+      native_scenarios.push_back(read_commonroad(s.file)), native_files.push_back(s.file);
+    if (parts.cycles && s.index <= p.cycle_scenarios && in(p.cycle_configs, s.config)) {
       cycle_files.push_back(s.file);
       if (in(p.paper_rules_cycle_configs, s.config)) paper_cycle_files.push_back(s.file);
     }
@@ -281,6 +367,7 @@ void run_reproduce(const ReproduceRequest& rq) {
   // baseline's runs of the same scenarios and seeds in the part before (the report pairs them).
   struct NativePart {
     Part part;
+    std::vector<fs::path> files;  ///< of `scenarios`, for the records' keys
     std::span<const Scenario> scenarios;
     std::uint64_t seeds;
     ReproduceVariant variant;
@@ -298,21 +385,24 @@ void run_reproduce(const ReproduceRequest& rq) {
   auto chosen_paper_store = [&](const ReproduceVariant& v) { return in(p.paper_rules_variants, v.label); };
   for (const ReproduceSetting& b : reproduce_baselines()) {
     const std::vector<ReproduceVariant> vs = detail::reproduce_variants(b.key);
-    auto add_native = [&](std::span<const Scenario> sc, std::uint64_t seeds, bool is_us101) {
+    auto add_native = [&](std::span<const Scenario> sc, std::vector<fs::path> files, std::uint64_t seeds,
+                          bool is_us101) {
       if (sc.empty()) return;
       for (const ReproduceVariant& v : vs) {
         if (v.cycles_only || (v.rules == "paper" && !chosen_paper_store(v))) continue;
         const std::string where = is_us101 ? "US101" : "suite";
         native_parts.push_back({{"native " + where + ", " + b.key + " baseline, " + v.title(), sc.size() * seeds,
                                  job_weight(false, v.rules == "paper", b.key == "paper", is_us101)},
+                                files,
                                 sc,
                                 seeds,
                                 v,
                                 is_us101});
       }
     };
-    add_native(native_scenarios, p.native_seeds, false);
-    if (p.native && us101_mine) add_native(std::span<const Scenario>(&*us101, 1), p.us101_native_seeds, true);
+    add_native(native_scenarios, native_files, p.native_seeds, false);
+    if (parts.native && us101_mine)
+      add_native(std::span<const Scenario>(&*us101, 1), {*rq.us101}, p.us101_native_seeds, true);
 
     auto add_cycles = [&](const std::vector<fs::path>& files, std::uint64_t seeds, bool paper_rules, bool is_us101) {
       std::vector<ReproduceVariant> chosen;
@@ -333,17 +423,59 @@ void run_reproduce(const ReproduceRequest& rq) {
     };
     add_cycles(cycle_files, p.cycle_seeds, false, false);
     add_cycles(paper_cycle_files, p.cycle_seeds, true, false);
-    if (p.cycles && us101_mine) {
+    if (parts.cycles && us101_mine) {
       add_cycles({*rq.us101}, p.us101_cycle_seeds, false, true);
       if (p.us101_paper_rules_cycles) add_cycles({*rq.us101}, p.us101_cycle_seeds, true, true);
     }
   }
 
-  Progress progress(rq.progress);
-  for (const NativePart& n : native_parts) progress.plan(n.part);
-  for (const CyclePart& c : cycle_parts) progress.plan(c.part);
+  // With --resume: a native part whose every record is there is kept whole, any other is run again
+  // (its records are written when it ends); a cycle-level job is skipped when its record is there.
+  std::set<std::string> done;
+  std::vector<bool> native_done(native_parts.size(), false);
+  for (std::size_t i = 0; i < native_parts.size(); ++i) {
+    const NativePart& n = native_parts[i];
+    std::vector<std::string> keys;
+    for (const fs::path& f : n.files)
+      for (std::uint64_t seed = 1; seed <= n.seeds; ++seed) keys.push_back(job_key("native", n.variant, f, seed));
+    native_done[i] =
+        std::all_of(keys.begin(), keys.end(), [&](const std::string& k) { return earlier.lines.count(k); });
+    if (native_done[i]) done.insert(keys.begin(), keys.end());
+  }
+  auto cycle_job_done = [&](const CyclePart& c, const ProfileJob& j) {
+    const std::string k = job_key("cycles", c.variants[j.variant], c.files[j.scenario], j.seed);
+    if (!earlier.lines.count(k)) return false;
+    done.insert(k);
+    return true;
+  };
+  std::vector<std::size_t> cycle_left(cycle_parts.size(), 0);
+  for (std::size_t i = 0; i < cycle_parts.size(); ++i) {
+    const CyclePart& c = cycle_parts[i];
+    for (std::size_t s = 0; s < c.files.size(); ++s)
+      for (std::uint64_t seed = 1; seed <= c.seeds; ++seed)
+        for (std::size_t v = 0; v < c.variants.size(); ++v) cycle_left[i] += !cycle_job_done(c, {s, seed, v});
+  }
 
-  for (const NativePart& n : native_parts) {
+  std::ofstream runs(runs_file, std::ios::binary | std::ios::trunc);
+  if (!runs) throw InputError("--out: cannot write " + runs_file.string());
+  auto write_row = [&](const nlohmann::json& row) {
+    runs << row.dump() << '\n';
+    if (!runs.flush()) throw InputError("--out: cannot write " + runs_file.string());
+  };
+  for (const auto& [key, line] : earlier.lines)  // the records this run keeps, then its own
+    if (done.count(key)) runs << line << '\n';
+  if (!runs.flush()) throw InputError("--out: cannot write " + runs_file.string());
+  detail::write_meta(meta, rq.out);
+
+  Progress progress(rq.progress);
+  for (std::size_t i = 0; i < native_parts.size(); ++i)
+    if (!native_done[i]) progress.plan(native_parts[i].part);
+  for (std::size_t i = 0; i < cycle_parts.size(); ++i)
+    if (cycle_left[i] > 0) progress.plan({cycle_parts[i].part.name, cycle_left[i], cycle_parts[i].part.weight});
+
+  for (std::size_t i = 0; i < native_parts.size(); ++i) {
+    if (native_done[i]) continue;
+    const NativePart& n = native_parts[i];
     BenchRequest b;
     b.scenarios = n.scenarios;
     b.planners = {n.variant.planner};
@@ -358,12 +490,13 @@ void run_reproduce(const ReproduceRequest& rq) {
       j.erase("path");  // validated here (valid, validation); the paths would make the file 100x larger
       write_row(j);
     }
-    runs.flush();
   }
 
   const fs::path work = rq.out / "work";
-  for (const CyclePart& c : cycle_parts) {
-    if (c.variants.empty()) continue;
+  fs::remove_all(work, ec);  // job directories of an interrupted run
+  for (std::size_t i = 0; i < cycle_parts.size(); ++i) {
+    const CyclePart& c = cycle_parts[i];
+    if (cycle_left[i] == 0) continue;
     ProfileRequest pr;
     pr.scenarios = c.files;
     for (const ReproduceVariant& v : c.variants) {
@@ -382,23 +515,28 @@ void run_reproduce(const ReproduceRequest& rq) {
     pr.params = {{"time-limit", "86400"}};
     if (c.us101) pr.extra_args = {"--max-speed", format_general(p.us101_max_speed_mps, 17)};
     pr.work_dir = work;
-    pr.progress = progress.part(c.part);
-    const ProfileOutcome out = run_profile(pr);
-    for (const ProfileRecord& r : out.records) {
+    pr.progress = progress.part({c.part.name, cycle_left[i], c.part.weight});
+    pr.select = [&](const ProfileJob& j) {
+      return !done.count(job_key("cycles", c.variants[j.variant], c.files[j.scenario], j.seed));
+    };
+    // Each record is written as soon as its job ends, so that a killed run loses only the jobs in
+    // flight (--resume). Speedups are the report's: it pairs each run with the baseline's run of
+    // the same scenario and seed, whichever part and process made it.
+    pr.on_record = [&](const ProfileRecord& r) {
       const auto it = std::find_if(c.variants.begin(), c.variants.end(),
                                    [&](const ReproduceVariant& v) { return v.key() == r.variant; });
       nlohmann::json row = tagged(profile_record_to_json(r), "cycles", *it);
-      // Speedups are the report's (against the baseline's run of the same scenario and seed); a
-      // part without the baseline has none of its own.
-      if (c.variants.front().key() != "rrt") row.erase("speedup"), row.erase("length_ratio");
+      row.erase("speedup");
+      row.erase("length_ratio");
       write_row(row);
-    }
-    runs.flush();
+    };
+    const ProfileOutcome out = run_profile(pr);
     if (out.summary.errors == 0) fs::remove_all(work, ec);
   }
   runs.close();
   meta.complete = true;
-  meta.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  meta.elapsed_s =
+      earlier_elapsed_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   detail::write_meta(meta, rq.out);
 }
 
@@ -440,6 +578,8 @@ void merge_shards(std::span<const fs::path> dirs, const fs::path& out) {
   merged.shard = {1, 1};
   merged.merged_from = n;
   merged.elapsed_s = 0;
+  for (const detail::ReproduceMeta& m : metas)
+    if (m.binary != merged.binary) merged.binary = "several builds";
   for (unsigned k = 1; k <= n; ++k) {
     const detail::ReproduceMeta& m = metas[by_index[k]];
     for (const std::string& machine : m.machines)

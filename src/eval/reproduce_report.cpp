@@ -49,6 +49,7 @@ void write_meta(const ReproduceMeta& m, const std::filesystem::path& dir) {
                             {"shard", std::to_string(m.shard.index) + "/" + std::to_string(m.shard.count)},
                             {"merged_from", m.merged_from},
                             {"us101", m.us101},
+                            {"binary", m.binary},
                             {"complete", m.complete},
                             {"elapsed_s", m.elapsed_s}};
   const auto file = dir / kMetaFile;
@@ -69,6 +70,7 @@ ReproduceMeta read_meta(const std::filesystem::path& dir) {
     m.shard = parse_shard(j.at("shard").get<std::string>());
     m.merged_from = j.at("merged_from").get<unsigned>();
     m.us101 = j.at("us101").get<std::string>();
+    m.binary = j.value("binary", "");
     m.complete = j.at("complete").get<bool>();
     m.elapsed_s = j.at("elapsed_s").get<double>();
     return m;

@@ -328,6 +328,62 @@ TEST(ReproduceRun, OneConfigurationQuickUnderValgrind) {
   EXPECT_EQ(read_json(root / "single" / "summary.json").dump(), before);
   EXPECT_TRUE(fs::exists(root / "single" / "report.md"));
 
+  // --resume after a kill: the records of finished jobs are kept, the missing ones (two cut out, an
+  // error record, a line cut short) run again, and the report is the uninterrupted run's (the
+  // cycle-level counts are deterministic).
+  {
+    std::vector<std::string> lines;
+    std::ifstream in(root / "single" / detail::kRunsFile);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    std::vector<std::string> cut;
+    int removed = 0;
+    for (const std::string& l : lines) {
+      const json row = json::parse(l);
+      if (row["part"] == "cycles" && removed < 3 && row["baseline"] == "ours") {
+        ++removed;
+        if (removed == 2) {  // an error record stands for a job killed with the process
+          json e = row;
+          e["error"] = true;
+          cut.push_back(e.dump());
+        }
+        continue;
+      }
+      cut.push_back(l);
+    }
+    ASSERT_EQ(removed, 3);
+    std::ofstream out(root / "single" / detail::kRunsFile, std::ios::trunc);
+    for (const std::string& l : cut) out << l << "\n";
+    out << lines.back().substr(0, lines.back().size() / 2);  // cut short by the kill
+    out.close();
+    json meta = read_json(root / "single" / detail::kMetaFile);
+    meta["complete"] = false;
+    std::ofstream(root / "single" / detail::kMetaFile, std::ios::trunc) << meta.dump(2);
+    // A different protocol is refused with one line and exit 2.
+    const Cli other = reproduce(
+        {"--quick", "--configs", "l100_T10_N10", "--us101", "none", "--out", (root / "single").string(), "--resume"},
+        root / "other");
+    EXPECT_TRUE(other.status.exited_with(2)) << other.status.describe();
+    EXPECT_NE(other.err.find("--resume: "), std::string::npos) << other.err;
+    EXPECT_NE(other.err.find("different protocol"), std::string::npos) << other.err;
+    const Cli resumed = reproduce(with({"--out", (root / "single").string(), "--resume"}), root / "resumed");
+    ASSERT_TRUE(resumed.status.exited_with(0)) << resumed.status.describe() << ": " << resumed.err;
+    std::ifstream again(root / "single" / detail::kRunsFile);
+    std::set<std::string> now;
+    for (std::string l; std::getline(again, l);)
+      if (!l.empty()) now.insert(l);
+    EXPECT_EQ(now.size(), lines.size());
+    for (const std::string& l : cut)  // kept, not run again (a native time would differ)
+      if (json::parse(l)["error"] == false) {
+        EXPECT_TRUE(now.count(l)) << l.substr(0, 200);
+      }
+    const json r = read_json(root / "single" / "summary.json");
+    for (const char* block : {"baselines", "paper_rules"})
+      for (const char* b : {"paper", "ours"})
+        for (const char* key : {"sw_linear_speedup", "sw_hashed_speedup", "hw_speedup", "fig2_share",
+                                "perfect_memo_bound", "runs", "invalid_paths"})
+          EXPECT_EQ(r[block][b][key], s[block][b][key]) << block << " " << b << " " << key;
+  }
+
   // Two shards, merged, give the native figures of one run (each shard runs every variant of its
   // scenarios; without the cycle-level part, which the unit tests above cover for merging).
   const std::vector<std::string> native = {

@@ -70,6 +70,13 @@ class NondeterministicRun : public std::runtime_error {
 void record_passes(ProfileRecord& r, const CallgrindCounts& l2_pass, const CallgrindCounts& l3_pass,
                    const MachineModel& m);
 
+/// One run of a profile: scenarios[scenario] with `seed` under variants[variant].
+struct ProfileJob {
+  std::size_t scenario = 0;
+  std::uint64_t seed = 1;
+  std::size_t variant = 0;
+};
+
 struct ProfileRequest {
   std::vector<std::filesystem::path> scenarios;
   std::vector<ProfileVariant> variants;  ///< the first is the baseline
@@ -85,6 +92,12 @@ struct ProfileRequest {
   std::filesystem::path work_dir;
   bool keep_files = false;
   std::function<void(std::size_t, std::size_t)> progress;  ///< (done, total), serialized
+  /// When set, only the jobs it accepts run (of scenarios x seeds x variants); the rest have no
+  /// record. A record's speedup needs its baseline's job (variant 0) to run in the same call.
+  std::function<bool(const ProfileJob&)> select;
+  /// When set, called with each finished job's record as soon as it finishes (serialized, in
+  /// completion order, before speedups are known), e.g. to keep it if the process is killed later.
+  std::function<void(const ProfileRecord&)> on_record;
 };
 
 struct ProfileCell {
@@ -110,7 +123,7 @@ struct ProfileSummary {
 };
 
 struct ProfileOutcome {
-  std::vector<ProfileRecord> records;  ///< scenario order, then seed, then variant
+  std::vector<ProfileRecord> records;  ///< the jobs run: scenario order, then seed, then variant
   ProfileSummary summary;
 };
 

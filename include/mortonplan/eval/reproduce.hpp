@@ -101,12 +101,17 @@ struct ReproduceRequest {
   std::filesystem::path mortonplan;  ///< the CLI binary that profile runs under valgrind
   std::string valgrind = "valgrind";
   std::string machine;  ///< a one-line description of this machine, for the report
+  /// Continue an interrupted run in `out` (same protocol but for its parts, shard, US101 file and
+  /// binary; InputError otherwise): its finished records are kept, only the missing jobs run, and
+  /// the parts are those of both runs. Without an earlier run in `out` it is a fresh run.
+  bool resume = false;
   std::function<void(const ReproduceProgress&)> progress;
 };
 
 /// Runs this shard's part of the evaluation and writes DIR/scenarios/*.xml, DIR/runs.jsonl and
-/// DIR/meta.json. Throws InputError before running anything when DIR cannot be written, the US101
-/// file cannot be read or a configuration is unknown.
+/// DIR/meta.json. A cycle-level record is written as soon as its job ends, a native part's when the
+/// part ends, so that a killed run can be resumed. Throws InputError before running anything when DIR cannot be
+/// written, the US101 file cannot be read or a configuration is unknown.
 void run_reproduce(const ReproduceRequest& request);
 
 /// Everything computed from a run directory: the summary (docs/reproduce.md lists its keys), the

@@ -44,6 +44,7 @@ struct ReproduceMeta {
   Shard shard;
   unsigned merged_from = 0;  ///< shards merged into this directory (0: a single run)
   std::string us101;         ///< the US101 file, "" when not run
+  std::string binary;        ///< digest of the mortonplan binary that ran it ("" when unknown)
   bool complete = false;
   double elapsed_s = 0.0;
 };
