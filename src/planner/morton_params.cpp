@@ -42,7 +42,8 @@ const ParamTable<MortonParams>& MortonParams::table() {
       ParamTable<P>()
           .choice("store", &P::store, kStoreChoices,
                   "Morton store: linear (the paper's software store, a sequential scan), hashed "
-                  "(set-associative) or cam (the paper's hardware store, a modelled content-addressable memory)")
+                  "(set-associative), cam (the paper's hardware store, a modelled content-addressable memory) or "
+                  "none (the same planner without a memo)")
           .integer("mask-bits", &P::mask_bits, 0, 63,
                    "k: low Morton-code bits masked to form a cell (3 per axis = a factor 2 per axis)")
           .integer("col-mask-bits", &P::col_mask_bits, -1, 63,
@@ -75,7 +76,7 @@ MortonParams MortonParams::from(const ParamSet& params) {
   try {
     if (m.store == StoreKind::Cam) {
       CamStore::check(m.cam_config(1));
-    } else {
+    } else if (m.store != StoreKind::None) {
       SetAssociativeStore::check(m.memo_config(1),
                                  m.store == StoreKind::Linear ? SetLayout::Linear : SetLayout::Hashed);
     }

@@ -9,6 +9,7 @@
 #include "mortonplan/planner/refine.hpp"
 #include "mortonplan/planner/rrt.hpp"
 #include "mortonplan/planner/rrt_morton.hpp"
+#include "mortonplan/planner/st_connect.hpp"
 
 namespace mortonplan {
 namespace {
@@ -25,6 +26,10 @@ std::vector<PlannerInfo>& table() {
        "RRT over a Morton store (Luo & Suh, Algorithm 1): software (linear, hashed) or the modelled hardware "
        "CAM; skipped checks verified exactly before a path is returned",
        rrt_morton_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<RrtMortonPlanner>(); }},
+      {"st-connect",
+       "bidirectional space-time RRT-Connect: a forward tree from the start, a backward tree from sampled goal "
+       "states, greedy connection; any nearest index and Morton store (store=none: no memo)",
+       st_connect_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<StConnectPlanner>(); }},
   };
   return planners;
 }

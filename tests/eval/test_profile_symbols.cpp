@@ -127,9 +127,21 @@ TEST_F(ProfileSymbols, MemoPolicyScopeHoldsThePolicyOperations) {
       std::size_t found = 0;
       for (const std::string& n : cli_functions()) {
         if (n.find(classes[c]) == std::string::npos) continue;
-        const std::size_t at = n.find(classes[c]);
+        // The member must be the policy's own: right after MortonMemo<...> (its template arguments
+        // balanced), not a member of a class that merely takes the policy as an argument
+        // (SearchTree<Index, MortonMemo<...> >::nearest).
+        std::size_t at = n.find(classes[c]);
+        if (c == 0) {
+          int depth = 0;
+          for (at += std::string_view(classes[c]).size() - 1; at < n.size(); ++at) {
+            depth += n[at] == '<';
+            if (n[at] == '>' && --depth == 0) break;
+          }
+        }
         bool member = false;
-        for (const std::string& m : members[c]) member = member || n.find(m, at) != std::string::npos;
+        for (const std::string& m : members[c]) member = member || n.compare(at, m.size(), m) == 0;
+        if (c == 1)
+          for (const std::string& m : members[c]) member = member || n.find(m) != std::string::npos;
         if (!member) continue;
         ++found;
         EXPECT_TRUE(in_callgrind_scope(n, kMemoPolicyScope)) << n << "\nis not in " << kMemoPolicyScope;

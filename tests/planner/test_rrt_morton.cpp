@@ -190,7 +190,7 @@ TEST(RrtMorton, CamStoreBuildsTheLinearStoresTree) {
 TEST(RrtMorton, RejectsBadStoreParameters) {
   const Scenario s = generate_synthetic({100.0, 10, 5, 1});
   EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"store", "cam2"}}), InputError,
-                        testing::StrEq("--store: expected one of linear|hashed|cam, got 'cam2'"));
+                        testing::StrEq("--store: expected one of none|linear|hashed|cam, got 'cam2'"));
   EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"mask-bits", "64"}}), InputError,
                         testing::StartsWith("--mask-bits: 64 is out of range [0, 63]"));
   EXPECT_THROWS_MESSAGE(plan(s, "rrt-morton", 1, {}, {{"resolution", "0"}}), InputError,

@@ -34,6 +34,25 @@ namespace mortonplan {
 /// scoring of a line's candidates) as the store's share. A test checks the binary for it.
 inline constexpr std::string_view kMemoPolicyScope = "mortonplan::memo_policy::";
 
+namespace detail {
+
+/// The baseline's memo policy: never hits, records nothing. Compiles away.
+struct NoMemo {
+  static constexpr bool enabled = false;
+  template <class Score>
+  std::optional<std::uint32_t> nearest(const StateXYT&, Score&&) {
+    return std::nullopt;
+  }
+  CollisionState collision(const StateXYT&) { return CollisionState::Miss; }
+  void record_collision(const StateXYT&) {}
+  void record_node(const StateXYT&, const StateXYT&, std::uint32_t) {}
+  void mark_collision(const StateXYT&) {}
+  void add_stats(PlannerStats&) const {}
+  bool verify_on_extend() const { return false; }
+};
+
+}  // namespace detail
+
 namespace memo_policy {
 
 /// The candidate of lowest finite score, or nullopt (none, or all unusable: score infinity).
@@ -205,6 +224,14 @@ inline Quantizer morton_quantizer(const PlanningSpace& space, const MortonParams
           mp.resolution / time_weight};
 }
 
+/// The memo statistics' cell geometry (k and the node cell's edge) of a run with `mp`; nothing
+/// without a memo (store=none).
+inline void set_memo_geometry(PlannerStats& st, const MortonParams& mp) {
+  if (!st.memo) return;
+  st.memo->mask_bits = mp.mask_bits;
+  st.memo->cell_size_xy = mp.resolution * double(1u << (mp.mask_bits / 3));
+}
+
 /// Calls run(make) with make(const PlanningSpace&) building the memo policy that mp names (its store
 /// and encoder) for a run with `seed` and `time_weight`, and returns run's result. run is
 /// instantiated once per store configuration and encoder, so the planner's loop is compiled for each
@@ -224,6 +251,8 @@ auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_we
     return run(make.template operator()<MortonMagic>());
   };
   switch (mp.store) {
+    case StoreKind::None:
+      return run([](const PlanningSpace&) { return NoMemo{}; });
     case StoreKind::Linear:
       return software.template operator()<SetLayout::Linear>();
     case StoreKind::Hashed:

@@ -13,27 +13,13 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/memo/memo_store.hpp"
 #include "mortonplan/nn/nearest_index.hpp"
+#include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
 #include "mortonplan/planner/rrt.hpp"
 #include "mortonplan/planner/steering.hpp"
 
 namespace mortonplan::detail {
-
-/// The baseline's memo policy: never hits, records nothing. Compiles away.
-struct NoMemo {
-  static constexpr bool enabled = false;
-  template <class Score>
-  std::optional<std::uint32_t> nearest(const StateXYT&, Score&&) {
-    return std::nullopt;
-  }
-  CollisionState collision(const StateXYT&) { return CollisionState::Miss; }
-  void record_collision(const StateXYT&) {}
-  void record_node(const StateXYT&, const StateXYT&, std::uint32_t) {}
-  void mark_collision(const StateXYT&) {}
-  void add_stats(PlannerStats&) const {}
-  bool verify_on_extend() const { return false; }
-};
 
 /// Runs RRT. With a memo policy: a memo nearest-neighbour hit that precedes the sample in time
 /// replaces the kd-tree query; a NO_COLLISION cell skips the exact collision check (the static

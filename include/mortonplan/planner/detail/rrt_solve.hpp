@@ -28,8 +28,7 @@ template <class NN>
 PlanResult solve_rrt_morton(const PlanRequest& request, const RrtParams& rrt, const MortonParams& mp) {
   PlanResult r = with_memo_policy(mp, request.seed, rrt.time_weight,
                                   [&](auto make_policy) { return run_rrt<NN>(request, rrt, make_policy); });
-  r.stats.memo->mask_bits = mp.mask_bits;
-  r.stats.memo->cell_size_xy = mp.resolution * double(1u << (mp.mask_bits / 3));
+  set_memo_geometry(r.stats, mp);
   return r;
 }
 

@@ -1,0 +1,241 @@
+#pragma once
+// One tree of a space-time search, over a nearest index NN and a memo policy Memo (NoMemo or a
+// Morton store's policy, planner/memo_policy.hpp), for the bidirectional and anytime planners.
+// Internal.
+//
+// A tree grows toward later times in its own frame. A forward tree's frame is real time; a
+// backward tree (rooted at goal states, growing toward the start) uses the mirrored frame
+// t' = t0 + t_max - t, so that "strictly earlier in the frame" (the index's nearest_before), steering
+// and the sampling box are the forward tree's. Motions are always checked in real time (from the
+// earlier state to the later one). The memo is keyed by real states, so that one store serves
+// both trees of a search: a cell's collision state is a property of the world, and node entries
+// carry their tree in the top bit of the node id (a tree scores the other's entries as unusable).
+
+#include <algorithm>
+#include <cassert>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "mortonplan/collision/motion_validator.hpp"
+#include "mortonplan/memo/memo_store.hpp"
+#include "mortonplan/nn/nearest_index.hpp"
+#include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/planner/steering.hpp"
+
+namespace mortonplan::detail {
+
+/// The counters of one search (the trees of a bidirectional search add into the same).
+struct SearchCounters {
+  std::size_t nn_queries = 0, memo_nn_hits = 0, motion_checks = 0, skipped_checks = 0, kinematic_rejects = 0,
+              collision_rejects = 0, connect_attempts = 0, final_checks = 0, final_failures = 0, removed_nodes = 0;
+};
+
+/// The bit of a memo node id that names the backward tree.
+inline constexpr std::uint32_t kBackwardTreeBit = 0x80000000u;
+
+template <class NN, class Memo>
+class SearchTree {
+ public:
+  /// `memo` is shared by both trees of a search and must outlive the tree.
+  SearchTree(const PlanningSpace& space, double time_weight, bool backward, Memo& memo, SearchCounters& counters)
+      : space_(space),
+        validator_(space.validator()),
+        time_weight_(time_weight),
+        backward_(backward),
+        mirror_(space.t0() + space.t_max()),
+        memo_(memo),
+        c_(counters),
+        index_(time_weight, time_scale(space)) {}
+
+  bool backward() const { return backward_; }
+  std::size_t size() const { return nodes_.size(); }
+  std::size_t alive_count() const { return nodes_.size() - removed_; }
+
+  /// Frame <-> real time (the same map both ways, up to rounding: each node keeps both states, and
+  /// motions are checked between the real ones, which are what a path holds).
+  StateXYT frame(const StateXYT& real) const { return backward_ ? StateXYT{real.x, real.y, mirror_ - real.t} : real; }
+  /// Node i's state in the tree's frame / in real time.
+  const StateXYT& state(std::uint32_t i) const { return nodes_[i].state; }
+  const StateXYT& real(std::uint32_t i) const { return real_[i]; }
+  std::uint32_t parent(std::uint32_t i) const { return nodes_[i].parent; }
+  bool alive(std::uint32_t i) const { return alive_[i] != 0; }
+
+  /// Adds a root (real state, already checked valid). A backward tree may have many (goal states).
+  std::uint32_t add_root(const StateXYT& real_state) {
+    return push(TreeNode::kNoParent, frame(real_state), real_state, true);
+  }
+
+  /// The usable node nearest to `sample` (frame) that is strictly earlier in the frame: the memo's
+  /// answer when it has one, else the index's. nullopt when the tree has no such node.
+  std::optional<std::uint32_t> nearest(const StateXYT& sample) {
+    auto score = [&](std::uint32_t id) {
+      if ((id & kBackwardTreeBit) != (backward_ ? kBackwardTreeBit : 0u)) return kInf;
+      const std::uint32_t n = id & ~kBackwardTreeBit;
+      return n < nodes_.size() && alive_[n] && nodes_[n].state.t < sample.t
+                 ? distance2_xyt(nodes_[n].state, sample, time_weight_)
+                 : kInf;
+    };
+    if (const auto hit = memo_.nearest(frame(sample), score)) {
+      ++c_.memo_nn_hits;
+      return *hit & ~kBackwardTreeBit;
+    }
+    ++c_.nn_queries;
+    flush_index();
+    const auto found = index_.nearest_before(sample);
+    if (!found) return std::nullopt;
+    return found->index;
+  }
+
+  /// Tries the motion from node `from` to `target` (frame; target.t > state(from).t), steered toward
+  /// `sample` (frame): the memo may skip its collision check (the static checks always run); else it
+  /// is checked exactly. `exact_real`: the new node's real state when the caller has it exactly (a
+  /// connection to the other tree's node), else frame(target). Returns the new node, or nullopt when
+  /// the motion is invalid.
+  std::optional<std::uint32_t> extend(std::uint32_t from, const StateXYT& sample, const StateXYT& target,
+                                      const std::optional<StateXYT>& exact_real = std::nullopt) {
+    assert(target.t > nodes_[from].state.t);
+    StateXYT real_target = exact_real ? *exact_real : frame(target);
+    if (backward_ && !exact_real) keep_speed_limit(real_from_(from), real_target);
+    const StateXYT& a = backward_ ? real_target : real_[from];  // the motion in real time: a -> b
+    const StateXYT& b = backward_ ? real_[from] : real_target;
+    bool checked = true;
+    if (memo_.collision(real_target) == CollisionState::NoCollision) {
+      if (validator_.check_motion_kinematics(a, b)) {
+        ++c_.kinematic_rejects;
+        return std::nullopt;
+      }
+      ++c_.skipped_checks;
+      checked = false;
+    } else {
+      ++c_.motion_checks;
+      if (auto v = validator_.check_motion(a, b)) {
+        ++(v->kind == ViolationKind::Collision ? c_.collision_rejects : c_.kinematic_rejects);
+        memo_.record_collision(real_target);
+        return std::nullopt;
+      }
+    }
+    const std::uint32_t added = push(from, target, real_target, checked);
+    memo_.record_node(frame(sample), real_target, added | (backward_ ? kBackwardTreeBit : 0u));
+    return added;
+  }
+
+  /// With a memo that verifies on extension: verifies node n's branch before the search builds on
+  /// it. True when it may be extended.
+  bool ready_to_extend(std::uint32_t n) { return !memo_.verify_on_extend() || verified_[n] || verify_branch(n); }
+
+  /// Checks the unverified motions from the root to `leaf` exactly; on a bad one removes that node's
+  /// subtree, marks its cell COLLISION and returns false.
+  bool verify_branch(std::uint32_t leaf) {
+    if constexpr (!Memo::enabled) return true;  // every motion was checked when it was added
+    branch_.clear();
+    for (std::uint32_t i = leaf; !chain_ok_[i]; i = nodes_[i].parent) branch_.push_back(i);
+    for (auto it = branch_.rbegin(); it != branch_.rend(); ++it) {
+      const std::uint32_t i = *it;
+      const std::uint32_t p = nodes_[i].parent;
+      const StateXYT& a = backward_ ? real_[i] : real_[p];
+      const StateXYT& b = backward_ ? real_[p] : real_[i];
+      const bool ok = verified_[i] || (++c_.final_checks, ++c_.motion_checks, validator_.collision().motion_free(a, b));
+      if (ok) {
+        verified_[i] = 1;
+        chain_ok_[i] = chain_ok_[p];
+        continue;
+      }
+      ++c_.collision_rejects;
+      ++c_.final_failures;
+      memo_.mark_collision(real_[i]);
+      remove_subtree(i);
+      return false;
+    }
+    return true;
+  }
+
+  /// The real states from node `leaf` to its root, in the order a path takes them: root first for a
+  /// forward tree, leaf first for a backward one (real time increasing either way).
+  void append_branch(std::uint32_t leaf, Path& out) const {
+    std::vector<StateXYT> chain;
+    for (std::uint32_t i = leaf; i != TreeNode::kNoParent; i = nodes_[i].parent) chain.push_back(real_[i]);
+    if (!backward_) std::reverse(chain.begin(), chain.end());
+    out.insert(out.end(), chain.begin(), chain.end());
+  }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  /// The index cuts time about as often as space: [t0, t_max] mapped onto the box's larger extent.
+  static double time_scale(const PlanningSpace& space) {
+    const Vec2 extent = space.sampling_box().size();
+    return std::max(extent.x, extent.y) / (space.t_max() - space.t0());
+  }
+  const StateXYT& real_from_(std::uint32_t i) const { return real_[i]; }
+  /// Mirroring rounds the time: steering kept the speed limit over the frame's time difference, the
+  /// validator checks it over the real one. Shortens the planar step (direction kept) where the two
+  /// differ, as steer() does for the forward tree.
+  void keep_speed_limit(const StateXYT& later_state, StateXYT& earlier_state) const {
+    const double vmax = space_.constraints().max_speed;
+    if (vmax <= 0.0) return;
+    const Vec2 d = earlier_state.xy() - later_state.xy();
+    const double limit = vmax * (later_state.t - earlier_state.t), n = norm(d);
+    if (n > limit && n > 0.0) {
+      const Vec2 e = d * (limit / n);
+      earlier_state.x = later_state.x + e.x;
+      earlier_state.y = later_state.y + e.y;
+    }
+  }
+
+  std::uint32_t push(std::uint32_t parent, const StateXYT& s, const StateXYT& real_state, bool checked) {
+    nodes_.push_back({s, parent});
+    real_.push_back(real_state);
+    verified_.push_back(checked ? 1 : 0);
+    alive_.push_back(1);
+    chain_ok_.push_back(checked && (parent == TreeNode::kNoParent || chain_ok_[parent]) ? 1 : 0);
+    if constexpr (!Memo::enabled) flush_index();  // without a memo every node is indexed at once
+    return static_cast<std::uint32_t>(nodes_.size() - 1);
+  }
+  /// Nodes [0, indexed_) are in the index. With a memo they get there lazily, just before a query
+  /// needs them: when the memo answers most queries, most insertions are never paid for.
+  void flush_index() {
+    for (; indexed_ < nodes_.size(); ++indexed_) {
+      index_.add(nodes_[indexed_].state);
+      if (!alive_[indexed_]) index_.remove(static_cast<std::uint32_t>(indexed_));
+    }
+  }
+  /// Children have larger indices than parents: one forward pass finds the subtree.
+  void remove_subtree(std::uint32_t root) {
+    alive_[root] = 0;
+    for (std::size_t j = root + 1; j < nodes_.size(); ++j)
+      if (alive_[j] && nodes_[j].parent != TreeNode::kNoParent && !alive_[nodes_[j].parent]) alive_[j] = 0;
+    for (std::size_t j = root; j < nodes_.size(); ++j)
+      if (!alive_[j] && !removed_flag_(j)) {
+        if (j < indexed_) index_.remove(static_cast<std::uint32_t>(j));
+        verified_[j] = 2;
+        ++removed_;
+        ++c_.removed_nodes;
+      }
+  }
+  bool removed_flag_(std::size_t j) const { return verified_[j] == 2; }
+
+  const PlanningSpace& space_;
+  const MotionValidator& validator_;
+  double time_weight_;
+  bool backward_;
+  double mirror_;  ///< t0 + t_max [time steps]
+  Memo& memo_;
+  SearchCounters& c_;
+  NN index_;
+  std::vector<TreeNode> nodes_;  ///< states in the tree's frame
+  std::vector<StateXYT> real_;   ///< the same in real time
+  /// Per node: 1 = motion from the parent checked exactly, 0 = its collision check skipped by the
+  /// memo, 2 = removed with its subtree after a failed check.
+  std::vector<unsigned char> verified_;
+  std::vector<unsigned char> alive_;
+  /// 1 when every motion from the root to the node is known to be checked (a fast stop for
+  /// verify_branch; a stale 0 only costs a longer walk).
+  std::vector<unsigned char> chain_ok_;
+  std::vector<std::uint32_t> branch_;  ///< scratch of verify_branch
+  std::size_t indexed_ = 0;
+  std::size_t removed_ = 0;
+};
+
+}  // namespace mortonplan::detail

@@ -1,0 +1,170 @@
+// `st-connect` (include/mortonplan/planner/st_connect.hpp): bidirectional space-time RRT-Connect over
+// two SearchTrees, any nearest index and any Morton store.
+#include "mortonplan/planner/st_connect.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/planner/detail/nn_dispatch.hpp"
+#include "mortonplan/planner/detail/search_tree.hpp"
+#include "mortonplan/planner/memo_policy.hpp"
+#include "mortonplan/planner/morton_params.hpp"
+#include "mortonplan/planner/rrt.hpp"
+
+namespace mortonplan {
+namespace detail {
+namespace {
+
+/// Tries to find a valid goal state to root the backward tree at: up to `attempts` samples of the
+/// goal regions and intervals, later than the start, valid as states.
+std::optional<StateXYT> sample_goal_root(const PlanningSpace& space, std::mt19937_64& rng, int attempts) {
+  for (int i = 0; i < attempts; ++i) {
+    const StateXYT g = space.sample_goal(rng);
+    if (g.t > space.t0() && space.problem().goal_reached(g) && !space.validator().check_state(g)) return g;
+  }
+  return std::nullopt;
+}
+
+template <class NN, class MakeMemo>
+PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
+  using Clock = std::chrono::steady_clock;
+  const auto start_time = Clock::now();
+  const CommonParams limits = CommonParams::from(request.params);
+  const auto deadline =
+      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s));
+  const PlanningSpace space(request);
+  const MotionValidator& validator = space.validator();
+  const PlanningProblem& problem = space.problem();
+  const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
+  auto memo = make_memo(space);
+  using Memo = decltype(memo);
+  SearchCounters c;
+  SearchTree<NN, Memo> forward(space, params.time_weight, false, memo, c);
+  SearchTree<NN, Memo> backward(space, params.time_weight, true, memo, c);
+
+  PlanResult result;
+  auto finish = [&](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.tree_nodes = forward.alive_count() + backward.alive_count();
+    result.stats.search = SearchStats{c.nn_queries + c.memo_nn_hits, c.nn_queries,        c.motion_checks,
+                                      c.kinematic_rejects,           c.collision_rejects, c.connect_attempts};
+    if constexpr (Memo::enabled) {
+      MemoSearchStats m;
+      m.memo_nn_hits = c.memo_nn_hits;
+      m.collision_memo_hits = c.skipped_checks;
+      m.final_checks = c.final_checks;
+      m.final_check_failures = c.final_failures;
+      m.removed_nodes = c.removed_nodes;
+      result.stats.memo = m;
+      memo.add_stats(result.stats);
+    }
+    if (status == PlanStatus::Solved) {
+      const ValidationReport report = validate_path(validator, problem, result.path);
+      if (!report.valid) {
+        // Cannot happen unless planner and validator disagree; never return an invalid path.
+        result.path.clear();
+        result.status = PlanStatus::Failed;
+        result.message = "internal error: planned path failed validation: " + report.reason;
+      }
+    }
+    result.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start_time).count();
+    return result;
+  };
+
+  const StateXYT root = problem.initial;
+  if (auto v = validator.check_state(root)) return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
+  if (problem.goal_reached(root)) {
+    result.path = {root};
+    return finish(PlanStatus::Solved, "");
+  }
+  forward.add_root(root);
+  std::mt19937_64 rng(request.seed);
+  if (auto g = sample_goal_root(space, rng, 64)) backward.add_root(*g);
+
+  // Greedily connects tree `b` to the real state `target` (a node of the other tree): straight
+  // steps from b's nearest node until it is reached (the last node then holds target exactly) or a
+  // motion is invalid. A target that b's nearest node cannot reach in time or within the speed
+  // limit is given up at once.
+  const double step2 = params.step * params.step;
+  auto connect = [&](SearchTree<NN, Memo>& b, const StateXYT& target) -> std::optional<std::uint32_t> {
+    if (b.size() == 0) return std::nullopt;
+    ++c.connect_attempts;
+    const StateXYT goal = b.frame(target);
+    auto n = b.nearest(goal);
+    while (n) {
+      if (!b.ready_to_extend(*n)) return std::nullopt;
+      const StateXYT& from = b.state(*n);
+      const double dt = goal.t - from.t;
+      if (!(dt > 0.0)) return std::nullopt;
+      if (steer_params.max_speed > 0.0 && std::hypot(goal.x - from.x, goal.y - from.y) > steer_params.max_speed * dt)
+        return std::nullopt;
+      if (distance2_xyt(from, goal, params.time_weight) <= step2) return b.extend(*n, goal, goal, target);
+      n = b.extend(*n, goal, steer(from, goal, steer_params));
+    }
+    return std::nullopt;
+  };
+  auto join = [&](std::uint32_t forward_leaf, std::uint32_t backward_leaf) {
+    if (!forward.verify_branch(forward_leaf) || !backward.verify_branch(backward_leaf)) return false;
+    result.path.clear();
+    forward.append_branch(forward_leaf, result.path);
+    Path tail;
+    backward.append_branch(backward_leaf, tail);
+    // The two leaves hold the same state: the joined one keeps the exact copy of the other.
+    result.path.insert(result.path.end(), tail.begin() + 1, tail.end());
+    return true;
+  };
+
+  for (long long it = 0; it < limits.max_iterations; ++it) {
+    if ((it & 63) == 0 && Clock::now() >= deadline) break;
+    ++result.iterations;
+    if (backward.size() == 0 || unit_uniform(rng) < params.goal_bias)
+      if (auto g = sample_goal_root(space, rng, 1)) backward.add_root(*g);
+    const bool grow_forward = (it & 1) == 0 || backward.size() == 0;
+    SearchTree<NN, Memo>& a = grow_forward ? forward : backward;
+    SearchTree<NN, Memo>& b = grow_forward ? backward : forward;
+    const StateXYT sample = a.frame(space.sample_uniform(rng));
+    const auto near = a.nearest(sample);
+    if (!near || !a.ready_to_extend(*near)) continue;
+    const auto added = a.extend(*near, sample, steer(a.state(*near), sample, steer_params));
+    if (!added) continue;
+    if (grow_forward && problem.goal_reached(a.real(*added))) {
+      if (forward.verify_branch(*added)) {
+        result.path.clear();
+        forward.append_branch(*added, result.path);
+        return finish(PlanStatus::Solved, "");
+      }
+      continue;
+    }
+    const auto joined = connect(b, a.real(*added));
+    if (!joined) continue;
+    if (grow_forward ? join(*added, *joined) : join(*joined, *added)) return finish(PlanStatus::Solved, "");
+  }
+  return finish(PlanStatus::Failed, Clock::now() >= deadline ? "time limit reached" : "iteration limit reached");
+}
+
+}  // namespace
+}  // namespace detail
+
+std::vector<ParamSpec> st_connect_params() {
+  std::vector<ParamSpec> s = RrtParams::table().specs();
+  for (const ParamSpec& m : MortonParams::table().specs()) s.push_back(m);
+  return s;
+}
+
+PlanResult StConnectPlanner::solve(const PlanRequest& request) {
+  const RrtParams rrt = RrtParams::from(request.params);
+  const MortonParams mp = MortonParams::from(request.params);
+  return detail::with_nn_index(rrt.nn, [&]<class NN>() {
+    PlanResult r = detail::with_memo_policy(mp, request.seed, rrt.time_weight, [&](auto make_policy) {
+      return detail::run_st_connect<NN>(request, rrt, make_policy);
+    });
+    detail::set_memo_geometry(r.stats, mp);
+    return r;
+  });
+}
+
+}  // namespace mortonplan
