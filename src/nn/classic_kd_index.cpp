@@ -28,4 +28,13 @@ std::optional<NearestResult> ClassicKdIndex::nearest_before(const StateXYT& q) c
   return NearestResult{*i, distance2_xyt(states_[*i], q, w_)};
 }
 
+void ClassicKdIndex::within(const StateXYT& q, double r, std::vector<NearestResult>& out) const {
+  std::vector<std::uint32_t> box;
+  tree_.within_box(q.x, q.y, w_ * q.t, r * (1.0 + 1e-9) + 1e-300, box);
+  for (const std::uint32_t i : box) {
+    const double d2 = distance2_xyt(states_[i], q, w_);
+    if (d2 <= r * r) out.push_back({i, d2});
+  }
+}
+
 }  // namespace mortonplan

@@ -3,7 +3,12 @@
 #include <array>
 #include <cassert>
 #include <limits>
+// nanoflann's dynamic adaptor copies sub-indices whose root_bbox is not yet set (it is computed on
+// the first build); GCC flags that copy where it inlines a constructor. Not a bug in our code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <nanoflann.hpp>
+#pragma GCC diagnostic pop
 
 namespace mortonplan {
 namespace {
@@ -85,6 +90,49 @@ class ForwardTimeResult {
 
 using Tree = nanoflann::KDTreeSingleIndexDynamicAdaptor<ForwardTimeL2, PointCloud, 3, std::size_t>;
 
+// The metric (x, y, w*t) without the forward-time pruning, for range queries.
+struct PlainL2 {
+  using ElementType = double;
+  using DistanceType = double;
+  const PointCloud& data;
+  explicit PlainL2(const PointCloud& d) : data(d) {}
+  double evalMetric(const double* a, std::size_t b_idx, std::size_t n) const {
+    return ForwardTimeL2(data).evalMetric(a, b_idx, n);
+  }
+  template <class U, class V>
+  double accum_dist(const U a, const V b, std::size_t dim) const {
+    const double d = dim == 2 ? (a - b) * data.w_over_s : a - b;
+    return d * d;
+  }
+};
+
+// Result set collecting every point not removed within radius r of q in the planners' metric. The
+// tree's squared distances round differently from distance2_xyt: it accepts a hair wider and
+// decides by distance2_xyt.
+class WithinResult {
+ public:
+  using DistanceType = double;
+  using IndexType = std::size_t;
+  WithinResult(const PointCloud& c, const StateXYT& q, double w, double r, std::vector<NearestResult>& out)
+      : c_(c), q_(q), w_(w), r2_(r * r), bound_(r * r * (1.0 + 1e-9) + 1e-300), out_(out) {}
+  bool full() const { return true; }
+  double worstDist() const { return bound_; }
+  bool addPoint(double dist, std::size_t i) {
+    if (dist > bound_ || c_.removed[i]) return true;
+    const double d2 = distance2_xyt({c_.pts[i][0], c_.pts[i][1], c_.t[i]}, q_, w_);
+    if (d2 <= r2_) out_.push_back({static_cast<std::uint32_t>(i), d2});
+    return true;
+  }
+
+ private:
+  const PointCloud& c_;
+  StateXYT q_;
+  double w_, r2_, bound_;
+  std::vector<NearestResult>& out_;
+};
+
+using RangeTree = nanoflann::KDTreeSingleIndexDynamicAdaptor<PlainL2, PointCloud, 3, std::size_t>;
+
 }  // namespace
 
 // Points are handed to nanoflann in batches of this size; the newest < kBatch are scanned.
@@ -96,6 +144,8 @@ struct KdTreeIndex::Impl {
   std::size_t flushed = 0;  // points [0, flushed) are in the tree
   PointCloud cloud;
   Tree tree;
+  std::unique_ptr<RangeTree> range;  // enable_range_queries(): the same points, no time pruning
+  std::size_t range_count = 0;       // points [0, range_count) are in `range`
   Impl(double time_weight, double split_scale)
       : w(time_weight),
         s(split_scale),
@@ -103,13 +153,8 @@ struct KdTreeIndex::Impl {
         tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(8), std::size_t{1} << 26) {}
 };
 
-// nanoflann's dynamic adaptor copies sub-indices whose root_bbox is not yet set (it is computed on
-// the first build); GCC flags that copy when it inlines the constructor. Not a bug in our code.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 KdTreeIndex::KdTreeIndex(double time_weight, double time_split_scale)
     : impl_(std::make_unique<Impl>(time_weight, time_split_scale > 0.0 ? time_split_scale : time_weight)) {}
-#pragma GCC diagnostic pop
 KdTreeIndex::~KdTreeIndex() = default;
 KdTreeIndex::KdTreeIndex(KdTreeIndex&&) noexcept = default;
 KdTreeIndex& KdTreeIndex::operator=(KdTreeIndex&&) noexcept = default;
@@ -123,6 +168,10 @@ std::uint32_t KdTreeIndex::add(const StateXYT& s) {
   // nanoflann rebuilds its sub-trees once per addPoints call: insert in aligned batches.
   if (c.pts.size() - impl_->flushed == kBatch) {
     impl_->tree.addPoints(impl_->flushed, c.pts.size() - 1);
+    if (impl_->range && impl_->range_count < c.pts.size()) {
+      impl_->range->addPoints(impl_->range_count, c.pts.size() - 1);
+      impl_->range_count = c.pts.size();
+    }
     impl_->flushed = c.pts.size();
   }
   return static_cast<std::uint32_t>(i);
@@ -149,6 +198,24 @@ std::optional<NearestResult> KdTreeIndex::nearest_before(const StateXYT& q) cons
   const auto& p = impl_->cloud.pts[result.index()];
   const StateXYT s{p[0], p[1], impl_->cloud.t[result.index()]};
   return NearestResult{static_cast<std::uint32_t>(result.index()), distance2_xyt(s, q, impl_->w)};
+}
+
+void KdTreeIndex::enable_range_queries() {
+  if (impl_->range) return;
+  // nanoflann's dynamic adaptor indexes every point the cloud already has when it is constructed.
+  impl_->range =
+      std::make_unique<RangeTree>(3, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(8), std::size_t{1} << 26);
+  impl_->range_count = impl_->cloud.pts.size();
+}
+
+void KdTreeIndex::within(const StateXYT& q, double r, std::vector<NearestResult>& out) const {
+  assert(impl_->range && "enable_range_queries() first");
+  const PointCloud& c = impl_->cloud;
+  const double query[3] = {q.x, q.y, q.t * impl_->s};
+  WithinResult result(c, q, impl_->w, r, out);
+  for (std::size_t i = impl_->range_count; i < c.pts.size(); ++i)
+    result.addPoint(PlainL2(c).evalMetric(query, i, 3), i);
+  if (impl_->range_count > 0) impl_->range->findNeighbors(result, query, nanoflann::SearchParams());
 }
 
 }  // namespace mortonplan

@@ -2,6 +2,7 @@
 // oracle (LinearIndex, and a brute loop over the points for the random add/remove sequences).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <optional>
 #include <random>
 #include <string>
@@ -189,6 +190,50 @@ TYPED_TEST(NearestIndexTest, RandomAddRemoveQuerySequencesMatchABruteLoop) {
   }
   EXPECT_GT(queries, 20000u);
   EXPECT_GT(empty, queries / 50);  // the empty case is exercised
+}
+
+// Range queries (RangeIndex): the same set of points as a brute loop over the points, whatever their
+// time, through insertions (some before enable_range_queries, as a planner may enable it late),
+// removals, radii from 0 to beyond the map and queries on stored points; distances as distance2_xyt.
+TYPED_TEST(NearestIndexTest, RangeQueriesMatchABruteLoop) {
+  for (double w : {1.0, 0.2, 4.0}) {
+    std::mt19937_64 rng(7 + static_cast<std::uint64_t>(w * 10));
+    TypeParam index(w);
+    std::vector<StateXYT> pts;
+    std::vector<bool> removed;
+    auto check = [&](const StateXYT& q, double r) {
+      std::vector<NearestResult> got;
+      index.within(q, r, got);
+      std::vector<std::uint32_t> a, b;
+      for (const NearestResult& n : got) {
+        a.push_back(n.index);
+        ASSERT_LT(n.index, pts.size());
+        EXPECT_EQ(n.distance2, distance2_xyt(pts[n.index], q, w));
+      }
+      for (std::uint32_t i = 0; i < pts.size(); ++i)
+        if (!removed[i] && distance2_xyt(pts[i], q, w) <= r * r) b.push_back(i);
+      std::sort(a.begin(), a.end());
+      ASSERT_EQ(a, b) << "q (" << q.x << ", " << q.y << ", " << q.t << ") r " << r << " w " << w;
+    };
+    for (int i = 0; i < 2500; ++i) {
+      const StateXYT s = random_state(rng, 100, 50);
+      pts.push_back(s);
+      removed.push_back(false);
+      index.add(s);
+      if (i == 40) index.enable_range_queries();
+      if (i > 40 && rng() % 7 == 0) {
+        const std::uint32_t k = static_cast<std::uint32_t>(rng() % pts.size());
+        if (!removed[k]) index.remove(k), removed[k] = true;
+      }
+      if (i > 40 && i % 5 == 0) {
+        const double r = std::vector<double>{0.0, 0.5, 3.0, 10.0, 200.0}[rng() % 5];
+        check(rng() % 2 ? random_state(rng, 110, 55) : pts[rng() % pts.size()], r);
+      }
+    }
+    // A query at a stored point with radius 0 finds that point (when not removed).
+    const std::uint32_t k = static_cast<std::uint32_t>(rng() % pts.size());
+    check(pts[k], 0.0);
+  }
 }
 
 }  // namespace

@@ -30,6 +30,10 @@ class ClassicKdIndex {
   /// Exact nearest point with t < q.t, distance2 = distance2_xyt of the stored state (ties, and
   /// near-ties within the rounding of the scaled time coordinate: any of the tied points).
   std::optional<NearestResult> nearest_before(const StateXYT& q) const;
+  void enable_range_queries() {}
+  /// Every point not removed with distance2_xyt <= r * r (RangeIndex): libkdtree++'s box search
+  /// (find_within_range, widened by a hair for the scaled time's rounding), then the metric.
+  void within(const StateXYT& q, double r, std::vector<NearestResult>& out) const;
 
  private:
   double w_;
@@ -37,6 +41,6 @@ class ClassicKdIndex {
   detail::ClassicKdTree tree_;
 };
 
-static_assert(NearestIndex<ClassicKdIndex>);
+static_assert(RangeIndex<ClassicKdIndex>);
 
 }  // namespace mortonplan

@@ -26,12 +26,17 @@ class KdTreeIndex {
   std::size_t size() const;
   /// Exact nearest point with t < q.t (ties: any of the tied points).
   std::optional<NearestResult> nearest_before(const StateXYT& q) const;
+  /// From now on a second tree over the same points answers within() (built from the points so
+  /// far; later insertions go to both). Without it, within() is an error (assert) .
+  void enable_range_queries();
+  /// Every point not removed with distance2_xyt <= r * r (RangeIndex), distance2 as nearest_before's.
+  void within(const StateXYT& q, double r, std::vector<NearestResult>& out) const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
-static_assert(NearestIndex<KdTreeIndex>);
+static_assert(RangeIndex<KdTreeIndex>);
 
 }  // namespace mortonplan

@@ -31,6 +31,15 @@ class LinearIndex {
     }
     return best;
   }
+  void enable_range_queries() {}
+  /// Every point not removed with distance2 <= r * r, in index order.
+  void within(const StateXYT& q, double r, std::vector<NearestResult>& out) const {
+    for (std::uint32_t i = 0; i < points_.size(); ++i) {
+      if (removed_[i]) continue;
+      const double d2 = distance2_xyt(points_[i], q, w_);
+      if (d2 <= r * r) out.push_back({i, d2});
+    }
+  }
 
  private:
   double w_;
@@ -38,6 +47,6 @@ class LinearIndex {
   std::vector<bool> removed_;
 };
 
-static_assert(NearestIndex<LinearIndex>);
+static_assert(RangeIndex<LinearIndex>);
 
 }  // namespace mortonplan

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include "mortonplan/core/state.hpp"
 
@@ -32,6 +33,17 @@ concept NearestIndex = requires(T index, const T cindex, const StateXYT& s, std:
   {index.remove(i)};                                ///< later queries skip point i
   { cindex.nearest_before(s) } -> std::same_as<std::optional<NearestResult>>;
   { cindex.size() } -> std::convertible_to<std::size_t>;
+};
+
+/// An index that also answers range queries (for the rewiring planners): every stored point within a
+/// radius, whatever its time. enable_range_queries() is called once before the first within() (an
+/// index may keep a structure for it that costs its insertions something only when enabled).
+template <class T>
+concept RangeIndex = NearestIndex<T> &&
+    requires(T index, const T cindex, const StateXYT& s, double r, std::vector<NearestResult>& out) {
+  {index.enable_range_queries()};
+  /// Appends every point not removed with distance2_xyt <= r * r to out (any order).
+  {cindex.within(s, r, out)};
 };
 
 }  // namespace mortonplan

@@ -4,6 +4,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <iterator>
 #include <kdtree++/kdtree.hpp>
 #include <limits>
 #include <vector>
@@ -93,6 +94,15 @@ std::optional<std::uint32_t> ClassicKdTree::nearest_before(double x, double y, d
   const Point& p = *found.first;
   if (root_ok && p.index != 0 && !(tree_distance(p, q) < root_d)) return 0u;
   return p.index;
+}
+
+void ClassicKdTree::within_box(double x, double y, double wt, double range, std::vector<std::uint32_t>& out) const {
+  const Impl& m = *impl_;
+  if (m.removed.empty()) return;
+  std::vector<Point> found;
+  m.tree.find_within_range(Point{{x, y, wt}, 0.0, 0}, range, std::back_inserter(found));
+  for (const Point& p : found)
+    if (!m.removed[p.index]) out.push_back(p.index);
 }
 
 }  // namespace mortonplan::detail

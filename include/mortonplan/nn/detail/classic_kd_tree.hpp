@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 namespace mortonplan::detail {
 
@@ -33,6 +34,9 @@ class ClassicKdTree {
   /// that are not removed (libkdtree++'s find_nearest_if, the predicate applied during the search);
   /// nullopt when there is none. Points within rounding of the same distance: any of them.
   std::optional<std::uint32_t> nearest_before(double x, double y, double wt, double t_query) const;
+  /// Appends to out every point not removed whose coordinates each lie within `range` of (x, y, wt)
+  /// (libkdtree++'s find_within_range: a box; the caller filters by distance).
+  void within_box(double x, double y, double wt, double range, std::vector<std::uint32_t>& out) const;
 
  private:
   struct Impl;
