@@ -78,6 +78,11 @@ nlohmann::json result_to_json(const PlanResult& result, const std::string& scena
   j["iterations"] = result.iterations;
   j["tree_nodes"] = result.tree_nodes;
   j["stats"] = result.stats.to_json();
+  if (!result.progress.empty()) {  // anytime planners: [time_ms, cost, length_xy] per improvement
+    nlohmann::json progress = nlohmann::json::array();
+    for (const CostPoint& p : result.progress) progress.push_back({p.time_ms, p.cost, p.length_xy});
+    j["progress"] = std::move(progress);
+  }
   j["message"] = result.message;
   return j;
 }

@@ -65,6 +65,14 @@ nlohmann::json PlannerStats::to_json() const {
     put(j, "length_xy_unrefined", r.length_xy_unrefined);
     put(j, "length_xyt_unrefined", r.length_xyt_unrefined);
   }
+  if (anytime) {
+    const AnytimeStats& a = *anytime;
+    put(j, "first_solution_ms", a.first_solution_ms);
+    put(j, "first_cost", a.first_cost);
+    put(j, "first_length_xy", a.first_length_xy);
+    put(j, "improvements", a.improvements);
+    put(j, "rewires", a.rewires);
+  }
   if (ompl) {
     const OmplStats& o = *ompl;
     // The two flags are written as 0 / 1, as docs/ompl-peer.md documents them.

@@ -9,6 +9,7 @@
 #include "mortonplan/planner/refine.hpp"
 #include "mortonplan/planner/rrt.hpp"
 #include "mortonplan/planner/rrt_morton.hpp"
+#include "mortonplan/planner/rrt_star.hpp"
 #include "mortonplan/planner/st_connect.hpp"
 
 namespace mortonplan {
@@ -30,6 +31,10 @@ std::vector<PlannerInfo>& table() {
        "bidirectional space-time RRT-Connect: a forward tree from the start, a backward tree from sampled goal "
        "states, greedy connection; any nearest index and Morton store (store=none: no memo)",
        st_connect_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<StConnectPlanner>(); }},
+      {"rrt-star",
+       "space-time RRT*: cheapest parent and rewiring within a shrinking radius; anytime (--anytime MS keeps "
+       "improving the path)",
+       rrt_star_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<RrtStarPlanner>(); }},
   };
   return planners;
 }

@@ -29,6 +29,14 @@ struct PlanRequest {
 
 enum class PlanStatus { Solved, Failed };
 
+/// One point of an anytime planner's progress: the best solution so far.
+struct CostPoint {
+  double time_ms = 0.0;    ///< since solve() started [ms]
+  double cost = 0.0;       ///< length in the (x, y, w*t) metric [map units]
+  double length_xy = 0.0;  ///< [map units]
+  bool operator==(const CostPoint&) const = default;
+};
+
 struct PlanResult {
   PlanStatus status = PlanStatus::Failed;
   Path path;
@@ -38,6 +46,9 @@ struct PlanResult {
   /// Planner counters, typed, by group (PlannerStats::to_json gives the documented names).
   PlannerStats stats;
   std::string message;  ///< why it failed, or empty
+  /// Anytime planners: the first solution and every later improvement, in time order; empty for the
+  /// others.
+  std::vector<CostPoint> progress;
 };
 
 class Planner {

@@ -51,6 +51,15 @@ struct RefineRunStats {
   double length_xyt_unrefined = 0.0;  ///< with the run's time weight
 };
 
+/// An anytime planner (rrt-star): its first solution and how far it improved on it.
+struct AnytimeStats {
+  double first_solution_ms = 0.0;  ///< wall time to the first solution [ms]
+  double first_cost = 0.0;         ///< its cost: length in the (x, y, w*t) metric [map units]
+  double first_length_xy = 0.0;    ///< [map units]
+  std::uint64_t improvements = 0;  ///< later solutions better than the best before them
+  std::uint64_t rewires = 0;       ///< nodes given a cheaper parent
+};
+
 /// The OMPL peer planners (docs/ompl-peer.md).
 struct OmplStats {
   std::uint64_t global_seed = 0;                  ///< ompl::RNG's process-wide seed in effect
@@ -74,6 +83,7 @@ struct PlannerStats {
   std::optional<CamStats> cam;
   std::optional<RefineRunStats> refine;
   std::optional<OmplStats> ompl;
+  std::optional<AnytimeStats> anytime;
 
   /// Every field of the present groups by its documented name (an object; empty when none).
   nlohmann::json to_json() const;
