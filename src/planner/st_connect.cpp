@@ -18,16 +18,6 @@ namespace mortonplan {
 namespace detail {
 namespace {
 
-/// Tries to find a valid goal state to root the backward tree at: up to `attempts` samples of the
-/// goal regions and intervals, later than the start, valid as states.
-std::optional<StateXYT> sample_goal_root(const PlanningSpace& space, std::mt19937_64& rng, int attempts) {
-  for (int i = 0; i < attempts; ++i) {
-    const StateXYT g = space.sample_goal(rng);
-    if (g.t > space.t0() && space.problem().goal_reached(g) && !space.validator().check_state(g)) return g;
-  }
-  return std::nullopt;
-}
-
 template <class NN, class MakeMemo>
 PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
   using Clock = std::chrono::steady_clock;

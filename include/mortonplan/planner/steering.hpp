@@ -35,6 +35,10 @@ StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p);
 /// (after from.t, inside the goal interval, obeying the speed limit).
 std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateXYT& from, const SteerParams& p);
 
+/// A valid goal state later than the start, to root a backward tree at: up to `attempts` samples of
+/// the goal regions and time intervals (PlanningSpace::sample_goal), or nullopt.
+std::optional<StateXYT> sample_goal_root(const PlanningSpace& space, std::mt19937_64& rng, int attempts);
+
 /// Root-to-leaf path through parent links.
 Path extract_path(std::span<const TreeNode> nodes, std::uint32_t leaf);
 
