@@ -11,6 +11,7 @@
 #include "mortonplan/planner/rrt_morton.hpp"
 #include "mortonplan/planner/rrt_star.hpp"
 #include "mortonplan/planner/st_connect.hpp"
+#include "mortonplan/planner/st_rrt_star.hpp"
 
 namespace mortonplan {
 namespace {
@@ -35,6 +36,10 @@ std::vector<PlannerInfo>& table() {
        "space-time RRT*: cheapest parent and rewiring within a shrinking radius; anytime (--anytime MS keeps "
        "improving the path)",
        rrt_star_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<RrtStarPlanner>(); }},
+      {"st-rrt-star",
+       "our ST-RRT*: st-connect's two trees with cheapest-parent insertion and rewiring in both, conditional "
+       "sampling; anytime (--anytime MS)",
+       rrt_star_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<StRrtStarPlanner>(); }},
   };
   return planners;
 }

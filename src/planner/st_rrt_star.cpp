@@ -1,0 +1,210 @@
+// `st-rrt-star` (include/mortonplan/planner/st_rrt_star.hpp): two RewiringTrees, greedy connection,
+// conditional sampling, anytime.
+#include "mortonplan/planner/st_rrt_star.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/planner/detail/nn_dispatch.hpp"
+#include "mortonplan/planner/detail/rewiring_tree.hpp"
+#include "mortonplan/planner/memo_policy.hpp"
+#include "mortonplan/planner/morton_params.hpp"
+#include "mortonplan/planner/rrt.hpp"
+#include "mortonplan/planner/rrt_star.hpp"
+#include "mortonplan/planner/steering.hpp"
+
+namespace mortonplan {
+namespace detail {
+namespace {
+
+/// Conditional sampling: with a speed limit vmax, a uniform state that the start can reach
+/// (|xy - start| <= vmax (t - t0)) and that can reach some goal region before its interval ends
+/// (|xy - nearest goal point| <= vmax (min(t_hi, t_max) - t)), by rejection (up to 32 tries, then
+/// the last uniform sample). Without a speed limit every state qualifies.
+StateXYT sample_conditional(const PlanningSpace& space, std::mt19937_64& rng, double vmax) {
+  StateXYT s = space.sample_uniform(rng);
+  if (vmax <= 0.0) return s;
+  const StateXYT& start = space.problem().initial;
+  const auto& goals = space.problem().goals;
+  for (int attempt = 0; attempt < 32; ++attempt, s = space.sample_uniform(rng)) {
+    if (std::hypot(s.x - start.x, s.y - start.y) > vmax * (s.t - start.t)) continue;
+    for (std::size_t g = 0; g < goals.size(); ++g) {
+      const double t_end = std::min(goals[g].time.hi, space.t_max());
+      if (t_end < s.t) continue;
+      const Vec2 p = space.goal_target(g, s.xy());
+      if (std::hypot(p.x - s.x, p.y - s.y) <= vmax * (t_end - s.t)) return s;
+    }
+  }
+  return s;
+}
+
+template <class NN, class MakeMemo>
+PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, const RrtStarParams& star,
+                           MakeMemo&& make_memo) {
+  using Clock = std::chrono::steady_clock;
+  const auto start_time = Clock::now();
+  auto elapsed_ms = [&] { return std::chrono::duration<double, std::milli>(Clock::now() - start_time).count(); };
+  const CommonParams limits = CommonParams::from(request.params);
+  const auto deadline =
+      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s));
+  const PlanningSpace space(request);
+  const MotionValidator& validator = space.validator();
+  const PlanningProblem& problem = space.problem();
+  const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
+  auto memo = make_memo(space);
+  using Memo = decltype(memo);
+  using Tree = RewiringTree<NN, Memo>;
+
+  PlanResult result;
+  SearchStats search;
+  AnytimeStats anytime;
+  Tree forward(space, params.time_weight, false, star.rewire_factor, params.step, memo, search, anytime);
+  Tree backward(space, params.time_weight, true, star.rewire_factor, params.step, memo, search, anytime);
+  /// A solution: a forward node and the backward node holding the same state (or none: the forward
+  /// node lies in a goal).
+  struct Join {
+    std::uint32_t f;
+    std::optional<std::uint32_t> b;
+  };
+  std::vector<Join> joins;
+  std::optional<std::size_t> best;  // into joins
+  auto join_cost = [&](const Join& j) { return forward.cost(j.f) + (j.b ? backward.cost(*j.b) : 0.0); };
+  auto path_of = [&](const Join& j) {
+    Path p;
+    forward.append_branch(j.f, p);
+    if (j.b) {
+      Path tail;
+      backward.append_branch(*j.b, tail);
+      p.insert(p.end(), tail.begin() + 1, tail.end());  // the joined state once
+    }
+    return p;
+  };
+  auto finish = [&](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.tree_nodes = forward.size() + backward.size();
+    result.stats.search = search;
+    if (!result.progress.empty()) result.stats.anytime = anytime;
+    if constexpr (Memo::enabled) {
+      MemoSearchStats m;
+      m.memo_nn_hits = search.nn_queries - search.kd_queries;
+      result.stats.memo = m;
+      memo.add_stats(result.stats);
+    }
+    if (status == PlanStatus::Solved) {
+      result.path = path_of(joins[*best]);
+      const ValidationReport report = validate_path(validator, problem, result.path);
+      if (!report.valid) {
+        result.path.clear();
+        result.status = PlanStatus::Failed;
+        result.message = "internal error: planned path failed validation: " + report.reason;
+      }
+    }
+    result.time_ms = elapsed_ms();
+    return result;
+  };
+
+  const StateXYT root = problem.initial;
+  if (auto v = validator.check_state(root)) return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
+  forward.add_root(root);
+  if (problem.goal_reached(root)) {
+    joins.push_back({0, std::nullopt});
+    best = 0;
+    result.progress.push_back({elapsed_ms(), 0.0, 0.0});
+    return finish(PlanStatus::Solved, "");
+  }
+  std::mt19937_64 rng(request.seed);
+  if (auto g = sample_goal_root(space, rng, 64)) backward.add_root(*g);
+
+  auto note_best = [&] {
+    std::optional<std::size_t> b = best;
+    for (std::size_t i = 0; i < joins.size(); ++i)
+      if (!b || join_cost(joins[i]) < join_cost(joins[*b])) b = i;
+    if (!b || (best && !(join_cost(joins[*b]) < result.progress.back().cost))) return;
+    const bool first = !best;
+    best = b;
+    result.progress.push_back({elapsed_ms(), join_cost(joins[*b]), length_xy(path_of(joins[*b]))});
+    if (first) {
+      anytime.first_solution_ms = result.progress.back().time_ms;
+      anytime.first_cost = result.progress.back().cost;
+      anytime.first_length_xy = result.progress.back().length_xy;
+    } else {
+      ++anytime.improvements;
+    }
+  };
+  // Greedily connects tree b to the real state `target` of the other tree: steps along the straight
+  // segment from b's nearest node, each inserted with rewiring, until target is reached exactly or a
+  // motion is invalid; a target b's nearest node cannot reach at all is given up at once.
+  const double step2 = params.step * params.step;
+  auto connect = [&](Tree& b, const StateXYT& target) -> std::optional<std::uint32_t> {
+    if (b.size() == 0) return std::nullopt;
+    ++search.goal_attempts;
+    const StateXYT goal = b.frame(target);
+    auto n = b.nearest(goal);
+    while (n) {
+      const StateXYT& from = b.state(*n);
+      const double dt = goal.t - from.t;
+      if (!(dt > 0.0)) return std::nullopt;
+      if (steer_params.max_speed > 0.0 && std::hypot(goal.x - from.x, goal.y - from.y) > steer_params.max_speed * dt)
+        return std::nullopt;
+      const bool last = distance2_xyt(from, goal, params.time_weight) <= step2;
+      const StateXYT next = last ? target : b.steer_to(*n, goal, steer_params);
+      if (!b.motion_ok(*n, next)) return std::nullopt;
+      const std::uint32_t added = b.insert(*n, goal, next);
+      if (last) return added;
+      n = added;
+    }
+    return std::nullopt;
+  };
+
+  for (long long it = 0; it < limits.max_iterations; ++it) {
+    if ((it & 15) == 0) {
+      const auto now = Clock::now();
+      if (now >= deadline) break;
+      if (best && std::chrono::duration<double, std::milli>(now - start_time).count() >= star.anytime_ms) break;
+    }
+    ++result.iterations;
+    if (backward.size() == 0 || unit_uniform(rng) < params.goal_bias)
+      if (auto g = sample_goal_root(space, rng, 1)) backward.add_root(*g);
+    const bool grow_forward = (it & 1) == 0 || backward.size() == 0;
+    Tree& a = grow_forward ? forward : backward;
+    Tree& b = grow_forward ? backward : forward;
+    const StateXYT sample = a.frame(sample_conditional(space, rng, steer_params.max_speed));
+    const auto near = a.nearest(sample);
+    if (!near) continue;
+    const StateXYT next = a.steer_to(*near, sample, steer_params);
+    if (!a.motion_ok(*near, next)) continue;
+    const std::uint32_t added = a.insert(*near, sample, next);
+    if (grow_forward && problem.goal_reached(next)) {
+      joins.push_back({added, std::nullopt});
+    } else if (const auto joined = connect(b, next)) {
+      joins.push_back(grow_forward ? Join{added, *joined} : Join{*joined, added});
+    }
+    note_best();
+    if (best && star.anytime_ms <= 0.0) break;
+  }
+  if (!best)
+    return finish(PlanStatus::Failed, Clock::now() >= deadline ? "time limit reached" : "iteration limit reached");
+  return finish(PlanStatus::Solved, "");
+}
+
+}  // namespace
+}  // namespace detail
+
+PlanResult StRrtStarPlanner::solve(const PlanRequest& request) {
+  const RrtParams rrt = RrtParams::from(request.params);
+  const RrtStarParams star = RrtStarParams::from(request.params);
+  const MortonParams mp = MortonParams::from(request.params);
+  return detail::with_nn_index(rrt.nn, [&]<class NN>() {
+    PlanResult r = detail::with_memo_policy(mp, request.seed, rrt.time_weight, [&](auto make_policy) {
+      return detail::run_st_rrt_star<NN>(request, rrt, star, make_policy);
+    });
+    detail::set_memo_geometry(r.stats, mp);
+    return r;
+  });
+}
+
+}  // namespace mortonplan
