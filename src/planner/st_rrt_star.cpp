@@ -161,7 +161,7 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   };
 
   for (long long it = 0; it < limits.max_iterations; ++it) {
-    if ((it & 15) == 0) {
+    if ((it & 15) == 0 || best) {  // every iteration once the anytime budget is running
       const auto now = Clock::now();
       if (now >= deadline) break;
       if (best && std::chrono::duration<double, std::milli>(now - start_time).count() >= star.anytime_ms) break;
