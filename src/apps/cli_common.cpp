@@ -218,15 +218,19 @@ void run_python_tool(const std::string& script_name, const std::vector<std::stri
   throw InputError(what + ": " + error);
 }
 
-void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out) {
+void draw_with_tool(const std::string& script_name, const nlohmann::json& data, const std::filesystem::path& out,
+                    const std::string& what) {
   const TempFile temp("plot", ".json");
-  const std::filesystem::path& data = temp.path;
   {
-    std::ofstream f(data, std::ios::binary);
-    if (!f || !(f << plot_data.dump()) || !f.flush())
-      throw InputError("plot: cannot write temporary file " + data.string());
+    std::ofstream f(temp.path, std::ios::binary);
+    if (!f || !(f << data.dump()) || !f.flush())
+      throw InputError(what + ": cannot write temporary file " + temp.path.string());
   }
-  run_python_tool("plot.py", {data.string(), out.string()}, "plot");
+  run_python_tool(script_name, {temp.path.string(), out.string()}, what);
+}
+
+void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out) {
+  draw_with_tool("plot.py", plot_data, out, "plot");
 }
 
 std::filesystem::path self_binary(const std::string& what) {

@@ -86,6 +86,10 @@ class JsonlOutput {
 void run_python_tool(const std::string& script_name, const std::vector<std::string>& args, const std::string& what);
 /// Runs tools/plot.py on plot data. Throws InputError "plot: ..." (python3 / matplotlib missing, bad output).
 void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out);
+/// Writes `data` to a temporary JSON file and runs tools/SCRIPT DATA.json OUT (run_python_tool;
+/// errors prefixed with `what`).
+void draw_with_tool(const std::string& script_name, const nlohmann::json& data, const std::filesystem::path& out,
+                    const std::string& what);
 /// Throws InputError unless out ends in .png, .svg or .pdf.
 void check_plot_output(const std::string& out, const std::string& flag);
 

@@ -57,6 +57,25 @@ class OmplLogOutput {
   std::map<std::string, std::filesystem::path> files_;  ///< scenario label -> its log
 };
 
+/// The anytime curves of a bench (tools/anytime_plot.py): per planner, each run's scenario and
+/// progress as [time_ms, length_xy] points (a planner that is not anytime: its one solution at its
+/// time).
+void draw_anytime_plot(const std::vector<BenchRow>& rows, const std::vector<std::string>& planners,
+                       const std::string& out) {
+  nlohmann::json data{{"title", "anytime progress"}, {"planners", nlohmann::json::object()}};
+  for (const std::string& p : planners) data["planners"][p] = nlohmann::json::array();
+  for (const BenchRow& row : rows) {
+    nlohmann::json run = nlohmann::json::array();
+    const PlanResult& r = row.result;
+    if (r.status == PlanStatus::Solved && row.valid) {
+      if (r.progress.empty()) run.push_back({r.time_ms, length_xy(r.path)});
+      for (const CostPoint& c : r.progress) run.push_back({c.time_ms, c.length_xy});
+    }
+    data["planners"][row.record.planner].push_back({{"scenario", row.record.scenario}, {"points", std::move(run)}});
+  }
+  draw_with_tool("anytime_plot.py", data, out, "--anytime-plot");
+}
+
 class BenchCommand : public Command {
  public:
   void add_to(CLI::App& app) override {
@@ -72,6 +91,9 @@ class BenchCommand : public Command {
     sub->add_option("--ompl-log", ompl_log_,
                     "write OMPL benchmark logs, one per scenario: FILE with the scenario's stem before its "
                     "extension (runs.log -> runs.<stem>.log), for ompl_benchmark_statistics.py / Planner Arena");
+    plot_opt_ = sub->add_option("--anytime-plot", anytime_plot_,
+                                "draw each planner's best length_xy over time (median, quartiles, fraction solved) "
+                                "into FILE (.png, .svg, .pdf); anytime planners give curves, the others a step");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
     params_.add_to(*sub);
@@ -86,6 +108,7 @@ class BenchCommand : public Command {
     req.constraints = constraints_.options();
     req.planning_problem = problem_.id();
     for (const std::string& p : req.planners) find_planner(p, "--planners");  // before reading any file
+    if (plot_opt_->count()) check_plot_output(anytime_plot_, "--anytime-plot");
     std::vector<Scenario> scenarios;
     for (const auto& f : collect_scenario_files(inputs_)) scenarios.push_back(load_scenario(f.string()));
     req.scenarios = scenarios;
@@ -108,13 +131,14 @@ class BenchCommand : public Command {
     jsonl.finish();
     if (ompl_logs) ompl_logs.write(out.rows, header);
     (jsonl.to_stdout() ? std::cerr : std::cout) << format_summary(out.summary) << std::flush;
+    if (plot_opt_->count()) draw_anytime_plot(out.rows, req.planners, anytime_plot_);
     return out.summary.invalid == 0 && out.summary.errors == 0 ? 0 : 1;
   }
 
  private:
   std::vector<std::string> inputs_;
-  std::string planners_ = "rrt", seeds_, threads_, json_, ompl_log_;
-  CLI::Option *seeds_opt_ = nullptr, *threads_opt_ = nullptr;
+  std::string planners_ = "rrt", seeds_, threads_, json_, ompl_log_, anytime_plot_;
+  CLI::Option *seeds_opt_ = nullptr, *threads_opt_ = nullptr, *plot_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;
   ParamFlags params_;

@@ -337,6 +337,33 @@ TEST_F(Cli, PlotWritesANonEmptyPng) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 
+// bench --anytime-plot: the anytime planners' curves with a first-solution planner beside them; the
+// JSONL carries each anytime run's progress.
+TEST_F(Cli, BenchDrawsAnytimeCurves) {
+  const CliRun bad = run("bench " + p("a.xml") + " --planners st-rrt-star --anytime-plot " + p("c.txt"));
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("--anytime-plot"), std::string::npos) << bad.err;
+  if (!have_matplotlib()) GTEST_SKIP() << "matplotlib not installed";
+  const CliRun r = run("bench " + p("a.xml") + " --planners st-connect,st-rrt-star,rrt-star --seeds 2 --anytime 20 " +
+                       "--json " + p("any.jsonl") + " --anytime-plot " + p("any.png"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string png = slurp(dir / "any.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  int with_progress = 0;
+  for (const std::string& l : lines(slurp(dir / "any.jsonl"))) {
+    const nlohmann::json j = nlohmann::json::parse(l);
+    if (j["planner"] == "st-connect") {
+      EXPECT_FALSE(j.contains("progress"));
+    } else if (j["status"] == "solved") {
+      ASSERT_TRUE(j.contains("progress")) << l.substr(0, 200);
+      EXPECT_EQ(j["progress"].back()[2], j["length_xy"]);
+      ++with_progress;
+    }
+  }
+  EXPECT_GT(with_progress, 0);
+}
+
 TEST_F(Cli, PlotWithoutPythonIsOneLineExitTwo) {
   const CliRun r = run("plot " + p("a.xml") + " -o " + p("q.png"), "MORTONPLAN_PYTHON=/nonexistent/python3");
   EXPECT_EQ(r.rc, 2);
