@@ -13,7 +13,7 @@ option(MORTONPLAN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MORTONPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(MORTONPLAN_MORTON_IMPL "auto" CACHE STRING "Default Morton encoder of rrt-morton: auto (CPU detection), bmi2 or portable")
 set_property(CACHE MORTONPLAN_MORTON_IMPL PROPERTY STRINGS auto bmi2 portable)
-option(MORTONPLAN_WITH_OMPL "Build the OMPL peer planner (ompl-rrt) when OMPL is found" ON)
+option(MORTONPLAN_WITH_OMPL "Build the OMPL peer planners (ompl-rrt; ompl-strrt with OMPL >= 1.6) when OMPL is found" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -111,26 +111,52 @@ configure_file(cmake/version.hpp.in ${MORTONPLAN_INCLUDE_ROOTS}/core/mortonplan/
 
 target_compile_definitions(mortonplan_planner PRIVATE MORTONPLAN_MORTON_DEFAULT="${MORTONPLAN_MORTON_IMPL}")
 
-# The OMPL peer planner lives in its own library so the core never depends on OMPL.
+# The OMPL peer planners live in their own library so the core never depends on OMPL. OMPL is
+# Debian's (1.5.2) unless another install is named: -DMORTONPLAN_OMPL_PREFIX=DIR (searched alone) or
+# -DCMAKE_PREFIX_PATH=DIR (searched first), e.g. OMPL 2.0.2 from scripts/build-ompl2.sh. ompl-rrt
+# builds with either; ompl-strrt (ST-RRT*) only with OMPL >= 1.6 (docs/ompl-peer.md).
+set(MORTONPLAN_OMPL_PREFIX "" CACHE PATH "install prefix of the OMPL to build the peer planners against (empty: search the usual places)")
 set(MORTONPLAN_HAVE_OMPL OFF)
+set(MORTONPLAN_HAVE_OMPL_STRRT OFF)
 if(MORTONPLAN_WITH_OMPL)
-  find_package(ompl QUIET)
+  if(MORTONPLAN_OMPL_PREFIX)
+    find_package(ompl CONFIG QUIET PATHS ${MORTONPLAN_OMPL_PREFIX} NO_DEFAULT_PATH)
+    if(NOT (ompl_FOUND OR OMPL_FOUND))
+      message(FATAL_ERROR "MORTONPLAN_OMPL_PREFIX=${MORTONPLAN_OMPL_PREFIX}: no OMPL CMake package there (expected share/ompl/cmake/omplConfig.cmake)")
+    endif()
+  else()
+    find_package(ompl QUIET)
+  endif()
   if(ompl_FOUND OR OMPL_FOUND)
     set(MORTONPLAN_HAVE_OMPL ON)
+    if(OMPL_VERSION VERSION_GREATER_EQUAL 1.6)
+      set(MORTONPLAN_HAVE_OMPL_STRRT ON)
+    endif()
   endif()
 endif()
 if(MORTONPLAN_HAVE_OMPL)
-  add_library(mortonplan_ompl STATIC ${PROJECT_SOURCE_DIR}/src/peers/ompl_rrt.cpp)
+  set(ompl_srcs ${PROJECT_SOURCE_DIR}/src/peers/ompl_rrt.cpp ${PROJECT_SOURCE_DIR}/src/peers/detail/ompl_common.cpp)
+  if(MORTONPLAN_HAVE_OMPL_STRRT)
+    list(APPEND ompl_srcs ${PROJECT_SOURCE_DIR}/src/peers/ompl_strrt.cpp)
+  endif()
+  add_library(mortonplan_ompl STATIC ${ompl_srcs})
   mortonplan_include_root(peers peers_root)
   target_include_directories(mortonplan_ompl PUBLIC ${peers_root} PRIVATE ${OMPL_INCLUDE_DIRS})
   # Debian's omplConfig lists boost/ode dev links that are not installed; libompl itself pulls
-  # in its runtime dependencies, so link only it (the first entry).
+  # in its runtime dependencies, so link only it (the first entry: the library's path for 1.5,
+  # the imported target ompl::ompl for 2.x).
   list(GET OMPL_LIBRARIES 0 MORTONPLAN_OMPL_LIBRARY)
   target_link_libraries(mortonplan_ompl PUBLIC mortonplan_planner PRIVATE ${MORTONPLAN_OMPL_LIBRARY})
-  # Only what links the peer (the CLI, test_peers) sees the macro; the installed libraries and
-  # headers do not depend on it.
+  # Only what links the peer (the CLI, test_peers) sees the macros; the installed libraries and
+  # headers do not depend on them.
   target_compile_definitions(mortonplan_ompl INTERFACE MORTONPLAN_HAVE_OMPL=1)
-  message(STATUS "mortonplan: OMPL ${OMPL_VERSION} found, building ompl-rrt")
+  if(MORTONPLAN_HAVE_OMPL_STRRT)
+    target_compile_definitions(mortonplan_ompl PUBLIC MORTONPLAN_HAVE_OMPL_STRRT=1)
+    message(STATUS "mortonplan: OMPL ${OMPL_VERSION} found (${ompl_DIR}), building ompl-rrt and ompl-strrt")
+  else()
+    message(STATUS "mortonplan: OMPL ${OMPL_VERSION} found (${ompl_DIR}), building ompl-rrt; ompl-strrt needs "
+      "OMPL >= 1.6 (scripts/build-ompl2.sh, then -DMORTONPLAN_OMPL_PREFIX=...)")
+  endif()
 endif()
 
 add_library(mortonplan INTERFACE)
@@ -145,6 +171,10 @@ add_executable(mortonplan_cli ${app_srcs})
 target_link_libraries(mortonplan_cli PRIVATE mortonplan_eval CLI11::CLI11)
 if(MORTONPLAN_HAVE_OMPL)
   target_link_libraries(mortonplan_cli PRIVATE mortonplan_ompl)
+  # An OMPL outside the system library directories (MORTONPLAN_OMPL_PREFIX) is found at run time
+  # through the RPATH: the build tree's by default, the installed binary's through this (no
+  # LD_LIBRARY_PATH needed; nothing is added for Debian's OMPL in /usr/lib).
+  set_target_properties(mortonplan_cli PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
 endif()
 target_compile_definitions(mortonplan_cli PRIVATE MORTONPLAN_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
   MORTONPLAN_INSTALLED_TOOLS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/mortonplan/tools")

@@ -6,11 +6,15 @@ include(GoogleTest)
 #   VALGRIND <gtest patterns>  tests that run the CLI under valgrind: CTest label `valgrind` (by
 #                              convention their names contain "UnderValgrind")
 #   LONG <gtest patterns>      tests too slow for the sanitizer build: CTest label `long`
+#   EXCLUDE <files>            sources of tests/<area>/ left out (what this build lacks)
 # The sanitizer test preset (CMakePresets.json) leaves both labels out; docs/testing.md says why.
 set(MORTONPLAN_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared CommonRoad data (optional)")
 function(mortonplan_area_tests area)
-  cmake_parse_arguments(A "" "" "DEPS;VALGRIND;LONG" ${ARGN})
+  cmake_parse_arguments(A "" "" "DEPS;VALGRIND;LONG;EXCLUDE" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  foreach(f ${A_EXCLUDE})
+    list(REMOVE_ITEM srcs ${CMAKE_CURRENT_SOURCE_DIR}/${area}/${f})
+  endforeach()
   if(NOT srcs)
     return()
   endif()
@@ -52,7 +56,12 @@ mortonplan_area_tests(eval DEPS mortonplan_eval
   VALGRIND *UnderValgrind*)
 mortonplan_area_tests(apps DEPS mortonplan_io nlohmann_json::nlohmann_json)
 if(MORTONPLAN_HAVE_OMPL)
-  mortonplan_area_tests(peers DEPS mortonplan_ompl mortonplan_io)
+  # test_ompl_strrt.cpp only where ompl-strrt is built (OMPL >= 1.6; Debian's 1.5.2 lacks it).
+  set(peers_exclude)
+  if(NOT MORTONPLAN_HAVE_OMPL_STRRT)
+    set(peers_exclude test_ompl_strrt.cpp)
+  endif()
+  mortonplan_area_tests(peers DEPS mortonplan_ompl mortonplan_io EXCLUDE ${peers_exclude})
 endif()
 foreach(t test_apps test_eval)  # these run the CLI binary
   if(TARGET ${t})

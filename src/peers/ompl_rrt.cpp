@@ -1,6 +1,8 @@
-// OMPL 1.5's geometric RRT as a peer planner ("ompl-rrt"), configured the way an OMPL user would
-// configure it for the (x, y, t) problem. Exact configuration, metric, resolution and seeding:
-// docs/ompl-peer.md.
+// OMPL's geometric RRT as a peer planner ("ompl-rrt"), configured the way an OMPL user would
+// configure it for the (x, y, t) problem; built against Debian's OMPL 1.5.2 or OMPL 2.0.2 (the same
+// configuration and results with either). Exact configuration, metric, resolution and seeding:
+// docs/ompl-peer.md. register_ompl_planners() also registers ompl-strrt (src/peers/ompl_strrt.cpp)
+// when OMPL has ST-RRT* (MORTONPLAN_HAVE_OMPL_STRRT).
 //
 // OMPL's API is built on std::shared_ptr (SpaceInformationPtr, ...); those stay inside this file.
 // Thread safety: distinct OmplRrtPlanner instances may solve concurrently (every OMPL object is
@@ -16,6 +18,7 @@
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/config.h>
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
@@ -39,7 +42,7 @@
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/error.hpp"
-#include "mortonplan/core/splitmix64.hpp"
+#include "mortonplan/peers/detail/ompl_common.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
 
@@ -59,45 +62,18 @@ constexpr double kOmplDefaultRangeFraction = 0.2;
 constexpr double kOmplDefaultSegmentFraction = 0.01;
 constexpr double kChecksPerRange = kOmplDefaultRangeFraction / kOmplDefaultSegmentFraction;  // 20
 
-// ---- seeding ----------------------------------------------------------------------------------
-
-/// Independent seed streams derived from the request seed.
-enum class SeedStream : std::uint64_t { Global = 0, Sampler = 1, Rrt = 2, Goal = 3 };
-
-std::uint64_t derive_seed64(std::uint64_t seed, SeedStream stream) {
-  return splitmix64(splitmix64(seed) ^ (static_cast<std::uint64_t>(stream) * 0xD1B54A32D192ED03ULL));
-}
-
-/// OMPL seeds are 32-bit and must be non-zero (0 is ignored / replaced by OMPL).
-std::uint32_t derive_seed32(std::uint64_t seed, SeedStream stream) {
-  const auto s = static_cast<std::uint32_t>(derive_seed64(seed, stream) >> 32);
-  return s == 0 ? 1u : s;
-}
-
-/// What happened to OMPL's process-wide seed (ompl::RNG::setSeed), which can be set only once,
-/// before the first ompl::RNG is constructed.
-struct OmplProcessSeed {
-  std::uint32_t requested = 0;  ///< what we passed to setSeed
-  std::uint32_t effective = 0;  ///< RNG::getSeed() afterwards
-  /// True when an ompl::RNG already existed in this process (someone else used OMPL first):
-  /// OMPL keeps its first seed then, so getSeed() differs from what we asked for.
-  bool preempted = false;
-};
-
-/// Silences OMPL's console and sets its global seed, once per process (from the first request).
-const OmplProcessSeed& ompl_process_init(std::uint64_t first_request_seed) {
-  static OmplProcessSeed state;
-  static std::once_flag once;
-  std::call_once(once, [&] {
-    ompl::msg::noOutputHandler();
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    state.requested = derive_seed32(first_request_seed, SeedStream::Global);
-    ompl::RNG::setSeed(state.requested);
-    state.effective = static_cast<std::uint32_t>(ompl::RNG::getSeed());
-    state.preempted = state.effective != state.requested;
-  });
-  return state;
-}
+using ompl_detail::copy_counters;
+using ompl_detail::Counters;
+using ompl_detail::derive_seed32;
+using ompl_detail::derive_seed64;
+using ompl_detail::GoalXYT;
+using ompl_detail::ompl_process_init;
+using ompl_detail::OmplProcessSeed;
+using ompl_detail::SamplingMotionValidator;
+using ompl_detail::SeededSampler;
+using ompl_detail::SeedStream;
+using ompl_detail::StateChecker;
+using ompl_detail::validate_result;
 
 // ---- state mapping ----------------------------------------------------------------------------
 
@@ -114,160 +90,16 @@ void to_ompl(const StateXYT& p, double w, ob::State* s) {
   v->values[2] = p.t * w;
 }
 
-/// Counters filled during one solve(); owned by solve(), outlive every OMPL object.
-struct Counters {
-  std::size_t validity_checks = 0;
-  std::size_t motion_checks = 0;  ///< == RRT iterations (RRT::solve calls checkMotion once per loop)
-  std::size_t motions_rejected_time = 0;
-  std::size_t motions_rejected_speed = 0;
-  std::size_t motions_rejected_state = 0;
-  std::size_t goal_samples = 0;
-};
-
-// ---- OMPL callbacks ---------------------------------------------------------------------------
-
-/// Bounds, road keeping and collision at one state: MotionValidator::check_state (exact).
-class StateChecker final : public ob::StateValidityChecker {
- public:
-  StateChecker(ob::SpaceInformation* si, const MotionValidator& validator, double w, Counters& counters)
-      : ob::StateValidityChecker(si), validator_(&validator), w_(w), counters_(&counters) {}
-
-  bool isValid(const ob::State* state) const override { return check(from_ompl(state, w_)); }
-
-  bool check(const StateXYT& s) const {
-    ++counters_->validity_checks;
-    return !validator_->check_state(s).has_value();
+/// The state map of the shared callbacks (ompl_common.hpp): states checked along a motion =
+/// StateSpace::validSegmentCount(s1, s2) = ceil(|s2 - s1| / (fraction * maximum extent)).
+struct RrtStateMap {
+  double w;  ///< [map units per time step]
+  StateXYT to_xyt(const ob::State* s) const { return from_ompl(s, w); }
+  void write(const StateXYT& p, ob::State* s) const { to_ompl(p, w, s); }
+  unsigned segments(const ob::SpaceInformation& si, const ob::State* s1, const ob::State* s2) const {
+    return si.getStateSpace()->validSegmentCount(s1, s2);
   }
-
- private:
-  const MotionValidator* validator_;
-  double w_;
-  Counters* counters_;
-};
-
-/// The sampling local planner (like ompl::base::DiscreteMotionValidator): exact tests of forward
-/// time (t strictly increases) and planar speed, then StateChecker at n evenly spaced states
-/// s1 + (s2 - s1) * i / n, i = 1..n, n = StateSpace::validSegmentCount(s1, s2) =
-/// ceil(|s2 - s1| / (fraction * maximum extent)). s1 is assumed valid (OMPL's contract). What
-/// happens between the checked states is not looked at: that is why its paths are re-validated.
-class SamplingMotionValidator final : public ob::MotionValidator {
- public:
-  SamplingMotionValidator(ob::SpaceInformation* si, const StateChecker& checker, double w, double max_speed,
-                          Counters& counters)
-      : ob::MotionValidator(si), checker_(&checker), w_(w), max_speed_(max_speed), counters_(&counters) {}
-
-  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    if (first_invalid_fraction(s1, s2, /*end_first=*/true)) {
-      ++invalid_;
-      return false;
-    }
-    ++valid_;
-    return true;
-  }
-
-  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
-    const std::optional<double> first_bad = first_invalid_fraction(s1, s2, /*end_first=*/false);
-    if (!first_bad) {
-      ++valid_;
-      return true;
-    }
-    // The last checked-valid fraction before the failure (0 = s1 for time / speed failures).
-    last_valid.second = *first_bad;
-    if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, *first_bad, last_valid.first);
-    ++invalid_;
-    return false;
-  }
-
- private:
-  /// nullopt when the motion passes; otherwise the fraction of the last state known valid (0 = s1).
-  /// end_first: test s2 before the interior (fewer checks for RRT extensions; same verdict).
-  std::optional<double> first_invalid_fraction(const ob::State* s1, const ob::State* s2, bool end_first) const {
-    ++counters_->motion_checks;
-    const StateXYT a = from_ompl(s1, w_);
-    const StateXYT b = from_ompl(s2, w_);
-    if (!(b.t > a.t)) {
-      ++counters_->motions_rejected_time;
-      return 0.0;
-    }
-    if (max_speed_ > 0.0 && norm(b.xy() - a.xy()) > max_speed_ * (b.t - a.t)) {
-      ++counters_->motions_rejected_speed;
-      return 0.0;
-    }
-    const unsigned n = std::max(1u, si_->getStateSpace()->validSegmentCount(s1, s2));
-    if (end_first && !checker_->check(b)) {
-      ++counters_->motions_rejected_state;
-      return 0.0;
-    }
-    for (unsigned i = 1; i <= n; ++i) {
-      if (end_first && i == n) break;  // s2 already checked
-      const StateXYT s = i == n ? b : lerp(a, b, static_cast<double>(i) / n);
-      if (!checker_->check(s)) {
-        ++counters_->motions_rejected_state;
-        return static_cast<double>(i - 1) / n;
-      }
-    }
-    return std::nullopt;
-  }
-
-  const StateChecker* checker_;
-  double w_;
-  double max_speed_;  ///< [map units per time step], 0 = unlimited
-  Counters* counters_;
-};
-
-/// The problem's goal alternatives: a state is in the goal iff PlanningProblem::goal_reached on the
-/// un-scaled state; samples come from PlanningSpace::sample_goal.
-class GoalXYT final : public ob::GoalSampleableRegion {
- public:
-  GoalXYT(const ob::SpaceInformationPtr& si, const PlanningSpace& space, double w, std::uint64_t seed,
-          Counters& counters)
-      : ob::GoalSampleableRegion(si), space_(&space), w_(w), rng_(seed), counters_(&counters) {
-    setThreshold(0.0);
-  }
-
-  bool isSatisfied(const ob::State* st) const override {
-    return space_->problem().goal_reached(from_ompl(st, w_)).has_value();
-  }
-  bool isSatisfied(const ob::State* st, double* distance) const override {
-    const bool sat = isSatisfied(st);
-    if (distance != nullptr) *distance = sat ? 0.0 : distanceGoal(st);
-    return sat;
-  }
-
-  /// Distance in the (x, y, w t) metric to the nearest goal alternative (approximate for shapes
-  /// without a closed form, see PlanningSpace::goal_target). Used by OMPL for approximate
-  /// solutions only, which ompl-rrt never reports.
-  double distanceGoal(const ob::State* st) const override {
-    const StateXYT s = from_ompl(st, w_);
-    const auto& goals = space_->problem().goals;
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t g = 0; g < goals.size(); ++g) {
-      const double dxy = goals[g].has_position() ? norm(s.xy() - space_->goal_target(g, s.xy())) : 0.0;
-      const double dt = w_ * std::max({0.0, goals[g].time.lo - s.t, s.t - goals[g].time.hi});
-      best = std::min(best, std::hypot(dxy, dt));
-    }
-    return best;
-  }
-
-  void sampleGoal(ob::State* st) const override {
-    ++counters_->goal_samples;
-    to_ompl(space_->sample_goal(rng_), w_, st);
-  }
-  unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned int>::max(); }
-
- private:
-  const PlanningSpace* space_;
-  double w_;
-  mutable std::mt19937_64 rng_;
-  Counters* counters_;
-};
-
-/// RealVectorStateSampler whose RNG is seeded from the request (not from OMPL's global seed).
-class SeededSampler final : public ob::RealVectorStateSampler {
- public:
-  SeededSampler(const ob::StateSpace* space, std::uint32_t seed) : ob::RealVectorStateSampler(space) {
-    rng_.setLocalSeed(seed);
-  }
+  double time_scale() const { return w; }
 };
 
 /// ompl::geometric::RRT, unchanged, except that its goal-bias RNG is seeded from the request and
@@ -371,10 +203,11 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     });
 
     auto si = std::make_shared<ob::SpaceInformation>(state_space);
-    auto checker = std::make_shared<StateChecker>(si.get(), space.validator(), w, counters);
+    const RrtStateMap map{w};
+    auto checker = std::make_shared<StateChecker<RrtStateMap>>(si.get(), space.validator(), map, counters);
     si->setStateValidityChecker(checker);
-    si->setMotionValidator(
-        std::make_shared<SamplingMotionValidator>(si.get(), *checker, w, space.constraints().max_speed, counters));
+    si->setMotionValidator(std::make_shared<SamplingMotionValidator<RrtStateMap>>(
+        si.get(), *checker, map, space.constraints().max_speed, counters));
     const double extent = state_space->getMaximumExtent();
     const double segment_fraction =
         segment_fraction_param > 0.0 ? segment_fraction_param : std::min(1.0, step / (kChecksPerRange * extent));
@@ -387,7 +220,8 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     ob::ScopedState<ob::RealVectorStateSpace> start(state_space);
     to_ompl(problem.initial, w, start.get());
     pdef->addStartState(start);
-    pdef->setGoal(std::make_shared<GoalXYT>(si, space, w, derive_seed64(request.seed, SeedStream::Goal), counters));
+    pdef->setGoal(std::make_shared<GoalXYT<RrtStateMap>>(si, space, map, derive_seed64(request.seed, SeedStream::Goal),
+                                                         counters));
 
     auto rrt = std::make_shared<SeededRrt>(si, derive_seed32(request.seed, SeedStream::Rrt));
     rrt->setRange(step);
@@ -410,12 +244,7 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
 
     result.iterations = counters.motion_checks;
     result.tree_nodes = rrt->tree_size();
-    stats.validity_checks = counters.validity_checks;
-    stats.motion_checks = counters.motion_checks;
-    stats.motions_rejected_time = counters.motions_rejected_time;
-    stats.motions_rejected_speed = counters.motions_rejected_speed;
-    stats.motions_rejected_state = counters.motions_rejected_state;
-    stats.goal_samples = counters.goal_samples;
+    copy_counters(counters, stats);
 
     if (status == ob::PlannerStatus::INVALID_START) {
       const auto v = space.validator().check_state(problem.initial);
@@ -439,12 +268,8 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     for (std::size_t i = 0; i < ompl_path.getStateCount(); ++i) path.push_back(from_ompl(ompl_path.getState(i), w));
     if (!path.empty()) path.front() = problem.initial;  // exact, without the w round trip
 
-    const ValidationReport report = validate_path(space.validator(), problem, path);
-    if (!report.valid) {
-      stats.invalid_path = true;
-      if (report.waypoint) stats.invalid_waypoint = *report.waypoint;
-      stats.invalid_path_waypoints = path.size();
-      return finish(PlanStatus::Failed, "OMPL path invalid under exact semantics: " + report.reason);
+    if (std::optional<std::string> invalid = validate_result(space, path, stats)) {
+      return finish(PlanStatus::Failed, std::move(*invalid));
     }
     result.path = std::move(path);
     return finish(PlanStatus::Solved, "");
@@ -462,11 +287,18 @@ void register_ompl_planners() {
   std::call_once(once, [] {
     ompl::msg::noOutputHandler();
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    for (const PlannerInfo& info : planner_table()) {
-      if (info.name == kName) return;  // registered by someone else already
-    }
-    register_planner(
-        {kName, "OMPL 1.5 RRT (GNAT, sampling motion validator)", OmplRrtParams::table().specs(), &make_ompl_rrt});
+    const auto add = [](PlannerInfo info) {
+      for (const PlannerInfo& p : planner_table()) {
+        if (p.name == info.name) return;  // registered by someone else already
+      }
+      register_planner(std::move(info));
+    };
+    const std::string version = std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION);
+    add({kName, "OMPL " + version + " RRT (GNAT, sampling motion validator)", OmplRrtParams::table().specs(),
+         &make_ompl_rrt});
+#ifdef MORTONPLAN_HAVE_OMPL_STRRT
+    add(ompl_detail::ompl_strrt_info());
+#endif
   });
 }
 

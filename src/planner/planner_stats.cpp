@@ -81,6 +81,11 @@ nlohmann::json PlannerStats::to_json() const {
     put(j, "motions_rejected_speed", o.motions_rejected_speed);
     put(j, "motions_rejected_state", o.motions_rejected_state);
     put(j, "goal_samples", o.goal_samples);
+    if (o.solutions) put(j, "ompl_solutions", *o.solutions);
+    if (o.first_solution_ms) put(j, "ompl_first_solution_ms", *o.first_solution_ms);
+    if (o.first_arrival_t) put(j, "ompl_first_arrival_t", *o.first_arrival_t);
+    if (o.arrival_t) put(j, "ompl_arrival_t", *o.arrival_t);
+    if (o.goal_time_rejections) put(j, "ompl_goal_time_rejections", *o.goal_time_rejections);
   }
   return j;
 }

@@ -1,10 +1,12 @@
 #pragma once
-// OMPL 1.5's RRT as a peer planner for side-by-side comparison (`--planner ompl-rrt`).
+// OMPL's RRT as a peer planner for side-by-side comparison (`--planner ompl-rrt`), and OMPL's ST-RRT*
+// (`--planner ompl-strrt`) when OMPL has it (>= 1.6, MORTONPLAN_HAVE_OMPL_STRRT; docs/ompl-peer.md).
 // Available only when the project was built with OMPL (MORTONPLAN_HAVE_OMPL).
 
 namespace mortonplan {
 
-/// Adds "ompl-rrt" to planner_table(). Call once at program start.
+/// Adds "ompl-rrt" (and "ompl-strrt" where built) to planner_table(). Call once at program start;
+/// idempotent.
 void register_ompl_planners();
 
 }  // namespace mortonplan

@@ -66,6 +66,12 @@ struct OmplStats {
   std::uint64_t motions_rejected_speed = 0;
   std::uint64_t motions_rejected_state = 0;
   std::uint64_t goal_samples = 0;
+  // ST-RRT* (ompl-strrt) only:
+  std::optional<std::uint64_t> solutions;             ///< improving solutions OMPL found (its cost: arrival time)
+  std::optional<double> first_solution_ms;            ///< wall time from solve() start to the first one [ms]
+  std::optional<double> first_arrival_t;              ///< the first one's arrival time [time steps]
+  std::optional<double> arrival_t;                    ///< the reported one's arrival time (final cost) [time steps]
+  std::optional<std::uint64_t> goal_time_rejections;  ///< connections to a goal outside its time interval
 };
 
 struct PlannerStats {

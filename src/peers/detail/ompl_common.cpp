@@ -1,0 +1,64 @@
+// Shared pieces of the OMPL peer planners (mortonplan/peers/detail/ompl_common.hpp).
+
+#include "mortonplan/peers/detail/ompl_common.hpp"
+
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/splitmix64.hpp"
+
+namespace mortonplan::ompl_detail {
+
+std::uint64_t derive_seed64(std::uint64_t seed, SeedStream stream) {
+  return splitmix64(splitmix64(seed) ^ (static_cast<std::uint64_t>(stream) * 0xD1B54A32D192ED03ULL));
+}
+
+std::uint32_t derive_seed32(std::uint64_t seed, SeedStream stream) {
+  const auto s = static_cast<std::uint32_t>(derive_seed64(seed, stream) >> 32);
+  return s == 0 ? 1u : s;
+}
+
+const OmplProcessSeed& ompl_process_init(std::uint64_t first_request_seed) {
+  static OmplProcessSeed state;
+  static std::once_flag once;
+  std::call_once(once, [&] {
+    ompl::msg::noOutputHandler();
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    state.requested = derive_seed32(first_request_seed, SeedStream::Global);
+    ompl::RNG::setSeed(state.requested);
+    state.effective = static_cast<std::uint32_t>(ompl::RNG::getSeed());
+    state.preempted = state.effective != state.requested;
+  });
+  return state;
+}
+
+std::mutex& ompl_seed_sequence_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+void copy_counters(const Counters& counters, OmplStats& stats) {
+  stats.validity_checks = counters.validity_checks;
+  stats.motion_checks = counters.motion_checks;
+  stats.motions_rejected_time = counters.motions_rejected_time;
+  stats.motions_rejected_speed = counters.motions_rejected_speed;
+  stats.motions_rejected_state = counters.motions_rejected_state;
+  stats.goal_samples = counters.goal_samples;
+}
+
+std::optional<std::string> validate_result(const PlanningSpace& space, const Path& path, OmplStats& stats) {
+  const ValidationReport report = validate_path(space.validator(), space.problem(), path);
+  if (report.valid) return std::nullopt;
+  stats.invalid_path = true;
+  if (report.waypoint) stats.invalid_waypoint = *report.waypoint;
+  stats.invalid_path_waypoints = path.size();
+  return "OMPL path invalid under exact semantics: " + report.reason;
+}
+
+}  // namespace mortonplan::ompl_detail
