@@ -86,19 +86,33 @@ TEST(OmplStrrt, UnknownTimeBoundsIsAnInputError) {
                         "--time-bounds: expected one of goal|unbounded, got 'forever'");
 }
 
-// Generated scenarios of the paper's suite (both map sizes, both horizons), several seeds each.
+// Generated scenarios of the paper's suite (both map sizes, both horizons), several seeds each: most
+// solve, every Solved path is exactly valid, and a Failed run is a path the sampling motion validator
+// let through (reported, never returned).
 TEST(OmplStrrt, SolvesGeneratedScenariosWithExactlyValidPaths) {
   const Constraints c = road_constraints();
+  int solved = 0;
+  int runs = 0;
   for (const SyntheticConfig& cfg : {SyntheticConfig{100.0, 10, 5, 1}, SyntheticConfig{100.0, 100, 10, 2},
                                      SyntheticConfig{200.0, 100, 20, 3}, SyntheticConfig{200.0, 10, 10, 4}}) {
     const Scenario s = generate_synthetic(cfg);
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const std::string what = synthetic_name(cfg) + " seed " + std::to_string(seed);
       const PlanResult r = plan(s, seed, c, kLimits);
-      expect_valid_solution(s, c, r, synthetic_name(cfg) + " seed " + std::to_string(seed));
-      EXPECT_GT(r.iterations, 0u);
-      EXPECT_GE(r.tree_nodes, 2u);
+      ++runs;
+      EXPECT_GT(r.iterations, 0u) << what;
+      EXPECT_GE(r.tree_nodes, 2u) << what;
+      if (r.status == PlanStatus::Failed) {
+        EXPECT_TRUE(r.path.empty()) << what;
+        EXPECT_TRUE(ompl_stats(r).invalid_path) << what << ": " << r.message;
+        EXPECT_EQ(r.message.rfind("OMPL path invalid under exact semantics: ", 0), 0u) << what << ": " << r.message;
+        continue;
+      }
+      ++solved;
+      expect_valid_solution(s, c, r, what);
     }
   }
+  EXPECT_GE(solved, runs * 3 / 4);
 }
 
 TEST(OmplStrrt, DeterministicForASeedWithinOneProcess) {
@@ -139,11 +153,11 @@ TEST(OmplStrrt, HonoursMaxSpeed) {
 TEST(OmplStrrt, GoalAtOneExactTimeStepFailsWithTheReason) {
   Scenario s = generate_synthetic({100.0, 100, 5, 1});
   s.problems[0].goals[0].time = {100.0, 100.0};
-  const PlanResult r = plan(s, 1, road_constraints(), {{"max-iterations", "20000"}, {"time-limit", "300"}});
+  const PlanResult r = plan(s, 1, road_constraints(), {{"max-iterations", "3000"}, {"time-limit", "300"}});
   EXPECT_EQ(r.status, PlanStatus::Failed);
   EXPECT_TRUE(r.path.empty());
-  EXPECT_EQ(r.iterations, 20000u);
-  EXPECT_NE(r.message.find("max-iterations 20000"), std::string::npos) << r.message;
+  EXPECT_EQ(r.iterations, 3000u);
+  EXPECT_NE(r.message.find("max-iterations 3000"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("outside its time interval"), std::string::npos) << r.message;
   EXPECT_GT(double(ompl_stats(r).goal_time_rejections.value_or(0)), 0.0);
   EXPECT_EQ(ompl_stats(r).solutions.value_or(99), 0u);
@@ -156,12 +170,15 @@ TEST(OmplStrrt, ArrivesInsideAPartialGoalTimeInterval) {
   Scenario s = generate_synthetic({100.0, 100, 5, 1});
   s.problems[0].goals[0].time = {60.0, 100.0};
   const Constraints c = road_constraints();
+  double rejections = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const PlanResult r = plan(s, seed, c, kLimits);
     expect_valid_solution(s, c, r, "seed " + std::to_string(seed));
     EXPECT_GE(r.path.back().t, 60.0);
     EXPECT_LE(r.path.back().t, 100.0);
+    rejections += double(ompl_stats(r).goal_time_rejections.value_or(0));
   }
+  EXPECT_GT(rejections, 0.0);  // some connections reached the goal before t = 60
 }
 
 TEST(OmplStrrt, UnboundedTimeSolvesWithASpeedLimit) {
