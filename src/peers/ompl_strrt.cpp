@@ -226,9 +226,15 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
     pdef->addStartState(start);
     pdef->setGoal(
         std::make_shared<SpaceTimeGoal>(si, space, map, derive_seed64(request.seed, SeedStream::Goal), counters));
-    // Called by ST-RRT* for every improving solution; its cost is the arrival time [time steps].
+    // Called by ST-RRT* for every improving solution; its cost is the arrival time [time steps]. Each
+    // one also goes into result.progress with our cost (length in (x, y, t), time weight 1) and
+    // length_xy, for the anytime curves (bench --anytime-plot); only the returned path is validated.
     pdef->setIntermediateSolutionCallback(
-        [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
+        [&](const ob::Planner*, const std::vector<const ob::State*>& states, const ob::Cost cost) {
+          Path p;
+          p.reserve(states.size());
+          for (const ob::State* st : states) p.push_back(map.to_xyt(st));
+          result.progress.push_back({elapsed_s() * 1000.0, length_xyt(p, 1.0), length_xy(p)});
           if (solutions++ == 0) {
             stats.first_solution_ms = elapsed_s() * 1000.0;
             stats.first_arrival_t = cost.value();
