@@ -13,6 +13,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/planner/detail/nn_dispatch.hpp"
 #include "mortonplan/planner/detail/rewiring_tree.hpp"
+#include "mortonplan/planner/detail/solve_run.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/morton_params.hpp"
 #include "mortonplan/planner/rrt.hpp"
@@ -25,12 +26,8 @@ namespace {
 template <class NN, class MakeMemo>
 PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, const RrtStarParams& star,
                         MakeMemo&& make_memo) {
-  using Clock = std::chrono::steady_clock;
-  const auto start_time = Clock::now();
-  auto elapsed_ms = [&] { return std::chrono::duration<double, std::milli>(Clock::now() - start_time).count(); };
   const CommonParams limits = CommonParams::from(request.params);
-  const auto deadline =
-      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s));
+  const SolveClock clock(limits);
   const PlanningSpace space(request);
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();
@@ -61,52 +58,33 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
       result.stats.memo = m;
       memo.add_stats(result.stats);
     }
-    if (status == PlanStatus::Solved) {
-      result.path = path_to(*best);
-      const ValidationReport report = validate_path(validator, problem, result.path);
-      if (!report.valid) {
-        result.path.clear();
-        result.status = PlanStatus::Failed;
-        result.message = "internal error: planned path failed validation: " + report.reason;
-      }
-    }
-    result.time_ms = elapsed_ms();
+    if (status == PlanStatus::Solved) result.path = path_to(*best);
+    validate_or_fail(result, validator, problem);
+    result.time_ms = clock.elapsed_ms();
     return result;
   };
 
   const StateXYT root = problem.initial;
   if (auto v = validator.check_state(root)) return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
   tree.add_root(root);
+  AnytimeBest solutions(result, anytime, clock);
   if (problem.goal_reached(root)) {
     best = 0;
-    result.progress.push_back({elapsed_ms(), 0.0, 0.0});
+    solutions.offer(0.0, [] { return 0.0; });
     return finish(PlanStatus::Solved, "");
   }
   // The best goal node by cost (costs fall under rewiring); a better one is an improvement.
   auto note_best = [&] {
-    std::optional<std::uint32_t> b = best;
+    std::optional<std::uint32_t> b;
     for (const std::uint32_t g : goal_nodes)
       if (!b || tree.cost(g) < tree.cost(*b)) b = g;
-    if (!b || (best && !(tree.cost(*b) < result.progress.back().cost))) return;
-    const bool first = !best;
-    best = b;
-    result.progress.push_back({elapsed_ms(), tree.cost(*b), length_xy(path_to(*b))});
-    if (first) {
-      anytime.first_solution_ms = result.progress.back().time_ms;
-      anytime.first_cost = result.progress.back().cost;
-      anytime.first_length_xy = result.progress.back().length_xy;
-    } else {
-      ++anytime.improvements;
-    }
+    if (b && solutions.offer(tree.cost(*b), [&] { return length_xy(path_to(*b)); })) best = b;
   };
 
   std::mt19937_64 rng(request.seed);
   for (long long it = 0; it < limits.max_iterations; ++it) {
-    if ((it & 15) == 0 || best) {  // every iteration once the anytime budget is running
-      const auto now = Clock::now();
-      if (now >= deadline) break;
-      if (best && std::chrono::duration<double, std::milli>(now - start_time).count() >= star.anytime_ms) break;
-    }
+    if (((it & 15) == 0 || best) && clock.stop(best.has_value(), star.anytime_ms))
+      break;  // every iteration once solved
     ++result.iterations;
     const StateXYT sample = unit_uniform(rng) < params.goal_bias ? space.sample_goal(rng) : space.sample_uniform(rng);
     const auto near = tree.nearest(sample);
@@ -123,8 +101,7 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
     note_best();
     if (best && star.anytime_ms <= 0.0) break;
   }
-  if (!best)
-    return finish(PlanStatus::Failed, Clock::now() >= deadline ? "time limit reached" : "iteration limit reached");
+  if (!best) return finish(PlanStatus::Failed, clock.failure());
   return finish(PlanStatus::Solved, "");
 }
 

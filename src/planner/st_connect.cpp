@@ -10,6 +10,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/planner/detail/nn_dispatch.hpp"
 #include "mortonplan/planner/detail/search_tree.hpp"
+#include "mortonplan/planner/detail/solve_run.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/morton_params.hpp"
 #include "mortonplan/planner/rrt.hpp"
@@ -20,11 +21,8 @@ namespace {
 
 template <class NN, class MakeMemo>
 PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
-  using Clock = std::chrono::steady_clock;
-  const auto start_time = Clock::now();
   const CommonParams limits = CommonParams::from(request.params);
-  const auto deadline =
-      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s));
+  const SolveClock clock(limits);
   const PlanningSpace space(request);
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();
@@ -52,16 +50,8 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
       result.stats.memo = m;
       memo.add_stats(result.stats);
     }
-    if (status == PlanStatus::Solved) {
-      const ValidationReport report = validate_path(validator, problem, result.path);
-      if (!report.valid) {
-        // Cannot happen unless planner and validator disagree; never return an invalid path.
-        result.path.clear();
-        result.status = PlanStatus::Failed;
-        result.message = "internal error: planned path failed validation: " + report.reason;
-      }
-    }
-    result.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start_time).count();
+    validate_or_fail(result, validator, problem);
+    result.time_ms = clock.elapsed_ms();
     return result;
   };
 
@@ -109,7 +99,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
   };
 
   for (long long it = 0; it < limits.max_iterations; ++it) {
-    if ((it & 63) == 0 && Clock::now() >= deadline) break;
+    if ((it & 63) == 0 && clock.expired()) break;
     ++result.iterations;
     if (backward.size() == 0 || unit_uniform(rng) < params.goal_bias)
       if (auto g = sample_goal_root(space, rng, 1)) backward.add_root(*g);
@@ -133,7 +123,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     if (!joined) continue;
     if (grow_forward ? join(*added, *joined) : join(*joined, *added)) return finish(PlanStatus::Solved, "");
   }
-  return finish(PlanStatus::Failed, Clock::now() >= deadline ? "time limit reached" : "iteration limit reached");
+  return finish(PlanStatus::Failed, clock.failure());
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/planner/detail/nn_dispatch.hpp"
 #include "mortonplan/planner/detail/rewiring_tree.hpp"
+#include "mortonplan/planner/detail/solve_run.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/morton_params.hpp"
 #include "mortonplan/planner/rrt.hpp"
@@ -44,12 +45,8 @@ StateXYT sample_conditional(const PlanningSpace& space, std::mt19937_64& rng, do
 template <class NN, class MakeMemo>
 PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, const RrtStarParams& star,
                            MakeMemo&& make_memo) {
-  using Clock = std::chrono::steady_clock;
-  const auto start_time = Clock::now();
-  auto elapsed_ms = [&] { return std::chrono::duration<double, std::milli>(Clock::now() - start_time).count(); };
   const CommonParams limits = CommonParams::from(request.params);
-  const auto deadline =
-      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s));
+  const SolveClock clock(limits);
   const PlanningSpace space(request);
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();
@@ -94,46 +91,31 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
       result.stats.memo = m;
       memo.add_stats(result.stats);
     }
-    if (status == PlanStatus::Solved) {
-      result.path = path_of(joins[*best]);
-      const ValidationReport report = validate_path(validator, problem, result.path);
-      if (!report.valid) {
-        result.path.clear();
-        result.status = PlanStatus::Failed;
-        result.message = "internal error: planned path failed validation: " + report.reason;
-      }
-    }
-    result.time_ms = elapsed_ms();
+    if (status == PlanStatus::Solved) result.path = path_of(joins[*best]);
+    validate_or_fail(result, validator, problem);
+    result.time_ms = clock.elapsed_ms();
     return result;
   };
 
   const StateXYT root = problem.initial;
   if (auto v = validator.check_state(root)) return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
   forward.add_root(root);
+  AnytimeBest solutions(result, anytime, clock);
   if (problem.goal_reached(root)) {
     joins.push_back({0, std::nullopt});
     best = 0;
-    result.progress.push_back({elapsed_ms(), 0.0, 0.0});
+    solutions.offer(0.0, [] { return 0.0; });
     return finish(PlanStatus::Solved, "");
   }
   std::mt19937_64 rng(request.seed);
   if (auto g = sample_goal_root(space, rng, 64)) backward.add_root(*g);
 
+  // The best connection by cost (costs fall under rewiring); a better one is an improvement.
   auto note_best = [&] {
-    std::optional<std::size_t> b = best;
+    std::optional<std::size_t> b;
     for (std::size_t i = 0; i < joins.size(); ++i)
       if (!b || join_cost(joins[i]) < join_cost(joins[*b])) b = i;
-    if (!b || (best && !(join_cost(joins[*b]) < result.progress.back().cost))) return;
-    const bool first = !best;
-    best = b;
-    result.progress.push_back({elapsed_ms(), join_cost(joins[*b]), length_xy(path_of(joins[*b]))});
-    if (first) {
-      anytime.first_solution_ms = result.progress.back().time_ms;
-      anytime.first_cost = result.progress.back().cost;
-      anytime.first_length_xy = result.progress.back().length_xy;
-    } else {
-      ++anytime.improvements;
-    }
+    if (b && solutions.offer(join_cost(joins[*b]), [&] { return length_xy(path_of(joins[*b])); })) best = b;
   };
   // Greedily connects tree b to the real state `target` of the other tree: steps along the straight
   // segment from b's nearest node, each inserted with rewiring, until target is reached exactly or a
@@ -161,11 +143,8 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   };
 
   for (long long it = 0; it < limits.max_iterations; ++it) {
-    if ((it & 15) == 0 || best) {  // every iteration once the anytime budget is running
-      const auto now = Clock::now();
-      if (now >= deadline) break;
-      if (best && std::chrono::duration<double, std::milli>(now - start_time).count() >= star.anytime_ms) break;
-    }
+    if (((it & 15) == 0 || best) && clock.stop(best.has_value(), star.anytime_ms))
+      break;  // every iteration once solved
     ++result.iterations;
     if (backward.size() == 0 || unit_uniform(rng) < params.goal_bias)
       if (auto g = sample_goal_root(space, rng, 1)) backward.add_root(*g);
@@ -186,8 +165,7 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
     note_best();
     if (best && star.anytime_ms <= 0.0) break;
   }
-  if (!best)
-    return finish(PlanStatus::Failed, Clock::now() >= deadline ? "time limit reached" : "iteration limit reached");
+  if (!best) return finish(PlanStatus::Failed, clock.failure());
   return finish(PlanStatus::Solved, "");
 }
 

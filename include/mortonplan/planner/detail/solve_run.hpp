@@ -1,0 +1,78 @@
+#pragma once
+// Pieces every space-time planner's solve() shares (st-connect, rrt-star, st-rrt-star): the clock
+// with the deadline and the anytime budget, the final re-validation, and the anytime bookkeeping of
+// the best solution so far. Internal.
+
+#include <chrono>
+#include <string>
+
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/planner/planner.hpp"
+
+namespace mortonplan::detail {
+
+/// The wall clock of one solve(): started at construction, the deadline from `time-limit`.
+class SolveClock {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit SolveClock(const CommonParams& limits)
+      : start_(Clock::now()),
+        deadline_(start_ +
+                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s))) {}
+  /// Since the start [ms].
+  double elapsed_ms() const { return std::chrono::duration<double, std::milli>(Clock::now() - start_).count(); }
+  bool expired() const { return Clock::now() >= deadline_; }
+  /// The deadline passed, or (once `solved`) the anytime budget [ms] since the start.
+  bool stop(bool solved, double anytime_ms) const {
+    const auto now = Clock::now();
+    return now >= deadline_ ||
+           (solved && std::chrono::duration<double, std::milli>(now - start_).count() >= anytime_ms);
+  }
+  /// "time limit reached" or "iteration limit reached", for a search that found nothing.
+  std::string failure() const { return expired() ? "time limit reached" : "iteration limit reached"; }
+
+ private:
+  Clock::time_point start_, deadline_;
+};
+
+/// A Solved result's path must pass validate_path: otherwise (planner and validator disagree, which
+/// must not happen) the result becomes Failed with the reason and no path. Never returns an invalid
+/// path.
+inline void validate_or_fail(PlanResult& r, const MotionValidator& validator, const PlanningProblem& problem) {
+  if (r.status != PlanStatus::Solved) return;
+  const ValidationReport report = validate_path(validator, problem, r.path);
+  if (report.valid) return;
+  r.path.clear();
+  r.status = PlanStatus::Failed;
+  r.message = "internal error: planned path failed validation: " + report.reason;
+}
+
+/// An anytime planner's best solution so far: each solution better than the best before it goes into
+/// result.progress (and the first into AnytimeStats).
+class AnytimeBest {
+ public:
+  AnytimeBest(PlanResult& result, AnytimeStats& stats, const SolveClock& clock)
+      : result_(result), stats_(stats), clock_(clock) {}
+  bool found() const { return !result_.progress.empty(); }
+  /// Offers a solution of `cost`; `length_xy()` is called only when it is the new best. True then.
+  template <class LengthXy>
+  bool offer(double cost, LengthXy&& length_xy) {
+    if (found() && !(cost < result_.progress.back().cost)) return false;
+    result_.progress.push_back({clock_.elapsed_ms(), cost, length_xy()});
+    if (result_.progress.size() == 1) {
+      stats_.first_solution_ms = result_.progress.back().time_ms;
+      stats_.first_cost = cost;
+      stats_.first_length_xy = result_.progress.back().length_xy;
+    } else {
+      ++stats_.improvements;
+    }
+    return true;
+  }
+
+ private:
+  PlanResult& result_;
+  AnytimeStats& stats_;
+  const SolveClock& clock_;
+};
+
+}  // namespace mortonplan::detail
