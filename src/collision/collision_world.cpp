@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <variant>
@@ -33,6 +34,7 @@ struct Prim {
   Aabb2 box;  ///< local bounds (circle: centre +- R)
   Vec2 c;     ///< circle centre
   double R = 0.0;
+  double rmax = 0.0;             ///< max distance from the local origin [map units]
   std::uint32_t v0 = 0, nv = 0;  ///< polygon vertices [v0, v0 + nv) in verts; nv == 0: circle
 };
 
@@ -89,6 +91,7 @@ struct CollisionWorld::Impl {
         p.R = std::max(c->radius, 0.0);
         p.box.expand(p.c - Vec2{p.R, p.R});
         p.box.expand(p.c + Vec2{p.R, p.R});
+        p.rmax = norm(p.c) + p.R;
       } else {
         std::vector<Vec2> v =
             std::holds_alternative<Rectangle>(sh) ? corners(std::get<Rectangle>(sh)) : std::get<Polygon>(sh).vertices;
@@ -98,6 +101,7 @@ struct CollisionWorld::Impl {
         for (Vec2 q : v) {
           verts.push_back(q);
           p.box.expand(q);
+          p.rmax = std::max(p.rmax, norm(q));
         }
       }
       prims.push_back(p);
@@ -107,28 +111,29 @@ struct CollisionWorld::Impl {
 
   double rmax_of(std::uint32_t b, std::uint32_t e) const {
     double m = 0.0;
-    for (std::uint32_t i = b; i < e; ++i) {
-      const Prim& p = prims[i];
-      if (p.nv == 0) m = std::max(m, norm(p.c) + p.R);
-      for (std::uint32_t k = 0; k < p.nv; ++k) m = std::max(m, norm(verts[p.v0 + k]));
-    }
+    for (std::uint32_t i = b; i < e; ++i) m = std::max(m, prims[i].rmax);
     return m;
   }
 
-  /// World bounds of prims [b, e) placed at position pos with orientation th.
-  Aabb2 world_box(std::uint32_t b, std::uint32_t e, Vec2 pos, double th) const {
-    const double c = std::cos(th), s = std::sin(th);
-    auto w = [&](Vec2 q) { return pos + Vec2{c * q.x - s * q.y, s * q.x + c * q.y}; };
-    Aabb2 box;
+  /// Expands `box` by the prims [b, e) rotated by (c, s) = (cos, sin) of an orientation and placed
+  /// at each of the positions.
+  void expand_world_box(Aabb2& box, std::uint32_t b, std::uint32_t e, double c, double s,
+                        std::initializer_list<Vec2> positions) const {
+    auto rot = [&](Vec2 q) { return Vec2{c * q.x - s * q.y, s * q.x + c * q.y}; };
     for (std::uint32_t i = b; i < e; ++i) {
       const Prim& p = prims[i];
       if (p.nv == 0) {
-        box.expand(w(p.c) - Vec2{p.R, p.R});
-        box.expand(w(p.c) + Vec2{p.R, p.R});
+        const Vec2 rc = rot(p.c);
+        for (Vec2 pos : positions) {
+          box.expand(pos + rc - Vec2{p.R, p.R});
+          box.expand(pos + rc + Vec2{p.R, p.R});
+        }
       }
-      for (std::uint32_t k = 0; k < p.nv; ++k) box.expand(w(verts[p.v0 + k]));
+      for (std::uint32_t k = 0; k < p.nv; ++k) {
+        const Vec2 rv = rot(verts[p.v0 + k]);
+        for (Vec2 pos : positions) box.expand(pos + rv);
+      }
     }
-    return box;
   }
 
   void finish_piece(Piece& pc) {
@@ -140,14 +145,16 @@ struct CollisionWorld::Impl {
     const bool infinite = !std::isfinite(pc.t0) || !std::isfinite(pc.t1);
     const double len = infinite ? 0.0 : pc.t1 - pc.t0;
     const double ta = infinite ? pc.tref : pc.t0, tb = infinite ? pc.tref : pc.t1;
+    // The trigonometry once per end orientation: set-up cost counts toward every planning run.
+    const Vec2 pos_a = pc.p0 + pc.dp * (ta - pc.tref), pos_b = pc.p0 + pc.dp * (tb - pc.tref);
     Aabb2 box;
-    for (double tp : {ta, tb}) {
-      const Vec2 pos = pc.p0 + pc.dp * (tp - pc.tref);
-      for (double to : {ta, tb}) {
-        const double th = pc.th0 + pc.w * (to - pc.tref);
-        box.expand(world_box(pc.a0, pc.a1, pos, th));
-        box.expand(world_box(pc.b0, pc.b1, pos, th));
-      }
+    const double th_a = pc.th0 + pc.w * (ta - pc.tref), th_b = pc.th0 + pc.w * (tb - pc.tref);
+    for (int k = 0; k < (th_a == th_b ? 1 : 2); ++k) {
+      const double th = k == 0 ? th_a : th_b;
+      const bool at_ref = th == pc.th0;  // a finite piece starts at its reference orientation
+      const double c = at_ref ? pc.c0 : std::cos(th), s = at_ref ? pc.s0 : std::sin(th);
+      expand_world_box(box, pc.a0, pc.a1, c, s, {pos_a, pos_b});
+      expand_world_box(box, pc.b0, pc.b1, c, s, {pos_a, pos_b});
     }
     const double rot = std::abs(pc.w) * len * 0.5 * pc.rmax;
     const double scale =

@@ -7,8 +7,8 @@
 namespace mortonplan {
 namespace {
 
-// Kept here rather than in core/text.hpp: the planner runs this inside run_planner, whose
-// instruction count is what `mortonplan profile` reports, so it stays as it was measured.
+// Messages for the validator and for tools; planners take motion_fault/kinematic_fault, which
+// build none.
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -44,26 +44,54 @@ std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
   return std::nullopt;
 }
 
-std::optional<Violation> MotionValidator::check_motion_kinematics(const StateXYT& a, const StateXYT& b) const {
+std::optional<ViolationKind> MotionValidator::state_fault(const StateXYT& s) const {
+  if (constraints_.keep_in_bounds && scenario_->bounds && !scenario_->bounds->contains(s.xy()))
+    return ViolationKind::OutOfBounds;
+  if (constraints_.road_keeping && !area_.empty() && !area_.contains(s.xy())) return ViolationKind::OffRoad;
+  if (!world_.state_free(s)) return ViolationKind::Collision;
+  return std::nullopt;
+}
+
+std::optional<ViolationKind> MotionValidator::kinematic_fault(const StateXYT& a, const StateXYT& b) const {
   const double dt = b.t - a.t;
-  if (!(dt > 0.0))
-    return Violation{ViolationKind::TimeNotIncreasing, std::nullopt, b.t,
-                     "time does not increase (t=" + num(a.t) + " -> " + num(b.t) + ")"};
-  const double d = norm(b.xy() - a.xy());
-  if (constraints_.max_speed > 0.0 && d > constraints_.max_speed * dt + 1e-9)
-    return Violation{ViolationKind::Speed, std::nullopt, a.t,
-                     "speed " + num(d / dt) + " > max " + num(constraints_.max_speed) + " [map units/step]"};
+  if (!(dt > 0.0)) return ViolationKind::TimeNotIncreasing;
+  if (constraints_.max_speed > 0.0 && norm(b.xy() - a.xy()) > constraints_.max_speed * dt + 1e-9)
+    return ViolationKind::Speed;
   if (constraints_.keep_in_bounds && scenario_->bounds &&
       (!scenario_->bounds->contains(a.xy()) || !scenario_->bounds->contains(b.xy())))
-    return Violation{ViolationKind::OutOfBounds, std::nullopt, std::nullopt, "leaves the map bounds"};
+    return ViolationKind::OutOfBounds;
   if (constraints_.road_keeping && !area_.empty() && !area_.contains_segment(a.xy(), b.xy()))
-    return Violation{ViolationKind::OffRoad, std::nullopt, std::nullopt, "leaves the drivable area"};
+    return ViolationKind::OffRoad;
   return std::nullopt;
+}
+
+std::optional<Violation> MotionValidator::check_motion_kinematics(const StateXYT& a, const StateXYT& b) const {
+  const auto kind = kinematic_fault(a, b);
+  if (!kind) return std::nullopt;
+  switch (*kind) {
+    case ViolationKind::TimeNotIncreasing:
+      return Violation{*kind, std::nullopt, b.t, "time does not increase (t=" + num(a.t) + " -> " + num(b.t) + ")"};
+    case ViolationKind::Speed: {
+      const double speed = norm(b.xy() - a.xy()) / (b.t - a.t);
+      return Violation{*kind, std::nullopt, a.t,
+                       "speed " + num(speed) + " > max " + num(constraints_.max_speed) + " [map units/step]"};
+    }
+    case ViolationKind::OutOfBounds:
+      return Violation{*kind, std::nullopt, std::nullopt, "leaves the map bounds"};
+    default:
+      return Violation{*kind, std::nullopt, std::nullopt, "leaves the drivable area"};
+  }
 }
 
 std::optional<Violation> MotionValidator::check_motion(const StateXYT& a, const StateXYT& b) const {
   if (auto v = check_motion_kinematics(a, b)) return v;
   if (const auto hit = world_.check_motion(a, b)) return collision_violation(*hit);
+  return std::nullopt;
+}
+
+std::optional<ViolationKind> MotionValidator::motion_fault(const StateXYT& a, const StateXYT& b) const {
+  if (auto kind = kinematic_fault(a, b)) return kind;
+  if (!world_.motion_free(a, b)) return ViolationKind::Collision;
   return std::nullopt;
 }
 

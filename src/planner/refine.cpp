@@ -28,7 +28,7 @@ class Refiner {
 
   bool ok(const StateXYT& a, const StateXYT& b) {
     ++stats_.checks;
-    return !validator_.check_motion(a, b).has_value();
+    return !validator_.motion_fault(a, b).has_value();
   }
 
   /// One greedy pass. Invariant: the rest of the path is cur -> p[k] -> ... -> p[n-1] and the motion

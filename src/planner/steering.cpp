@@ -57,7 +57,7 @@ Path extract_path(std::span<const TreeNode> nodes, std::uint32_t leaf) {
 std::optional<StateXYT> sample_goal_root(const PlanningSpace& space, std::mt19937_64& rng, int attempts) {
   for (int i = 0; i < attempts; ++i) {
     const StateXYT g = space.sample_goal(rng);
-    if (g.t > space.t0() && space.problem().goal_reached(g) && !space.validator().check_state(g)) return g;
+    if (g.t > space.t0() && space.problem().goal_reached(g) && !space.validator().state_fault(g)) return g;
   }
   return std::nullopt;
 }

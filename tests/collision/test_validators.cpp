@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <random>
 
@@ -99,6 +100,32 @@ TEST(MotionValidator, KindsAndDetails) {
   free.road_keeping = false;
   free.max_speed = 0.0;
   EXPECT_FALSE(MotionValidator(sc, free).check_motion({1, 2, 0}, {1, 50, 1}));
+}
+
+// The planners' message-free checks give exactly the kind of the full checks, on random states and
+// motions that break every rule (backwards time, speed, bounds, road, the moving obstacle).
+TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
+  Scenario sc = test_scenario();
+  sc.bounds = Aabb2{{-2, -2}, {18, 7}};  // wider than the road except at x > 18
+  Constraints c;
+  c.radius = 0.5;
+  c.max_speed = 2.0;
+  c.road_keeping = true;
+  const MotionValidator v(sc, c);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-1, 21), uy(-1, 6), ut(0, 12);
+  auto kind = [](const std::optional<Violation>& x) { return x ? std::optional(x->kind) : std::nullopt; };
+  std::array<int, 5> seen{};
+  for (int i = 0; i < 20000; ++i) {
+    const StateXYT a{ux(rng), uy(rng), ut(rng)};
+    const StateXYT b{a.x + (ux(rng) - 10) * 0.3, a.y + (uy(rng) - 2.5) * 0.3, a.t + (ut(rng) - 1) * 0.3};
+    const auto full = kind(v.check_motion(a, b));
+    ASSERT_EQ(v.motion_fault(a, b), full) << "motion " << i;
+    ASSERT_EQ(v.kinematic_fault(a, b), kind(v.check_motion_kinematics(a, b))) << "motion " << i;
+    ASSERT_EQ(v.state_fault(a), kind(v.check_state(a))) << "state " << i;
+    if (full && static_cast<int>(*full) < 5) ++seen[static_cast<std::size_t>(*full)];
+  }
+  for (int k = 0; k < 5; ++k) EXPECT_GT(seen[static_cast<std::size_t>(k)], 50) << "violation kind " << k;
 }
 
 TEST(ValidatePath, ReasonsForEveryKind) {

@@ -46,6 +46,13 @@ class MotionValidator {
   std::optional<Violation> check_motion(const StateXYT& a, const StateXYT& b) const;
   /// Cheap tests only (time, speed, bounds, road), no collision query.
   std::optional<Violation> check_motion_kinematics(const StateXYT& a, const StateXYT& b) const;
+  /// The kind of check_state's violation, without its message.
+  std::optional<ViolationKind> state_fault(const StateXYT& s) const;
+  /// The planners' hot path: the kind of check_motion's violation (the same tests in the same
+  /// order, so the same kind), without building its message.
+  std::optional<ViolationKind> motion_fault(const StateXYT& a, const StateXYT& b) const;
+  /// The kind of check_motion_kinematics' violation, without its message.
+  std::optional<ViolationKind> kinematic_fault(const StateXYT& a, const StateXYT& b) const;
 
   const CollisionWorld& collision() const { return world_; }
   const DrivableArea& drivable_area() const { return area_; }

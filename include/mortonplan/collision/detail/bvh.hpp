@@ -74,23 +74,26 @@ class Bvh {
   };
   static double clamp_t(double t) { return std::clamp(t, -1e12, 1e12); }
 
+  // A node's box is the union of its children's (exact: min/max), so each item's box is read once,
+  // at its leaf; the split axis comes from the spread of the centroids.
   std::uint32_t build(std::span<const Aabb3> boxes, std::vector<Centroid>& c, std::uint32_t begin, std::uint32_t end) {
     const auto index = static_cast<std::uint32_t>(nodes_.size());
     nodes_.emplace_back();
-    Aabb3 box;
-    std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (std::uint32_t i = begin; i < end; ++i) {
-      box.expand(boxes[order_[i]]);
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], c[order_[i]].v[k]);
-        hi[k] = std::max(hi[k], c[order_[i]].v[k]);
-      }
-    }
-    nodes_[index].box = box;
     if (end - begin <= leaf_size_) {
+      Aabb3 box;
+      for (std::uint32_t i = begin; i < end; ++i) box.expand(boxes[order_[i]]);
+      nodes_[index].box = box;
       nodes_[index].first = begin;
       nodes_[index].count = end - begin;
       return index;
+    }
+    std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const Centroid& ci = c[order_[i]];
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], ci.v[k]);
+        hi[k] = std::max(hi[k], ci.v[k]);
+      }
     }
     int axis = 0;
     for (int k = 1; k < 3; ++k)
@@ -100,6 +103,9 @@ class Bvh {
                      [&](std::uint32_t a, std::uint32_t b) { return c[a].v[axis] < c[b].v[axis]; });
     build(boxes, c, begin, mid);
     const std::uint32_t right = build(boxes, c, mid, end);
+    Aabb3 box = nodes_[index + 1].box;
+    box.expand(nodes_[right].box);
+    nodes_[index].box = box;
     nodes_[index].first = right;
     nodes_[index].count = 0;
     return index;

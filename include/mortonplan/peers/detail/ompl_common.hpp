@@ -103,7 +103,7 @@ class StateChecker final : public ob::StateValidityChecker {
 
   bool check(const StateXYT& s) const {
     ++counters_->validity_checks;
-    return !validator_->check_state(s).has_value();
+    return !validator_->state_fault(s).has_value();
   }
 
  private:

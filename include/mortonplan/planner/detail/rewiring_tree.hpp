@@ -172,8 +172,8 @@ class RewiringTree {
   /// The motion between a node's real state `a` and a real state `b` later in the frame.
   bool motion_ok(const StateXYT& a, const StateXYT& b) const {
     ++search_.motion_checks;
-    auto v = backward_ ? validator_.check_motion(b, a) : validator_.check_motion(a, b);
-    if (v) ++(v->kind == ViolationKind::Collision ? search_.collision_rejects : search_.kinematic_rejects);
+    auto v = backward_ ? validator_.motion_fault(b, a) : validator_.motion_fault(a, b);
+    if (v) ++(*v == ViolationKind::Collision ? search_.collision_rejects : search_.kinematic_rejects);
     return !v;
   }
   std::uint32_t push(std::uint32_t parent, const StateXYT& f, const StateXYT& real, double cost) {

@@ -99,8 +99,8 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
 
   auto exact = [&](std::uint32_t parent, const StateXYT& to) {
     ++motion_checks;
-    auto v = validator.check_motion(nodes[parent].state, to);
-    if (v) ++(v->kind == ViolationKind::Collision ? collision_rejects : kinematic_rejects);
+    auto v = validator.motion_fault(nodes[parent].state, to);
+    if (v) ++(*v == ViolationKind::Collision ? collision_rejects : kinematic_rejects);
     return !v;
   };
   auto exact_collision = [&](std::uint32_t parent, const StateXYT& to) {
@@ -181,7 +181,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     if (memo.collision(target) == CollisionState::NoCollision) {
       // The memo answers for collisions only: the cheap static constraints (forward time, speed,
       // bounds, road keeping) are still checked, exactly.
-      if (auto v = validator.check_motion_kinematics(nodes[near].state, target)) {
+      if (validator.kinematic_fault(nodes[near].state, target)) {
         ++kinematic_rejects;
         continue;
       }

@@ -102,7 +102,7 @@ class SearchTree {
     const StateXYT& b = backward_ ? real_[from] : real_target;
     bool checked = true;
     if (memo_.collision(real_target) == CollisionState::NoCollision) {
-      if (validator_.check_motion_kinematics(a, b)) {
+      if (validator_.kinematic_fault(a, b)) {
         ++c_.kinematic_rejects;
         return std::nullopt;
       }
@@ -110,8 +110,8 @@ class SearchTree {
       checked = false;
     } else {
       ++c_.motion_checks;
-      if (auto v = validator_.check_motion(a, b)) {
-        ++(v->kind == ViolationKind::Collision ? c_.collision_rejects : c_.kinematic_rejects);
+      if (auto v = validator_.motion_fault(a, b)) {
+        ++(*v == ViolationKind::Collision ? c_.collision_rejects : c_.kinematic_rejects);
         memo_.record_collision(real_target);
         return std::nullopt;
       }
