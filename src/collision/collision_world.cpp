@@ -1,6 +1,7 @@
 #include "mortonplan/collision/collision_world.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <initializer_list>
@@ -28,6 +29,8 @@ constexpr double kContactEps = 1e-9;
 /// Rotation refinement stops (answering "collision") once the rotation bound is below this [map units].
 constexpr double kRotationTol = 1e-9;
 constexpr int kMaxRotationDepth = 60;
+/// Pieces per BVH item (see Impl::chunk_first).
+constexpr std::uint32_t kChunkPieces = 4;
 
 /// One convex-or-not primitive of a shape, in its piece's local frame.
 struct Prim {
@@ -73,11 +76,26 @@ void keep_earliest(std::optional<CollisionHit>& best, std::int64_t id, double t)
 struct CollisionWorld::Impl {
   double radius = 0.0;
   double rr = 0.0;            ///< radius + kContactEps
-  std::vector<Piece> pieces;  ///< in BVH slot order
+  std::vector<Piece> pieces;  ///< grouped by chunk, chunks in BVH slot order
   std::vector<Prim> prims;
   std::vector<Vec2> verts;
   CollisionBackend backend = CollisionBackend::Bvh;
-  detail::Bvh bvh;            ///< over the pieces' boxes (built for every backend: it fixes the slot order)
+  /// Chunk c holds pieces [chunk_first[c], chunk_first[c + 1]): up to kChunkPieces consecutive
+  /// pieces of one obstacle, i.e. one shape over consecutive time steps, so a chunk's box stays
+  /// tight while the BVH has a fraction of the items to sort (its build is most of the set-up
+  /// every planning run pays).
+  std::vector<std::uint32_t> chunk_first;
+  detail::Bvh bvh;            ///< over the chunks' boxes (built for every backend: it fixes the order)
+
+  /// Calls f(piece index) for the pieces of every chunk whose box overlaps q, until f returns true.
+  template <class F>
+  bool visit_pieces(const Aabb3& q, F&& f) const {
+    return bvh.visit(q, [&](std::uint32_t c) {
+      for (std::uint32_t i = chunk_first[c]; i < chunk_first[c + 1]; ++i)
+        if (f(i)) return true;
+      return false;
+    });
+  }
   detail::FclBroadPhase fcl;  ///< Fcl only: FCL's manager over the same boxes, item i = slot i
 
   // ---- construction ------------------------------------------------------------------------
@@ -115,47 +133,70 @@ struct CollisionWorld::Impl {
     return m;
   }
 
-  /// Expands `box` by the prims [b, e) rotated by (c, s) = (cos, sin) of an orientation and placed
-  /// at each of the positions.
-  void expand_world_box(Aabb2& box, std::uint32_t b, std::uint32_t e, double c, double s,
-                        std::initializer_list<Vec2> positions) const {
-    auto rot = [&](Vec2 q) { return Vec2{c * q.x - s * q.y, s * q.x + c * q.y}; };
-    for (std::uint32_t i = b; i < e; ++i) {
-      const Prim& p = prims[i];
-      if (p.nv == 0) {
-        const Vec2 rc = rot(p.c);
+  /// A shape's placement-independent part at one orientation: (cos, sin) and the bounds of its
+  /// polygon vertices rotated about the local origin. Consecutive pieces of an obstacle mostly
+  /// share it, so the set-up that every planning run pays computes it once per orientation.
+  struct Orientation {
+    double th = std::numeric_limits<double>::quiet_NaN();
+    std::uint32_t a0 = 0, a1 = 0, b0 = 0, b1 = 0;
+    double c = 1.0, s = 0.0;
+    Aabb2 vertices;
+  };
+  std::array<Orientation, 2> orientation_cache;  ///< construction only: the last two orientations
+
+  const Orientation& orientation(const Piece& pc, double th) {
+    for (const Orientation& o : orientation_cache)
+      if (o.th == th && o.a0 == pc.a0 && o.a1 == pc.a1 && o.b0 == pc.b0 && o.b1 == pc.b1) return o;
+    Orientation& o = orientation_cache[1];
+    orientation_cache[1] = orientation_cache[0];
+    o.th = th;
+    o.a0 = pc.a0, o.a1 = pc.a1, o.b0 = pc.b0, o.b1 = pc.b1;
+    o.c = std::cos(th);
+    o.s = std::sin(th);
+    o.vertices = Aabb2{};
+    for (const auto& [b, e] : {std::pair{pc.a0, pc.a1}, std::pair{pc.b0, pc.b1}})
+      for (std::uint32_t i = b; i < e; ++i)
+        for (std::uint32_t k = 0; k < prims[i].nv; ++k) o.vertices.expand(rotate(o, verts[prims[i].v0 + k]));
+    std::swap(orientation_cache[0], orientation_cache[1]);  // the new one first
+    return orientation_cache[0];
+  }
+  static Vec2 rotate(const Orientation& o, Vec2 q) { return {o.c * q.x - o.s * q.y, o.s * q.x + o.c * q.y}; }
+
+  /// Expands `box` by the prims of the piece at orientation o placed at each of the positions.
+  /// Placing the rotated vertex bounds equals placing every vertex (rounding is monotonic).
+  void expand_world_box(Aabb2& box, const Piece& pc, const Orientation& o, std::initializer_list<Vec2> positions) const {
+    for (Vec2 pos : positions)
+      if (!o.vertices.empty()) {
+        box.expand(pos + o.vertices.lo);
+        box.expand(pos + o.vertices.hi);
+      }
+    for (const auto& [b, e] : {std::pair{pc.a0, pc.a1}, std::pair{pc.b0, pc.b1}})
+      for (std::uint32_t i = b; i < e; ++i) {
+        const Prim& p = prims[i];
+        if (p.nv != 0) continue;
+        const Vec2 rc = rotate(o, p.c);
         for (Vec2 pos : positions) {
           box.expand(pos + rc - Vec2{p.R, p.R});
           box.expand(pos + rc + Vec2{p.R, p.R});
         }
       }
-      for (std::uint32_t k = 0; k < p.nv; ++k) {
-        const Vec2 rv = rot(verts[p.v0 + k]);
-        for (Vec2 pos : positions) box.expand(pos + rv);
-      }
-    }
   }
 
   void finish_piece(Piece& pc) {
-    pc.c0 = std::cos(pc.th0);
-    pc.s0 = std::sin(pc.th0);
     pc.rmax = std::max(rmax_of(pc.a0, pc.a1), rmax_of(pc.b0, pc.b1));
     // Bounds: the shape at both end orientations placed at both end positions, then the rotation
     // bound (every point is within |w| * len / 2 * rmax of one of those placements).
     const bool infinite = !std::isfinite(pc.t0) || !std::isfinite(pc.t1);
     const double len = infinite ? 0.0 : pc.t1 - pc.t0;
     const double ta = infinite ? pc.tref : pc.t0, tb = infinite ? pc.tref : pc.t1;
-    // The trigonometry once per end orientation: set-up cost counts toward every planning run.
     const Vec2 pos_a = pc.p0 + pc.dp * (ta - pc.tref), pos_b = pc.p0 + pc.dp * (tb - pc.tref);
     Aabb2 box;
     const double th_a = pc.th0 + pc.w * (ta - pc.tref), th_b = pc.th0 + pc.w * (tb - pc.tref);
-    for (int k = 0; k < (th_a == th_b ? 1 : 2); ++k) {
-      const double th = k == 0 ? th_a : th_b;
-      const bool at_ref = th == pc.th0;  // a finite piece starts at its reference orientation
-      const double c = at_ref ? pc.c0 : std::cos(th), s = at_ref ? pc.s0 : std::sin(th);
-      expand_world_box(box, pc.a0, pc.a1, c, s, {pos_a, pos_b});
-      expand_world_box(box, pc.b0, pc.b1, c, s, {pos_a, pos_b});
-    }
+    for (int k = 0; k < (th_a == th_b ? 1 : 2); ++k)
+      expand_world_box(box, pc, orientation(pc, k == 0 ? th_a : th_b), {pos_a, pos_b});
+    const Orientation& o0 = orientation(pc, pc.th0);
+    pc.c0 = o0.c;
+    pc.s0 = o0.s;
     const double rot = std::abs(pc.w) * len * 0.5 * pc.rmax;
     const double scale =
         1.0 + std::max({std::abs(box.lo.x), std::abs(box.lo.y), std::abs(box.hi.x), std::abs(box.hi.y)});
@@ -475,13 +516,26 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
       }
     }
   }
+  // Chunks in creation order (each obstacle's pieces are consecutive and in time order).
   std::vector<Aabb3> boxes;
-  boxes.reserve(m.pieces.size());
-  for (const Piece& pc : m.pieces) boxes.push_back(pc.box);
-  m.bvh = detail::Bvh(boxes, 2);
+  std::vector<std::uint32_t> first;
+  for (std::uint32_t i = 0; i < m.pieces.size(); ++i) {
+    if (first.empty() || i - first.back() == kChunkPieces || m.pieces[i].id != m.pieces[i - 1].id) {
+      first.push_back(i);
+      boxes.emplace_back();
+    }
+    boxes.back().expand(m.pieces[i].box);
+  }
+  first.push_back(static_cast<std::uint32_t>(m.pieces.size()));
+  m.bvh = detail::Bvh(boxes, 1);
   std::vector<Piece> sorted;
   sorted.reserve(m.pieces.size());
-  for (std::uint32_t i : m.bvh.order()) sorted.push_back(m.pieces[i]);
+  m.chunk_first.reserve(first.size());
+  for (std::uint32_t c : m.bvh.order()) {
+    m.chunk_first.push_back(static_cast<std::uint32_t>(sorted.size()));
+    for (std::uint32_t i = first[c]; i < first[c + 1]; ++i) sorted.push_back(m.pieces[i]);
+  }
+  m.chunk_first.push_back(static_cast<std::uint32_t>(sorted.size()));
   m.pieces = std::move(sorted);
   if (backend == CollisionBackend::Fcl) {
     boxes.clear();
@@ -507,7 +561,7 @@ std::optional<CollisionHit> CollisionWorld::check_state(const StateXYT& s) const
   q.xy.expand(s.xy());
   q.t0 = q.t1 = s.t;
   std::optional<CollisionHit> hit;
-  m.bvh.visit(q, [&](std::uint32_t slot) {
+  m.visit_pieces(q, [&](std::uint32_t slot) {
     const Piece& pc = m.pieces[slot];
     if (!pc.box.xy.contains(s.xy()) || !m.state_hits(pc, s)) return false;
     hit = CollisionHit{pc.id, s.t};
@@ -524,7 +578,7 @@ std::optional<CollisionHit> CollisionWorld::check_motion(const StateXYT& a, cons
     return m.backend == CollisionBackend::Fcl ? m.fcl_check_motion(a, b) : m.brute_check_motion(a, b);
   const Aabb3 q = motion_box(a, b);
   std::optional<CollisionHit> hit;
-  m.bvh.visit(q, [&](std::uint32_t slot) {
+  m.visit_pieces(q, [&](std::uint32_t slot) {
     const Piece& pc = m.pieces[slot];
     if (!pc.box.overlaps(q)) return false;
     double t = a.t;
@@ -542,7 +596,7 @@ std::optional<CollisionHit> CollisionWorld::earliest_contact(const StateXYT& a, 
     return m.backend == CollisionBackend::Fcl ? m.fcl_earliest_contact(a, b) : earliest_contact_brute_force(a, b);
   const Aabb3 q = motion_box(a, b);
   std::optional<CollisionHit> best;
-  m.bvh.visit(q, [&](std::uint32_t slot) {
+  m.visit_pieces(q, [&](std::uint32_t slot) {
     const Piece& pc = m.pieces[slot];
     double t = a.t;
     if (pc.box.overlaps(q) && m.motion_hits(pc, a, b, &t)) keep_earliest(best, pc.id, t);
