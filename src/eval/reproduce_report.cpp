@@ -18,8 +18,9 @@ namespace detail {
 
 std::vector<std::string> perfect_memo_functions(const std::string& baseline_key) {
   const std::string index = baseline_key == "paper" ? "ClassicKdIndex" : "KdTreeIndex";
+  // Planners check motions through motion_fault; the final validation of a path through check_motion.
   return {"mortonplan::" + index + "::nearest_before*", "mortonplan::" + index + "::add*",
-          "mortonplan::MotionValidator::check_motion(*"};
+          "mortonplan::MotionValidator::motion_fault(*", "mortonplan::MotionValidator::check_motion(*"};
 }
 
 std::vector<ReproduceVariant> reproduce_variants(const std::string& baseline_key) {
