@@ -85,12 +85,7 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
     result.tree_nodes = forward.size() + backward.size();
     result.stats.search = search;
     if (!result.progress.empty()) result.stats.anytime = anytime;
-    if constexpr (Memo::enabled) {
-      MemoSearchStats m;
-      m.memo_nn_hits = search.nn_queries - search.kd_queries;
-      result.stats.memo = m;
-      memo.add_stats(result.stats);
-    }
+    add_nn_memo_stats(result, search, memo);
     if (status == PlanStatus::Solved) result.path = path_of(joins[*best]);
     validate_or_fail(result, validator, problem);
     result.time_ms = clock.elapsed_ms();

@@ -47,6 +47,18 @@ inline void validate_or_fail(PlanResult& r, const MotionValidator& validator, co
   r.message = "internal error: planned path failed validation: " + report.reason;
 }
 
+/// The memo statistics of a planner whose store answers nearest-neighbour queries only (rrt-star,
+/// st-rrt-star): the store's answers are the queries the index did not make.
+template <class Memo>
+void add_nn_memo_stats(PlanResult& result, const SearchStats& search, const Memo& memo) {
+  if constexpr (Memo::enabled) {
+    MemoSearchStats m;
+    m.memo_nn_hits = search.nn_queries - search.kd_queries;
+    result.stats.memo = m;
+    memo.add_stats(result.stats);
+  }
+}
+
 /// An anytime planner's best solution so far: each solution better than the best before it goes into
 /// result.progress (and the first into AnytimeStats).
 class AnytimeBest {
