@@ -85,7 +85,7 @@ struct CollisionWorld::Impl {
   /// tight while the BVH has a fraction of the items to sort (its build is most of the set-up
   /// every planning run pays).
   std::vector<std::uint32_t> chunk_first;
-  detail::Bvh bvh;            ///< over the chunks' boxes (built for every backend: it fixes the order)
+  detail::Bvh bvh;  ///< over the chunks' boxes (built for every backend: it fixes the order)
 
   /// Calls f(piece index) for the pieces of every chunk whose box overlaps q, until f returns true.
   template <class F>
@@ -164,7 +164,8 @@ struct CollisionWorld::Impl {
 
   /// Expands `box` by the prims of the piece at orientation o placed at each of the positions.
   /// Placing the rotated vertex bounds equals placing every vertex (rounding is monotonic).
-  void expand_world_box(Aabb2& box, const Piece& pc, const Orientation& o, std::initializer_list<Vec2> positions) const {
+  void expand_world_box(Aabb2& box, const Piece& pc, const Orientation& o,
+                        std::initializer_list<Vec2> positions) const {
     for (Vec2 pos : positions)
       if (!o.vertices.empty()) {
         box.expand(pos + o.vertices.lo);
