@@ -4,6 +4,7 @@
 #include "cli_common.hpp"
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/planner/planner.hpp"
@@ -78,6 +79,9 @@ class ValidateCommand : public Command {
     const std::optional<std::int64_t> flag_problem = problem_.id();
     const Scenario scenario = load_scenario(scenario_);
     const ResultFile rf = read_result_file(result_);
+    if (!rf.benchmark_id.empty() && rf.benchmark_id != scenario.info.benchmark_id)
+      throw InputError(result_ + ": a result for scenario '" + rf.benchmark_id + "', not for " + scenario_ +
+                       " (benchmark id '" + scenario.info.benchmark_id + "')");
     const std::size_t pi = choose_problem(scenario, flag_problem ? flag_problem : rf.planning_problem, scenario_);
     const Constraints c =
         apply_constraint_options(rf.constraints ? *rf.constraints : default_constraints(scenario), scenario, copt);

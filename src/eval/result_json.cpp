@@ -17,6 +17,8 @@ namespace {
 }
 
 nlohmann::json read_json_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) fail(file, "is a directory, expected a result JSON file");
   std::ifstream in(file, std::ios::binary);
   if (!in) fail(file, "cannot open result file");
   std::ostringstream text;
@@ -135,6 +137,10 @@ ResultFile read_result_file(const std::filesystem::path& file) {
   if (auto it = doc.find("status"); it != doc.end()) {
     if (!it->is_string()) fail(file, "\"status\": expected a string");
     r.status = it->get<std::string>();
+  }
+  if (auto it = doc.find("benchmark_id"); it != doc.end() && !it->is_null()) {
+    if (!it->is_string()) fail(file, "\"benchmark_id\": expected a string, got " + it->dump());
+    r.benchmark_id = it->get<std::string>();
   }
   if (auto it = doc.find("planning_problem"); it != doc.end() && !it->is_null()) {
     if (!it->is_number_integer()) fail(file, "\"planning_problem\": expected an integer id, got " + it->dump());

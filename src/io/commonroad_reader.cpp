@@ -99,6 +99,7 @@ class Reader {
       }
     }
 
+    check_ids(root);
     // Lanelets first: obstacles and goals refer to them.
     for (const pugi::xml_node n : root.children("lanelet")) s.lanelets.push_back(read_lanelet(n));
     for (std::size_t i = 0; i < s.lanelets.size(); ++i) lanelet_index_.emplace(s.lanelets[i].id, i);
@@ -237,8 +238,28 @@ class Reader {
   std::int64_t id_of(pugi::xml_node n) const {
     const std::string text = required_attribute(n, "id");
     const auto v = detail::parse_integer_text(text);
-    if (!v) fail(n, "id=" + quoted(text) + ": expected an integer");
+    if (!v || *v <= 0) fail(n, "id=" + quoted(text) + ": expected a positive integer");
     return *v;
+  }
+
+  /// The schema's key: the id of every element directly under the root (lanelets, traffic signs and
+  /// lights, intersections, obstacles, planning problems) and of every intersection's incoming is a
+  /// positive integer, unique among all of them, whether or not this reader uses the element.
+  void check_ids(pugi::xml_node root) const {
+    std::unordered_map<std::int64_t, pugi::xml_node> first;
+    auto check = [&](pugi::xml_node n) {
+      if (!n.attribute("id")) return;
+      const std::int64_t id = id_of(n);
+      const auto [it, fresh] = first.emplace(id, n);
+      if (!fresh)
+        fail(n, "id " + std::to_string(id) + " is already the id of " + path_of(it->second) + " (ids must be unique)");
+    };
+    for (const pugi::xml_node n : root.children()) {
+      if (n.type() != pugi::node_element) continue;
+      check(n);
+      if (std::strcmp(n.name(), "intersection") == 0)
+        for (const pugi::xml_node in : n.children("incoming")) check(in);
+    }
   }
 
   std::int64_t ref_of(pugi::xml_node n) const {

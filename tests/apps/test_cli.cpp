@@ -222,6 +222,9 @@ TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
   expect_bad("validate " + a + " " + p("null.json"), "path[1]");
   expect_bad("validate " + a + " " + p("nopath.json"), "path");
   expect_bad("validate " + a + " " + p("missing.json"), "missing.json");
+  expect_bad("validate " + a + " " + dir.string(), "is a directory, expected a result JSON file");
+  write("other.json", R"({"benchmark_id": "USA_Other-1_1_T-1", "path": [[0, 0, 0], [1, 1, 1]]})");
+  expect_bad("validate " + a + " " + p("other.json"), "a result for scenario 'USA_Other-1_1_T-1', not for");
   expect_bad("validate " + a, "result");
   expect_bad("info " + p("bad.xml"), "bad.xml");
   expect_bad("generate", "-o");

@@ -50,7 +50,8 @@ struct ResultFile {
   Path path;
   std::optional<Constraints> constraints;
   std::optional<std::int64_t> planning_problem;
-  std::string status;  ///< "" when absent
+  std::string status;        ///< "" when absent
+  std::string benchmark_id;  ///< the scenario's benchmark id as written by `plan --json`; "" when absent
 };
 /// Throws InputError "FILE: ..." (one line) on unreadable or malformed JSON, a top level that is not an
 /// object, a bad "path" (see read_result_path), or a "constraints"/"planning_problem" of the wrong type.
