@@ -26,12 +26,8 @@ namespace {
 template <class NN, class MakeMemo>
 PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, const RrtStarParams& star,
                         MakeMemo&& make_memo) {
-  const CommonParams limits = CommonParams::from(request.params);
-  const SolveClock clock(limits);
-  const PlanningSpace space(request);
-  const MotionValidator& validator = space.validator();
-  const PlanningProblem& problem = space.problem();
-  const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
+  const SolveSetup setup(request, params);
+  const PlanningSpace& space = setup.space;
   auto memo = make_memo(space);
   using Memo = decltype(memo);
 
@@ -54,16 +50,17 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
     if (!result.progress.empty()) result.stats.anytime = anytime;
     add_nn_memo_stats(result, search, memo);
     if (status == PlanStatus::Solved) result.path = path_to(*best);
-    validate_or_fail(result, validator, problem);
-    result.time_ms = clock.elapsed_ms();
+    validate_or_fail(result, setup.validator, setup.problem);
+    result.time_ms = setup.clock.elapsed_ms();
     return result;
   };
 
-  const StateXYT root = problem.initial;
-  if (auto v = validator.check_state(root)) return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
+  const StateXYT root = setup.problem.initial;
+  if (auto v = setup.validator.check_state(root))
+    return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
   tree.add_root(root);
-  AnytimeBest solutions(result, anytime, clock);
-  if (problem.goal_reached(root)) {
+  AnytimeBest solutions(result, anytime, setup.clock);
+  if (setup.problem.goal_reached(root)) {
     best = 0;
     solutions.offer(0.0, [] { return 0.0; });
     return finish(PlanStatus::Solved, "");
@@ -77,26 +74,26 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
   };
 
   std::mt19937_64 rng(request.seed);
-  for (long long it = 0; it < limits.max_iterations; ++it) {
-    if (((it & 15) == 0 || best) && clock.stop(best.has_value(), star.anytime_ms))
+  for (long long it = 0; it < setup.limits.max_iterations; ++it) {
+    if (((it & 15) == 0 || best) && setup.clock.stop(best.has_value(), star.anytime_ms))
       break;  // every iteration once solved
     ++result.iterations;
     const StateXYT sample = unit_uniform(rng) < params.goal_bias ? space.sample_goal(rng) : space.sample_uniform(rng);
     const auto near = tree.nearest(sample);
     if (!near) continue;
-    const StateXYT target = steer(tree.state(*near), sample, steer_params);
+    const StateXYT target = steer(tree.state(*near), sample, setup.steer);
     if (!tree.motion_ok(*near, target)) continue;
     const std::uint32_t added = tree.insert(*near, sample, target);
-    if (problem.goal_reached(target)) {
+    if (setup.problem.goal_reached(target)) {
       goal_nodes.push_back(added);
-    } else if (auto g = goal_connection(space, target, steer_params)) {
+    } else if (auto g = goal_connection(space, target, setup.steer)) {
       ++search.goal_attempts;
       if (tree.motion_ok(added, *g)) goal_nodes.push_back(tree.insert(added, *g, *g));
     }
     note_best();
     if (best && star.anytime_ms <= 0.0) break;
   }
-  if (!best) return finish(PlanStatus::Failed, clock.failure());
+  if (!best) return finish(PlanStatus::Failed, setup.clock.failure());
   return finish(PlanStatus::Solved, "");
 }
 

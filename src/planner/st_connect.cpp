@@ -21,12 +21,8 @@ namespace {
 
 template <class NN, class MakeMemo>
 PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
-  const CommonParams limits = CommonParams::from(request.params);
-  const SolveClock clock(limits);
-  const PlanningSpace space(request);
-  const MotionValidator& validator = space.validator();
-  const PlanningProblem& problem = space.problem();
-  const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
+  const SolveSetup setup(request, params);
+  const PlanningSpace& space = setup.space;
   auto memo = make_memo(space);
   using Memo = decltype(memo);
   SearchCounters c;
@@ -50,14 +46,15 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
       result.stats.memo = m;
       memo.add_stats(result.stats);
     }
-    validate_or_fail(result, validator, problem);
-    result.time_ms = clock.elapsed_ms();
+    validate_or_fail(result, setup.validator, setup.problem);
+    result.time_ms = setup.clock.elapsed_ms();
     return result;
   };
 
-  const StateXYT root = problem.initial;
-  if (auto v = validator.check_state(root)) return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
-  if (problem.goal_reached(root)) {
+  const StateXYT root = setup.problem.initial;
+  if (auto v = setup.validator.check_state(root))
+    return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
+  if (setup.problem.goal_reached(root)) {
     result.path = {root};
     return finish(PlanStatus::Solved, "");
   }
@@ -80,10 +77,10 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
       const StateXYT& from = b.state(*n);
       const double dt = goal.t - from.t;
       if (!(dt > 0.0)) return std::nullopt;
-      if (steer_params.max_speed > 0.0 && std::hypot(goal.x - from.x, goal.y - from.y) > steer_params.max_speed * dt)
+      if (setup.steer.max_speed > 0.0 && std::hypot(goal.x - from.x, goal.y - from.y) > setup.steer.max_speed * dt)
         return std::nullopt;
       if (distance2_xyt(from, goal, params.time_weight) <= step2) return b.extend(*n, goal, goal, target);
-      n = b.extend(*n, goal, steer(from, goal, steer_params));
+      n = b.extend(*n, goal, steer(from, goal, setup.steer));
     }
     return std::nullopt;
   };
@@ -98,8 +95,8 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     return true;
   };
 
-  for (long long it = 0; it < limits.max_iterations; ++it) {
-    if ((it & 63) == 0 && clock.expired()) break;
+  for (long long it = 0; it < setup.limits.max_iterations; ++it) {
+    if ((it & 63) == 0 && setup.clock.expired()) break;
     ++result.iterations;
     if (backward.size() == 0 || unit_uniform(rng) < params.goal_bias)
       if (auto g = sample_goal_root(space, rng, 1)) backward.add_root(*g);
@@ -109,9 +106,9 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     const StateXYT sample = a.frame(space.sample_uniform(rng));
     const auto near = a.nearest(sample);
     if (!near || !a.ready_to_extend(*near)) continue;
-    const auto added = a.extend(*near, sample, steer(a.state(*near), sample, steer_params));
+    const auto added = a.extend(*near, sample, steer(a.state(*near), sample, setup.steer));
     if (!added) continue;
-    if (grow_forward && problem.goal_reached(a.real(*added))) {
+    if (grow_forward && setup.problem.goal_reached(a.real(*added))) {
       if (forward.verify_branch(*added)) {
         result.path.clear();
         forward.append_branch(*added, result.path);
@@ -123,7 +120,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     if (!joined) continue;
     if (grow_forward ? join(*added, *joined) : join(*joined, *added)) return finish(PlanStatus::Solved, "");
   }
-  return finish(PlanStatus::Failed, clock.failure());
+  return finish(PlanStatus::Failed, setup.clock.failure());
 }
 
 }  // namespace

@@ -45,12 +45,8 @@ StateXYT sample_conditional(const PlanningSpace& space, std::mt19937_64& rng, do
 template <class NN, class MakeMemo>
 PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, const RrtStarParams& star,
                            MakeMemo&& make_memo) {
-  const CommonParams limits = CommonParams::from(request.params);
-  const SolveClock clock(limits);
-  const PlanningSpace space(request);
-  const MotionValidator& validator = space.validator();
-  const PlanningProblem& problem = space.problem();
-  const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
+  const SolveSetup setup(request, params);
+  const PlanningSpace& space = setup.space;
   auto memo = make_memo(space);
   using Memo = decltype(memo);
   using Tree = RewiringTree<NN, Memo>;
@@ -87,16 +83,17 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
     if (!result.progress.empty()) result.stats.anytime = anytime;
     add_nn_memo_stats(result, search, memo);
     if (status == PlanStatus::Solved) result.path = path_of(joins[*best]);
-    validate_or_fail(result, validator, problem);
-    result.time_ms = clock.elapsed_ms();
+    validate_or_fail(result, setup.validator, setup.problem);
+    result.time_ms = setup.clock.elapsed_ms();
     return result;
   };
 
-  const StateXYT root = problem.initial;
-  if (auto v = validator.check_state(root)) return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
+  const StateXYT root = setup.problem.initial;
+  if (auto v = setup.validator.check_state(root))
+    return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
   forward.add_root(root);
-  AnytimeBest solutions(result, anytime, clock);
-  if (problem.goal_reached(root)) {
+  AnytimeBest solutions(result, anytime, setup.clock);
+  if (setup.problem.goal_reached(root)) {
     joins.push_back({0, std::nullopt});
     best = 0;
     solutions.offer(0.0, [] { return 0.0; });
@@ -125,10 +122,10 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
       const StateXYT& from = b.state(*n);
       const double dt = goal.t - from.t;
       if (!(dt > 0.0)) return std::nullopt;
-      if (steer_params.max_speed > 0.0 && std::hypot(goal.x - from.x, goal.y - from.y) > steer_params.max_speed * dt)
+      if (setup.steer.max_speed > 0.0 && std::hypot(goal.x - from.x, goal.y - from.y) > setup.steer.max_speed * dt)
         return std::nullopt;
       const bool last = distance2_xyt(from, goal, params.time_weight) <= step2;
-      const StateXYT next = last ? target : b.steer_to(*n, goal, steer_params);
+      const StateXYT next = last ? target : b.steer_to(*n, goal, setup.steer);
       if (!b.motion_ok(*n, next)) return std::nullopt;
       const std::uint32_t added = b.insert(*n, goal, next);
       if (last) return added;
@@ -137,8 +134,8 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
     return std::nullopt;
   };
 
-  for (long long it = 0; it < limits.max_iterations; ++it) {
-    if (((it & 15) == 0 || best) && clock.stop(best.has_value(), star.anytime_ms))
+  for (long long it = 0; it < setup.limits.max_iterations; ++it) {
+    if (((it & 15) == 0 || best) && setup.clock.stop(best.has_value(), star.anytime_ms))
       break;  // every iteration once solved
     ++result.iterations;
     if (backward.size() == 0 || unit_uniform(rng) < params.goal_bias)
@@ -146,13 +143,13 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
     const bool grow_forward = (it & 1) == 0 || backward.size() == 0;
     Tree& a = grow_forward ? forward : backward;
     Tree& b = grow_forward ? backward : forward;
-    const StateXYT sample = a.frame(sample_conditional(space, rng, steer_params.max_speed));
+    const StateXYT sample = a.frame(sample_conditional(space, rng, setup.steer.max_speed));
     const auto near = a.nearest(sample);
     if (!near) continue;
-    const StateXYT next = a.steer_to(*near, sample, steer_params);
+    const StateXYT next = a.steer_to(*near, sample, setup.steer);
     if (!a.motion_ok(*near, next)) continue;
     const std::uint32_t added = a.insert(*near, sample, next);
-    if (grow_forward && problem.goal_reached(next)) {
+    if (grow_forward && setup.problem.goal_reached(next)) {
       joins.push_back({added, std::nullopt});
     } else if (const auto joined = connect(b, next)) {
       joins.push_back(grow_forward ? Join{added, *joined} : Join{*joined, added});
@@ -160,7 +157,7 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
     note_best();
     if (best && star.anytime_ms <= 0.0) break;
   }
-  if (!best) return finish(PlanStatus::Failed, clock.failure());
+  if (!best) return finish(PlanStatus::Failed, setup.clock.failure());
   return finish(PlanStatus::Solved, "");
 }
 

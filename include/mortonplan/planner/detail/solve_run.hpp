@@ -8,6 +8,9 @@
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/planner/rrt.hpp"
+#include "mortonplan/planner/steering.hpp"
 
 namespace mortonplan::detail {
 
@@ -33,6 +36,25 @@ class SolveClock {
 
  private:
   Clock::time_point start_, deadline_;
+};
+
+/// The opening of a space-time planner's solve(): its limits, its clock (started before the planning
+/// space is built, so that set-up counts toward the run's time), the space with its validator and
+/// problem, and the steering parameters.
+struct SolveSetup {
+  SolveSetup(const PlanRequest& request, const RrtParams& params)
+      : limits(CommonParams::from(request.params)),
+        clock(limits),
+        space(request),
+        validator(space.validator()),
+        problem(space.problem()),
+        steer{params.step, params.time_weight, request.constraints.max_speed} {}
+  const CommonParams limits;
+  const SolveClock clock;
+  const PlanningSpace space;
+  const MotionValidator& validator;
+  const PlanningProblem& problem;
+  const SteerParams steer;
 };
 
 /// A Solved result's path must pass validate_path: otherwise (planner and validator disagree, which
