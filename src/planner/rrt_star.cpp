@@ -50,14 +50,12 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
     if (!result.progress.empty()) result.stats.anytime = anytime;
     add_nn_memo_stats(result, search, memo);
     if (status == PlanStatus::Solved) result.path = path_to(*best);
-    validate_or_fail(result, setup.validator, setup.problem);
-    result.time_ms = setup.clock.elapsed_ms();
+    setup.conclude(result);
     return result;
   };
 
   const StateXYT root = setup.problem.initial;
-  if (auto v = setup.validator.check_state(root))
-    return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
+  if (auto bad = setup.start_invalid()) return finish(PlanStatus::Failed, *bad);
   tree.add_root(root);
   AnytimeBest solutions(result, anytime, setup.clock);
   if (setup.problem.goal_reached(root)) {

@@ -46,14 +46,12 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
       result.stats.memo = m;
       memo.add_stats(result.stats);
     }
-    validate_or_fail(result, setup.validator, setup.problem);
-    result.time_ms = setup.clock.elapsed_ms();
+    setup.conclude(result);
     return result;
   };
 
   const StateXYT root = setup.problem.initial;
-  if (auto v = setup.validator.check_state(root))
-    return finish(PlanStatus::Failed, "start state invalid: " + v->detail);
+  if (auto bad = setup.start_invalid()) return finish(PlanStatus::Failed, *bad);
   if (setup.problem.goal_reached(root)) {
     result.path = {root};
     return finish(PlanStatus::Solved, "");

@@ -4,6 +4,7 @@
 // the best solution so far. Internal.
 
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include "mortonplan/collision/path_validator.hpp"
@@ -49,6 +50,14 @@ struct SolveSetup {
         validator(space.validator()),
         problem(space.problem()),
         steer{params.step, params.time_weight, request.constraints.max_speed} {}
+  /// The end of every finish: the path re-validated (validate_or_fail, below) and the run's time.
+  void conclude(PlanResult& r) const;
+  /// The start state's violation as a Failed result's message, if it breaks a rule.
+  std::optional<std::string> start_invalid() const {
+    if (auto v = validator.check_state(problem.initial)) return "start state invalid: " + v->detail;
+    return std::nullopt;
+  }
+
   const CommonParams limits;
   const SolveClock clock;
   const PlanningSpace space;
@@ -79,6 +88,11 @@ void add_nn_memo_stats(PlanResult& result, const SearchStats& search, const Memo
     result.stats.memo = m;
     memo.add_stats(result.stats);
   }
+}
+
+inline void SolveSetup::conclude(PlanResult& r) const {
+  validate_or_fail(r, validator, problem);
+  r.time_ms = clock.elapsed_ms();
 }
 
 /// An anytime planner's best solution so far: each solution better than the best before it goes into
