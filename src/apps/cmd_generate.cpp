@@ -12,7 +12,8 @@ namespace {
 class GenerateCommand : public Command {
  public:
   void add_to(CLI::App& app) override {
-    sub = app.add_subcommand("generate", "write the paper's synthetic scenarios (one file, or the 12-config suite)");
+    sub = app.add_subcommand(
+        "generate", "write the paper's synthetic scenarios (one file, or the 12-config suite), or styled variants");
     map_opt_ = sub->add_option("--map-size", map_size_, "map edge l [map units], in (0, 1e6] (default 100)");
     steps_opt_ = sub->add_option("--time-steps", steps_, "horizon T [time steps], 1..100000 (default 10)");
     obst_opt_ = sub->add_option("--obstacles", obstacles_, "number of moving boxes N, 0..100000 (default 5)");
@@ -20,6 +21,26 @@ class GenerateCommand : public Command {
     out_opt_ = sub->add_option("-o,--output", out_, "output CommonRoad XML file (single scenario)");
     suite_opt_ = sub->add_option("--suite", suite_, "write the 12 paper configurations x --seeds into DIR");
     seeds_opt_ = sub->add_option("--seeds", seeds_, "with --suite: seeds 1..M per configuration, 1..10000 (default 1)");
+    style_opt_ = sub->add_option("--style", style_,
+                                 "what the map holds besides the boxes: " + choice_list(kSyntheticStyleChoices, ", ") +
+                                     " (docs/commonroad.md, \"Synthetic styles\"; default paper)");
+    gap_opt_ = sub->add_option("--gap", gap_,
+                               "gate and corridor styles: width of the openings [map units], in (0, l/2) (default: "
+                               "gate l/20, corridor l/50)");
+    window_opt_ =
+        sub->add_option("--window", window_, "gate style: time steps the door is open, 1..T-2 (default max(1, T/10))");
+    sub->add_flag("--exact-time-goal", exact_time_goal_, "the goal's time is exactly T instead of [0, T]");
+  }
+
+  /// The style options (allowed with and without --suite) applied to c.
+  void apply_style(SyntheticConfig& c) const {
+    if (style_opt_->count()) c.style = parse_choice(kSyntheticStyleChoices, style_, "--style");
+    if (gap_opt_->count() && c.style != SyntheticStyle::Gate && c.style != SyntheticStyle::Corridor)
+      throw InputError("--gap: only with --style gate or corridor");
+    if (window_opt_->count() && c.style != SyntheticStyle::Gate) throw InputError("--window: only with --style gate");
+    if (gap_opt_->count()) c.gap = parse_real(gap_, "--gap", 1e-9, 1e6);
+    if (window_opt_->count()) c.window = static_cast<int>(parse_int(window_, "--window", 1, 100000));
+    c.exact_time_goal = exact_time_goal_;
   }
 
   int run() override {
@@ -33,6 +54,7 @@ class GenerateCommand : public Command {
         throw InputError("--suite: cannot create directory " + suite_ + (ec ? " (" + ec.message() + ")" : ""));
       std::size_t n = 0;
       for (SyntheticConfig c : paper_suite_configs()) {
+        apply_style(c);
         for (long long s = 1; s <= m; ++s) {
           c.seed = static_cast<std::uint64_t>(s);
           write_commonroad(generate_synthetic(c), std::filesystem::path(suite_) / (synthetic_name(c) + ".xml"));
@@ -49,15 +71,18 @@ class GenerateCommand : public Command {
     if (steps_opt_->count()) c.time_steps = static_cast<int>(parse_int(steps_, "--time-steps", 1, 100000));
     if (obst_opt_->count()) c.obstacles = static_cast<int>(parse_int(obstacles_, "--obstacles", 0, 100000));
     if (seed_opt_->count()) c.seed = parse_seed(seed_, "--seed");
+    apply_style(c);
     write_commonroad(generate_synthetic(c), out_);
     std::cout << "wrote " << synthetic_name(c) << " to " << out_ << "\n";
     return 0;
   }
 
  private:
-  std::string map_size_, steps_, obstacles_, seed_, out_, suite_, seeds_;
+  std::string map_size_, steps_, obstacles_, seed_, out_, suite_, seeds_, style_, gap_, window_;
+  bool exact_time_goal_ = false;
   CLI::Option *map_opt_ = nullptr, *steps_opt_ = nullptr, *obst_opt_ = nullptr, *seed_opt_ = nullptr,
-              *out_opt_ = nullptr, *suite_opt_ = nullptr, *seeds_opt_ = nullptr;
+              *out_opt_ = nullptr, *suite_opt_ = nullptr, *seeds_opt_ = nullptr, *style_opt_ = nullptr,
+              *gap_opt_ = nullptr, *window_opt_ = nullptr;
 };
 
 }  // namespace

@@ -232,6 +232,12 @@ TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
   expect_bad("generate -o " + p("g.xml") + " --map-size 0", "--map-size");
   expect_bad("generate --suite " + p("suite") + " --seeds abc", "--seeds");
   expect_bad("generate --suite " + p("suite") + " -o " + p("g.xml"), "--output");
+  expect_bad("generate -o " + p("g.xml") + " --style maze", "--style: expected one of paper|gate|corridor|mixed");
+  expect_bad("generate -o " + p("g.xml") + " --window 3", "--window: only with --style gate");
+  expect_bad("generate -o " + p("g.xml") + " --style mixed --gap 2", "--gap: only with --style gate or corridor");
+  expect_bad("generate -o " + p("g.xml") + " --style gate --time-steps 10 --window 9", "the gate style needs T >= 3");
+  expect_bad("generate -o " + p("g.xml") + " --style corridor --gap 60",
+             "synthetic: gap: expected a width in (0, l/2)");
   expect_bad("plot " + a + " -o " + p("x.jpg"), "x.jpg");
   expect_bad("bench " + a + " --planners rrt,rrt", "twice");
   expect_bad("bench " + a + " --planners rrt,nope", "nope");

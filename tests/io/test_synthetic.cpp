@@ -5,8 +5,11 @@
 #include <set>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 #include "mortonplan/io/synthetic.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
@@ -149,6 +152,142 @@ TEST(Synthetic, RejectsBadConfigs) {
   EXPECT_THROW(generate_synthetic({100.0, 0, 5, 1}), InputError);
   EXPECT_THROW(generate_synthetic({100.0, 10, -1, 1}), InputError);
   EXPECT_EQ(generate_synthetic({100.0, 10, 0, 1}).obstacles.size(), 0u);
+}
+
+/// Whether any obstacle with an id from `first_id` on (the style's walls and doors) covers p at t.
+bool walls_cover(const Scenario& s, std::int64_t first_id, Vec2 p, double t) {
+  for (const Obstacle& o : s.obstacles)
+    if (o.id >= first_id && contains(o.footprint_at(t), p)) return true;
+  return false;
+}
+
+TEST(SyntheticStyles, KeysNameTheStyleAndWhatDiffers) {
+  SyntheticConfig c;
+  c.style = SyntheticStyle::Gate;
+  EXPECT_EQ(synthetic_name(c), "ZAM_Synthetic-gate-l100_T10_N5_s1");
+  c.window = 3;
+  c.exact_time_goal = true;
+  c.time_steps = 100;
+  EXPECT_EQ(synthetic_config_key(c), "gate-l100_T100_N5_w3_exact");
+  c.style = SyntheticStyle::Corridor;
+  c.window = 0;
+  c.gap = 2.5;
+  EXPECT_EQ(synthetic_config_key(c), "corridor-l100_T100_N5_g2.5_exact");
+}
+
+TEST(SyntheticStyles, KeepThePaperBoxesForTheSeed) {
+  for (SyntheticStyle style : {SyntheticStyle::Gate, SyntheticStyle::Corridor}) {
+    SyntheticConfig c{200.0, 100, 10, 4};
+    const Scenario paper = generate_synthetic(c);
+    c.style = style;
+    const Scenario styled = generate_synthetic(c);
+    ASSERT_GT(styled.obstacles.size(), paper.obstacles.size());
+    for (std::size_t i = 0; i < paper.obstacles.size(); ++i) EXPECT_EQ(styled.obstacles[i], paper.obstacles[i]);
+  }
+}
+
+TEST(SyntheticStyles, GateIsClosedExceptDuringItsWindow) {
+  for (int T : {3, 10, 100})
+    for (int window : {1, 2, 3})
+      for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+        if (window > T - 2) continue;
+        SyntheticConfig c{200.0, T, 5, seed, SyntheticStyle::Gate, 0.0, window};
+        SCOPED_TRACE(synthetic_name(c));
+        const Scenario s = generate_synthetic(c);
+        const double l = c.map_size, gap = l / 20.0;
+        ASSERT_EQ(s.obstacles.size(), 5u + 4u);  // two wall pieces, two doors
+        const Obstacle& first_door = s.obstacles[7];
+        const int open = first_door.last_step();
+        ASSERT_GE(open, 1);
+        ASSERT_LE(open + window, T - 1 + 1);
+        const double y = first_door.poses[0].position.y;
+        // Closed: every point of the wall line is covered at the times outside the window.
+        for (double t : {0.0, static_cast<double>(open), open + window + 0.0, open + window + 0.5, T + 0.0}) {
+          if (t > T) continue;
+          for (int i = 0; i <= 400; ++i) EXPECT_TRUE(walls_cover(s, 8, Vec2{l / 2.0, l * i / 400.0}, t)) << "t=" << t;
+          EXPECT_TRUE(walls_cover(s, 8, Vec2{l / 2.0, y - gap / 2.0}, t)) << "t=" << t;  // the seams
+          EXPECT_TRUE(walls_cover(s, 8, Vec2{l / 2.0, y + gap / 2.0}, t)) << "t=" << t;
+        }
+        // Open: below the sliding door, half a step before it closes; wholly open before that.
+        EXPECT_FALSE(walls_cover(s, 8, Vec2{l / 2.0, y - gap / 4.0}, open + window - 0.5));
+        if (window >= 2) {
+          EXPECT_FALSE(walls_cover(s, 8, Vec2{l / 2.0, y + gap / 2.0 - 1e-6}, open + 0.5));
+        }
+        // The wall is solid away from the gap at every time.
+        EXPECT_TRUE(walls_cover(s, 8, Vec2{l / 2.0, y - gap}, open + 0.5));
+      }
+}
+
+TEST(SyntheticStyles, CorridorHasTwoWallsWithOneGapEach) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SyntheticConfig c{100.0, 10, 0, seed, SyntheticStyle::Corridor};
+    const Scenario s = generate_synthetic(c);
+    ASSERT_EQ(s.obstacles.size(), 4u);
+    for (double x : {100.0 / 3.0, 200.0 / 3.0}) {
+      int free = 0;
+      for (int i = 0; i <= 10000; ++i) free += !walls_cover(s, 3, Vec2{x, 100.0 * i / 10000.0}, 5.0);
+      EXPECT_NEAR(free, 200, 2) << "x=" << x;  // a gap of l/50 = 2 map units: 200 of the 10 001 points
+    }
+  }
+}
+
+TEST(SyntheticStyles, MixedHasEveryKindAndLeavesStartAndGoalFree) {
+  std::set<std::string> kinds;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    SyntheticConfig c{100.0, 20, 10, seed, SyntheticStyle::Mixed};
+    SCOPED_TRACE(synthetic_name(c));
+    const Scenario s = generate_synthetic(c);
+    ASSERT_EQ(s.obstacles.size(), 10u);
+    for (const Obstacle& o : s.obstacles) {
+      EXPECT_FALSE(contains(o.footprint_at(0.0), Vec2{0, 0}));
+      EXPECT_FALSE(contains(o.footprint_at(20.0), Vec2{100, 100}));
+      EXPECT_EQ(o.first_step, 0);
+      if (o.motion == ObstacleMotion::Static) kinds.insert("static");
+      if (o.motion == ObstacleMotion::OccupancySet) kinds.insert("occupancy");
+      if (o.motion != ObstacleMotion::Trajectory) continue;
+      if (o.last_step() < 20) kinds.insert("leaves early");
+      if (o.poses.front().orientation != o.poses.back().orientation) kinds.insert("rotating");
+      if (o.shape.size() > 1) kinds.insert("union");
+      for (const Shape& sh : o.shape)
+        kinds.insert(std::holds_alternative<Circle>(sh)    ? "circle"
+                     : std::holds_alternative<Polygon>(sh) ? "polygon"
+                                                           : "rectangle");
+    }
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"circle", "leaves early", "occupancy", "polygon", "rectangle", "rotating",
+                                          "static", "union"}));
+}
+
+TEST(SyntheticStyles, RoundTripThroughCommonRoad) {
+  for (SyntheticStyle style :
+       {SyntheticStyle::Paper, SyntheticStyle::Gate, SyntheticStyle::Corridor, SyntheticStyle::Mixed}) {
+    SyntheticConfig c{100.0, 10, 8, 3, style};
+    c.exact_time_goal = style == SyntheticStyle::Gate;
+    SCOPED_TRACE(synthetic_name(c));
+    const Scenario s = generate_synthetic(c);
+    EXPECT_EQ(s.problems.at(0).goals.at(0).time, (Interval{c.exact_time_goal ? 10.0 : 0.0, 10.0}));
+    const Scenario back = read_commonroad_string(write_commonroad_string(s), "round trip");
+    EXPECT_EQ(back.obstacles.size(), s.obstacles.size());
+    EXPECT_EQ(back.problems, s.problems);
+    EXPECT_EQ(write_commonroad_string(back), write_commonroad_string(s));
+  }
+}
+
+TEST(SyntheticStyles, RejectOptionsThatDoNotFit) {
+  auto cfg = [](SyntheticStyle style, double gap, int window, int T = 10) {
+    return SyntheticConfig{100.0, T, 5, 1, style, gap, window};
+  };
+  EXPECT_THROWS_MESSAGE(generate_synthetic(cfg(SyntheticStyle::Paper, 2.0, 0)), InputError,
+                        "synthetic: gap: only for the gate and corridor styles");
+  EXPECT_THROWS_MESSAGE(generate_synthetic(cfg(SyntheticStyle::Corridor, 0.0, 2)), InputError,
+                        "synthetic: window: only for the gate style");
+  EXPECT_THROWS_MESSAGE(generate_synthetic(cfg(SyntheticStyle::Gate, 50.0, 0)), InputError,
+                        "synthetic: gap: expected a width in (0, l/2) [map units], got 50");
+  EXPECT_THROWS_MESSAGE(
+      generate_synthetic(cfg(SyntheticStyle::Gate, 0.0, 9)), InputError,
+      "synthetic: window: the gate style needs T >= 3 and a window of 1..T-2 steps, got 9 for T = 10");
+  EXPECT_THROW(generate_synthetic(cfg(SyntheticStyle::Gate, 0.0, 0, 2)), InputError);
+  EXPECT_THROW(generate_synthetic(cfg(SyntheticStyle::Corridor, -1.0, 0)), InputError);
 }
 
 }  // namespace
