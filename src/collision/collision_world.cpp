@@ -458,7 +458,8 @@ struct CollisionWorld::Impl {
   }
 };
 
-CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, CollisionBackend backend)
+CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, CollisionBackend backend,
+                               const Deadline& deadline)
     : impl_(std::make_unique<Impl>()) {
   if (!(radius >= 0.0) || !std::isfinite(radius))
     throw InputError("collision world: vehicle radius " + std::to_string(radius) + ": expected a finite value >= 0");
@@ -466,6 +467,11 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   m.radius = radius;
   m.rr = radius + kContactEps;
   m.backend = backend;
+  // A piece costs about 0.3 us to build (measured: 1e5 pieces of ten 10 000-step trajectories in
+  // 30 ms), so a check every 1024 pieces is about 0.3 ms apart and costs nothing measurable.
+  const auto piece_done = [&] {
+    if ((m.pieces.size() & 1023u) == 0) deadline.check("the collision world build");
+  };
   for (const Obstacle& o : scenario.obstacles) {
     Piece pc{};
     pc.id = o.id;
@@ -479,6 +485,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
         pc.p0 = o.static_pose.position;
         pc.th0 = o.static_pose.orientation;
         m.finish_piece(pc);
+        piece_done();
         break;
       }
       case ObstacleMotion::Trajectory: {
@@ -496,6 +503,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
           pc.th0 = p.orientation;
           pc.w = n == 1 ? 0.0 : wrap_angle(q.orientation - p.orientation);
           m.finish_piece(pc);
+          piece_done();
         }
         break;
       }
@@ -512,6 +520,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
           std::tie(pc.b0, pc.b1) = n == 1 ? ranges[i] : ranges[i + 1];
           if (n == 1) pc.b0 = pc.b1;
           m.finish_piece(pc);
+          piece_done();
         }
         break;
       }
@@ -528,7 +537,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
     boxes.back().expand(m.pieces[i].box);
   }
   first.push_back(static_cast<std::uint32_t>(m.pieces.size()));
-  m.bvh = detail::Bvh(boxes, 1);
+  m.bvh = detail::Bvh(boxes, 1, &deadline);
   std::vector<Piece> sorted;
   sorted.reserve(m.pieces.size());
   m.chunk_first.reserve(first.size());
@@ -541,7 +550,9 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   if (backend == CollisionBackend::Fcl) {
     boxes.clear();
     for (const Piece& pc : m.pieces) boxes.push_back(pc.box);
-    m.fcl = detail::FclBroadPhase(boxes);
+    deadline.check("the collision world build");
+    m.fcl = detail::FclBroadPhase(boxes);  // FCL's build cannot be interrupted: checked before and after
+    deadline.check("the collision world build");
   }
 }
 

@@ -296,12 +296,14 @@ struct DrivableArea::Impl {
   }
 };
 
-DrivableArea::DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces) : impl_(std::make_unique<Impl>()) {
+DrivableArea::DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces, const Deadline& deadline)
+    : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   std::vector<Poly> polys;
   std::vector<Piece> piece_list;
   std::vector<Aabb3> boxes;
   for (const Lanelet& l : lanelets) {
+    deadline.check("the drivable area build");
     const Polygon poly = l.polygon();
     if (poly.vertices.size() < 3) continue;
     Poly p;
@@ -323,7 +325,7 @@ DrivableArea::DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces) : i
     // against; their convex pieces answer most segments at once.
     if (pieces == Pieces::Use && !p.convex) m.add_pieces(l, p, piece_list);
   }
-  m.bvh = detail::Bvh(boxes, 2);
+  m.bvh = detail::Bvh(boxes, 2, &deadline);
   for (std::uint32_t i : m.bvh.order()) m.polys.push_back(polys[i]);
   std::vector<Aabb3> piece_boxes;
   for (const Piece& pc : piece_list) {
@@ -332,7 +334,7 @@ DrivableArea::DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces) : i
     b.t0 = b.t1 = 0.0;
     piece_boxes.push_back(b);
   }
-  m.piece_bvh = detail::Bvh(piece_boxes, 2);
+  m.piece_bvh = detail::Bvh(piece_boxes, 2, &deadline);
   for (std::uint32_t i : m.piece_bvh.order()) m.pieces.push_back(piece_list[i]);
 }
 

@@ -28,11 +28,12 @@ Violation collision_violation(const CollisionHit& h) {
 
 }  // namespace
 
-MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& constraints, CollisionBackend collision)
+MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& constraints, CollisionBackend collision,
+                                 const Deadline& deadline)
     : scenario_(&scenario),
       constraints_(constraints),
-      world_(scenario, constraints.radius, collision),
-      area_(scenario.lanelets) {}
+      world_(scenario, constraints.radius, collision, deadline),
+      area_(scenario.lanelets, DrivableArea::Pieces::Use, deadline) {}
 
 std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
   if (constraints_.keep_in_bounds && scenario_->bounds && !scenario_->bounds->contains(s.xy()))

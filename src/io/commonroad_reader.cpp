@@ -610,7 +610,20 @@ Scenario read_commonroad(const std::filesystem::path& file) {
     throw InputError(file.string() + ":0: file: is a directory, expected a CommonRoad XML file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ":0: file: cannot be opened for reading");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // One read of the whole file (an istreambuf_iterator copy costs about 15 instructions per byte,
+  // as much as parsing it).
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), size);
+    text.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  } else {  // a pipe or a device: no size to ask for
+    in.clear();
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw InputError(file.string() + ":0: file: read error");
   return read_commonroad_string(text, file.string());
 }

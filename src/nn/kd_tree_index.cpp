@@ -1,7 +1,9 @@
 #include "mortonplan/nn/kd_tree_index.hpp"
 
 #include <array>
+#include <bit>
 #include <cassert>
+#include <chrono>
 #include <limits>
 // nanoflann's dynamic adaptor copies sub-indices whose root_bbox is not yet set (it is computed on
 // the first build); GCC flags that copy where it inlines a constructor. Not a bug in our code.
@@ -137,6 +139,8 @@ using RangeTree = nanoflann::KDTreeSingleIndexDynamicAdaptor<PlainL2, PointCloud
 
 // Points are handed to nanoflann in batches of this size; the newest < kBatch are scanned.
 constexpr std::size_t kBatch = 32;
+// Rebuilds of at least this many points (about 0.3 ms) are timed and may be put off (set_deadline).
+constexpr std::size_t kWatchedRebuild = 4096;
 
 struct KdTreeIndex::Impl {
   double w;
@@ -146,6 +150,25 @@ struct KdTreeIndex::Impl {
   Tree tree;
   std::unique_ptr<RangeTree> range;  // enable_range_queries(): the same points, no time pruning
   std::size_t range_count = 0;       // points [0, range_count) are in `range`
+  const Deadline* deadline = nullptr;
+  double ns_per_point = 0.0;  // of the last rebuild of >= kWatchedRebuild points; 0 = none yet
+
+  /// Whether the batch [flushed, n) may be handed to nanoflann now (see set_deadline).
+  bool may_flush(std::size_t n) const {
+    if (deadline == nullptr || !deadline->bounded()) return true;
+    const std::size_t rebuild = rebuild_size(n);
+    if (rebuild < kWatchedRebuild) return true;
+    if (ns_per_point <= 0.0) return !deadline->expired();
+    const auto predicted =
+        std::chrono::nanoseconds(static_cast<long long>(ns_per_point * static_cast<double>(rebuild)));
+    return Deadline::Clock::now() + predicted < deadline->end();
+  }
+  /// The largest sub-tree nanoflann rebuilds when the points [flushed, n) are added: 2^k for the
+  /// count in (flushed, n] with the most trailing zero bits.
+  std::size_t rebuild_size(std::size_t n) const {
+    const std::size_t x = n & ~(std::bit_floor(n ^ flushed) - 1);
+    return std::size_t{1} << std::countr_zero(x);
+  }
   Impl(double time_weight, double split_scale)
       : w(time_weight),
         s(split_scale),
@@ -166,15 +189,31 @@ std::uint32_t KdTreeIndex::add(const StateXYT& s) {
   c.t.push_back(s.t);
   c.removed.push_back(0);
   // nanoflann rebuilds its sub-trees once per addPoints call: insert in aligned batches.
-  if (c.pts.size() - impl_->flushed == kBatch) {
+  if (c.pts.size() - impl_->flushed >= kBatch && impl_->may_flush(c.pts.size())) {
+    const std::size_t rebuild = impl_->rebuild_size(c.pts.size());
+    const bool timed = impl_->deadline != nullptr && rebuild >= kWatchedRebuild;
+    const auto start = timed ? Deadline::Clock::now() : Deadline::Clock::time_point{};
     impl_->tree.addPoints(impl_->flushed, c.pts.size() - 1);
     if (impl_->range && impl_->range_count < c.pts.size()) {
       impl_->range->addPoints(impl_->range_count, c.pts.size() - 1);
       impl_->range_count = c.pts.size();
     }
     impl_->flushed = c.pts.size();
+    if (timed) {
+      // n log n: a rebuild of twice the points costs a little more than twice; 1.25 covers it.
+      const std::chrono::duration<double, std::nano> took = Deadline::Clock::now() - start;
+      impl_->ns_per_point = 1.25 * took.count() / static_cast<double>(rebuild);
+    }
   }
   return static_cast<std::uint32_t>(i);
+}
+
+void KdTreeIndex::set_deadline(const Deadline* deadline) { impl_->deadline = deadline; }
+
+void KdTreeIndex::reserve(std::size_t n) {
+  impl_->cloud.pts.reserve(n);
+  impl_->cloud.t.reserve(n);
+  impl_->cloud.removed.reserve(n);
 }
 
 void KdTreeIndex::remove(std::uint32_t i) {

@@ -157,7 +157,8 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
   stats.global_seed = process_seed.effective;
   stats.global_seed_preempted = process_seed.preempted;
 
-  const PlanningSpace space(request);  // throws InputError on a bad problem index / no goal
+  // Throws InputError on a bad problem index / no goal, TimeLimitReached when set-up outlasts the limit.
+  const PlanningSpace space(request, Deadline(started, CommonParams::from(request.params).time_limit_s));
   const PlanningProblem& problem = space.problem();
   const OmplRrtParams params = OmplRrtParams::table().read(request.params);
   const CommonParams limits = CommonParams::from(request.params);

@@ -64,6 +64,7 @@ nlohmann::json PlannerStats::to_json() const {
     put(j, "refine_checks", r.checks);
     put(j, "length_xy_unrefined", r.length_xy_unrefined);
     put(j, "length_xyt_unrefined", r.length_xyt_unrefined);
+    if (r.stopped_at_deadline) put(j, "refine_stopped_at_deadline", std::uint64_t{1});
   }
   if (anytime) {
     const AnytimeStats& a = *anytime;

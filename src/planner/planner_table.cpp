@@ -87,19 +87,40 @@ const std::vector<ParamSpec>& common_planner_params() {
 }
 
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
-  PlanResult result = info.make()->solve(request);
+  // The run's deadline: the planner starts its own clock a moment later, so this one is never late.
+  const Deadline deadline = Deadline::from_now(CommonParams::from(request.params).time_limit_s);
+  PlanResult result;
+  try {
+    result = info.make()->solve(request);
+  } catch (const TimeLimitReached&) {
+    result = PlanResult{};
+    result.status = PlanStatus::Failed;
+    result.message = "time limit reached";
+    result.time_ms = deadline.elapsed_ms();
+    return result;
+  }
   if (result.status != PlanStatus::Solved || !request.params.has("refine") || !request.params.boolean("refine"))
     return result;
   const auto start = std::chrono::steady_clock::now();
-  const MotionValidator validator(*request.scenario, request.constraints, CommonParams::collision_of(request.params));
   RefineOptions options;
   options.seed = request.seed;
   if (request.params.has("time-weight")) options.time_weight = request.params.real("time-weight");
+  options.deadline = deadline;
   RefineStats rs;
-  result.path = refine_path(validator, result.path, options, &rs);
+  try {
+    const MotionValidator validator(*request.scenario, request.constraints, CommonParams::collision_of(request.params),
+                                    deadline);
+    result.path = refine_path(validator, result.path, options, &rs);
+  } catch (const TimeLimitReached&) {
+    // The refinement's validator was not built in time: the planner's path (it passed validate_path).
+    rs.stopped_at_deadline = true;
+    rs.length_xy_before = length_xy(result.path);
+    rs.length_xyt_before = length_xyt(result.path, options.time_weight);
+  }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.time_ms += ms;
-  result.stats.refine = RefineRunStats{ms, rs.checks, rs.length_xy_before, rs.length_xyt_before};
+  result.stats.refine =
+      RefineRunStats{ms, rs.checks, rs.length_xy_before, rs.length_xyt_before, rs.stopped_at_deadline};
   return result;
 }
 

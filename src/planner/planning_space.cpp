@@ -10,7 +10,7 @@
 
 namespace mortonplan {
 
-PlanningSpace::PlanningSpace(const PlanRequest& request)
+PlanningSpace::PlanningSpace(const PlanRequest& request, const Deadline& deadline)
     : scenario_(request.scenario),
       problem_([&]() -> const PlanningProblem* {
         if (!request.scenario) throw InputError("plan request without a scenario");
@@ -23,7 +23,8 @@ PlanningSpace::PlanningSpace(const PlanRequest& request)
                            " has no goal state");
         return &p;
       }()),
-      validator_(*request.scenario, request.constraints, CommonParams::collision_of(request.params)) {
+      deadline_(deadline),
+      validator_(*request.scenario, request.constraints, CommonParams::collision_of(request.params), deadline) {
   const Scenario& s = *scenario_;
   if (s.bounds && request.constraints.keep_in_bounds) {
     box_ = *s.bounds;

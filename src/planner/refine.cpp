@@ -26,7 +26,13 @@ class Refiner {
  public:
   Refiner(const MotionValidator& v, const RefineOptions& o, RefineStats& s) : validator_(v), opt_(o), stats_(s) {}
 
+  /// A shortcut motion is taken only when the validator accepts it, and none once the deadline
+  /// passed (a clock read costs about 60 ns against a few microseconds for a check).
   bool ok(const StateXYT& a, const StateXYT& b) {
+    if (stats_.stopped_at_deadline || opt_.deadline.expired()) {
+      stats_.stopped_at_deadline = true;
+      return false;
+    }
     ++stats_.checks;
     return !validator_.motion_fault(a, b).has_value();
   }

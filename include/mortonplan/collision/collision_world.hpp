@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "mortonplan/collision/collision_backend.hpp"
+#include "mortonplan/core/deadline.hpp"
 #include "mortonplan/core/scenario.hpp"
 #include "mortonplan/core/state.hpp"
 
@@ -33,8 +34,10 @@ class CollisionWorld {
   /// Builds the broad phase over all obstacle pieces (one per obstacle and integer step
   /// interval, one per static obstacle): our BVH (Bvh), FCL's dynamic AABB tree (Fcl), or none
   /// (Brute: every query runs every piece's narrow phase). radius: vehicle disc radius [map units],
-  /// >= 0 and finite (else throws InputError). Does not keep a reference to the scenario.
-  CollisionWorld(const Scenario& scenario, double radius, CollisionBackend backend = CollisionBackend::Bvh);
+  /// >= 0 and finite (else throws InputError). Does not keep a reference to the scenario. Checks
+  /// `deadline` every 1024 pieces and during the BVH build: throws TimeLimitReached once it passed.
+  CollisionWorld(const Scenario& scenario, double radius, CollisionBackend backend = CollisionBackend::Bvh,
+                 const Deadline& deadline = Deadline());
   ~CollisionWorld();
   CollisionWorld(CollisionWorld&&) noexcept;
   CollisionWorld& operator=(CollisionWorld&&) noexcept;

@@ -6,6 +6,7 @@
 #include <span>
 
 #include "mortonplan/core/aabb.hpp"
+#include "mortonplan/core/deadline.hpp"
 #include "mortonplan/core/lanelet.hpp"
 
 namespace mortonplan {
@@ -15,7 +16,9 @@ class DrivableArea {
   /// Whether to precompute convex pieces (the quads between consecutive bound points, kept only
   /// when verified inside their lanelet) as a fast path; the answers are the same either way.
   enum class Pieces { Use, None };
-  explicit DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces = Pieces::Use);
+  /// Checks `deadline` once per lanelet and during its BVH builds (throws TimeLimitReached).
+  explicit DrivableArea(std::span<const Lanelet> lanelets, Pieces pieces = Pieces::Use,
+                        const Deadline& deadline = Deadline());
   ~DrivableArea();
   DrivableArea(DrivableArea&&) noexcept;
   DrivableArea& operator=(DrivableArea&&) noexcept;

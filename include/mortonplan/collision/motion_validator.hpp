@@ -37,8 +37,10 @@ class MotionValidator {
  public:
   /// Keeps a reference to scenario: it must outlive the validator. collision: the broad phase of
   /// the collision world (the same answers with each; the default is what `validate` uses).
+  /// deadline: checked while the collision world and the drivable area are built (throws
+  /// TimeLimitReached once it passed).
   MotionValidator(const Scenario& scenario, const Constraints& constraints,
-                  CollisionBackend collision = CollisionBackend::Bvh);
+                  CollisionBackend collision = CollisionBackend::Bvh, const Deadline& deadline = Deadline());
 
   /// Bounds, road and collision at one state.
   std::optional<Violation> check_state(const StateXYT& s) const;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "mortonplan/core/deadline.hpp"
 #include "mortonplan/nn/nearest_index.hpp"
 
 namespace mortonplan {
@@ -22,6 +23,17 @@ class KdTreeIndex {
   KdTreeIndex& operator=(KdTreeIndex&&) noexcept;
 
   std::uint32_t add(const StateXYT& s);
+  /// nanoflann's dynamic tree rebuilds a sub-tree of 2^k points whenever its count reaches a
+  /// multiple of 2^k: O(n log n) at once (5 ms at 65 536 points on a 2-core EPYC VM). With a
+  /// deadline (kept by pointer: it must outlive the index), an insertion batch that would rebuild
+  /// 4096 points or more is put off while, at the cost per point of the last such rebuild, it would
+  /// end after the deadline. Put-off points are scanned linearly by every query, so answers stay
+  /// exact; the planner stops at its next deadline check.
+  void set_deadline(const Deadline* deadline);
+  /// Room for n points without reallocating: growing a vector of 65 536 points copies it into fresh
+  /// memory at once (10 ms of page faults measured on a 2-core EPYC VM); reserved pages are faulted
+  /// in one by one as points arrive.
+  void reserve(std::size_t n);
   void remove(std::uint32_t i);
   std::size_t size() const;
   /// Exact nearest point with t < q.t (ties: any of the tied points).

@@ -95,7 +95,10 @@ const std::vector<ParamSpec>& common_planner_params();
 /// Makes the planner, solves, and applies the common post-processing: with `refine` on, the solved
 /// path is shortcut (refine_path, exact: the result stays valid); the unrefined lengths go into
 /// stats (length_xy_unrefined, length_xyt_unrefined) and the refinement time into time_ms and
-/// stats.refine_ms. Every caller (CLI, bench) plans through this.
+/// stats.refine_ms. Every caller (CLI, bench) plans through this. The time limit covers the planner's
+/// set-up and the refinement too: a TimeLimitReached from set-up becomes a Failed result "time limit
+/// reached" (a planner's solve() called directly lets it through), and refinement stops with the
+/// path it has once the limit passed (docs/planners.md, "Time limits").
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request);
 /// run_planner's demangled name as a callgrind pattern: `mortonplan profile` counts only the
 /// instructions inside it (keep in step with the declaration above; a test checks the binary).

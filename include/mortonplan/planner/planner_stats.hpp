@@ -49,6 +49,7 @@ struct RefineRunStats {
   std::uint64_t checks = 0;           ///< motion checks it made
   double length_xy_unrefined = 0.0;   ///< [map units]
   double length_xyt_unrefined = 0.0;  ///< with the run's time weight
+  bool stopped_at_deadline = false;   ///< time-limit passed during refinement: the path is refined less, or not at all
 };
 
 /// An anytime planner (rrt-star): its first solution and how far it improved on it.

@@ -11,20 +11,25 @@
 
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/core/aabb.hpp"
+#include "mortonplan/core/deadline.hpp"
 #include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan {
 
 class PlanningSpace {
  public:
-  /// Throws InputError when the problem index is out of range or the problem has no goal.
-  explicit PlanningSpace(const PlanRequest& request);
+  /// Throws InputError when the problem index is out of range or the problem has no goal, and
+  /// TimeLimitReached when `deadline` passes while the validator's collision world and drivable
+  /// area are built.
+  explicit PlanningSpace(const PlanRequest& request, const Deadline& deadline = Deadline());
 
   const Scenario& scenario() const { return *scenario_; }
   const PlanningProblem& problem() const { return *problem_; }
   const MotionValidator& validator() const { return validator_; }
   const Constraints& constraints() const { return validator_.constraints(); }
   const Aabb2& sampling_box() const { return box_; }
+  /// The run's deadline (given at construction): what the search's own set-up steps check.
+  const Deadline& deadline() const { return deadline_; }
   double t0() const { return problem_->initial.t; }
   double t_max() const { return t_max_; }
 
@@ -41,9 +46,19 @@ class PlanningSpace {
  private:
   const Scenario* scenario_;
   const PlanningProblem* problem_;
+  Deadline deadline_;
   MotionValidator validator_;
   Aabb2 box_;
   double t_max_;
 };
+
+namespace detail {
+/// Gives a nearest-neighbour index that can put off costly rebuilds (KdTreeIndex::set_deadline)
+/// the run's deadline; other indices have nothing to put off.
+template <class NN>
+void watch_deadline(NN& index, const PlanningSpace& space) {
+  if constexpr (requires { index.set_deadline(&space.deadline()); }) index.set_deadline(&space.deadline());
+}
+}  // namespace detail
 
 }  // namespace mortonplan

@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "mortonplan/collision/motion_validator.hpp"
+#include "mortonplan/core/deadline.hpp"
 #include "mortonplan/core/state.hpp"
 
 namespace mortonplan {
@@ -30,6 +31,9 @@ struct RefineOptions {
   /// w of the (x, y, w*t) objective [map units per time step]; a shortcut is taken only when it
   /// shortens length_xyt(w) and does not lengthen length_xy.
   double time_weight = 1.0;
+  /// Once it passes, every further shortcut is refused without a check, so refine_path returns
+  /// soon after with what it has (a valid path whenever the input is).
+  Deadline deadline;
 };
 
 struct RefineStats {
@@ -41,6 +45,7 @@ struct RefineStats {
   double length_xy_after = 0.0;
   double length_xyt_before = 0.0;  ///< with RefineOptions::time_weight
   double length_xyt_after = 0.0;
+  bool stopped_at_deadline = false;  ///< the deadline passed before refinement ended
 };
 
 /// Shortens `path` (see the contract above). Paths with fewer than 3 waypoints are returned as they are.

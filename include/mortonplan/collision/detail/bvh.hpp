@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mortonplan/core/aabb.hpp"
+#include "mortonplan/core/deadline.hpp"
 
 namespace mortonplan::detail {
 
@@ -24,8 +25,10 @@ class Bvh {
   };
 
   Bvh() = default;
-  /// Builds over `boxes`; slot i of the hierarchy holds item order()[i].
-  explicit Bvh(std::span<const Aabb3> boxes, std::uint32_t leaf_size = 4) : leaf_size_(std::max(1u, leaf_size)) {
+  /// Builds over `boxes`; slot i of the hierarchy holds item order()[i]. With a deadline, checks it
+  /// before splitting every range of at least kDeadlineItems items (throws TimeLimitReached).
+  explicit Bvh(std::span<const Aabb3> boxes, std::uint32_t leaf_size = 4, const Deadline* deadline = nullptr)
+      : leaf_size_(std::max(1u, leaf_size)) {
     order_.resize(boxes.size());
     for (std::uint32_t i = 0; i < order_.size(); ++i) order_[i] = i;
     if (boxes.empty()) return;
@@ -35,7 +38,7 @@ class Bvh {
                (clamp_t(boxes[i].t0) + clamp_t(boxes[i].t1)) * 0.5}};
     }
     nodes_.reserve(2 * boxes.size() / leaf_size_ + 2);
-    build(boxes, c, 0, static_cast<std::uint32_t>(boxes.size()));
+    build(boxes, c, 0, static_cast<std::uint32_t>(boxes.size()), deadline);
   }
 
   /// Item index held by each slot.
@@ -69,6 +72,7 @@ class Bvh {
   }
 
  private:
+  static constexpr std::uint32_t kDeadlineItems = 4096;
   struct Centroid {
     std::array<double, 3> v;
   };
@@ -76,7 +80,11 @@ class Bvh {
 
   // A node's box is the union of its children's (exact: min/max), so each item's box is read once,
   // at its leaf; the split axis comes from the spread of the centroids.
-  std::uint32_t build(std::span<const Aabb3> boxes, std::vector<Centroid>& c, std::uint32_t begin, std::uint32_t end) {
+  std::uint32_t build(std::span<const Aabb3> boxes, std::vector<Centroid>& c, std::uint32_t begin, std::uint32_t end,
+                      const Deadline* deadline) {
+    // A split costs O(end - begin); 4096 items take about 0.2 ms, so checks are at most that apart
+    // plus the small subtrees built in between.
+    if (deadline != nullptr && end - begin >= kDeadlineItems) deadline->check("the collision world's BVH build");
     const auto index = static_cast<std::uint32_t>(nodes_.size());
     nodes_.emplace_back();
     if (end - begin <= leaf_size_) {
@@ -101,8 +109,8 @@ class Bvh {
     const std::uint32_t mid = begin + (end - begin) / 2;
     std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
                      [&](std::uint32_t a, std::uint32_t b) { return c[a].v[axis] < c[b].v[axis]; });
-    build(boxes, c, begin, mid);
-    const std::uint32_t right = build(boxes, c, mid, end);
+    build(boxes, c, begin, mid, deadline);
+    const std::uint32_t right = build(boxes, c, mid, end, deadline);
     Aabb3 box = nodes_[index + 1].box;
     box.expand(nodes_[right].box);
     nodes_[index].box = box;

@@ -53,6 +53,7 @@ class RewiringTree {
         search_(search),
         anytime_(anytime),
         index_(time_weight, time_scale(space)) {
+    watch_deadline(index_, space);
     index_.enable_range_queries();
   }
 

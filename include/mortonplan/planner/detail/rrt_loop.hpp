@@ -37,7 +37,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   const CommonParams limits = CommonParams::from(request.params);
   const auto deadline =
       start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s));
-  const PlanningSpace space(request);
+  const PlanningSpace space(request, Deadline(start_time, limits.time_limit_s));
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();
   const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
@@ -85,6 +85,16 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   // Let the kd-tree cut time about as often as space: map [t0, t_max] onto the box's extent.
   const Vec2 extent = space.sampling_box().size();
   NN index(params.time_weight, std::max(extent.x, extent.y) / (space.t_max() - space.t0()));
+  watch_deadline(index, space);
+  // Room for every node the iteration limit allows (capped): growing these vectors copies them into
+  // fresh memory at once, which costs milliseconds of page faults in large trees and would overrun
+  // the deadline; reserved pages are faulted in one by one.
+  const auto room = static_cast<std::size_t>(std::min<long long>(limits.max_iterations + 2, 1 << 21));
+  nodes.reserve(room);
+  verified.reserve(room);
+  alive.reserve(room);
+  chain_ok.reserve(room);
+  if constexpr (requires { index.reserve(room); }) index.reserve(room);
   index.add(root);
   // Nodes [0, indexed) are in the kd-tree. With a memo they get there lazily, just before a query
   // needs them: when the memo answers most queries, most insertions are never paid for.

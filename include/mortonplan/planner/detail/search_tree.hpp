@@ -47,7 +47,9 @@ class SearchTree {
         mirror_(space.t0() + space.t_max()),
         memo_(memo),
         c_(counters),
-        index_(time_weight, time_scale(space)) {}
+        index_(time_weight, time_scale(space)) {
+    watch_deadline(index_, space);
+  }
 
   bool backward() const { return backward_; }
   std::size_t size() const { return nodes_.size(); }

@@ -18,25 +18,22 @@ namespace mortonplan::detail {
 /// The wall clock of one solve(): started at construction, the deadline from `time-limit`.
 class SolveClock {
  public:
-  using Clock = std::chrono::steady_clock;
-  explicit SolveClock(const CommonParams& limits)
-      : start_(Clock::now()),
-        deadline_(start_ +
-                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s))) {}
+  using Clock = Deadline::Clock;
+  explicit SolveClock(const CommonParams& limits) : deadline_(Deadline::from_now(limits.time_limit_s)) {}
   /// Since the start [ms].
-  double elapsed_ms() const { return std::chrono::duration<double, std::milli>(Clock::now() - start_).count(); }
-  bool expired() const { return Clock::now() >= deadline_; }
+  double elapsed_ms() const { return deadline_.elapsed_ms(); }
+  bool expired() const { return deadline_.expired(); }
   /// The deadline passed, or (once `solved`) the anytime budget [ms] since the start.
   bool stop(bool solved, double anytime_ms) const {
-    const auto now = Clock::now();
-    return now >= deadline_ ||
-           (solved && std::chrono::duration<double, std::milli>(now - start_).count() >= anytime_ms);
+    return deadline_.expired() || (solved && deadline_.elapsed_ms() >= anytime_ms);
   }
   /// "time limit reached" or "iteration limit reached", for a search that found nothing.
   std::string failure() const { return expired() ? "time limit reached" : "iteration limit reached"; }
+  /// What set-up work checks (PlanningSpace).
+  const Deadline& deadline() const { return deadline_; }
 
  private:
-  Clock::time_point start_, deadline_;
+  Deadline deadline_;
 };
 
 /// The opening of a space-time planner's solve(): its limits, its clock (started before the planning
@@ -46,7 +43,7 @@ struct SolveSetup {
   SolveSetup(const PlanRequest& request, const RrtParams& params)
       : limits(CommonParams::from(request.params)),
         clock(limits),
-        space(request),
+        space(request, clock.deadline()),
         validator(space.validator()),
         problem(space.problem()),
         steer{params.step, params.time_weight, request.constraints.max_speed} {}
