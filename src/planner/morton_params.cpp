@@ -59,6 +59,10 @@ const ParamTable<MortonParams>& MortonParams::table() {
           .choice("memo-nn", &P::memo_nn, kMemoNnChoices,
                   "which node of the sample's store line serves as nearest: newest (the paper's morton_nn) or "
                   "best (the nearest earlier one among the line's entries)")
+          .real("nn-guard", &P::nn_guard, 0.0, 1e9,
+                "take the memo's node only when it is nearer to the sample than this many times the distance to "
+                "the nearest face of the sample's node cell, else query the index; 1 = no node outside the cell is "
+                "nearer, 0 = no guard (the paper)")
           .choice("memo-key", &P::memo_key, kMemoKeyChoices,
                   "the cell a new node is stored under: node (its own cell, the paper) or sample (the cell of "
                   "the sample it was steered toward)")

@@ -10,6 +10,7 @@
 // so that `mortonplan profile` can attribute instructions to them (callgrind, functions whose names
 // start with kMemoPolicyScope; docs/hardware.md).
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -75,11 +76,49 @@ struct PolicyOptions {
   bool best_of_line;      ///< memo-nn best
   bool key_sample;        ///< memo-key sample
   bool verify_on_extend;  ///< verify extend
+  double nn_guard2;       ///< nn-guard squared (0: off)
   explicit PolicyOptions(const MortonParams& mp)
       : best_of_line(mp.memo_nn == MemoNn::Best),
         key_sample(mp.memo_key == MemoKey::Sample),
-        verify_on_extend(mp.verify == Verify::Extend) {}
+        verify_on_extend(mp.verify == Verify::Extend),
+        nn_guard2(mp.nn_guard * mp.nn_guard) {}
 };
+
+/// The node cells' geometry in the planner's (x, y, w·t) metric, for the nearest-neighbour guard.
+/// A cell of k masked bits spans 2^bx quanta in x, 2^by in y and 2^bt in t (x is bit 0 of the code:
+/// bx = ceil(k/3), by = ceil((k-1)/3), bt = ceil((k-2)/3)).
+class CellFaces {
+ public:
+  CellFaces(const Quantizer& q, int k, double time_weight)
+      : q_(q), w_(time_weight), bx_(bits(k)), by_(bits(k - 1)), bt_(bits(k - 2)) {}
+  /// The squared distance from s to the nearest face of its cell [map units^2]: every state outside
+  /// the cell is at least this far from s. Both time faces count (a backward tree's usable nodes
+  /// are later in real time). 0 for a state outside the quantizer's range (clamped).
+  double inner_radius2(const StateXYT& s) const {
+    const double d = std::min({face(s.x, q_.origin_x, q_.res_x, bx_), face(s.y, q_.origin_y, q_.res_y, by_),
+                               w_ * face(s.t, q_.origin_t, q_.res_t, bt_)});
+    return d > 0.0 ? d * d : 0.0;
+  }
+
+ private:
+  static int bits(int k) { return k <= 0 ? 0 : (k + 2) / 3; }
+  /// The distance [axis units] from v to the nearer end of its cell's interval on one axis.
+  static double face(double v, double origin, double res, int b) {
+    const std::uint32_t q = Quantizer::quantize_axis(v, origin, res);
+    if (b >= 32) return std::numeric_limits<double>::infinity();  // one cell spans the whole axis
+    const std::uint64_t lo = (std::uint64_t{q} >> b) << b;
+    const double wlo = origin + double(lo) * res, whi = origin + double(lo + (std::uint64_t{1} << b)) * res;
+    return std::min(v - wlo, whi - v);
+  }
+  Quantizer q_;
+  double w_;
+  int bx_, by_, bt_;
+};
+
+/// The line's answer `n` (score d2) under the guard: kept when d2 < factor2 x radius2, else nullopt.
+inline std::optional<std::uint32_t> guarded(std::optional<std::uint32_t> n, double d2, double factor2, double radius2) {
+  return n && d2 < factor2 * radius2 ? n : std::nullopt;
+}
 
 /// Algorithm 1's memo policy over a software store S and an encoder E.
 template <MemoStore S, class E>
@@ -90,19 +129,30 @@ class MortonMemo {
   /// mp.col_mask_bits < 0: collision states use the same cells as nodes (the paper). Otherwise they
   /// are kept in cells of their own (bit 63, never set in a Morton code, tells them apart).
   /// `entries_per_line`: the store's line size (the most nodes one lookup returns).
-  MortonMemo(S store, std::size_t entries_per_line, const Quantizer& q, const MortonParams& mp)
-      : opt_(mp), store_(std::move(store)), q_(q), k_(mp.mask_bits), kc_(mp.col_mask_bits), buf_(entries_per_line) {}
+  /// `time_weight`: the planner's metric's w [map units per time step] (for the guard).
+  MortonMemo(S store, std::size_t entries_per_line, const Quantizer& q, const MortonParams& mp, double time_weight)
+      : opt_(mp),
+        store_(std::move(store)),
+        q_(q),
+        faces_(q, mp.mask_bits, time_weight),
+        k_(mp.mask_bits),
+        kc_(mp.col_mask_bits),
+        buf_(entries_per_line) {}
 
   /// The paper's morton_nn (the line's newest node) or, with best_of_line, the line's node of
-  /// lowest finite score; nullopt when the candidate(s) score infinity (unusable).
+  /// lowest finite score; nullopt when the candidate(s) score infinity (unusable), and with the
+  /// guard when the candidate is not nearer than the cell's faces (score is the squared distance).
   template <class Score>
   [[gnu::noinline]] std::optional<std::uint32_t> nearest(const StateXYT& s, Score&& score) {
+    std::optional<std::uint32_t> n;
     if (!opt_.best_of_line) {
-      const auto n = store_.nearest(cell(s));
-      if (n && score(*n) < std::numeric_limits<double>::infinity()) return n;
-      return std::nullopt;
+      n = store_.nearest(cell(s));
+      if (n && !(score(*n) < std::numeric_limits<double>::infinity())) n.reset();
+    } else {
+      n = best_scored(std::span(buf_).first(store_.nodes(cell(s), buf_)), score);
     }
-    return best_scored(std::span(buf_).first(store_.nodes(cell(s), buf_)), score);
+    if (opt_.nn_guard2 <= 0.0 || !n) return n;
+    return guarded(n, score(*n), opt_.nn_guard2, faces_.inner_radius2(s));
   }
   [[gnu::noinline]] CollisionState collision(const StateXYT& s) { return store_.collision(col_cell(s)); }
   /// A motion to `target` failed its exact check.
@@ -138,6 +188,7 @@ class MortonMemo {
   PolicyOptions opt_;
   S store_;
   Quantizer q_;
+  CellFaces faces_;
   int k_;
   int kc_;
   std::vector<std::uint32_t> buf_;
@@ -152,20 +203,30 @@ class CamMemo {
  public:
   static constexpr bool enabled = true;
 
-  CamMemo(const CamConfig& config, const Quantizer& q, const MortonParams& mp)
-      : opt_(mp), cam_(config), q_(q), separate_col_(config.col_mask_bits >= 0), buf_(config.entries_per_line()) {}
+  CamMemo(const CamConfig& config, const Quantizer& q, const MortonParams& mp, double time_weight)
+      : opt_(mp),
+        cam_(config),
+        q_(q),
+        faces_(q, mp.mask_bits, time_weight),
+        separate_col_(config.col_mask_bits >= 0),
+        buf_(config.entries_per_line()) {}
 
+  /// As MortonMemo::nearest (the guard included: the comparison runs in software after the CAM's
+  /// read, so it is charged no instruction).
   template <class Score>
   [[gnu::noinline]] std::optional<std::uint32_t> nearest(const StateXYT& s, Score&& score) {
     const auto [xy, t] = operands(s);
+    std::optional<std::uint32_t> n;
     if (!opt_.best_of_line) {
       const std::uint64_t a = cam_.morton_nn(xy, t);
       if (a == CamStore::kNoAddress) return std::nullopt;
-      const std::uint32_t n = CamStore::entry_node(a);
-      if (score(n) < std::numeric_limits<double>::infinity()) return n;
-      return std::nullopt;
+      n = CamStore::entry_node(a);
+      if (!(score(*n) < std::numeric_limits<double>::infinity())) return std::nullopt;
+    } else {
+      n = best_scored(std::span(buf_).first(cam_.morton_line(xy, t, buf_)), score);
     }
-    return best_scored(std::span(buf_).first(cam_.morton_line(xy, t, buf_)), score);
+    if (opt_.nn_guard2 <= 0.0 || !n) return n;
+    return guarded(n, score(*n), opt_.nn_guard2, faces_.inner_radius2(s));
   }
   [[gnu::noinline]] CollisionState collision(const StateXYT& s) {
     const auto [xy, t] = operands(s);
@@ -208,6 +269,7 @@ class CamMemo {
   PolicyOptions opt_;
   CamStore cam_;
   Quantizer q_;
+  CellFaces faces_;
   bool separate_col_;
   std::vector<std::uint32_t> buf_;
 };
@@ -244,7 +306,8 @@ auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_we
       return [&, seed, time_weight](const PlanningSpace& space) {
         const MemoConfig config = mp.memo_config(seed);
         return memo_policy::MortonMemo<SetAssociativeStore, E>(SetAssociativeStore(config, L), config.entries_per_line,
-                                                               morton_quantizer(space, mp, time_weight), mp);
+                                                               morton_quantizer(space, mp, time_weight), mp,
+                                                               time_weight);
       };
     };
     if (resolve_morton_impl(mp.morton) == MortonImpl::Bmi2) return run(make.template operator()<MortonBmi2>());
@@ -261,7 +324,7 @@ auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_we
       break;
   }
   return run([&, seed, time_weight](const PlanningSpace& space) {
-    return memo_policy::CamMemo(mp.cam_config(seed), morton_quantizer(space, mp, time_weight), mp);
+    return memo_policy::CamMemo(mp.cam_config(seed), morton_quantizer(space, mp, time_weight), mp, time_weight);
   });
 }
 

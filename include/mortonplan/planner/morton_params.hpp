@@ -53,6 +53,11 @@ struct MortonParams {
   Replacement replacement = Replacement::Lru;
   double resolution = 0.5;  ///< quantum [map units]; the time quantum is resolution / time-weight
   MemoNn memo_nn = MemoNn::Best;
+  /// The memo's node answers a nearest-neighbour query only when its distance to the sample is
+  /// below nn_guard x the distance from the sample to the nearest face of its node cell (so no node
+  /// outside the cell is more than nn_guard times nearer); else the index is queried. 0 = no guard:
+  /// the memo's node is taken however far it is (the paper, the default). docs/memo.md, "Robustness".
+  double nn_guard = 0.0;
   MemoKey memo_key = MemoKey::Node;
   Verify verify = Verify::Extend;
   MortonImpl morton = MortonImpl::Auto;
