@@ -472,6 +472,15 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   const auto piece_done = [&] {
     if ((m.pieces.size() & 1023u) == 0) deadline.check("the collision world build");
   };
+  // Room for every piece at once: growing the vector by doubling copies it into fresh memory in one
+  // go, tens of milliseconds of page faults at 1e6 pieces, which no deadline check can interrupt.
+  std::size_t piece_total = 0;
+  for (const Obstacle& o : scenario.obstacles)
+    piece_total += o.motion == ObstacleMotion::Static       ? 1
+                   : o.motion == ObstacleMotion::Trajectory ? std::max<std::size_t>(o.poses.size(), 2) - 1
+                   : o.occupancies.empty()                  ? 0
+                                                            : std::max<std::size_t>(o.occupancies.size(), 2) - 1;
+  m.pieces.reserve(piece_total);
   for (const Obstacle& o : scenario.obstacles) {
     Piece pc{};
     pc.id = o.id;
@@ -530,6 +539,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   std::vector<Aabb3> boxes;
   std::vector<std::uint32_t> first;
   for (std::uint32_t i = 0; i < m.pieces.size(); ++i) {
+    if ((i & 4095u) == 0) deadline.check("the collision world build");
     if (first.empty() || i - first.back() == kChunkPieces || m.pieces[i].id != m.pieces[i - 1].id) {
       first.push_back(i);
       boxes.emplace_back();
@@ -542,6 +552,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   sorted.reserve(m.pieces.size());
   m.chunk_first.reserve(first.size());
   for (std::uint32_t c : m.bvh.order()) {
+    if ((m.chunk_first.size() & 1023u) == 0) deadline.check("the collision world build");  // 4096 pieces
     m.chunk_first.push_back(static_cast<std::uint32_t>(sorted.size()));
     for (std::uint32_t i = first[c]; i < first[c + 1]; ++i) sorted.push_back(m.pieces[i]);
   }

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
-#include "planner/gate_scenarios.hpp"
 #include "support/plan.hpp"
 
 namespace mortonplan::test {
@@ -61,8 +61,10 @@ void expect_memo_not_worse(const std::vector<Scenario>& scenarios, const Constra
 // nn-guard measured (0, 1, 3), and st-connect over the linear and cam stores one fewer than without
 // a store. Disabled until the in-cell cause is fixed; run it with --gtest_also_run_disabled_tests.
 TEST(MemoRobustness, DISABLED_NarrowTimeWindowGates) {
+  // The generator's gate style: l = 100, T = 50, no moving boxes, windows of 1-4 steps.
   std::vector<Scenario> gates;
-  for (const GateConfig& g : narrow_window_set(4, 11, 100.0)) gates.push_back(make_gate_scenario(g));
+  for (std::uint64_t seed = 1; seed <= 4; ++seed)
+    gates.push_back(generate_synthetic({100.0, 50, 0, seed, SyntheticStyle::Gate, 0.0, static_cast<int>(seed)}));
   Constraints c;
   c.road_keeping = true;
   expect_memo_not_worse(gates, c, {"rrt-morton", "st-connect"}, {"linear", "hashed", "cam"}, {1, 2}, 30000, "gates");
