@@ -102,6 +102,10 @@ ParamOverrides ParamFlags::given() const {
 void ConstraintFlags::add_to(CLI::App& app) {
   radius_opt_ = app.add_option("--radius", radius_, "vehicle disc radius [map units], >= 0 (default 0: a point)")
                     ->group("Constraints");
+  clearance_opt_ = app.add_option("--clearance", clearance_,
+                                  "safety margin [map units], >= 0: the disc stays more than this far from every "
+                                  "obstacle (default 0)")
+                       ->group("Constraints");
   max_speed_opt_ =
       app.add_option("--max-speed", max_speed_,
                      "maximum planar speed [map units per second], >= 0; converted with the scenario's dt (default 0: "
@@ -114,6 +118,7 @@ void ConstraintFlags::add_to(CLI::App& app) {
 ConstraintOptions ConstraintFlags::options() const {
   ConstraintOptions o;
   if (radius_opt_->count()) o.radius = parse_real(radius_, "--radius", 0.0, 1e300);
+  if (clearance_opt_->count()) o.clearance = parse_real(clearance_, "--clearance", 0.0, 1e300);
   if (max_speed_opt_->count()) o.max_speed_mps = parse_real(max_speed_, "--max-speed", 0.0, 1e300);
   o.off_road = off_road_;
   return o;

@@ -33,16 +33,17 @@ class ParamFlags {
   std::vector<std::pair<std::string, CLI::Option*>> options_;
 };
 
-/// --radius, --max-speed, --off-road.
+/// --radius, --clearance, --max-speed, --off-road.
 class ConstraintFlags {
  public:
   void add_to(CLI::App& app);
   ConstraintOptions options() const;
 
  private:
-  std::string radius_, max_speed_;
+  std::string radius_, clearance_, max_speed_;
   bool off_road_ = false;
   CLI::Option* radius_opt_ = nullptr;
+  CLI::Option* clearance_opt_ = nullptr;
   CLI::Option* max_speed_opt_ = nullptr;
 };
 

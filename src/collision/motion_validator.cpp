@@ -21,7 +21,11 @@ std::string point_text(double x, double y) {
   return buf;
 }
 
-Violation collision_violation(const CollisionHit& h) {
+Violation collision_violation(const CollisionHit& h, double clearance) {
+  if (clearance > 0.0)
+    return {ViolationKind::Collision, h.obstacle_id, h.t,
+            "within the clearance " + num(clearance) + " of obstacle " + std::to_string(h.obstacle_id) +
+                " (or touching it) at t=" + num(h.t)};
   return {ViolationKind::Collision, h.obstacle_id, h.t,
           "collision with obstacle " + std::to_string(h.obstacle_id) + " at t=" + num(h.t)};
 }
@@ -32,7 +36,7 @@ MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& co
                                  const Deadline& deadline)
     : scenario_(&scenario),
       constraints_(constraints),
-      world_(scenario, constraints.radius, collision, deadline),
+      world_(scenario, constraints.radius + constraints.clearance, collision, deadline),
       area_(scenario.lanelets, DrivableArea::Pieces::Use, deadline) {}
 
 std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
@@ -41,7 +45,7 @@ std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
                      point_text(s.x, s.y) + " is outside the map bounds"};
   if (constraints_.road_keeping && !area_.empty() && !area_.contains(s.xy()))
     return Violation{ViolationKind::OffRoad, std::nullopt, s.t, point_text(s.x, s.y) + " is outside the drivable area"};
-  if (const auto hit = world_.check_state(s)) return collision_violation(*hit);
+  if (const auto hit = world_.check_state(s)) return collision_violation(*hit, constraints_.clearance);
   return std::nullopt;
 }
 
@@ -86,7 +90,7 @@ std::optional<Violation> MotionValidator::check_motion_kinematics(const StateXYT
 
 std::optional<Violation> MotionValidator::check_motion(const StateXYT& a, const StateXYT& b) const {
   if (auto v = check_motion_kinematics(a, b)) return v;
-  if (const auto hit = world_.check_motion(a, b)) return collision_violation(*hit);
+  if (const auto hit = world_.check_motion(a, b)) return collision_violation(*hit, constraints_.clearance);
   return std::nullopt;
 }
 

@@ -93,6 +93,7 @@ Path read_result_path(const std::filesystem::path& file) { return parse_path(rea
 
 nlohmann::json constraints_to_json(const Constraints& c, double dt) {
   return {{"radius", c.radius},
+          {"clearance", c.clearance},
           {"max_speed", c.max_speed},
           {"max_speed_mps", dt > 0 ? c.max_speed / dt : 0.0},
           {"road_keeping", c.road_keeping},
@@ -150,6 +151,7 @@ ResultFile read_result_file(const std::filesystem::path& file) {
     if (!it->is_object()) fail(file, "\"constraints\": expected an object");
     Constraints c;
     if (it->contains("radius")) c.radius = finite_nonneg(*it, "radius", file);
+    if (it->contains("clearance")) c.clearance = finite_nonneg(*it, "clearance", file);
     if (it->contains("max_speed")) c.max_speed = finite_nonneg(*it, "max_speed", file);
     if (it->contains("road_keeping")) c.road_keeping = boolean(*it, "road_keeping", file);
     if (it->contains("keep_in_bounds")) c.keep_in_bounds = boolean(*it, "keep_in_bounds", file);

@@ -27,6 +27,11 @@ Constraints apply_constraint_options(Constraints base, const Scenario& scenario,
     if (!std::isfinite(r) || r < 0) throw InputError("--radius: expected a finite number >= 0");
     base.radius = r;
   }
+  if (options.clearance) {
+    const double d = *options.clearance;
+    if (!std::isfinite(d) || d < 0) throw InputError("--clearance: expected a finite number >= 0");
+    base.clearance = d;
+  }
   if (options.max_speed_mps) {
     const double v = *options.max_speed_mps;
     if (!std::isfinite(v) || v < 0) throw InputError("--max-speed: expected a finite number >= 0");

@@ -196,7 +196,7 @@ inline std::optional<std::string> oracle_path_violation(const Scenario& sc, cons
     for (int k = 0; k <= samples; ++k) {
       if (auto v = point_ok(lerp(a.xy(), b.xy(), double(k) / samples))) return where(i) + " " + *v;
     }
-    if (auto t = oracle_first_collision(sc, a, b, c.radius, samples))
+    if (auto t = oracle_first_collision(sc, a, b, c.radius + c.clearance, samples))
       return where(i) + ": collision at t=" + std::to_string(*t);
   }
   const StateXYT& last = path.back();

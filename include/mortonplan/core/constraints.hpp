@@ -6,6 +6,10 @@ namespace mortonplan {
 struct Constraints {
   /// Vehicle disc radius [map units]; 0 = a point.
   double radius = 0.0;
+  /// Safety margin [map units]: at every instant the disc stays more than this far from every
+  /// obstacle that exists then (docs/semantics.md); 0 = none. Checked as a disc of radius
+  /// radius + clearance.
+  double clearance = 0.0;
   /// Maximum planar speed [map units per time step]; 0 = unlimited. The CLI takes
   /// [map units per second] and multiplies by Scenario::dt.
   double max_speed = 0.0;

@@ -17,6 +17,7 @@ namespace mortonplan {
 /// Constraint flags as the user gives them; unset fields keep the base value.
 struct ConstraintOptions {
   std::optional<double> radius;         ///< [map units], finite, >= 0
+  std::optional<double> clearance;      ///< [map units], finite, >= 0
   std::optional<double> max_speed_mps;  ///< [map units per second], finite, >= 0; 0 = unlimited
   bool off_road = false;                ///< turn road keeping off
 };
@@ -24,7 +25,7 @@ struct ConstraintOptions {
 /// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in bounds.
 Constraints default_constraints(const Scenario& scenario);
 /// base with the given options applied; max_speed = max_speed_mps * scenario.dt [map units per step].
-/// Throws InputError "--radius: ..." / "--max-speed: ..." on negative or non-finite values.
+/// Throws InputError "--radius: ..." / "--clearance: ..." / "--max-speed: ..." on negative or non-finite values.
 Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options);
 
 /// Parameter flags the user gave, in the order given: (name without "--", value text).
