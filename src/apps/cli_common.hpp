@@ -113,6 +113,7 @@ std::unique_ptr<Command> make_demo_command();
 std::unique_ptr<Command> make_bench_command();
 std::unique_ptr<Command> make_profile_command();
 std::unique_ptr<Command> make_reproduce_command();
+std::unique_ptr<Command> make_stress_command();
 
 /// This binary (/proc/self/exe), which profile runs under valgrind. Throws InputError "WHAT: ...".
 std::filesystem::path self_binary(const std::string& what);

@@ -36,6 +36,7 @@ int run(int argc, char** argv) {
   commands.push_back(make_bench_command());
   commands.push_back(make_profile_command());
   commands.push_back(make_reproduce_command());
+  commands.push_back(make_stress_command());
   for (auto& c : commands) c->add_to(app);
   app.set_version_flag("--version", std::string("mortonplan ") + mortonplan::kVersion);
   bool known = false;
@@ -43,7 +44,7 @@ int run(int argc, char** argv) {
   if (argc >= 2 && argv[1][0] != '-' && !known)
     return usage_error(std::string(argv[1]) +
                        ": unknown subcommand (expected plan, validate, info, generate, plot, "
-                       "demo, bench, profile or reproduce; see mortonplan --help)");
+                       "demo, bench, profile, reproduce or stress; see mortonplan --help)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version
@@ -53,7 +54,8 @@ int run(int argc, char** argv) {
   }
   for (auto& c : commands)
     if (c->sub->parsed()) return c->run();
-  return usage_error("expected a subcommand (plan, validate, info, generate, plot, demo, bench, profile, reproduce)");
+  return usage_error(
+      "expected a subcommand (plan, validate, info, generate, plot, demo, bench, profile, reproduce, stress)");
 }
 
 }  // namespace

@@ -261,6 +261,40 @@ TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
   EXPECT_TRUE(fs::is_empty(dir / "tmp"));
 }
 
+TEST_F(Cli, StressBadInputsGiveExitTwoAndOneLine) {
+  expect_bad("stress --runs 0", "--runs: 0 is out of range");
+  expect_bad("stress --runs x", "--runs");
+  expect_bad("stress --threads 0", "--threads");
+  expect_bad("stress --seed -1", "--seed");
+  expect_bad("stress --first x", "--first");
+  expect_bad("stress --planners rrt,nope", "--planners: unknown planner 'nope'");
+  expect_bad("stress --planners rrt,rrt", "--planners: 'rrt' listed twice");
+  expect_bad("stress --planners rrt,", "--planners: empty name");
+  expect_bad("stress --store ram", "--store");
+  expect_bad("stress --time-limit 0", "--time-limit");
+  expect_bad("stress --tiny-time-limit nan", "--tiny-time-limit");
+  expect_bad("stress --tiny-fraction 1.5", "--tiny-fraction");
+  expect_bad("stress --max-iterations 0", "--max-iterations");
+  expect_bad("stress --runs 1 --json " + p("nodir/f.jsonl"), "--json: cannot write");
+  expect_bad("stress --runs 1 --summary " + p("nodir/s.json"), "--summary: cannot write");
+  write("plainfile", "x");
+  expect_bad("stress --runs 1 --out " + p("plainfile"), "--out: cannot create directory");
+  expect_bad("stress --bogus", "--bogus");
+}
+
+TEST_F(Cli, StressSmallRunWritesItsSummary) {
+  const CliRun r = run("stress --runs 30 --planners rrt,rrt-morton --store hashed,cam --threads 2 --seed 3 --summary " +
+                       p("stress.json") + " --json " + p("stress.jsonl"));
+  ASSERT_EQ(r.rc, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("total"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("failed by reason"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "stress.json"));
+  EXPECT_EQ(j["total"]["runs"], 30);
+  EXPECT_EQ(j["total"]["invalid"], 0);
+  EXPECT_EQ(j["planners"].size(), 2u);
+  EXPECT_EQ(slurp(dir / "stress.jsonl"), "");  // nothing notable
+}
+
 TEST_F(Cli, PlanOptionNotOfTheChosenPlannerIsAnError) {
   // Every planner parameter flag exists; one the chosen planner lacks must be rejected by name.
   // Find a parameter in the help of `plan` that rrt lacks, if any planner registers one.
