@@ -152,6 +152,14 @@ StressCase draw_stress_case(const StressOptions& o, const std::vector<std::strin
   s.obstacles = d.pick(std::vector<int>{0, 2, 5, 10, 20, 40});
   s.seed = 1 + d.bits() % 1000000000ULL;
   const double l = s.map_size;
+  // The style: the paper's boxes, a gate open for a narrow time window, a corridor of narrow gaps, or
+  // every obstacle kind; gap and window at the style's default or narrower / shorter.
+  s.style = kSyntheticStyleChoices[d.bits() % kSyntheticStyleChoices.size()].value;
+  if (s.style == SyntheticStyle::Gate && s.time_steps < 3) s.time_steps = 10;  // a gate needs T >= 3
+  if (s.style == SyntheticStyle::Gate || s.style == SyntheticStyle::Corridor)
+    s.gap = d.pick(std::vector<double>{0.0, l / 10.0, l / 30.0});
+  if (s.style == SyntheticStyle::Gate) s.window = std::min(d.pick(std::vector<int>{0, 1, 2}), s.time_steps - 2);
+  s.exact_time_goal = d.chance(0.25);
 
   // Constraints: radius none, small or larger; speed limit off or a little above the straight
   // line's need (start (0, 0) to goal (l, l) by the latest goal time).
@@ -247,6 +255,7 @@ StressReport run_stress(const StressOptions& o) {
         std::lock_guard lock(mu);
         rep.total.add(r);
         rep.by_planner[r.c.planner].add(r);
+        rep.by_style[std::string(choice_name(kSyntheticStyleChoices, r.c.scenario.style))].add(r);
         if (notable) rep.notable.push_back(r);
       },
       o.progress);
@@ -270,6 +279,11 @@ std::string format_stress_report(const StressReport& rep) {
   };
   for (const std::string& p : rep.planners) row(p, rep.by_planner.at(p));
   row("total", rep.total);
+  rows.push_back({});
+  rows.push_back(rows.front());
+  rows.back()[0] = "style";
+  for (const auto& c : kSyntheticStyleChoices)
+    if (const auto it = rep.by_style.find(std::string(c.name)); it != rep.by_style.end()) row(it->first, it->second);
   std::vector<TableColumn> cols = detail::fitted_columns(rows.front().size());
   for (std::size_t i = 1; i < cols.size(); ++i) cols[i].align = TableColumn::Align::Right;
   std::string out = detail::format_table(cols, rows);
@@ -339,13 +353,19 @@ nlohmann::json stress_report_to_json(const StressReport& rep) {
                    {"peak_rss_kib", rep.peak_rss_kib}};
   j["planners"] = nlohmann::json::object();
   for (const std::string& p : rep.planners) j["planners"][p] = tally_json(rep.by_planner.at(p));
+  j["styles"] = nlohmann::json::object();
+  for (const auto& [name, t] : rep.by_style) j["styles"][name] = tally_json(t);
   return j;
 }
 
 nlohmann::json stress_run_to_json(const StressRun& r, const StressOptions& o) {
   const std::string kind = r.error ? "error" : r.invalid() ? "invalid" : r.rejected() ? "rejected" : "run";
   const SyntheticConfig& s = r.c.scenario;
-  nlohmann::json scen{{"map_size", s.map_size},
+  nlohmann::json scen{{"style", std::string(choice_name(kSyntheticStyleChoices, s.style))},
+                      {"gap", s.gap},
+                      {"window", s.window},
+                      {"exact_time_goal", s.exact_time_goal},
+                      {"map_size", s.map_size},
                       {"time_steps", s.time_steps},
                       {"obstacles", s.obstacles},
                       {"seed", s.seed},
@@ -360,6 +380,13 @@ nlohmann::json stress_run_to_json(const StressRun& r, const StressOptions& o) {
   const ParamSet defaults = default_params(find_planner(r.c.planner));
   for (const auto& [k, v] : r.c.params.values())
     if (!defaults.has(k) || defaults.text(k) != v) plan += " --" + k + " " + v;
+  std::string generate = "mortonplan generate --map-size " + format_shortest(s.map_size) + " --time-steps " +
+                         std::to_string(s.time_steps) + " --obstacles " + std::to_string(s.obstacles) + " --seed " +
+                         std::to_string(s.seed) + " --style " + scen["style"].get<std::string>();
+  if (s.gap > 0) generate += " --gap " + format_shortest(s.gap);
+  if (s.window > 0) generate += " --window " + std::to_string(s.window);
+  if (s.exact_time_goal) generate += " --exact-time-goal";
+  generate += " -o stress-" + std::to_string(r.c.index) + ".xml";
   return {{"run", r.c.index},
           {"kind", kind},
           {"stress_seed", o.seed},
@@ -382,6 +409,7 @@ nlohmann::json stress_run_to_json(const StressRun& r, const StressOptions& o) {
           {"validator", {{"valid", r.validator_ok}, {"reason", r.validator_reason}}},
           {"dense", {{"valid", r.dense_ok}, {"reason", r.dense_reason}, {"samples", r.dense_samples}}},
           {"reproduce", reproduce_command(o, r.c.index)},
+          {"generate", generate},
           {"plan", plan}};
 }
 

@@ -51,12 +51,16 @@ TEST(Stress, DrawsCoverEveryPlannerStoreRadiusAndLimit) {
   const auto stores = stress_stores(o);
   std::set<std::string> seen_planners, seen_stores;
   std::set<double> radii_per_l100;
-  int tiny = 0, speed = 0;
+  std::set<SyntheticStyle> styles;
+  int tiny = 0, speed = 0, exact = 0;
   for (std::uint64_t i = 0; i < 3000; ++i) {
     const StressCase c = draw_stress_case(o, planners, stores, i);
     seen_planners.insert(c.planner);
     if (c.params.has("store")) seen_stores.insert(c.params.text("store"));
     radii_per_l100.insert(c.constraints.radius / c.scenario.map_size * 100.0);
+    styles.insert(c.scenario.style);
+    exact += c.scenario.exact_time_goal;
+    EXPECT_NO_THROW(generate_synthetic(c.scenario)) << i;  // every drawn config is one the generator takes
     tiny += c.tiny_limit;
     speed += c.constraints.max_speed > 0;
     EXPECT_EQ(c.params.real("time-limit"), c.tiny_limit ? o.tiny_time_limit_s : o.time_limit_s);
@@ -65,18 +69,26 @@ TEST(Stress, DrawsCoverEveryPlannerStoreRadiusAndLimit) {
   EXPECT_EQ(seen_planners.size(), planners.size());
   EXPECT_EQ(seen_stores, (std::set<std::string>{"none", "linear", "hashed", "cam"}));
   EXPECT_EQ(radii_per_l100.size(), 3u);
+  EXPECT_EQ(styles.size(), kSyntheticStyleChoices.size());
+  EXPECT_GT(exact, 500);
   EXPECT_GT(tiny, 200);  // 10 % of 3000
   EXPECT_LT(tiny, 400);
   EXPECT_GT(speed, 1200);
 }
 
 TEST(Stress, SmallRunFindsNothingWrong) {
-  const StressReport rep = run_stress(small(150));
+  // No wall-clock limit in play (the iteration cap bounds every run), so the counts are the same on
+  // every machine.
+  StressOptions o = small(150);
+  o.time_limit_s = 86400;
+  o.tiny_fraction = 0;
+  const StressReport rep = run_stress(o);
   EXPECT_EQ(rep.total.runs, 150u);
   EXPECT_EQ(rep.total.invalid, 0u);
   EXPECT_EQ(rep.total.rejected, 0u);
   EXPECT_EQ(rep.total.errors, 0u);
   EXPECT_GT(rep.total.solved, 30u);
+  EXPECT_EQ(rep.total.at_limit, 0u);
   EXPECT_EQ(rep.total.solved + rep.total.failed + rep.total.errors, rep.total.runs);
   EXPECT_TRUE(rep.notable.empty());
   std::uint64_t sum = 0;

@@ -96,6 +96,7 @@ struct StressReport {
   StressOptions options;
   std::vector<std::string> planners;  ///< in table order
   std::map<std::string, StressTally> by_planner;
+  std::map<std::string, StressTally> by_style;  ///< by scenario style name (io/synthetic.hpp)
   StressTally total;
   /// Every run that was invalid, rejected or an error, in index order (the JSON lines).
   std::vector<StressRun> notable;
@@ -119,10 +120,11 @@ StressRun run_stress_case(const StressCase& c);
 StressReport run_stress(const StressOptions& options);
 
 /// The table (runs, solved, failed, invalid, rejected, disagreements, errors, worst time, at the
-/// limit, worst overrun) per planner and in total, the failures by reason, wall time and peak RSS.
+/// limit, worst overrun) per planner and in total, the same per scenario style, the failures by
+/// reason, wall time and peak RSS.
 std::string format_stress_report(const StressReport& report);
-/// The report's figures as JSON (--summary FILE): "total", "planners", "options", "wall_s",
-/// "peak_rss_kib".
+/// The report's figures as JSON (--summary FILE): "total", "planners", "styles", "options",
+/// "wall_s", "peak_rss_kib".
 nlohmann::json stress_report_to_json(const StressReport& report);
 /// One run with everything needed to reproduce it (--json lines).
 nlohmann::json stress_run_to_json(const StressRun& run, const StressOptions& options);
