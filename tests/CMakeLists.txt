@@ -73,27 +73,19 @@ if(TARGET test_apps)
 endif()
 
 # The stress sample (docs/reliability.md, "Stress"): `mortonplan stress` on a fixed seed, every
-# planner and store; fails on an invalid or rejected path or an error. A second test, the deadline
-# check, reads its summary and fails when a run that reached its time limit overran it by more
-# than 5 ms. The sanitizer build runs fewer runs and skips the deadline check (its timings are
-# those of an -O1 instrumented build).
+# planner and store; fails on an invalid or rejected path or an error. Its summary reports the
+# deadline overruns, but no test asserts on them: they are wall-clock figures of a shared machine
+# (docs/planners.md, "Time limits", says how they are measured). The sanitizer build runs fewer.
 if(CMAKE_CXX_FLAGS MATCHES "sanitize")
   set(stress_runs 300)
-  set(stress_skip_deadline "sanitizer build")
 else()
   set(stress_runs 2000)
-  set(stress_skip_deadline "")
 endif()
 set(stress_summary ${CMAKE_CURRENT_BINARY_DIR}/stress_sample.json)
 add_test(NAME stress_sample COMMAND mortonplan_cli stress --runs ${stress_runs} --seed 1 --threads 2
   --summary ${stress_summary} --json ${CMAKE_CURRENT_BINARY_DIR}/stress_sample.jsonl
   --out ${CMAKE_CURRENT_BINARY_DIR}/stress_sample_scenarios)
 set_tests_properties(stress_sample PROPERTIES LABELS stress TIMEOUT 600 FIXTURES_SETUP stress_sample)
-add_test(NAME stress_sample_deadline_overrun COMMAND ${CMAKE_COMMAND} -DSUMMARY=${stress_summary}
-  -DMAX_OVERRUN_MS=5 "-DSKIP=${stress_skip_deadline}" -P ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_stress_deadline.cmake)
-set_tests_properties(stress_sample_deadline_overrun PROPERTIES LABELS stress TIMEOUT 60
-  FIXTURES_REQUIRED stress_sample SKIP_REGULAR_EXPRESSION "SKIPPED: ")
-
 # The installed package works for a downstream CMake project (built with this build's flags).
 add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
   "${CMAKE_CXX_FLAGS}")

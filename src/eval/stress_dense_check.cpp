@@ -250,10 +250,10 @@ DenseVerdict dense_check_path(const Scenario& scenario, const PlanningProblem& p
           return i + 1 < static_cast<int>(ob.poses.size()) ? a + (ob.poses[i + 1].position - a) * s : a;
         }();
         if (!at) continue;
-        if (hyp(p.x - at->x, p.y - at->y) - o.reach > c.radius + tol) continue;
+        if (hyp(p.x - at->x, p.y - at->y) - o.reach > c.radius + c.clearance + tol) continue;
       }
       for (const Shape& s : dense_footprint(*o.obstacle, t)) {
-        const double depth = c.radius - dense_signed_distance(s, p);
+        const double depth = c.radius + c.clearance - dense_signed_distance(s, p);
         if (depth > tol)
           return "obstacle " + std::to_string(o.obstacle->id) + " at t=" + fmt(t) + " (" + fmt(p.x) + ", " + fmt(p.y) +
                  "), penetration " + fmt(depth);

@@ -22,6 +22,55 @@
 namespace mortonplan {
 namespace {
 
+/// Where a lanelet's left and right bounds cross: segment `left` of the left bound (points left,
+/// left + 1) and segment `right` of the right bound properly cross at `at` (their interiors meet
+/// at one point). Touching (a shared end point, as where a lane begins or ends in a point) is not
+/// crossing.
+struct BoundsCrossing {
+  std::size_t left, right;
+  Vec2 at;
+};
+
+double orient(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+/// Sort and sweep along the bounds' longer axis: O((n + m) log(n + m)) plus the pairs whose
+/// extents overlap along it, instead of every pair.
+std::optional<BoundsCrossing> bounds_cross(const std::vector<Vec2>& l, const std::vector<Vec2>& r) {
+  Aabb2 box;
+  for (Vec2 p : l) box.expand(p);
+  for (Vec2 p : r) box.expand(p);
+  const bool along_x = box.hi.x - box.lo.x >= box.hi.y - box.lo.y;
+  const auto key = [&](Vec2 p) { return along_x ? p.x : p.y; };
+  struct Seg {
+    double lo, hi;
+    bool right;
+    std::size_t i;
+  };
+  std::vector<Seg> segs;
+  for (std::size_t i = 0; i + 1 < l.size(); ++i)
+    segs.push_back({std::min(key(l[i]), key(l[i + 1])), std::max(key(l[i]), key(l[i + 1])), false, i});
+  for (std::size_t i = 0; i + 1 < r.size(); ++i)
+    segs.push_back({std::min(key(r[i]), key(r[i + 1])), std::max(key(r[i]), key(r[i + 1])), true, i});
+  std::sort(segs.begin(), segs.end(), [](const Seg& a, const Seg& b) { return a.lo < b.lo; });
+  std::vector<Seg> active[2];
+  for (const Seg& s : segs) {
+    std::vector<Seg>& other = active[s.right ? 0 : 1];
+    std::erase_if(other, [&](const Seg& o) { return o.hi < s.lo; });
+    const Vec2 a = s.right ? r[s.i] : l[s.i], b = s.right ? r[s.i + 1] : l[s.i + 1];
+    for (const Seg& o : other) {
+      const Vec2 c = o.right ? r[o.i] : l[o.i], d = o.right ? r[o.i + 1] : l[o.i + 1];
+      const double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
+      if (((d1 < 0 && d2 > 0) || (d1 > 0 && d2 < 0)) && ((d3 < 0 && d4 > 0) || (d3 > 0 && d4 < 0))) {
+        const double f = d3 / (d3 - d4);
+        const Vec2 at{a.x + (b.x - a.x) * f, a.y + (b.y - a.y) * f};
+        return s.right ? BoundsCrossing{o.i, s.i, at} : BoundsCrossing{s.i, o.i, at};
+      }
+    }
+    active[s.right ? 1 : 0].push_back(s);
+  }
+  return std::nullopt;
+}
+
 enum class Version { V2020a, V2018b };
 
 /// A value read from <exact> or <intervalStart>/<intervalEnd>.
@@ -411,6 +460,12 @@ class Reader {
       fail(left, "expected at least 2 <point>s, found " + std::to_string(l.left_bound.size()));
     if (l.right_bound.size() < 2)
       fail(right, "expected at least 2 <point>s, found " + std::to_string(l.right_bound.size()));
+    if (const auto c = bounds_cross(l.left_bound, l.right_bound)) {
+      char at[96];
+      std::snprintf(at, sizeof at, "(%.9g, %.9g)", c->at.x, c->at.y);
+      fail(left, "crosses <rightBound> (its segment " + std::to_string(c->left) + " and the right bound's segment " +
+                     std::to_string(c->right) + " cross at " + at + "): not a lanelet");
+    }
     for (const pugi::xml_node p : n.children("predecessor")) l.predecessors.push_back(ref_of(p));
     for (const pugi::xml_node p : n.children("successor")) l.successors.push_back(ref_of(p));
     return l;
