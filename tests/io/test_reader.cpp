@@ -311,6 +311,11 @@ const BadCase kBadCases[] = {
     {"zero timeStepSize", "timeStepSize=\"0.1\"", "timeStepSize=\"0\"", "expected a positive finite number", ""},
     {"lanelet bound with 1 point", "      <point><x>50</x><y>4</y></point>\n    </leftBound>", "    </leftBound>",
      "lanelet[id=10]/leftBound: expected at least 2 <point>s, found 1", "<leftBound>"},
+    {"lanelet whose bounds cross", "<point><x>50</x><y>4</y></point>\n    </leftBound>",
+     "<point><x>50</x><y>-2</y></point>\n    </leftBound>",
+     "lanelet[id=10]/leftBound: crosses <rightBound> (its segment 0 and the right bound's segment 0 cross at "
+     "(33.3333333, 0)): not a lanelet",
+     "<leftBound>"},
     {"lanelet without rightBound", "<rightBound>\n      <point><x>0</x>", "<rightBoundX>\n      <point><x>0</x>",
      "lanelet[id=10]/rightBound: missing", "", "</rightBound>", "</rightBoundX>"},
     {"dangling successor ref", "<successor ref=\"11\"/>", "<successor ref=\"12\"/>",
@@ -509,6 +514,16 @@ TEST(BadInputs, EveryTruncationIsRejectedOrConsistent) {
   for (std::size_t n = 0; n < base.size(); n += 7) {
     EXPECT_THROW(read_commonroad_string(base.substr(0, n), "cut.xml"), InputError) << n;
   }
+}
+
+TEST(Reader, BoundsThatOnlyTouchAreALanelet) {
+  // A lane that ends in a point (its bounds share their last point) is legal CommonRoad.
+  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
+  const std::string end = "<point><x>50</x><y>4</y></point>\n    </leftBound>";
+  const auto at = xml.find(end);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, end.size(), "<point><x>50</x><y>0</y></point>\n    </leftBound>");
+  EXPECT_EQ(read_commonroad_string(xml, "taper.xml").lanelets.at(0).left_bound.back(), (Vec2{50, 0}));
 }
 
 }  // namespace
