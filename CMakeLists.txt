@@ -13,6 +13,7 @@ option(MORTONPLAN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MORTONPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(MORTONPLAN_MORTON_IMPL "auto" CACHE STRING "Default Morton encoder of rrt-morton: auto (CPU detection), bmi2 or portable")
 set_property(CACHE MORTONPLAN_MORTON_IMPL PROPERTY STRINGS auto bmi2 portable)
+option(MORTONPLAN_FUZZ "Build the libFuzzer targets of fuzz/ and their CTest runs (label fuzz); clang only, the asan preset turns it on" OFF)
 option(MORTONPLAN_WITH_OMPL "Build the OMPL peer planners (ompl-rrt; ompl-strrt with OMPL >= 1.6) when OMPL is found" ON)
 
 include(GNUInstallDirs)
@@ -203,4 +204,23 @@ if(MORTONPLAN_BUILD_TESTS)
 endif()
 if(MORTONPLAN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+# ---- fuzzing (docs/reliability.md) ------------------------------------------------------------
+# libFuzzer comes with clang only. Its coverage instrumentation (-fsanitize=fuzzer-no-link) goes
+# into mortonplan's own libraries, not the tests or the CLI; the fuzz targets link libFuzzer.
+if(MORTONPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MORTONPLAN_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+      "-DCMAKE_CXX_COMPILER=clang++-15, or the asan preset")
+  endif()
+  foreach(t ${MORTONPLAN_AREA_TARGETS} mortonplan_nn_cxx17 mortonplan_ompl)
+    if(TARGET ${t})
+      get_target_property(type ${t} TYPE)
+      if(NOT type STREQUAL "INTERFACE_LIBRARY")
+        target_compile_options(${t} PRIVATE -fsanitize=fuzzer-no-link)
+      endif()
+    endif()
+  endforeach()
+  add_subdirectory(fuzz)
 endif()

@@ -3,9 +3,10 @@
 #   scripts/setup.sh          install + Release build + `mortonplan demo` (the quick start)
 #   scripts/setup.sh test     install + every check (what .ci/run runs), in this order:
 #     1. Release build (build/release), then ctest: every test
-#     2. sanitizer build (preset asan: Debug, AddressSanitizer + UndefinedBehaviorSanitizer,
-#        build/asan), then `ctest --preset asan`: every test but the labels valgrind, long,
-#        layering and format (docs/testing.md says why)
+#     2. sanitizer build (preset asan: clang-15, Debug, AddressSanitizer + UndefinedBehaviorSanitizer,
+#        with the libFuzzer targets of fuzz/, build/asan), then `ctest --preset asan`: every test
+#        but the labels valgrind, long, layering and format (docs/testing.md says why), including
+#        a bounded run of each fuzz target (label fuzz, docs/reliability.md)
 #     3. scripts/check-format.sh (clang-format over include/ src/ tests/ bench/), last so that it
 #        never hides a test result
 #     A failed step does not stop the later ones (a failed build skips its own tests); the summary
@@ -19,7 +20,7 @@ case "$mode" in demo|test) ;; *) echo "setup.sh: unknown mode '$mode' (expected 
 
 packages=(build-essential cmake pkg-config libnanoflann-dev libkdtree++-dev libpugixml-dev nlohmann-json3-dev
   libcli11-dev libfcl-dev libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib
-  libxml2-utils clang-format)
+  libxml2-utils clang-format clang-15 libfuzzer-15-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

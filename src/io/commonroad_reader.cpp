@@ -9,7 +9,6 @@
 #include <iterator>
 #include <limits>
 #include <pugixml.hpp>
-#include <ranges>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -187,7 +186,10 @@ class Reader {
       parts.push_back(std::move(p));
     }
     if (parts.empty()) return "commonRoad";
-    return join(parts | std::views::reverse, "/");
+    // Reversed in place, not through std::views::reverse: clang before 16 cannot instantiate
+    // libstdc++ 12's views over a container (ref_view), and the asan preset builds with clang-15.
+    std::reverse(parts.begin(), parts.end());
+    return join(parts, "/");
   }
 
   [[noreturn]] void fail_at(std::ptrdiff_t offset, std::string_view path, std::string_view what) const {

@@ -5,8 +5,11 @@
 #include <limits>
 // nanoflann's dynamic adaptor copies sub-indices whose root_bbox is not yet set (it is computed on
 // the first build); GCC flags that copy where it inlines a constructor. Not a bug in our code.
+// (clang has no such warning and would warn about the unknown group.)
 #pragma GCC diagnostic push
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <nanoflann.hpp>
 #pragma GCC diagnostic pop
 
