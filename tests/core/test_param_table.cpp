@@ -103,6 +103,17 @@ TEST(ParamTable, BadValuesAndUnknownChoicesAreErrors) {
   EXPECT_EQ(choice_list(kColours, ", "), "red, green, blue");
 }
 
+// Found by fuzz_params: a name or value holding a carriage return or line feed was quoted as it
+// was, making the message two lines.
+TEST(ParamTable, MessagesQuotingControlCharactersStayOneLine) {
+  ParamSet set(Outer::table().specs());
+  EXPECT_THROWS_MESSAGE(set.set("col\rour", "red"), InputError, testing::StartsWith("--col our: unknown parameter"));
+  EXPECT_THROWS_MESSAGE(set.set("colour", "re\nd"), InputError,
+                        testing::StrEq("--colour: expected one of red|green|blue, got 're d'"));
+  EXPECT_THROWS_MESSAGE(set.set("gain", "1\r5"), InputError, testing::StrEq("--gain: expected a number, got '1 5'"));
+  EXPECT_THROWS_MESSAGE(throw InputError("a\r\nb"), InputError, testing::StrEq("a  b"));
+}
+
 TEST(ParamTable, DeclarationMistakesAreCaught) {
   struct S {
     int a = 0;

@@ -503,6 +503,17 @@ TEST(BadInputs, Uncertain2018bIsAcceptedButBadRoleIsNot) {
                         "obstacle[id=2]/role: role \"parked\": expected static or dynamic");
 }
 
+// Found by fuzz_commonroad: a carriage return inside a number was quoted as it was (only line
+// feeds were replaced), making the message two lines.
+TEST(BadInputs, ControlCharactersInAQuotedValueStayOneLine) {
+  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
+  const std::size_t at = xml.find("<width>");
+  ASSERT_NE(at, std::string::npos);
+  xml.insert(at + 7, "1\r");  // <width>1\r2</width>
+  EXPECT_THROWS_MESSAGE(read_commonroad_string(xml, "cr.xml"), InputError,
+                        testing::AllOf(testing::StartsWith("cr.xml:"), testing::HasSubstr("expected a finite number")));
+}
+
 TEST(BadInputs, EveryTruncationIsRejectedOrConsistent) {
   // Cutting the fixture anywhere must give InputError (never a crash or another exception type).
   const std::string base = slurp(fixture("io_minimal_2020a.xml"));

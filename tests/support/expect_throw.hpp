@@ -23,10 +23,11 @@ auto message_matcher(M&& m) {
   }
 }
 
-/// what() matches m and holds no newline (the project's errors are one line).
+/// what() matches m and holds no line feed or carriage return (the project's errors are one line).
 template <class M>
 auto one_line_message(M&& m) {
-  return ::testing::AllOf(message_matcher(std::forward<M>(m)), ::testing::Not(::testing::HasSubstr("\n")));
+  return ::testing::AllOf(message_matcher(std::forward<M>(m)), ::testing::Not(::testing::HasSubstr("\n")),
+                          ::testing::Not(::testing::HasSubstr("\r")));
 }
 
 }  // namespace mortonplan::test

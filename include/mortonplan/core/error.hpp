@@ -11,7 +11,10 @@ namespace mortonplan {
 /// one line and names the file (or flag), the element and what was expected.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// The message is made one line here (one_line: each line feed and carriage return becomes a
+  /// space), because messages quote the input (a value, a name, a file's text), which may hold them.
+  explicit InputError(const std::string& what);
+  explicit InputError(const char* what) : InputError(std::string(what)) {}
 };
 
 }  // namespace mortonplan
