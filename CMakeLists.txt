@@ -207,8 +207,12 @@ if(MORTONPLAN_BUILD_BENCHMARKS)
 endif()
 
 # ---- fuzzing (docs/reliability.md) ------------------------------------------------------------
-# libFuzzer comes with clang only. Its coverage instrumentation (-fsanitize=fuzzer-no-link) goes
-# into mortonplan's own libraries, not the tests or the CLI; the fuzz targets link libFuzzer.
+# libFuzzer comes with clang only. Its coverage instrumentation goes into mortonplan's own
+# libraries, not the tests or the CLI; the fuzz targets link libFuzzer. The parsing areas (core,
+# io, eval) get all of it (-fsanitize=fuzzer-no-link: edge counters and comparison tracing, which
+# guides the mutations through number and name checks); the compute areas get the edge counters
+# only: tracing every comparison of the collision, kd-tree and planner loops would slow the
+# sanitizer tests, which run the same libraries, for little gain.
 if(MORTONPLAN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "MORTONPLAN_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
@@ -217,8 +221,12 @@ if(MORTONPLAN_FUZZ)
   foreach(t ${MORTONPLAN_AREA_TARGETS} mortonplan_nn_cxx17 mortonplan_ompl)
     if(TARGET ${t})
       get_target_property(type ${t} TYPE)
-      if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      if(type STREQUAL "INTERFACE_LIBRARY")
+        continue()
+      elseif(t MATCHES "^mortonplan_(core|io|eval)$")
         target_compile_options(${t} PRIVATE -fsanitize=fuzzer-no-link)
+      else()
+        target_compile_options(${t} PRIVATE -fsanitize-coverage=inline-8bit-counters,pc-table)
       endif()
     endif()
   endforeach()
