@@ -539,7 +539,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   std::vector<Aabb3> boxes;
   std::vector<std::uint32_t> first;
   for (std::uint32_t i = 0; i < m.pieces.size(); ++i) {
-    if ((i & 4095u) == 0) deadline.check("the collision world build");
+    if ((i & 4095u) == 4095u) deadline.check("the collision world build");
     if (first.empty() || i - first.back() == kChunkPieces || m.pieces[i].id != m.pieces[i - 1].id) {
       first.push_back(i);
       boxes.emplace_back();
@@ -552,7 +552,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   sorted.reserve(m.pieces.size());
   m.chunk_first.reserve(first.size());
   for (std::uint32_t c : m.bvh.order()) {
-    if ((m.chunk_first.size() & 1023u) == 0) deadline.check("the collision world build");  // 4096 pieces
+    if ((m.chunk_first.size() & 1023u) == 1023u) deadline.check("the collision world build");  // 4096 pieces
     m.chunk_first.push_back(static_cast<std::uint32_t>(sorted.size()));
     for (std::uint32_t i = first[c]; i < first[c + 1]; ++i) sorted.push_back(m.pieces[i]);
   }

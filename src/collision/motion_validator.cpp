@@ -49,6 +49,10 @@ std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
   return std::nullopt;
 }
 
+Violation MotionValidator::collision_violation(const CollisionHit& hit) const {
+  return mortonplan::collision_violation(hit, constraints_.clearance);
+}
+
 std::optional<ViolationKind> MotionValidator::state_fault(const StateXYT& s) const {
   if (constraints_.keep_in_bounds && scenario_->bounds && !scenario_->bounds->contains(s.xy()))
     return ViolationKind::OutOfBounds;

@@ -53,11 +53,8 @@ ValidationReport validate_path(const MotionValidator& validator, const PlanningP
     if (!v) continue;
     if (v->kind == ViolationKind::Collision) {
       // Report the earliest contact along the motion (check_motion stops at the first piece found).
-      if (const auto hit = validator.collision().earliest_contact(path[i], path[i + 1])) {
-        v->obstacle_id = hit->obstacle_id;
-        v->t = hit->t;
-        v->detail = "collision with obstacle " + std::to_string(hit->obstacle_id) + " at t=" + num(hit->t);
-      }
+      if (const auto hit = validator.collision().earliest_contact(path[i], path[i + 1]))
+        *v = validator.collision_violation(*hit);
     }
     std::string reason = "waypoint " + std::to_string(i) + " -> " + std::to_string(i + 1) + ": " + v->detail;
     return fail(i, std::move(*v), std::move(reason));

@@ -48,6 +48,8 @@ class MotionValidator {
   std::optional<Violation> check_motion(const StateXYT& a, const StateXYT& b) const;
   /// Cheap tests only (time, speed, bounds, road), no collision query.
   std::optional<Violation> check_motion_kinematics(const StateXYT& a, const StateXYT& b) const;
+  /// The Collision violation a hit stands for (its message names the clearance when there is one).
+  Violation collision_violation(const CollisionHit& hit) const;
   /// The kind of check_state's violation, without its message.
   std::optional<ViolationKind> state_fault(const StateXYT& s) const;
   /// The planners' hot path: the kind of check_motion's violation (the same tests in the same

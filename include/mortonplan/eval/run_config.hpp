@@ -17,9 +17,9 @@ namespace mortonplan {
 /// Constraint flags as the user gives them; unset fields keep the base value.
 struct ConstraintOptions {
   std::optional<double> radius;         ///< [map units], finite, >= 0
-  std::optional<double> clearance;      ///< [map units], finite, >= 0
   std::optional<double> max_speed_mps;  ///< [map units per second], finite, >= 0; 0 = unlimited
   bool off_road = false;                ///< turn road keeping off
+  std::optional<double> clearance;      ///< [map units], finite, >= 0
 };
 
 /// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in bounds.
