@@ -45,7 +45,7 @@ std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
                      point_text(s.x, s.y) + " is outside the map bounds"};
   if (constraints_.road_keeping && !area_.empty() && !area_.contains(s.xy()))
     return Violation{ViolationKind::OffRoad, std::nullopt, s.t, point_text(s.x, s.y) + " is outside the drivable area"};
-  if (const auto hit = world_.check_state(s)) return collision_violation(*hit, constraints_.clearance);
+  if (const auto hit = world_.check_state(s)) return collision_violation(*hit);
   return std::nullopt;
 }
 
@@ -94,7 +94,7 @@ std::optional<Violation> MotionValidator::check_motion_kinematics(const StateXYT
 
 std::optional<Violation> MotionValidator::check_motion(const StateXYT& a, const StateXYT& b) const {
   if (auto v = check_motion_kinematics(a, b)) return v;
-  if (const auto hit = world_.check_motion(a, b)) return collision_violation(*hit, constraints_.clearance);
+  if (const auto hit = world_.check_motion(a, b)) return collision_violation(*hit);
   return std::nullopt;
 }
 
