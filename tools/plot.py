@@ -64,6 +64,8 @@ def main(argv):
     for g in d.get("goals", []):
         for p in g.get("polygons", []):
             ax.add_patch(Polygon(p, closed=True, facecolor="#ff7f0e", alpha=0.35, edgecolor="#d62728", zorder=4))
+        for p in g.get("points", []):
+            ax.plot([p[0]], [p[1]], marker="X", color="#d62728", markersize=10, zorder=4)
     path = d.get("path", [])
     if len(path) >= 2:
         segs = [[path[i][:2], path[i + 1][:2]] for i in range(len(path) - 1)]

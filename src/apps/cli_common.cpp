@@ -58,24 +58,8 @@ struct TempFile {
 
 }  // namespace
 
-double parse_real(const std::string& text, const std::string& flag, double min, double max) {
-  const double v = parse_finite_double(text, flag);
-  if (v < min || v > max)
-    throw InputError(flag + ": " + text + " is out of range [" + format_general(min) + ", " + format_general(max) +
-                     "]");
-  return v;
-}
-
-long long parse_int(const std::string& text, const std::string& flag, long long min, long long max) {
-  const long long v = parse_integer(text, flag);
-  if (v < min || v > max)
-    throw InputError(flag + ": " + text + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) +
-                     "]");
-  return v;
-}
-
 std::uint64_t parse_seed(const std::string& text, const std::string& flag) {
-  return static_cast<std::uint64_t>(parse_int(text, flag, 0, std::numeric_limits<long long>::max()));
+  return static_cast<std::uint64_t>(parse_integer_in(text, flag, 0, std::numeric_limits<long long>::max()));
 }
 
 void ParamFlags::add_to(CLI::App& app) {
@@ -117,9 +101,9 @@ void ConstraintFlags::add_to(CLI::App& app) {
 
 ConstraintOptions ConstraintFlags::options() const {
   ConstraintOptions o;
-  if (radius_opt_->count()) o.radius = parse_real(radius_, "--radius", 0.0, 1e300);
-  if (clearance_opt_->count()) o.clearance = parse_real(clearance_, "--clearance", 0.0, 1e300);
-  if (max_speed_opt_->count()) o.max_speed_mps = parse_real(max_speed_, "--max-speed", 0.0, 1e300);
+  if (radius_opt_->count()) o.radius = parse_real_in(radius_, "--radius", 0.0, 1e300);
+  if (clearance_opt_->count()) o.clearance = parse_real_in(clearance_, "--clearance", 0.0, 1e300);
+  if (max_speed_opt_->count()) o.max_speed_mps = parse_real_in(max_speed_, "--max-speed", 0.0, 1e300);
   o.off_road = off_road_;
   return o;
 }

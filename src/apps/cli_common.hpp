@@ -11,14 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
 #include "mortonplan/eval/run_config.hpp"
 
 namespace mortonplan::cli {
 
-/// Strict flag parsing (whole string, finite); throw InputError "--flag: ...".
-double parse_real(const std::string& text, const std::string& flag, double min, double max);
-long long parse_int(const std::string& text, const std::string& flag, long long min, long long max);
+/// A seed flag: an integer in [0, 2^63 - 1] (parse_integer_in, core/params.hpp); InputError "--flag: ...".
 std::uint64_t parse_seed(const std::string& text, const std::string& flag);
 
 /// One string option per planner parameter name (union over planner_table() and the common params).

@@ -102,8 +102,8 @@ class BenchCommand : public Command {
   int run() override {
     BenchRequest req;
     req.planners = planner_names(planners_);
-    req.seeds = seeds_opt_->count() ? static_cast<std::uint64_t>(parse_int(seeds_, "--seeds", 1, 1000000)) : 1;
-    req.threads = threads_opt_->count() ? static_cast<unsigned>(parse_int(threads_, "--threads", 1, 1024)) : 0;
+    req.seeds = seeds_opt_->count() ? static_cast<std::uint64_t>(parse_integer_in(seeds_, "--seeds", 1, 1000000)) : 1;
+    req.threads = threads_opt_->count() ? static_cast<unsigned>(parse_integer_in(threads_, "--threads", 1, 1024)) : 0;
     req.params = params_.given();
     req.constraints = constraints_.options();
     req.planning_problem = problem_.id();

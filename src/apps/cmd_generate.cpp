@@ -38,8 +38,8 @@ class GenerateCommand : public Command {
     if (gap_opt_->count() && c.style != SyntheticStyle::Gate && c.style != SyntheticStyle::Corridor)
       throw InputError("--gap: only with --style gate or corridor");
     if (window_opt_->count() && c.style != SyntheticStyle::Gate) throw InputError("--window: only with --style gate");
-    if (gap_opt_->count()) c.gap = parse_real(gap_, "--gap", 1e-9, 1e6);
-    if (window_opt_->count()) c.window = static_cast<int>(parse_int(window_, "--window", 1, 100000));
+    if (gap_opt_->count()) c.gap = parse_real_in(gap_, "--gap", 1e-9, 1e6);
+    if (window_opt_->count()) c.window = static_cast<int>(parse_integer_in(window_, "--window", 1, 100000));
     c.exact_time_goal = exact_time_goal_;
   }
 
@@ -47,7 +47,7 @@ class GenerateCommand : public Command {
     if (suite_opt_->count()) {
       for (CLI::Option* o : {out_opt_, map_opt_, steps_opt_, obst_opt_, seed_opt_})
         if (o->count()) throw InputError(o->get_name() + ": not allowed with --suite");
-      const long long m = seeds_opt_->count() ? parse_int(seeds_, "--seeds", 1, 10000) : 1;
+      const long long m = seeds_opt_->count() ? parse_integer_in(seeds_, "--seeds", 1, 10000) : 1;
       std::error_code ec;
       std::filesystem::create_directories(suite_, ec);
       if (ec || !std::filesystem::is_directory(suite_))
@@ -67,9 +67,9 @@ class GenerateCommand : public Command {
     if (seeds_opt_->count()) throw InputError("--seeds: only with --suite (use --seed for one scenario)");
     if (!out_opt_->count()) throw InputError("generate: expected -o FILE.xml or --suite DIR");
     SyntheticConfig c;
-    if (map_opt_->count()) c.map_size = parse_real(map_size_, "--map-size", 1e-9, 1e6);
-    if (steps_opt_->count()) c.time_steps = static_cast<int>(parse_int(steps_, "--time-steps", 1, 100000));
-    if (obst_opt_->count()) c.obstacles = static_cast<int>(parse_int(obstacles_, "--obstacles", 0, 100000));
+    if (map_opt_->count()) c.map_size = parse_real_in(map_size_, "--map-size", 1e-9, 1e6);
+    if (steps_opt_->count()) c.time_steps = static_cast<int>(parse_integer_in(steps_, "--time-steps", 1, 100000));
+    if (obst_opt_->count()) c.obstacles = static_cast<int>(parse_integer_in(obstacles_, "--obstacles", 0, 100000));
     if (seed_opt_->count()) c.seed = parse_seed(seed_, "--seed");
     apply_style(c);
     write_commonroad(generate_synthetic(c), out_);

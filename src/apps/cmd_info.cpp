@@ -19,6 +19,8 @@ std::string shape_text(const Shape& s) {
   if (const auto* r = std::get_if<Rectangle>(&s))
     os << "rectangle " << r->length << "x" << r->width << " at (" << r->center.x << ", " << r->center.y
        << ") orientation " << r->orientation;
+  else if (is_point(s))
+    os << "point (" << center_of(s).x << ", " << center_of(s).y << ")";
   else if (const auto* c = std::get_if<Circle>(&s))
     os << "circle r=" << c->radius << " at (" << c->center.x << ", " << c->center.y << ")";
   else if (const auto* p = std::get_if<Polygon>(&s)) {

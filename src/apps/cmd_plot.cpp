@@ -29,7 +29,7 @@ class PlotCommand : public Command {
   int run() override {
     check_plot_output(out_, "-o");
     std::optional<double> radius;
-    if (radius_opt_->count()) radius = parse_real(radius_, "--radius", 0.0, 1e300);
+    if (radius_opt_->count()) radius = parse_real_in(radius_, "--radius", 0.0, 1e300);
     const std::optional<std::int64_t> flag_problem = problem_.id();
     const Scenario s = load_scenario(scenario_);
     ResultFile rf;

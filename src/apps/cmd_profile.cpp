@@ -68,19 +68,19 @@ class ProfileCommand : public Command {
       }
       if (!found) throw InputError("--free: no variant labelled '" + f.substr(0, eq) + "'");
     }
-    rq.seeds = seeds_opt_->count() ? static_cast<std::uint64_t>(parse_int(seeds_, "--seeds", 1, 1000)) : 1;
-    rq.jobs = jobs_opt_->count() ? static_cast<unsigned>(parse_int(jobs_, "--jobs", 1, 256))
+    rq.seeds = seeds_opt_->count() ? static_cast<std::uint64_t>(parse_integer_in(seeds_, "--seeds", 1, 1000)) : 1;
+    rq.jobs = jobs_opt_->count() ? static_cast<unsigned>(parse_integer_in(jobs_, "--jobs", 1, 256))
                                  : std::max(1u, std::thread::hardware_concurrency());
     rq.valgrind = valgrind_;
     MachineModel& m = rq.machine;
-    if (!clock_.empty()) m.clock_ghz = parse_real(clock_, "--clock-ghz", 1e-3, 1e3);
+    if (!clock_.empty()) m.clock_ghz = parse_real_in(clock_, "--clock-ghz", 1e-3, 1e3);
     if (!l1i_.empty()) m.l1i = parse_cache_geometry(l1i_, "--l1i");
     if (!l1d_.empty()) m.l1d = parse_cache_geometry(l1d_, "--l1d");
     if (!l2_.empty()) m.l2 = parse_cache_geometry(l2_, "--l2");
     if (!l3_.empty()) m.l3 = parse_cache_geometry(l3_, "--l3");
-    if (!l2_lat_.empty()) m.l2_latency = unsigned(parse_int(l2_lat_, "--l2-latency", 0, 1000000));
-    if (!l3_lat_.empty()) m.l3_latency = unsigned(parse_int(l3_lat_, "--l3-latency", 0, 1000000));
-    if (!mem_lat_.empty()) m.memory_latency = unsigned(parse_int(mem_lat_, "--memory-latency", 0, 1000000));
+    if (!l2_lat_.empty()) m.l2_latency = unsigned(parse_integer_in(l2_lat_, "--l2-latency", 0, 1000000));
+    if (!l3_lat_.empty()) m.l3_latency = unsigned(parse_integer_in(l3_lat_, "--l3-latency", 0, 1000000));
+    if (!mem_lat_.empty()) m.memory_latency = unsigned(parse_integer_in(mem_lat_, "--memory-latency", 0, 1000000));
     rq.params = params_.given();
     // Under valgrind a run is ~50-100x slower: no wall-clock limit unless one is asked for (the
     // iteration limit still bounds every run, and a time limit would make counts machine-dependent).

@@ -149,7 +149,7 @@ class ReproduceCommand : public Command {
     }
     rq.out = out_opt_->count() ? fs::path(out_) : fs::path("mortonplan-reproduce");
     if (shard_opt_->count()) rq.shard = parse_shard(shard_);
-    rq.jobs = jobs_opt_->count() ? unsigned(parse_int(jobs_, "--jobs", 1, 256))
+    rq.jobs = jobs_opt_->count() ? unsigned(parse_integer_in(jobs_, "--jobs", 1, 256))
                                  : std::max(1u, std::thread::hardware_concurrency());
     if (us101_opt_->count()) {
       if (us101_ != "none") {

@@ -56,18 +56,19 @@ class StressCommand : public Command {
 
   int run() override {
     StressOptions o;
-    if (runs_opt_->count()) o.runs = static_cast<std::uint64_t>(parse_int(runs_, "--runs", 1, 100000000));
+    if (runs_opt_->count()) o.runs = static_cast<std::uint64_t>(parse_integer_in(runs_, "--runs", 1, 100000000));
     if (first_opt_->count())
-      o.first = static_cast<std::uint64_t>(parse_int(first_, "--first", 0, std::numeric_limits<long long>::max()));
+      o.first =
+          static_cast<std::uint64_t>(parse_integer_in(first_, "--first", 0, std::numeric_limits<long long>::max()));
     if (seed_opt_->count()) o.seed = parse_seed(seed_, "--seed");
-    o.threads = threads_opt_->count() ? static_cast<unsigned>(parse_int(threads_, "--threads", 1, 1024))
+    o.threads = threads_opt_->count() ? static_cast<unsigned>(parse_integer_in(threads_, "--threads", 1, 1024))
                                       : std::max(1u, std::thread::hardware_concurrency());
     if (!planners_.empty()) o.planners = name_list(planners_, "--planners");
     if (!stores_.empty()) o.stores = name_list(stores_, "--store");
-    if (limit_opt_->count()) o.time_limit_s = parse_real(time_limit_, "--time-limit", 1e-3, 86400.0);
-    if (tiny_opt_->count()) o.tiny_time_limit_s = parse_real(tiny_limit_, "--tiny-time-limit", 1e-3, 86400.0);
-    if (fraction_opt_->count()) o.tiny_fraction = parse_real(tiny_fraction_, "--tiny-fraction", 0.0, 1.0);
-    if (iter_opt_->count()) o.max_iterations = parse_int(max_iterations_, "--max-iterations", 1, 1000000000);
+    if (limit_opt_->count()) o.time_limit_s = parse_real_in(time_limit_, "--time-limit", 1e-3, 86400.0);
+    if (tiny_opt_->count()) o.tiny_time_limit_s = parse_real_in(tiny_limit_, "--tiny-time-limit", 1e-3, 86400.0);
+    if (fraction_opt_->count()) o.tiny_fraction = parse_real_in(tiny_fraction_, "--tiny-fraction", 0.0, 1.0);
+    if (iter_opt_->count()) o.max_iterations = parse_integer_in(max_iterations_, "--max-iterations", 1, 1000000000);
     check_stress_options(o);
     if (!out_.empty()) {
       std::error_code ec;

@@ -10,26 +10,47 @@
 namespace mortonplan {
 
 double parse_finite_double(std::string_view text, std::string_view what) {
-  double v = 0.0;
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (!text.empty() && *first == '+') ++first;
-  auto [ptr, ec] = std::from_chars(first, last, v);
-  if (text.empty() || ec != std::errc() || ptr != last)
-    throw InputError(std::string(what) + ": expected a number, got '" + std::string(text) + "'");
-  if (!std::isfinite(v))
-    throw InputError(std::string(what) + ": expected a finite number, got '" + std::string(text) + "'");
-  return v;
+  const ParsedNumber<double> v = parse_double(text);
+  switch (v.fault) {
+    case NumberFault::None:
+      return v.value;
+    case NumberFault::NotFinite:
+      throw InputError(std::string(what) + ": expected a finite number, got '" + std::string(text) + "'");
+    case NumberFault::Syntax:
+      throw InputError(std::string(what) + ": expected a number, got '" + std::string(text) + "'");
+    default:
+      throw InputError(std::string(what) + ": " + number_range_reason(v.fault, "'" + std::string(text) + "'", false));
+  }
 }
 
 long long parse_integer(std::string_view text, std::string_view what) {
-  long long v = 0;
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (!text.empty() && *first == '+') ++first;
-  auto [ptr, ec] = std::from_chars(first, last, v);
-  if (text.empty() || ec != std::errc() || ptr != last)
-    throw InputError(std::string(what) + ": expected an integer, got '" + std::string(text) + "'");
+  const ParsedNumber<long long> v = parse_int64(text);
+  if (v) return v.value;
+  if (v.fault == NumberFault::OutOfRange)
+    throw InputError(std::string(what) + ": " + number_range_reason(v.fault, "'" + std::string(text) + "'", true));
+  throw InputError(std::string(what) + ": expected an integer, got '" + std::string(text) + "'");
+}
+
+namespace {
+[[noreturn]] void throw_out_of_range(std::string_view text, std::string_view what, const std::string& min,
+                                     const std::string& max) {
+  throw InputError(std::string(what) + ": " + std::string(text) + " is out of range [" + min + ", " + max + "]");
+}
+}  // namespace
+
+double parse_real_in(std::string_view text, std::string_view what, double min, double max) {
+  const NumberFault fault = parse_double(text).fault;
+  if (fault == NumberFault::OutOfRange) throw_out_of_range(text, what, format_general(min), format_general(max));
+  const double v = parse_finite_double(text, what);
+  if (v < min || v > max) throw_out_of_range(text, what, format_general(min), format_general(max));
+  return v;
+}
+
+long long parse_integer_in(std::string_view text, std::string_view what, long long min, long long max) {
+  const NumberFault fault = parse_int64(text).fault;
+  if (fault == NumberFault::OutOfRange) throw_out_of_range(text, what, std::to_string(min), std::to_string(max));
+  const long long v = parse_integer(text, what);
+  if (v < min || v > max) throw_out_of_range(text, what, std::to_string(min), std::to_string(max));
   return v;
 }
 
@@ -59,18 +80,14 @@ void ParamSet::set(std::string_view name, std::string_view value) {
   const std::string flag = "--" + s.name;
   std::string text(value);
   switch (s.kind) {
-    case ParamKind::Real: {
-      const double v = parse_finite_double(value, flag);
-      if (v < s.min || v > s.max)
-        throw InputError(flag + ": " + text + " is out of range [" + format_general(s.min) + ", " +
-                         format_general(s.max) + "]");
+    case ParamKind::Real:
+      parse_real_in(value, flag, s.min, s.max);
       break;
-    }
     case ParamKind::Integer: {
-      const long long v = parse_integer(value, flag);
-      if (double(v) < s.min || double(v) > s.max)
-        throw InputError(flag + ": " + text + " is out of range [" + format_general(s.min) + ", " +
-                         format_general(s.max) + "]");
+      const NumberFault fault = parse_int64(value).fault;
+      const long long v = fault == NumberFault::OutOfRange ? 0 : parse_integer(value, flag);
+      if (fault == NumberFault::OutOfRange || double(v) < s.min || double(v) > s.max)
+        throw_out_of_range(text, flag, format_general(s.min), format_general(s.max));
       break;
     }
     case ParamKind::Bool:

@@ -1,7 +1,10 @@
 #include "mortonplan/core/text.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <system_error>
 
 namespace mortonplan {
@@ -62,6 +65,51 @@ std::optional<std::uint64_t> parse_unsigned(std::string_view text) {
   const auto res = std::from_chars(text.data(), text.data() + text.size(), v, 10);
   if (res.ec != std::errc() || res.ptr != text.data() + text.size()) return std::nullopt;
   return v;
+}
+
+ParsedNumber<double> parse_double(std::string_view text) {
+  text = strip_leading_plus(text);
+  double v = 0.0;
+  const auto res = std::from_chars(text.data(), text.data() + text.size(), v, std::chars_format::general);
+  if (text.empty() || res.ptr != text.data() + text.size()) return {0.0, NumberFault::Syntax};
+  if (res.ec == std::errc::result_out_of_range) {
+    // from_chars leaves v untouched and does not say which way the range was left; strtod (in the C
+    // locale this program never changes) rounds to 0 on underflow and to HUGE_VAL on overflow.
+    const std::string copy(text);
+    const double r = std::strtod(copy.c_str(), nullptr);
+    return {0.0, std::abs(r) < 1.0 ? NumberFault::Underflow : NumberFault::OutOfRange};
+  }
+  if (res.ec != std::errc()) return {0.0, NumberFault::Syntax};
+  if (!std::isfinite(v)) return {0.0, NumberFault::NotFinite};
+  return {v, NumberFault::None};
+}
+
+ParsedNumber<long long> parse_int64(std::string_view text) {
+  text = strip_leading_plus(text);
+  long long v = 0;
+  const auto res = std::from_chars(text.data(), text.data() + text.size(), v, 10);
+  if (text.empty() || res.ptr != text.data() + text.size()) return {0, NumberFault::Syntax};
+  if (res.ec == std::errc::result_out_of_range) return {0, NumberFault::OutOfRange};
+  if (res.ec != std::errc()) return {0, NumberFault::Syntax};
+  return {v, NumberFault::None};
+}
+
+std::string number_range_reason(NumberFault fault, std::string_view shown, bool integer) {
+  const std::string quoted(shown);
+  switch (fault) {
+    case NumberFault::OutOfRange:
+      if (integer)
+        return quoted + " is out of range (an integer here lies in [" +
+               std::to_string(std::numeric_limits<long long>::min()) + ", " +
+               std::to_string(std::numeric_limits<long long>::max()) + "])";
+      return quoted + " is out of range (a double's magnitude is at most " +
+             format_general(std::numeric_limits<double>::max()) + ")";
+    case NumberFault::Underflow:
+      return quoted + " underflows (a nonzero double's magnitude is at least " +
+             format_general(std::numeric_limits<double>::denorm_min(), 2) + "; write 0 if 0 is meant)";
+    default:
+      return "";
+  }
 }
 
 std::string format_general(double v, int significant) {

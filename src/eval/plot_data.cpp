@@ -97,10 +97,21 @@ nlohmann::json make_plot_data(const Scenario& scenario, std::optional<std::size_
   if (pp) {
     j["start"] = {pp->initial.x, pp->initial.y, pp->initial.t};
     box.expand(pp->initial.xy());
-    for (const GoalState& g : pp->goals)
-      goals.push_back({{"polygons", shapes_json(g.position, box)},
+    for (const GoalState& g : pp->goals) {
+      // Goal points have no outline to fill: they are listed apart and drawn as markers.
+      ShapeSet regions;
+      std::vector<Vec2> points;
+      for (const Shape& s : g.position) {
+        if (is_point(s))
+          points.push_back(center_of(s));
+        else
+          regions.push_back(s);
+      }
+      goals.push_back({{"polygons", shapes_json(regions, box)},
+                       {"points", points_json(points, box)},
                        {"time", {g.time.lo, g.time.hi}},
                        {"anywhere", !g.has_position()}});
+    }
   } else {
     j["start"] = nullptr;
   }

@@ -3,6 +3,7 @@
 #include "mortonplan/eval/stress.hpp"
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -64,6 +65,13 @@ std::string digits_to_hash(const std::string& text) {
 
 std::string fmt_ms(double v) { return format_fixed(v, 1); }
 
+/// CPU time of the calling thread [ms].
+double thread_cpu_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
+
 long peak_rss_kib() {
   rusage u{};
   if (::getrusage(RUSAGE_SELF, &u) != 0) return 0;
@@ -81,8 +89,16 @@ void StressTally::add(const StressRun& r) {
   }
   worst_time_ms = std::max(worst_time_ms, r.time_ms);
   if (r.at_limit()) {
+    const double limit_ms = r.c.time_limit_s * 1000.0;
+    if (at_limit == 0 || r.time_ms - limit_ms > worst_overrun_ms) {
+      worst_overrun_ms = r.time_ms - limit_ms;
+      worst_overrun_run = r.c.index;
+    }
+    if (at_limit == 0 || r.cpu_ms - limit_ms > worst_cpu_overrun_ms) {
+      worst_cpu_overrun_ms = r.cpu_ms - limit_ms;
+      worst_cpu_overrun_run = r.c.index;
+    }
     ++at_limit;
-    worst_overrun_ms = std::max(worst_overrun_ms, r.time_ms - r.c.time_limit_s * 1000.0);
   }
   dense_samples += r.dense_samples;
   if (r.solved()) {
@@ -210,7 +226,9 @@ StressRun run_stress_case(const StressCase& c) {
     req.constraints = c.constraints;
     req.seed = c.plan_seed;
     req.params = c.params;
+    const double cpu0 = thread_cpu_ms();
     const PlanResult result = run_planner(find_planner(c.planner), req);
+    r.cpu_ms = thread_cpu_ms() - cpu0;
     r.status = result.status;
     r.message = result.message;
     r.time_ms = result.time_ms;
@@ -270,12 +288,16 @@ std::string format_stress_report(const StressReport& rep) {
   using detail::TableColumn;
   std::vector<std::vector<std::string>> rows;
   rows.push_back({"planner", "runs", "solved", "failed", "invalid", "rejected", "disagree", "errors", "worst ms",
-                  "at limit", "worst over ms"});
+                  "at limit", "worst over ms (run)", "cpu over ms (run)"});
+  auto over = [](const StressTally& t, double ms, std::uint64_t run) {
+    return t.at_limit ? fmt_ms(ms) + " (" + std::to_string(run) + ")" : std::string("-");
+  };
   auto row = [&](const std::string& name, const StressTally& t) {
     rows.push_back({name, std::to_string(t.runs), std::to_string(t.solved), std::to_string(t.failed),
                     std::to_string(t.invalid), std::to_string(t.rejected), std::to_string(t.disagreements),
                     std::to_string(t.errors), fmt_ms(t.worst_time_ms), std::to_string(t.at_limit),
-                    t.at_limit ? fmt_ms(t.worst_overrun_ms) : "-"});
+                    over(t, t.worst_overrun_ms, t.worst_overrun_run),
+                    over(t, t.worst_cpu_overrun_ms, t.worst_cpu_overrun_run)});
   };
   for (const std::string& p : rep.planners) row(p, rep.by_planner.at(p));
   row("total", rep.total);
@@ -309,12 +331,21 @@ std::string format_stress_report(const StressReport& rep) {
 namespace {
 
 nlohmann::json tally_json(const StressTally& t) {
-  nlohmann::json j{{"runs", t.runs},           {"solved", t.solved},
-                   {"failed", t.failed},       {"invalid", t.invalid},
-                   {"rejected", t.rejected},   {"disagreements", t.disagreements},
-                   {"errors", t.errors},       {"worst_time_ms", t.worst_time_ms},
-                   {"at_limit", t.at_limit},   {"worst_overrun_ms", t.worst_overrun_ms},
-                   {"tiny_runs", t.tiny_runs}, {"dense_samples", t.dense_samples}};
+  nlohmann::json j{{"runs", t.runs},
+                   {"solved", t.solved},
+                   {"failed", t.failed},
+                   {"invalid", t.invalid},
+                   {"rejected", t.rejected},
+                   {"disagreements", t.disagreements},
+                   {"errors", t.errors},
+                   {"worst_time_ms", t.worst_time_ms},
+                   {"at_limit", t.at_limit},
+                   {"worst_overrun_ms", t.worst_overrun_ms},
+                   {"worst_overrun_run", t.worst_overrun_run},
+                   {"worst_cpu_overrun_ms", t.worst_cpu_overrun_ms},
+                   {"worst_cpu_overrun_run", t.worst_cpu_overrun_run},
+                   {"tiny_runs", t.tiny_runs},
+                   {"dense_samples", t.dense_samples}};
   j["failed_by_reason"] = nlohmann::json::object();
   for (const auto& [why, n] : t.failed_by_reason) j["failed_by_reason"][why] = n;
   return j;
@@ -404,6 +435,7 @@ nlohmann::json stress_run_to_json(const StressRun& r, const StressOptions& o) {
                                                       : "failed"},
           {"message", r.message},
           {"time_ms", r.time_ms},
+          {"cpu_ms", r.cpu_ms},
           {"iterations", r.iterations},
           {"waypoints", r.waypoints},
           {"validator", {{"valid", r.validator_ok}, {"reason", r.validator_reason}}},

@@ -282,15 +282,25 @@ class Reader {
   double positive_attribute(pugi::xml_node n, const char* name) const {
     const std::string text = required_attribute(n, name);
     const auto v = detail::parse_decimal(text);
-    if (!v || *v <= 0.0) fail(n, std::string(name) + "=" + quoted(text) + ": expected a positive finite number");
-    return *v;
+    range_fault(n, std::string(name) + "=", v.fault, text, false);
+    if (!v || v.value <= 0.0) fail(n, std::string(name) + "=" + quoted(text) + ": expected a positive finite number");
+    return v.value;
+  }
+
+  /// A number beyond its type, or a decimal underflowing to 0: fails with that reason (the text
+  /// quoted, surrounding white space dropped), `prefix` naming the attribute ("id=") or "" for text.
+  void range_fault(pugi::xml_node n, const std::string& prefix, NumberFault fault, std::string_view text,
+                   bool integer) const {
+    if (fault != NumberFault::OutOfRange && fault != NumberFault::Underflow) return;
+    fail(n, prefix + number_range_reason(fault, quoted(trim(text, kXmlWhitespace)), integer));
   }
 
   std::int64_t id_of(pugi::xml_node n) const {
     const std::string text = required_attribute(n, "id");
     const auto v = detail::parse_integer_text(text);
-    if (!v || *v <= 0) fail(n, "id=" + quoted(text) + ": expected a positive integer");
-    return *v;
+    range_fault(n, "id=", v.fault, text, true);
+    if (!v || v.value <= 0) fail(n, "id=" + quoted(text) + ": expected a positive integer");
+    return v.value;
   }
 
   /// The schema's key: the id of every element directly under the root (lanelets, traffic signs and
@@ -316,15 +326,17 @@ class Reader {
   std::int64_t ref_of(pugi::xml_node n) const {
     const std::string text = required_attribute(n, "ref");
     const auto v = detail::parse_integer_text(text);
+    range_fault(n, "ref=", v.fault, text, true);
     if (!v) fail(n, "ref=" + quoted(text) + ": expected an integer");
-    return *v;
+    return v.value;
   }
 
   double number(pugi::xml_node n) const {
     const char* text = n.text().get();
     const auto v = detail::parse_decimal(text);
+    range_fault(n, "", v.fault, text, false);
     if (!v) fail(n, "expected a finite number, found " + quoted(text));
-    return *v;
+    return v.value;
   }
   double number_child(pugi::xml_node n, const char* name) const { return number(required_child(n, name, "a number")); }
   double positive_child(pugi::xml_node n, const char* name) const {
@@ -336,8 +348,9 @@ class Reader {
   long long integer(pugi::xml_node n) const {
     const char* text = n.text().get();
     const auto v = detail::parse_integer_text(text);
+    range_fault(n, "", v.fault, text, true);
     if (!v) fail(n, "expected an integer, found " + quoted(text));
-    return *v;
+    return v.value;
   }
 
   /// <exact>v</exact> or <intervalStart>a</intervalStart><intervalEnd>b</intervalEnd> (a <= b).
@@ -604,21 +617,29 @@ class Reader {
     g.time = {tv.lo, tv.hi};
     if (const pugi::xml_node p = n.child("position")) {
       std::vector<pugi::xml_node> refs;
+      const auto elements = std::count_if(p.children().begin(), p.children().end(),
+                                          [](pugi::xml_node c) { return c.type() == pugi::node_element; });
       for (const pugi::xml_node c : p.children()) {
         if (c.type() != pugi::node_element) continue;
         if (std::strcmp(c.name(), "lanelet") == 0) {
           refs.push_back(c);
+        } else if (std::strcmp(c.name(), "point") == 0) {
+          // A goal point (the schema's state <position> choice, which goalState's positionInterval
+          // lacks; commonroad-io writes one for a goal given as a point): the region of zero area
+          // {point}, alone, as in the schema's choice.
+          if (elements != 1) fail(c, "a goal <point> must be the only element of its <position>");
+          g.position.push_back(point_region(point(c)));
         } else if (auto s = shape_element(c)) {
           g.position.push_back(std::move(*s));
         } else {
-          fail(c, "unexpected element; expected <rectangle>, <circle>, <polygon> or <lanelet>");
+          fail(c, "unexpected element; expected <point>, <rectangle>, <circle>, <polygon> or <lanelet>");
         }
       }
       for (const pugi::xml_node r : refs) {
         g.position.push_back(lanelet_polygon(r));
         g.lanelet_ids.push_back(ref_of(r));
       }
-      if (g.position.empty()) fail(p, "expected <rectangle>, <circle>, <polygon> or <lanelet>");
+      if (g.position.empty()) fail(p, "expected <point>, <rectangle>, <circle>, <polygon> or <lanelet>");
     }
     if (const pugi::xml_node v = n.child("velocity")) {
       const Value vv = value(v, false);

@@ -322,7 +322,12 @@ class Writer {
     if ((shapes != nullptr && !shapes->empty()) || (refs != nullptr && !refs->empty())) {
       open(3, "position");
       if (shapes != nullptr)
-        for (const Shape* sh : *shapes) shape(4, *sh);
+        for (const Shape* sh : *shapes) {
+          if (is_point(*sh))
+            point(4, std::get<Circle>(*sh).center);  // a goal point reads back as point_region
+          else
+            shape(4, *sh);
+        }
       if (refs != nullptr)
         for (std::int64_t id : *refs) ref(4, "lanelet", id);
       close(3, "position");
@@ -350,24 +355,30 @@ class Writer {
       // A schema <position> holds one kind of element: several kinds become alternative goal states
       // with the same time / velocity / orientation (the same set of accepted end states).
       const std::size_t tail = lanelet_tail(g);
-      std::vector<const Shape*> rects, circles, polys;
+      // A <point> is a choice of its own and stands alone, so each goal point is a goal state.
+      std::vector<const Shape*> rects, circles, polys, points;
       std::vector<std::int64_t> refs = tail ? g.lanelet_ids : std::vector<std::int64_t>{};
       for (std::size_t i = 0; i + tail < g.position.size(); ++i) {
         const Shape& sh = g.position[i];
-        (std::holds_alternative<Rectangle>(sh) ? rects
-         : std::holds_alternative<Circle>(sh)  ? circles
-                                               : polys)
+        (is_point(sh)                            ? points
+         : std::holds_alternative<Rectangle>(sh) ? rects
+         : std::holds_alternative<Circle>(sh)    ? circles
+                                                 : polys)
             .push_back(&sh);
       }
       if (tail == 0 && !g.lanelet_ids.empty()) refs = g.lanelet_ids;  // ids without stored polygons
-      const int kinds = !rects.empty() + !circles.empty() + !polys.empty() + !refs.empty();
+      const int kinds = !rects.empty() + !circles.empty() + !polys.empty() + !refs.empty() + int(points.size());
       if (kinds <= 1) {
         std::vector<const Shape*> all;
-        for (auto* v : {&rects, &circles, &polys}) all.insert(all.end(), v->begin(), v->end());
+        for (auto* v : {&rects, &circles, &polys, &points}) all.insert(all.end(), v->begin(), v->end());
         goal(g, &all, &refs, p.id);
       } else {
         for (auto* v : {&rects, &circles, &polys})
           if (!v->empty()) goal(g, v, nullptr, p.id);
+        for (const Shape* pt : points) {
+          const std::vector<const Shape*> one{pt};
+          goal(g, &one, nullptr, p.id);
+        }
         if (!refs.empty()) goal(g, nullptr, &refs, p.id);
       }
     }

@@ -25,25 +25,15 @@ std::string format_decimal(double v) {
   return s;
 }
 
-std::optional<double> parse_decimal(std::string_view text) {
-  text = strip_leading_plus(trim(text, kXmlWhitespace));
-  if (text.empty()) return std::nullopt;
-  // from_chars accepts "inf"/"nan"; reject anything that is not a digit, sign or point first.
-  const char c0 = text.front() == '-' && text.size() > 1 ? text[1] : text.front();
-  if (!((c0 >= '0' && c0 <= '9') || c0 == '.')) return std::nullopt;
-  double v = 0.0;
-  const auto res = std::from_chars(text.data(), text.data() + text.size(), v, std::chars_format::general);
-  if (res.ec != std::errc() || res.ptr != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
+ParsedNumber<double> parse_decimal(std::string_view text) {
+  text = trim(text, kXmlWhitespace);
+  if (text.empty()) return {0.0, NumberFault::Syntax};
+  // from_chars accepts "inf"/"nan"; anything that does not start like a decimal is not one.
+  const char c0 = (text.front() == '-' || text.front() == '+') && text.size() > 1 ? text[1] : text.front();
+  if (!((c0 >= '0' && c0 <= '9') || c0 == '.')) return {0.0, NumberFault::Syntax};
+  return parse_double(text);
 }
 
-std::optional<long long> parse_integer_text(std::string_view text) {
-  text = strip_leading_plus(trim(text, kXmlWhitespace));
-  if (text.empty()) return std::nullopt;
-  long long v = 0;
-  const auto res = std::from_chars(text.data(), text.data() + text.size(), v, 10);
-  if (res.ec != std::errc() || res.ptr != text.data() + text.size()) return std::nullopt;
-  return v;
-}
+ParsedNumber<long long> parse_integer_text(std::string_view text) { return parse_int64(trim(text, kXmlWhitespace)); }
 
 }  // namespace mortonplan::detail

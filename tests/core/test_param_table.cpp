@@ -92,6 +92,12 @@ TEST(ParamTable, BadValuesAndUnknownChoicesAreErrors) {
                         testing::StrEq("--colour: expected one of red|green|blue, got 'purple'"));
   EXPECT_THROWS_MESSAGE(set.set("count", "11"), InputError, testing::StartsWith("--count: 11 is out of range"));
   EXPECT_THROWS_MESSAGE(set.set("gain", "nan"), InputError, testing::StartsWith("--gain: "));
+  // Numbers beyond what the type holds are out of the flag's range, not "not an integer".
+  EXPECT_THROWS_MESSAGE(set.set("count", "99999999999999999999"), InputError,
+                        testing::StartsWith("--count: 99999999999999999999 is out of range ["));
+  EXPECT_THROWS_MESSAGE(set.set("gain", "1e999"), InputError, testing::StartsWith("--gain: 1e999 is out of range ["));
+  EXPECT_THROWS_MESSAGE(set.set("gain", "1e-400"), InputError,
+                        testing::StartsWith("--gain: '1e-400' underflows (a nonzero double's magnitude is at least"));
   // A ParamSet that lacks a bound name cannot be read silently with a default.
   const ParamSet partial(Inner::table().specs());
   EXPECT_THROWS_MESSAGE(Outer::table().read(partial), InputError, "--count: unknown parameter");

@@ -75,6 +75,39 @@ TEST(Text, ParseUnsignedIsDigitsOnly) {
     EXPECT_FALSE(parse_unsigned(bad).has_value()) << bad;
 }
 
+TEST(Text, ParseDoubleNamesWhyItRefuses) {
+  EXPECT_EQ(parse_double("1.5").value, 1.5);
+  EXPECT_EQ(parse_double("+2e3").value, 2000.0);
+  EXPECT_EQ(parse_double("0e-99999").value, 0.0);
+  EXPECT_EQ(parse_double("4.9e-324").value, std::numeric_limits<double>::denorm_min());
+  EXPECT_EQ(parse_double("-1e-310").value, -1e-310);
+  for (const char* bad : {"", "x", "1x", " 1", "1 ", "+-1", "--1", "."})
+    EXPECT_EQ(parse_double(bad).fault, NumberFault::Syntax) << bad;
+  for (const char* inf : {"inf", "-inf", "nan", "infinity"})
+    EXPECT_EQ(parse_double(inf).fault, NumberFault::NotFinite) << inf;
+  for (const char* big : {"1e309", "-1e400", "1e99999999999999999999", "2e308"})
+    EXPECT_EQ(parse_double(big).fault, NumberFault::OutOfRange) << big;
+  for (const char* tiny : {"1e-400", "-2e-324", "1e-99999999999999999999"})
+    EXPECT_EQ(parse_double(tiny).fault, NumberFault::Underflow) << tiny;
+  EXPECT_EQ(number_range_reason(NumberFault::Underflow, "'1e-400'", false),
+            "'1e-400' underflows (a nonzero double's magnitude is at least 4.9e-324; write 0 if 0 is meant)");
+  EXPECT_EQ(number_range_reason(NumberFault::OutOfRange, "'1e400'", false),
+            "'1e400' is out of range (a double's magnitude is at most 1.79769e+308)");
+  EXPECT_EQ(number_range_reason(NumberFault::Syntax, "'x'", false), "");
+}
+
+TEST(Text, ParseInt64NamesWhyItRefuses) {
+  EXPECT_EQ(parse_int64("-9223372036854775808").value, std::numeric_limits<long long>::min());
+  EXPECT_EQ(parse_int64("+9223372036854775807").value, std::numeric_limits<long long>::max());
+  for (const char* big : {"9223372036854775808", "-9223372036854775809", "99999999999999999999"})
+    EXPECT_EQ(parse_int64(big).fault, NumberFault::OutOfRange) << big;
+  for (const char* bad : {"", "1.0", "1e3", " 1", "0x1", "+-1"})
+    EXPECT_EQ(parse_int64(bad).fault, NumberFault::Syntax) << bad;
+  EXPECT_EQ(number_range_reason(NumberFault::OutOfRange, "'99999999999999999999'", true),
+            "'99999999999999999999' is out of range (an integer here lies in [-9223372036854775808, "
+            "9223372036854775807])");
+}
+
 TEST(Text, NumbersAsPrintfAndOstreamWriteThem) {
   for (const double v : {0.0, -0.0, 1.0, 1e300, 1e-300, 0.1, 123456.0, 1234567.0, 86400.0, -2.5, 1.0 / 3.0,
                          std::numeric_limits<double>::infinity(), std::nan("")}) {

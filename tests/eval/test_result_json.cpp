@@ -41,7 +41,11 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
     rec.seed = rng();
     rec.planning_problem = static_cast<std::int64_t>(rng() % 1000) - 500;
     rec.dt = 0.1;
-    rec.constraints = {std::abs(u(rng)), std::abs(u(rng)), trial % 3 == 0, trial % 5 == 0};
+    rec.constraints = Constraints{.radius = std::abs(u(rng)),
+                                  .clearance = trial % 7 == 0 ? std::abs(u(rng)) : 0.0,
+                                  .max_speed = std::abs(u(rng)),
+                                  .road_keeping = trial % 3 == 0,
+                                  .keep_in_bounds = trial % 5 == 0};
     rec.params = default_params(find_planner("rrt"));
     write(file, run_to_json(r, rec).dump());
     const ResultFile back = read_result_file(file);
@@ -109,12 +113,23 @@ TEST(RunConfig, ConstraintsFromOptions) {
   s.dt = 0.25;
   Constraints c = default_constraints(s);
   EXPECT_TRUE(c.road_keeping);
-  c = apply_constraint_options(c, s, {1.5, 8.0, true});
+  ConstraintOptions o;
+  o.radius = 1.5;
+  o.max_speed_mps = 8.0;
+  o.off_road = true;
+  c = apply_constraint_options(c, s, o);
   EXPECT_EQ(c.radius, 1.5);
   EXPECT_EQ(c.max_speed, 2.0);
   EXPECT_FALSE(c.road_keeping);
-  EXPECT_THROW(apply_constraint_options(c, s, {std::nan(""), {}, false}), InputError);
-  EXPECT_THROW(apply_constraint_options(c, s, {{}, -1.0, false}), InputError);
+  ConstraintOptions bad;
+  bad.radius = std::nan("");
+  EXPECT_THROW(apply_constraint_options(c, s, bad), InputError);
+  bad = {};
+  bad.max_speed_mps = -1.0;
+  EXPECT_THROW(apply_constraint_options(c, s, bad), InputError);
+  bad = {};
+  bad.clearance = -1.0;
+  EXPECT_THROW(apply_constraint_options(c, s, bad), InputError);
   const PlannerInfo& rrt = find_planner("rrt");
   EXPECT_EQ(planner_params(rrt, {{"step", "2.5"}}).real("step"), 2.5);
   EXPECT_THROW(planner_params(rrt, {{"nope", "1"}}), InputError);

@@ -130,7 +130,10 @@ TEST(Stress, TallyCountsTheLimitAndTheJudges) {
   r.status = PlanStatus::Failed;
   r.message = "time limit reached after 123 iterations";
   r.time_ms = 13.5;
+  r.cpu_ms = 9.0;
+  r.c.index = 7;
   t.add(r);
+  r.c.index = 8;
   r.time_ms = 4.0;
   r.message = "iteration limit reached";
   t.add(r);
@@ -152,6 +155,9 @@ TEST(Stress, TallyCountsTheLimitAndTheJudges) {
   EXPECT_EQ(t.errors, 1u);
   EXPECT_EQ(t.at_limit, 1u);
   EXPECT_DOUBLE_EQ(t.worst_overrun_ms, 3.5);
+  EXPECT_EQ(t.worst_overrun_run, 7u);
+  EXPECT_DOUBLE_EQ(t.worst_cpu_overrun_ms, -1.0);  // CPU time stayed under the limit
+  EXPECT_EQ(t.worst_cpu_overrun_run, 7u);
   EXPECT_DOUBLE_EQ(t.worst_time_ms, 13.5);
   EXPECT_EQ(t.failed_by_reason.at("time limit reached after # iterations"), 1u);
 }

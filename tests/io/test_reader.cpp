@@ -9,6 +9,7 @@
 #include "io_test_util.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/commonroad_writer.hpp"
 #include "support/expect_throw.hpp"
 
 namespace mortonplan {
@@ -343,9 +344,21 @@ const BadCase kBadCases[] = {
      "dynamicObstacle[id=21]/trajectory/state[2]/orientation/exact: expected a finite number, found \"\"", ""},
     {"NaN length", "<length>4.5</length>", "<length>nan</length>",
      "dynamicObstacle[id=21]/shape/rectangle/length: expected a finite number, found \"nan\"", "<length>nan"},
+    {"obstacle id beyond 64 bits", "<staticObstacle id=\"20\">", "<staticObstacle id=\"99999999999999999999\">",
+     "id=\"99999999999999999999\" is out of range (an integer here lies in [-9223372036854775808, "
+     "9223372036854775807])",
+     "<staticObstacle id=\"99999999999999999999\">"},
+    {"overflowing length", "<length>4.5</length>", "<length>1e400</length>",
+     "dynamicObstacle[id=21]/shape/rectangle/length: \"1e400\" is out of range (a double's magnitude is at most "
+     "1.79769e+308)",
+     "<length>1e400"},
+    {"underflowing orientation", "<exact>0.1</exact>", "<exact> 1e-400 </exact>",
+     "dynamicObstacle[id=21]/trajectory/state[1]/orientation/exact: \"1e-400\" underflows (a nonzero double's "
+     "magnitude is at least 4.9e-324; write 0 if 0 is meant)",
+     "<exact> 1e-400"},
     {"infinite radius", "<radius>0.5</radius>", "<radius>inf</radius>", "expected a finite number, found \"inf\"", ""},
     {"huge value (out of double range)", "<x>60</x><y>3</y>", "<x>1e999</x><y>3</y>",
-     "expected a finite number, found \"1e999\"", ""},
+     "point/x: \"1e999\" is out of range (a double's magnitude is at most 1.79769e+308)", ""},
     {"trailing junk in number", "<x>2</x><y>2</y>", "<x>2m</x><y>2</y>", "expected a finite number, found \"2m\"", ""},
     {"negative length", "<length>4.5</length>", "<length>-4.5</length>",
      "dynamicObstacle[id=21]/shape/rectangle/length: expected a positive number, found \"-4.5\"", ""},
@@ -420,11 +433,15 @@ const BadCase kBadCases[] = {
      "goalState[1]/time/intervalEnd: expected an integer, found \"20.5\"", ""},
     {"dangling goal lanelet ref", "<lanelet ref=\"11\"/>", "<lanelet ref=\"99\"/>",
      "planningProblem[id=30]/goalState[1]/position/lanelet: ref=99: no lanelet with that id", "<lanelet ref=\"99\"/>"},
-    {"goal position point", "<position><lanelet ref=\"11\"/></position>",
-     "<position><point><x>1</x><y>1</y></point></position>",
-     "goalState[1]/position/point: unexpected element; expected <rectangle>, <circle>, <polygon> or <lanelet>", ""},
+    {"goal point beside a lanelet", "<position><lanelet ref=\"11\"/></position>",
+     "<position><lanelet ref=\"11\"/><point><x>1</x><y>1</y></point></position>",
+     "goalState[1]/position/point: a goal <point> must be the only element of its <position>", ""},
+    {"goal position element unknown", "<position><lanelet ref=\"11\"/></position>", "<position><ellipse/></position>",
+     "goalState[1]/position/ellipse: unexpected element; expected <point>, <rectangle>, <circle>, <polygon> or "
+     "<lanelet>",
+     ""},
     {"empty goal position", "<position><lanelet ref=\"11\"/></position>", "<position></position>",
-     "goalState[1]/position: expected <rectangle>, <circle>, <polygon> or <lanelet>", ""},
+     "goalState[1]/position: expected <point>, <rectangle>, <circle>, <polygon> or <lanelet>", ""},
 };
 
 std::string mutate(std::string xml, const BadCase& c) {
@@ -525,6 +542,36 @@ TEST(BadInputs, EveryTruncationIsRejectedOrConsistent) {
   for (std::size_t n = 0; n < base.size(); n += 7) {
     EXPECT_THROW(read_commonroad_string(base.substr(0, n), "cut.xml"), InputError) << n;
   }
+}
+
+TEST(Reader, GoalPointIsARegionOfZeroAreaAndWritesBackAsAPoint) {
+  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
+  const std::string lanelet_goal = "<position><lanelet ref=\"11\"/></position>";
+  const auto at = xml.find(lanelet_goal);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, lanelet_goal.size(), "<position>\n <point><x> 88.25 </x><y>1.5</y></point> </position>");
+  const Scenario s = read_commonroad_string(xml, "point-goal.xml");
+  const GoalState& g = s.problems.at(0).goals.at(0);
+  ASSERT_EQ(g.position.size(), 1u);
+  EXPECT_TRUE(is_point(g.position[0]));
+  EXPECT_EQ(center_of(g.position[0]), (Vec2{88.25, 1.5}));
+  EXPECT_TRUE(g.lanelet_ids.empty());
+  EXPECT_TRUE(g.reached({88.25, 1.5, 15.0}));
+  EXPECT_FALSE(g.reached({88.25, std::nextafter(1.5, 2.0), 15.0}));
+  // Written as a <point> and read back the same; two points become two goal states.
+  const std::string written = write_commonroad_string(s);
+  const auto g0 = written.find("<goalState>");
+  ASSERT_NE(g0, std::string::npos);
+  const std::string goal_xml = written.substr(g0, written.find("</goalState>", g0) - g0);
+  EXPECT_NE(goal_xml.find("<point>"), std::string::npos) << goal_xml;
+  EXPECT_EQ(goal_xml.find("<circle>"), std::string::npos) << goal_xml;
+  EXPECT_EQ(read_commonroad_string(written, "again.xml").problems, s.problems);
+  Scenario two = s;
+  two.problems[0].goals[0].position.push_back(point_region({80.0, 2.0}));
+  const Scenario back = read_commonroad_string(write_commonroad_string(two), "two.xml");
+  ASSERT_EQ(back.problems[0].goals.size(), 3u);
+  EXPECT_EQ(back.problems[0].goals[0].position, ShapeSet{point_region({88.25, 1.5})});
+  EXPECT_EQ(back.problems[0].goals[1].position, ShapeSet{point_region({80.0, 2.0})});
 }
 
 TEST(Reader, BoundsThatOnlyTouchAreALanelet) {

@@ -26,8 +26,8 @@ void expect_round_trip(double v) {
   EXPECT_EQ(s.find_first_of("eE"), std::string::npos) << s;
   EXPECT_EQ(s.find_first_not_of("-0123456789."), std::string::npos) << s;
   const auto back = parse_decimal(s);
-  ASSERT_TRUE(back.has_value()) << s;
-  EXPECT_EQ(std::bit_cast<std::uint64_t>(*back), std::bit_cast<std::uint64_t>(v)) << s;
+  ASSERT_TRUE(back) << s;
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(back.value), std::bit_cast<std::uint64_t>(v)) << s;
 }
 
 TEST(Decimal, KnownValues) {
@@ -65,13 +65,17 @@ TEST(Decimal, RandomCoordinatesRoundTrip) {
 TEST(Decimal, ParseRejects) {
   for (const char* bad : {"", " ", "nan", "NaN", "-nan", "inf", "-inf", "infinity", "1e999", "0x10", "1,5", "1.5m",
                           "--1", "+-1", "++1", "1 2", ".", "-", "e5"})
-    EXPECT_FALSE(parse_decimal(bad).has_value()) << "'" << bad << "'";
-  EXPECT_EQ(parse_decimal(" \n\t+1.5e1\r\n"), 15.0);
-  EXPECT_EQ(parse_decimal(".5"), 0.5);
-  EXPECT_EQ(parse_decimal("-0"), 0.0);
-  EXPECT_EQ(detail::parse_integer_text(" 12 "), 12);
-  EXPECT_FALSE(detail::parse_integer_text("1.0").has_value());
-  EXPECT_FALSE(detail::parse_integer_text("99999999999999999999").has_value());
+    EXPECT_FALSE(parse_decimal(bad)) << "'" << bad << "'";
+  EXPECT_EQ(parse_decimal(" \n\t+1.5e1\r\n").value, 15.0);
+  EXPECT_EQ(parse_decimal(".5").value, 0.5);
+  EXPECT_EQ(parse_decimal("-0").value, 0.0);
+  EXPECT_EQ(parse_decimal("1e999").fault, NumberFault::OutOfRange);
+  EXPECT_EQ(parse_decimal(" -1e-400 ").fault, NumberFault::Underflow);
+  EXPECT_EQ(parse_decimal("1e-310").value, 1e-310);  // subnormal: representable
+  EXPECT_EQ(parse_decimal("inf").fault, NumberFault::Syntax);
+  EXPECT_EQ(detail::parse_integer_text(" 12 ").value, 12);
+  EXPECT_FALSE(detail::parse_integer_text("1.0"));
+  EXPECT_EQ(detail::parse_integer_text("99999999999999999999").fault, NumberFault::OutOfRange);
 }
 
 // ---- scenarios with every shape type ------------------------------------------------------------

@@ -122,6 +122,23 @@ TEST(OmplRrt, SolvesSyntheticScenarioAndSolvedPathsAreExactlyValid) {
   EXPECT_GE(solved, runs * 3 / 4);
 }
 
+TEST(OmplRrt, EndsExactlyOnAGoalPoint) {
+  // A goal of zero area: only the goal bias (samples at the point itself) can reach it.
+  Scenario s = synthetic_scenario();
+  const Vec2 goal{97.3, 98.1};
+  s.problems[0].goals[0].position = {point_region(goal)};
+  const Constraints c = road_constraints();
+  int solved = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const PlanResult r = plan(s, seed, c, {{"max-iterations", "200000"}, {"time-limit", "120"}});
+    if (r.status != PlanStatus::Solved) continue;
+    ++solved;
+    EXPECT_EQ(r.path.back().xy(), goal);
+    EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);
+  }
+  EXPECT_GE(solved, 3);
+}
+
 TEST(OmplRrt, DeterministicForASeedWithinOneProcess) {
   const Scenario s = synthetic_scenario();
   const std::vector<std::pair<std::string, std::string>> params = {{"max-iterations", "200000"}, {"time-limit", "120"}};

@@ -89,6 +89,21 @@ TEST(OmplStrrt, UnknownTimeBoundsIsAnInputError) {
 // Generated scenarios of the paper's suite (both map sizes, both horizons), several seeds each: most
 // solve, every Solved path is exactly valid, and a Failed run is a path the sampling motion validator
 // let through (reported, never returned).
+TEST(OmplStrrt, EndsExactlyOnAGoalPoint) {
+  // A goal of zero area: only goal samples (the point itself) can reach it.
+  const Constraints c = road_constraints();
+  Scenario s = generate_synthetic(SyntheticConfig{100.0, 100, 10, 2});
+  const Vec2 goal{97.3, 98.1};
+  s.problems[0].goals[0].position = {point_region(goal)};
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const PlanResult r = plan(s, seed, c, kLimits);
+    if (r.status == PlanStatus::Failed && ompl_stats(r).invalid_path) continue;  // as above: honest failure
+    expect_valid_solution(s, c, r, "seed " + std::to_string(seed));
+    if (r.path.empty()) continue;
+    EXPECT_EQ(r.path.back().xy(), goal);
+  }
+}
+
 TEST(OmplStrrt, SolvesGeneratedScenariosWithExactlyValidPaths) {
   const Constraints c = road_constraints();
   int solved = 0;

@@ -65,9 +65,14 @@ class ParamSet {
   std::map<std::string, std::string, std::less<>> values_;
 };
 
-/// Strict number parsing for config boundaries: whole string, finite. Throws InputError with `what`.
+/// Strict number parsing for config boundaries: whole string, finite. Throws InputError with `what`,
+/// worded by NumberFault (core/text.hpp): not a number, not finite, beyond the type, underflowing.
 double parse_finite_double(std::string_view text, std::string_view what);
 long long parse_integer(std::string_view text, std::string_view what);
+/// The same, and inside [min, max]: "WHAT: TEXT is out of range [min, max]", also when the text is a
+/// number beyond what the type holds (a value past the range is past it however large it is).
+double parse_real_in(std::string_view text, std::string_view what, double min, double max);
+long long parse_integer_in(std::string_view text, std::string_view what, long long min, long long max);
 
 template <class T>
 class ParamTable {

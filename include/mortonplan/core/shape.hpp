@@ -21,6 +21,7 @@ struct Rectangle {
   bool operator==(const Rectangle&) const = default;
 };
 
+/// A disc; radius 0 is the point {center} (see point_region).
 struct Circle {
   double radius = 0.0;
   Vec2 center;
@@ -37,6 +38,16 @@ struct Polygon {
 using Shape = std::variant<Rectangle, Circle, Polygon>;
 /// Union of shapes.
 using ShapeSet = std::vector<Shape>;
+
+/// The region {p} of zero area as a shape: the Circle of radius 0 at p. It is what a CommonRoad goal
+/// <point> reads as; every shape function treats it exactly (contains only p itself, closest point p,
+/// bounds the box [p, p]). Readers make no other radius-0 circle (a <circle> radius is positive).
+inline Circle point_region(Vec2 p) { return Circle{0.0, p}; }
+/// True for a point_region.
+inline bool is_point(const Shape& s) {
+  const auto* c = std::get_if<Circle>(&s);
+  return c != nullptr && c->radius == 0.0;
+}
 
 /// The four corners of a rectangle, counter-clockwise.
 std::vector<Vec2> corners(const Rectangle& r);

@@ -56,6 +56,30 @@ std::string_view strip_leading_plus(std::string_view text);
 /// nullopt when empty, on any other character, or when the value exceeds 2^64 - 1.
 std::optional<std::uint64_t> parse_unsigned(std::string_view text);
 
+/// Why number text was refused (None: it was not).
+enum class NumberFault {
+  None,
+  Syntax,      ///< not a number at all (empty, junk, a trailing character)
+  NotFinite,   ///< "inf", "nan" and their variants
+  OutOfRange,  ///< an integer beyond long long, or a decimal whose magnitude exceeds the largest double
+  Underflow,   ///< a nonzero decimal whose magnitude is below the smallest subnormal double (it would round to 0)
+};
+template <class T>
+struct ParsedNumber {
+  T value{};  ///< meaningful only when fault == None
+  NumberFault fault = NumberFault::None;
+  explicit operator bool() const { return fault == NumberFault::None; }
+};
+/// The whole text as a finite double (std::from_chars, general format; one leading '+' allowed, no
+/// white space). Subnormal results are accepted; 0e-999 is 0, 1e-400 is an Underflow.
+ParsedNumber<double> parse_double(std::string_view text);
+/// The whole text as a base-10 long long (one leading '+' allowed, no white space).
+ParsedNumber<long long> parse_int64(std::string_view text);
+/// For OutOfRange and Underflow: why the number was refused, `shown` being the text as the caller
+/// quotes it, e.g. "'1e400' is out of range (a double's magnitude is at most 1.79769e+308)". Syntax
+/// and NotFinite are worded by the caller, which knows what it expected; for them this returns "".
+std::string number_range_reason(NumberFault fault, std::string_view shown, bool integer);
+
 /// printf's "%.<significant>g": the default of std::ostream (6 significant digits) and of the
 /// error messages; 17 digits read back as the same double.
 std::string format_general(double v, int significant = 6);

@@ -57,8 +57,11 @@ struct StressRun {
   StressCase c;
   bool error = false;  ///< an exception escaped planning or judging; `message` says which
   PlanStatus status = PlanStatus::Failed;
-  std::string message;  ///< the planner's failure message, or the exception's what()
-  double time_ms = 0.0;
+  std::string message;   ///< the planner's failure message, or the exception's what()
+  double time_ms = 0.0;  ///< the planner's own figure (wall time, set-up included) [ms]
+  /// CPU time the planning thread spent in run_planner (CLOCK_THREAD_CPUTIME_ID) [ms]: time_ms minus
+  /// this is time it did not run (preempted, or its virtual CPU descheduled by the host).
+  double cpu_ms = 0.0;
   std::size_t iterations = 0;
   std::size_t waypoints = 0;
   bool validator_ok = false;  ///< validate_path accepted the path (solved runs)
@@ -85,6 +88,9 @@ struct StressTally {
   double worst_time_ms = 0.0;
   std::uint64_t at_limit = 0;                             ///< runs with time_ms >= their time limit
   double worst_overrun_ms = 0.0;                          ///< max of time_ms - limit over those [ms] (0 when none)
+  std::uint64_t worst_overrun_run = 0;                    ///< the run index of that maximum
+  double worst_cpu_overrun_ms = 0.0;                      ///< max of cpu_ms - limit over those [ms] (may be < 0)
+  std::uint64_t worst_cpu_overrun_run = 0;                ///< the run index of that maximum
   std::uint64_t tiny_runs = 0;                            ///< runs with the tiny limit
   std::uint64_t dense_samples = 0;                        ///< instants the dense check examined
   std::map<std::string, std::uint64_t> failed_by_reason;  ///< message, digits replaced by '#'

@@ -3,9 +3,10 @@
 // notation, so the writer prints the shortest fixed-notation text that reads back as the same
 // double; the reader is lenient and also accepts exponents. Thread-safe (pure functions).
 
-#include <optional>
 #include <string>
 #include <string_view>
+
+#include "mortonplan/core/text.hpp"
 
 namespace mortonplan::detail {
 
@@ -16,9 +17,9 @@ std::string format_decimal(double v);
 void append_decimal(std::string& out, double v);
 
 /// Parses a whole string (surrounding XML whitespace and one leading '+' allowed) as a finite
-/// double; nullopt on anything else (empty, trailing junk, NaN, inf, out of range).
-std::optional<double> parse_decimal(std::string_view text);
-/// Parses a whole string as a base-10 integer (surrounding whitespace and '+' allowed).
-std::optional<long long> parse_integer_text(std::string_view text);
+/// double (core's parse_double); "inf", "nan" and anything not starting like a decimal are Syntax.
+ParsedNumber<double> parse_decimal(std::string_view text);
+/// Parses a whole string as a base-10 integer (surrounding XML whitespace and '+' allowed).
+ParsedNumber<long long> parse_integer_text(std::string_view text);
 
 }  // namespace mortonplan::detail
