@@ -13,7 +13,8 @@ option(MORTONPLAN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MORTONPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(MORTONPLAN_MORTON_IMPL "auto" CACHE STRING "Default Morton encoder of rrt-morton: auto (CPU detection), bmi2 or portable")
 set_property(CACHE MORTONPLAN_MORTON_IMPL PROPERTY STRINGS auto bmi2 portable)
-option(MORTONPLAN_FUZZ "Build the libFuzzer targets of fuzz/ and their CTest runs (label fuzz); clang only, the asan preset turns it on" OFF)
+option(MORTONPLAN_FUZZ "Build the libFuzzer targets of fuzz/ and their CTest runs (label fuzz); clang only, the asan and fuzz presets turn it on" OFF)
+option(MORTONPLAN_PCH "Precompile the heavy third-party headers (CLI11, nlohmann-json, GoogleTest) in the targets that use them in most of their files" ON)
 option(MORTONPLAN_WITH_OMPL "Build the OMPL peer planners (ompl-rrt; ompl-strrt with OMPL >= 1.6) when OMPL is found" ON)
 
 include(GNUInstallDirs)
@@ -106,6 +107,11 @@ mortonplan_area(memo DEPS mortonplan_core mortonplan_morton)
 mortonplan_area(planner DEPS mortonplan_memo mortonplan_nn mortonplan_collision mortonplan_morton
   nlohmann_json::nlohmann_json)
 mortonplan_area(eval DEPS mortonplan_planner mortonplan_io Threads::Threads)
+# Build time only: most of eval's and the CLI's files include nlohmann-json (and the CLI's CLI11);
+# parsing them once per target instead of once per file saves about a fifth of a build.
+if(MORTONPLAN_PCH)
+  target_precompile_headers(mortonplan_eval PRIVATE <nlohmann/json.hpp>)
+endif()
 
 # mortonplan/version.hpp (the project version) is generated into core's include root.
 configure_file(cmake/version.hpp.in ${MORTONPLAN_INCLUDE_ROOTS}/core/mortonplan/version.hpp @ONLY)
@@ -180,6 +186,9 @@ endif()
 target_compile_definitions(mortonplan_cli PRIVATE MORTONPLAN_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
   MORTONPLAN_INSTALLED_TOOLS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/mortonplan/tools")
 target_compile_options(mortonplan_cli PRIVATE ${MORTONPLAN_WARNINGS})
+if(MORTONPLAN_PCH)
+  target_precompile_headers(mortonplan_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
+endif()
 set_target_properties(mortonplan_cli PROPERTIES OUTPUT_NAME mortonplan)
 
 # ---- install + exported package -------------------------------------------------------------

@@ -1,6 +1,6 @@
 # libFuzzer targets (docs/reliability.md, "Fuzzing"). Added by the top-level CMakeLists only when
-# MORTONPLAN_FUZZ is on and the compiler is clang (the fuzz preset: clang-15 with ASan + UBSan, the
-# libraries instrumented with -fsanitize=fuzzer-no-link). Each fuzz_<name> is linked with
+# MORTONPLAN_FUZZ is on and the compiler is clang (the asan preset, CI's sanitizer build: clang-15
+# with ASan + UBSan, the libraries instrumented for coverage, see ../CMakeLists.txt). Each fuzz_<name> is linked with
 # -fsanitize=fuzzer (libFuzzer's main).
 #
 # CTest: fuzz_corpus (fixture) writes the seed corpus into <build>/fuzz/seeds with make-corpus.sh;
@@ -36,6 +36,9 @@ if(MORTONPLAN_BUILD_TESTS)
     add_test(NAME fuzz_${name}_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:fuzz_${name}>
       ${seeds}/${name} ${CMAKE_CURRENT_BINARY_DIR}/ctest/${name} ${MORTONPLAN_FUZZ_SECONDS} "${dict_${name}}")
     math(EXPR limit "${MORTONPLAN_FUZZ_SECONDS} + 180")
-    set_tests_properties(fuzz_${name}_run PROPERTIES FIXTURES_REQUIRED fuzz_seeds LABELS fuzz TIMEOUT ${limit})
+    # COST: started before the short tests (CTest runs costly tests first), so that on a clean build
+    # directory they share the job slots with the rest instead of running last, two at a time.
+    set_tests_properties(fuzz_${name}_run PROPERTIES FIXTURES_REQUIRED fuzz_seeds LABELS fuzz TIMEOUT ${limit}
+      COST ${MORTONPLAN_FUZZ_SECONDS})
   endforeach()
 endif()

@@ -2,8 +2,8 @@
 # Runs the libFuzzer targets (docs/reliability.md, "Fuzzing").
 #   scripts/fuzz.sh TARGET SECONDS   TARGET: commonroad, result_json, params or plan
 #   scripts/fuzz.sh all SECONDS      each target in turn, SECONDS each
-# Builds what is missing first: the fuzz preset (clang-15, ASan + UBSan, the fuzz targets) in
-# build/fuzz, or BUILD_DIR (a build configured with MORTONPLAN_FUZZ=ON). Writes the seed corpus
+# Builds what is missing first: the asan preset (clang-15, ASan + UBSan, the fuzz targets; CI's
+# sanitizer build) in build/asan, or BUILD_DIR (a build configured with MORTONPLAN_FUZZ=ON). Writes the seed corpus
 # (fuzz/make-corpus.sh) into BUILD_DIR/fuzz/seeds when it is not there, then runs the target with its
 # dictionary for SECONDS (fuzz/run.sh).
 # Output, per target, under FUZZ_OUT (default BUILD_DIR/fuzz/out): TARGET/corpus (the growing
@@ -25,11 +25,11 @@ else
   run=("$target")
 fi
 
-build="${BUILD_DIR:-build/fuzz}"
+build="${BUILD_DIR:-build/asan}"
 jobs="${JOBS:-2}"
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  if [ "$build" = build/fuzz ]; then
-    cmake --preset fuzz >/dev/null
+  if [ "$build" = build/asan ]; then
+    cmake --preset asan >/dev/null
   else
     echo "scripts/fuzz.sh: $build is not configured (configure it with MORTONPLAN_FUZZ=ON, or leave BUILD_DIR unset)" >&2
     exit 2

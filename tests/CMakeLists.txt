@@ -7,10 +7,12 @@ include(GoogleTest)
 #                              convention their names contain "UnderValgrind")
 #   LONG <gtest patterns>      tests too slow for the sanitizer build: CTest label `long`
 #   EXCLUDE <files>            sources of tests/<area>/ left out (what this build lacks)
+#   PCH <headers>              precompiled beside GoogleTest's (MORTONPLAN_PCH): headers most of
+#                              the area's test files include
 # The sanitizer test preset (CMakePresets.json) leaves both labels out; docs/testing.md says why.
 set(MORTONPLAN_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared CommonRoad data (optional)")
 function(mortonplan_area_tests area)
-  cmake_parse_arguments(A "" "" "DEPS;VALGRIND;LONG;EXCLUDE" ${ARGN})
+  cmake_parse_arguments(A "" "" "DEPS;VALGRIND;LONG;EXCLUDE;PCH" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   foreach(f ${A_EXCLUDE})
     list(REMOVE_ITEM srcs ${CMAKE_CURRENT_SOURCE_DIR}/${area}/${f})
@@ -27,6 +29,9 @@ function(mortonplan_area_tests area)
     MORTONPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MORTONPLAN_CLI="$<TARGET_FILE:mortonplan_cli>")
   target_compile_options(test_${area} PRIVATE ${MORTONPLAN_WARNINGS})
+  if(MORTONPLAN_PCH)
+    target_precompile_headers(test_${area} PRIVATE <gtest/gtest.h> <gmock/gmock.h> ${A_PCH})
+  endif()
   # Labelled tests are discovered apart (gtest filters) so that each group gets its label.
   set(labelled ${A_VALGRIND} ${A_LONG})
   set(rest)
@@ -52,9 +57,9 @@ mortonplan_area_tests(nn DEPS mortonplan_nn)
 mortonplan_area_tests(morton DEPS mortonplan_morton)
 mortonplan_area_tests(memo DEPS mortonplan_memo)
 mortonplan_area_tests(planner DEPS mortonplan_planner mortonplan_io)
-mortonplan_area_tests(eval DEPS mortonplan_eval
+mortonplan_area_tests(eval DEPS mortonplan_eval PCH <nlohmann/json.hpp>
   VALGRIND *UnderValgrind*)
-mortonplan_area_tests(apps DEPS mortonplan_io nlohmann_json::nlohmann_json)
+mortonplan_area_tests(apps DEPS mortonplan_io nlohmann_json::nlohmann_json PCH <nlohmann/json.hpp>)
 if(MORTONPLAN_HAVE_OMPL)
   # test_ompl_strrt.cpp only where ompl-strrt is built (OMPL >= 1.6; Debian's 1.5.2 lacks it).
   set(peers_exclude)

@@ -20,8 +20,8 @@ std::vector<std::string> callgrind_argv(const CallgrindPass& pass) {
                              "--LL=" + pass.last_level.valgrind_arg(),
                              "--collect-atstart=no"};
   for (const std::string& t : pass.toggles) a.push_back("--toggle-collect=" + t);
-  a.push_back("--compress-strings=no");
-  a.push_back("--compress-pos=no");
+  a.emplace_back("--compress-strings=no");
+  a.emplace_back("--compress-pos=no");
   a.push_back("--callgrind-out-file=" + pass.out_file.string());
   return a;
 }

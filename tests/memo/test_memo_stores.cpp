@@ -301,7 +301,7 @@ TEST_P(StoreTest, LruAndFifoDiffer) {
 }
 
 TEST_P(StoreTest, RandomIsDeterministicFromTheSeed) {
-  auto run = [this](std::uint64_t seed) {
+  auto run = [](std::uint64_t seed) {
     SetAssociativeStore s(config(4, 1, Replacement::Random, 4, seed), GetParam());
     std::vector<int> present;
     for (std::uint64_t i = 1; i <= 200; ++i) s.update(i << 18, std::uint32_t(i), kFree);
