@@ -92,6 +92,10 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   PlanResult result;
   try {
     result = info.make()->solve(request);
+    // time_ms covers the whole call as its caller waits for it: the planner's teardown too (its
+    // trees, stores and collision world are freed after it stopped its own clock). A planner that
+    // reports more than that (a test's fake) keeps its figure.
+    result.time_ms = std::max(result.time_ms, deadline.elapsed_ms());
   } catch (const TimeLimitReached&) {
     result = PlanResult{};
     result.status = PlanStatus::Failed;

@@ -73,8 +73,8 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
 
   std::mt19937_64 rng(request.seed);
   for (long long it = 0; it < setup.limits.max_iterations; ++it) {
-    if (((it & 15) == 0 || best) && setup.clock.stop(best.has_value(), star.anytime_ms))
-      break;  // every iteration once solved
+    // The deadline polled; once solved, the anytime budget read at every iteration.
+    if (setup.clock.stop(best.has_value(), star.anytime_ms)) break;
     ++result.iterations;
     const StateXYT sample = unit_uniform(rng) < params.goal_bias ? space.sample_goal(rng) : space.sample_uniform(rng);
     const auto near = tree.nearest(sample);

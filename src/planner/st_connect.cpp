@@ -71,7 +71,8 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     const StateXYT goal = b.frame(target);
     auto n = b.nearest(goal);
     while (n) {
-      if (!b.ready_to_extend(*n)) return std::nullopt;
+      // A connection can take many motions: the deadline is asked at each.
+      if (setup.clock.poll() || !b.ready_to_extend(*n)) return std::nullopt;
       const StateXYT& from = b.state(*n);
       const double dt = goal.t - from.t;
       if (!(dt > 0.0)) return std::nullopt;
@@ -94,7 +95,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
   };
 
   for (long long it = 0; it < setup.limits.max_iterations; ++it) {
-    if ((it & 63) == 0 && setup.clock.expired()) break;
+    if (setup.clock.poll()) break;
     ++result.iterations;
     if (backward.size() == 0 || unit_uniform(rng) < params.goal_bias)
       if (auto g = sample_goal_root(space, rng, 1)) backward.add_root(*g);

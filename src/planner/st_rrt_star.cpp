@@ -117,6 +117,7 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
     const StateXYT goal = b.frame(target);
     auto n = b.nearest(goal);
     while (n) {
+      if (setup.clock.poll()) return std::nullopt;  // a connection can take many motions
       const StateXYT& from = b.state(*n);
       const double dt = goal.t - from.t;
       if (!(dt > 0.0)) return std::nullopt;
@@ -133,8 +134,8 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   };
 
   for (long long it = 0; it < setup.limits.max_iterations; ++it) {
-    if (((it & 15) == 0 || best) && setup.clock.stop(best.has_value(), star.anytime_ms))
-      break;  // every iteration once solved
+    // The deadline polled; once solved, the anytime budget read at every iteration.
+    if (setup.clock.stop(best.has_value(), star.anytime_ms)) break;
     ++result.iterations;
     if (backward.size() == 0 || unit_uniform(rng) < params.goal_bias)
       if (auto g = sample_goal_root(space, rng, 1)) backward.add_root(*g);

@@ -57,17 +57,22 @@ void expect_memo_not_worse(const std::vector<Scenario>& scenarios, const Constra
   }
 }
 
-// Open (docs/memo.md, "Robustness"): on these gates rrt-morton solves fewer than rrt with every
-// nn-guard measured (0, 1, 3), and st-connect over the linear and cam stores one fewer than without
-// a store. Disabled until the in-cell cause is fixed; run it with --gtest_also_run_disabled_tests.
-TEST(MemoRobustness, DISABLED_NarrowTimeWindowGates) {
+// Narrow time windows (docs/memo.md, "Robustness"). Measured cause: rrt-morton's unguarded node
+// answers (nn-guard 0, the paper's rule and the default) lose RRT's Voronoi bias and it solves fewer
+// of these gates than rrt; without node answers (the collision memo alone) it solves as many as rrt.
+// With nn-guard 3 every store solves at least as many; st-connect and st-rrt-star do at the default.
+const ParamOverrides kGuard{{"nn-guard", "3"}};
+
+TEST(MemoRobustness, NarrowTimeWindowGates) {
   // The generator's gate style: l = 100, T = 50, no moving boxes, windows of 1-4 steps.
   std::vector<Scenario> gates;
   for (std::uint64_t seed = 1; seed <= 4; ++seed)
     gates.push_back(generate_synthetic({100.0, 50, 0, seed, SyntheticStyle::Gate, 0.0, static_cast<int>(seed)}));
   Constraints c;
   c.road_keeping = true;
-  expect_memo_not_worse(gates, c, {"rrt-morton", "st-connect"}, {"linear", "hashed", "cam"}, {1, 2}, 30000, "gates");
+  expect_memo_not_worse(gates, c, {"rrt-morton"}, {"linear", "hashed", "cam"}, {1, 2, 3, 4, 5, 6}, 30000, "gates",
+                        kGuard);
+  expect_memo_not_worse(gates, c, {"st-connect"}, {"linear", "hashed", "cam"}, {1, 2}, 30000, "gates");
   expect_memo_not_worse(gates, c, {"st-rrt-star"}, {"hashed"}, {1, 2, 3, 4, 5, 6}, 30000, "gates");
 }
 
@@ -87,7 +92,6 @@ constexpr bool kSanitized = false;
 // DEU_Flensburg-16_1_T-1 (goal time [99, 100] of 100 steps): the cases where the store's nearest
 // node leads the unguarded search into the iteration limit (200 000, the default); with
 // nn-guard 3 every one is solved.
-const ParamOverrides kGuard{{"nn-guard", "3"}};
 
 TEST(MemoRobustness, FlensburgCases) {
   const auto s = shared("2020a/DEU_Flensburg-16_1_T-1.xml");

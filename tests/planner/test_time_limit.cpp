@@ -37,6 +37,26 @@ TEST(Deadline, NeverExpiresByDefaultAndChecksName) {
   EXPECT_THROWS_MESSAGE(kPassed.check("the test"), TimeLimitReached, "time limit reached during the test");
 }
 
+TEST(Deadline, PollerReadsTheClockEveryNthStepAndStaysExpired) {
+  // A passed deadline is seen at the first call (which reads), then every 4th call would read.
+  DeadlinePoller passed(kPassed, 4);
+  EXPECT_TRUE(passed.expired());
+  EXPECT_TRUE(passed.expired());
+  // A deadline that passes between reads is seen at the next read, not before: steps are counted.
+  const Deadline soon = Deadline::from_now(0.02);
+  DeadlinePoller p(soon, 4);
+  EXPECT_FALSE(p.expired());  // call 1 reads: not yet
+  while (!soon.expired()) {
+  }
+  EXPECT_FALSE(p.expired());  // calls 2-4 do not read
+  EXPECT_FALSE(p.expired());
+  EXPECT_FALSE(p.expired());
+  EXPECT_TRUE(p.expired());  // call 5 reads
+  EXPECT_TRUE(p.expired());
+  DeadlinePoller never{Deadline()};
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE(never.expired());
+}
+
 TEST(Deadline, CollisionWorldBuildStopsOncePassed) {
   for (CollisionBackend b : {CollisionBackend::Bvh, CollisionBackend::Fcl, CollisionBackend::Brute})
     EXPECT_THROWS_MESSAGE(CollisionWorld(big_scenario(), 0.0, b, kPassed), TimeLimitReached,

@@ -47,4 +47,28 @@ class Deadline {
   Clock::time_point end_ = Clock::time_point::max();
 };
 
+/// Asks a Deadline from a search loop at each of its steps (an iteration, one motion of a greedy
+/// connection), reading the clock at every `every`-th call. The steps are counted rather than timed
+/// so that where the clock is read does not depend on timing: instruction counts (`profile`, which
+/// runs under valgrind) stay repeatable. A passed deadline is seen within `every` steps. Holds a
+/// copy of the deadline (a value); one loop's state, not thread-safe.
+class DeadlinePoller {
+ public:
+  explicit DeadlinePoller(const Deadline& deadline, int every = 16) : deadline_(deadline), every_(every) {}
+  /// True once the deadline has passed (read at most every `every` calls; stays true).
+  bool expired() {
+    if (expired_) return true;
+    if (!deadline_.bounded() || --countdown_ > 0) return false;
+    countdown_ = every_;
+    expired_ = deadline_.expired();
+    return expired_;
+  }
+
+ private:
+  Deadline deadline_;
+  int every_;
+  int countdown_ = 1;  // the first call reads the clock
+  bool expired_ = false;
+};
+
 }  // namespace mortonplan

@@ -95,7 +95,9 @@ const std::vector<ParamSpec>& common_planner_params();
 /// Makes the planner, solves, and applies the common post-processing: with `refine` on, the solved
 /// path is shortcut (refine_path, exact: the result stays valid); the unrefined lengths go into
 /// stats (length_xy_unrefined, length_xyt_unrefined) and the refinement time into time_ms and
-/// stats.refine_ms. Every caller (CLI, bench) plans through this. The time limit covers the planner's
+/// stats.refine_ms. Its time_ms covers the whole call [ms]: making the planner, solve(), the
+/// planner's teardown (freeing its trees and collision world after solve() stopped its own clock)
+/// and the refinement. Every caller (CLI, bench) plans through this. The time limit covers the planner's
 /// set-up and the refinement too: a TimeLimitReached from set-up becomes a Failed result "time limit
 /// reached" (a planner's solve() called directly lets it through), and refinement stops with the
 /// path it has once the limit passed (docs/planners.md, "Time limits").

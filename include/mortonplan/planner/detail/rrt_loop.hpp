@@ -3,7 +3,6 @@
 // policy (NoMemo for the baseline, MortonMemo for Algorithm 1 of Luo & Suh). Internal.
 
 #include <algorithm>
-#include <chrono>
 #include <limits>
 #include <map>
 #include <random>
@@ -13,6 +12,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/memo/memo_store.hpp"
 #include "mortonplan/nn/nearest_index.hpp"
+#include "mortonplan/planner/detail/solve_run.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
@@ -32,12 +32,9 @@ namespace mortonplan::detail {
 /// space is known; the policy adds its own statistics (add_stats).
 template <class NN, class MakeMemo>
 PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
-  using Clock = std::chrono::steady_clock;
-  const auto start_time = Clock::now();
   const CommonParams limits = CommonParams::from(request.params);
-  const auto deadline =
-      start_time + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.time_limit_s));
-  const PlanningSpace space(request, Deadline(start_time, limits.time_limit_s));
+  const SolveClock clock(limits);  // started before the space is built: set-up counts toward time_ms
+  const PlanningSpace space(request, clock.deadline());
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();
   const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
@@ -62,7 +59,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
       result.stats.memo = m;
       memo.add_stats(result.stats);
     }
-    result.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start_time).count();
+    result.time_ms = clock.elapsed_ms();
     return result;
   };
 
@@ -162,7 +159,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   std::optional<std::uint32_t> goal_leaf;
   if (problem.goal_reached(root)) goal_leaf = 0;
   for (long long it = 0; !goal_leaf && it < limits.max_iterations; ++it) {
-    if ((it & 63) == 0 && Clock::now() >= deadline) break;
+    if (clock.poll()) break;
     ++result.iterations;
     const StateXYT sample = unit_uniform(rng) < params.goal_bias ? space.sample_goal(rng) : space.sample_uniform(rng);
     std::uint32_t near;
@@ -214,8 +211,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   }
   result.tree_nodes = nodes.size() - removed_nodes;
   if (!goal_leaf) {
-    const bool timed_out = Clock::now() >= deadline;
-    return finish(PlanStatus::Failed, timed_out ? "time limit reached" : "iteration limit reached");
+    return finish(PlanStatus::Failed, clock.failure());
   }
   result.path = extract_path(nodes, *goal_leaf);
   const ValidationReport report = validate_path(validator, problem, result.path);

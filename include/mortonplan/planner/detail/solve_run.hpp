@@ -19,14 +19,16 @@ namespace mortonplan::detail {
 class SolveClock {
  public:
   using Clock = Deadline::Clock;
-  explicit SolveClock(const CommonParams& limits) : deadline_(Deadline::from_now(limits.time_limit_s)) {}
+  explicit SolveClock(const CommonParams& limits)
+      : deadline_(Deadline::from_now(limits.time_limit_s)), poller_(deadline_) {}
   /// Since the start [ms].
   double elapsed_ms() const { return deadline_.elapsed_ms(); }
   bool expired() const { return deadline_.expired(); }
-  /// The deadline passed, or (once `solved`) the anytime budget [ms] since the start.
-  bool stop(bool solved, double anytime_ms) const {
-    return deadline_.expired() || (solved && deadline_.elapsed_ms() >= anytime_ms);
-  }
+  /// expired(), asked from a search loop at every step (an iteration, a motion of a connection): the
+  /// clock is read at every 16th step (DeadlinePoller; docs/planners.md, "Time limits").
+  bool poll() const { return poller_.expired(); }
+  /// The deadline passed (polled), or (once `solved`) the anytime budget [ms] since the start.
+  bool stop(bool solved, double anytime_ms) const { return poll() || (solved && deadline_.elapsed_ms() >= anytime_ms); }
   /// "time limit reached" or "iteration limit reached", for a search that found nothing.
   std::string failure() const { return expired() ? "time limit reached" : "iteration limit reached"; }
   /// What set-up work checks (PlanningSpace).
@@ -34,6 +36,7 @@ class SolveClock {
 
  private:
   Deadline deadline_;
+  mutable DeadlinePoller poller_;  // when to read the clock next: counting state, not a result
 };
 
 /// The opening of a space-time planner's solve(): its limits, its clock (started before the planning
