@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer target for a bounded time (what CTest's fuzz_<name>_run and scripts/fuzz.sh run).
 #   run.sh BINARY SEEDS_DIR WORK_DIR SECONDS [DICT]
-# WORK_DIR/corpus: the working corpus (new inputs go here; the seeds are read, never written);
+# WORK_DIR/corpus: the working corpus (new inputs go here; the seeds and fuzz/regressions/<target>/,
+# the inputs of past findings, are read, never written);
 # WORK_DIR/crashes: crash-*, leak-*, timeout-*, oom-* inputs of findings; WORK_DIR/fuzz.log: the log.
 # Exit 0 when the time ran out without a finding, non-zero (naming the saved inputs) on a finding.
 # FUZZ_JOBS (default 1): parallel fuzzing processes sharing the corpus (-fork); FUZZ_ARGS: more flags.
@@ -20,8 +21,14 @@ args+=(${FUZZ_ARGS:-})
 if [ -z "${ASAN_SYMBOLIZER_PATH:-}" ] && command -v llvm-symbolizer >/dev/null; then
   export ASAN_SYMBOLIZER_PATH="$(command -v llvm-symbolizer)"
 fi
-echo "run.sh: $bin ${args[*]} $work/corpus $seeds"
-"$bin" "${args[@]}" "$work/corpus" "$seeds" >"$work/fuzz.log" 2>&1
+# The inputs of past findings (fuzz/regressions/<target>/) are read with the seeds, so every run
+# replays them first.
+name="$(basename "$bin")"
+regressions="$(cd "$(dirname "$0")" && pwd)/regressions/${name#fuzz_}"
+dirs=("$work/corpus" "$seeds")
+[ -d "$regressions" ] && dirs+=("$regressions")
+echo "run.sh: $bin ${args[*]} ${dirs[*]}"
+"$bin" "${args[@]}" "${dirs[@]}" >"$work/fuzz.log" 2>&1
 rc=$?
 grep -E '^#[0-9]+[[:space:]]+(INITED|DONE)|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb' \
   "$work/fuzz.log" || true

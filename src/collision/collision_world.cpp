@@ -29,6 +29,11 @@ constexpr double kContactEps = 1e-9;
 /// Rotation refinement stops (answering "collision") once the rotation bound is below this [map units].
 constexpr double kRotationTol = 1e-9;
 constexpr int kMaxRotationDepth = 60;
+/// Sub-intervals one rotating-piece test may examine before it answers "collision" (conservative).
+/// Bisection of a motion that grazes a rotating body along its whole length keeps both halves at
+/// every level, 2^depth sub-intervals: found by fuzz_plan as a single motion check that ran for
+/// minutes. 1024 sub-intervals cost about 1 ms.
+constexpr int kMaxRotationIntervals = 1024;
 /// Pieces per BVH item (see Impl::chunk_first).
 constexpr std::uint32_t kChunkPieces = 4;
 
@@ -344,7 +349,7 @@ struct CollisionWorld::Impl {
 
   /// Rotating piece over the sub-interval [s0, s1] of [ta, tb]; the vehicle moves va -> vb on [ta, tb].
   bool rotating_hits(const Piece& pc, double ta, double tb, Vec2 va, Vec2 vb, double s0, double s1, int depth,
-                     double* t_hit) const {
+                     int& budget, double* t_hit) const {
     auto veh = [&](double t) { return t == tb ? vb : lerp(va, vb, (t - ta) / (tb - ta)); };
     const double tm = 0.5 * (s0 + s1);
     const double th = pc.th0 + pc.w * (tm - pc.tref);
@@ -359,12 +364,12 @@ struct CollisionWorld::Impl {
         return true;
       }
     }
-    if (delta <= kRotationTol || depth >= kMaxRotationDepth || !(tm > s0 && tm < s1)) {
-      if (t_hit) *t_hit = tm;  // conservative: cannot separate within the tolerance
+    if (delta <= kRotationTol || depth >= kMaxRotationDepth || --budget <= 0 || !(tm > s0 && tm < s1)) {
+      if (t_hit) *t_hit = tm;  // conservative: cannot separate within the tolerance (or the budget)
       return true;
     }
-    return rotating_hits(pc, ta, tb, va, vb, s0, tm, depth + 1, t_hit) ||
-           rotating_hits(pc, ta, tb, va, vb, tm, s1, depth + 1, t_hit);
+    return rotating_hits(pc, ta, tb, va, vb, s0, tm, depth + 1, budget, t_hit) ||
+           rotating_hits(pc, ta, tb, va, vb, tm, s1, depth + 1, budget, t_hit);
   }
 
   /// Narrow phase of one piece against the motion a -> b (a.t <= b.t). t_hit: contact time when wanted.
@@ -397,7 +402,8 @@ struct CollisionWorld::Impl {
       if (t_hit) *t_hit = ta + (tb - ta) * first_contact(pc, qa, qb, rr);
       return true;
     }
-    return rotating_hits(pc, ta, tb, va, vb, ta, tb, 0, t_hit);
+    int budget = kMaxRotationIntervals;
+    return rotating_hits(pc, ta, tb, va, vb, ta, tb, 0, budget, t_hit);
   }
 
   bool state_hits(const Piece& pc, const StateXYT& s) const {

@@ -406,8 +406,9 @@ class Reader {
   }
   Polygon polygon(pugi::xml_node n) const {
     Polygon p{points(n)};
-    // An explicitly closed ring (last point == first) is stored open.
-    if (p.vertices.size() > 1 && p.vertices.front() == p.vertices.back()) p.vertices.pop_back();
+    // An explicitly closed ring (last point == first) is stored open: every trailing copy of the first
+    // point goes, so a ring closed twice reads as the ring closed once (and writes back the same).
+    while (p.vertices.size() > 1 && p.vertices.front() == p.vertices.back()) p.vertices.pop_back();
     if (p.vertices.size() < 3)
       fail(n, "expected a polygon of at least 3 distinct <point>s, found " + std::to_string(p.vertices.size()));
     return p;

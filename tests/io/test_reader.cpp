@@ -574,6 +574,23 @@ TEST(Reader, GoalPointIsARegionOfZeroAreaAndWritesBackAsAPoint) {
   EXPECT_EQ(back.problems[0].goals[1].position, ShapeSet{point_region({80.0, 2.0})});
 }
 
+// Found by fuzz_commonroad (long run): a ring closed twice (the first point repeated twice at the
+// end) lost one copy per read, so writing it back changed the text a second time.
+TEST(Reader, APolygonClosedTwiceReadsAsClosedOnceAndWritesBackTheSame) {
+  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
+  const std::string last = "<point><x>1</x><y>1</y></point>\n      </polygon>";
+  const auto at = xml.find(last);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, last.size(),
+              "<point><x>1</x><y>1</y></point><point><x>0</x><y>0</y></point><point><x>0</x><y>0</y></point>\n"
+              "      </polygon>");
+  const Scenario s = read_commonroad_string(xml, "closed-twice.xml");
+  const auto& poly = std::get<Polygon>(by_id(s, 20).shape.at(0));
+  EXPECT_EQ(poly.vertices, (std::vector<Vec2>{{0, 0}, {2, 0}, {1, 1}}));
+  const std::string once = write_commonroad_string(s);
+  EXPECT_EQ(write_commonroad_string(read_commonroad_string(once, "once.xml")), once);
+}
+
 TEST(Reader, BoundsThatOnlyTouchAreALanelet) {
   // A lane that ends in a point (its bounds share their last point) is legal CommonRoad.
   std::string xml = slurp(fixture("io_minimal_2020a.xml"));

@@ -4,11 +4,13 @@
 // build and the limit is 1 ms, so the deadline has always passed.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "mortonplan/collision/collision_world.hpp"
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/deadline.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/refine.hpp"
@@ -55,6 +57,28 @@ TEST(Deadline, PollerReadsTheClockEveryNthStepAndStaysExpired) {
   EXPECT_TRUE(p.expired());
   DeadlinePoller never{Deadline()};
   for (int i = 0; i < 100; ++i) EXPECT_FALSE(never.expired());
+}
+
+// Found by fuzz_plan (fixture: its input's scenario): a motion that grazes a rotating obstacle along
+// its whole length made one motion check bisect 2^depth sub-intervals, for minutes, where no
+// deadline can reach. Each check is bounded now, so every planner ends its 200 iterations (this test
+// would run into CTest's timeout otherwise; nothing here is timed).
+TEST(Deadline, AMotionGrazingARotatingBodyIsABoundedCheck) {
+  const Scenario s = read_commonroad(std::filesystem::path(MORTONPLAN_FIXTURES) / "planner_rotating_graze.xml");
+  for (const PlannerInfo& info : planner_table()) {
+    SCOPED_TRACE(info.name);
+    PlanRequest req;
+    req.scenario = &s;
+    req.seed = 1;
+    req.params = default_params(info);
+    req.params.set("max-iterations", "200");
+    req.params.set("time-limit", "86400");
+    const PlanResult r = run_planner(info, req);
+    if (r.status == PlanStatus::Solved)
+      EXPECT_TRUE(validate_path(MotionValidator(s, req.constraints), s.problems[0], r.path).valid);
+    else
+      EXPECT_FALSE(r.message.empty());
+  }
 }
 
 TEST(Deadline, CollisionWorldBuildStopsOncePassed) {
