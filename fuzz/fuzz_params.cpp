@@ -30,9 +30,6 @@
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/rrt.hpp"
 #include "mortonplan/planner/rrt_star.hpp"
-#ifdef MORTONPLAN_HAVE_OMPL
-#include "mortonplan/peers/ompl_rrt.hpp"
-#endif
 
 namespace mortonplan::fuzz {
 namespace {
@@ -180,9 +177,7 @@ void write_seeds(const std::filesystem::path& dir) {
 }  // namespace mortonplan::fuzz
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-#ifdef MORTONPLAN_HAVE_OMPL
-  mortonplan::register_ompl_planners();
-#endif
+  mortonplan::fuzz::register_peer_planners();
   if (const char* dir = std::getenv("MORTONPLAN_FUZZ_WRITE_SEEDS")) {
     mortonplan::fuzz::write_seeds(dir);
     std::exit(0);

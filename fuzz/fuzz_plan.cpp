@@ -24,9 +24,6 @@
 #include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/planner/planner.hpp"
-#ifdef MORTONPLAN_HAVE_OMPL
-#include "mortonplan/peers/ompl_rrt.hpp"
-#endif
 
 namespace mortonplan::fuzz {
 namespace {
@@ -88,9 +85,7 @@ void one_input(const std::uint8_t* data, std::size_t size) {
 }  // namespace mortonplan::fuzz
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-#ifdef MORTONPLAN_HAVE_OMPL
-  mortonplan::register_ompl_planners();
-#endif
+  mortonplan::fuzz::register_peer_planners();
   return 0;
 }
 

@@ -14,6 +14,9 @@
 #include <typeinfo>
 
 #include "mortonplan/core/error.hpp"
+#ifdef MORTONPLAN_HAVE_OMPL  // defined for the targets that link the OMPL peers (params, plan)
+#include "mortonplan/peers/ompl_rrt.hpp"
+#endif
 
 namespace mortonplan::fuzz {
 
@@ -28,6 +31,14 @@ inline std::string type_name(const std::type_info& type) {
   int status = 0;
   std::unique_ptr<char, void (*)(void*)> name(abi::__cxa_demangle(type.name(), nullptr, nullptr, &status), std::free);
   return status == 0 && name ? std::string(name.get()) : std::string(type.name());
+}
+
+/// Registers the OMPL peer planners where the target links them, so that it sees every planner the
+/// CLI has (LLVMFuzzerInitialize).
+inline void register_peer_planners() {
+#ifdef MORTONPLAN_HAVE_OMPL
+  register_ompl_planners();
+#endif
 }
 
 /// An InputError's message is what the CLI prints: one line, not empty.
