@@ -16,13 +16,18 @@ StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p) {
     d = d * s;
     dt *= s;
   }
+  // Time moves forward even when the scaled dt is below half an ulp of from.t (a step that is tiny
+  // against a far sample at a late time; found by fuzz_plan): the next double after from.t then,
+  // which to.t > from.t is at least.
+  double t = from.t + dt;
+  if (!(t > from.t)) t = std::nextafter(from.t, to.t);
   if (p.max_speed > 0.0) {
     // The time difference the validator will see, after rounding of from.t + dt.
-    const double limit = p.max_speed * ((from.t + dt) - from.t);
+    const double limit = p.max_speed * (t - from.t);
     const double n = norm(d);
     if (n > limit) d = d * (limit / n);
   }
-  return {from.x + d.x, from.y + d.y, from.t + dt};
+  return {from.x + d.x, from.y + d.y, t};
 }
 
 std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateXYT& from, const SteerParams& p) {

@@ -39,6 +39,21 @@ TEST(Steering, RespectsStepForwardTimeAndSpeed) {
   }
 }
 
+// Found by fuzz_plan: a step that is tiny against a far sample at a late time scaled dt below half
+// an ulp of from.t, and the steered state had from's time (st-connect's tree asserts forward time).
+TEST(Steering, TimeMovesForwardWhenTheScaledStepRoundsAway) {
+  const StateXYT a{0.0, 0.0, 1e9};
+  const StateXYT b{1e9, 0.0, 1e9 + 1.0};
+  for (double max_speed : {0.0, 2.0}) {
+    const StateXYT c = steer(a, b, SteerParams{1.0, 1.0, max_speed});
+    EXPECT_GT(c.t, a.t) << max_speed;
+    EXPECT_LE(c.t, b.t);
+    if (max_speed > 0) {
+      EXPECT_LE(norm(c.xy() - a.xy()), max_speed * (c.t - a.t) + 1e-9);
+    }
+  }
+}
+
 // Every solved path on many random synthetic scenarios is exactly valid, and the kd-tree planner
 // makes the same decisions as the linear-scan oracle planner (identical paths).
 TEST(Rrt, SolvedPathsAreValidAndMatchLinearScanOracle) {
