@@ -544,12 +544,18 @@ TEST(BadInputs, EveryTruncationIsRejectedOrConsistent) {
   }
 }
 
-TEST(Reader, GoalPointIsARegionOfZeroAreaAndWritesBackAsAPoint) {
+/// The 2020a fixture with the first `from` replaced by `to` (the test fails when `from` is absent).
+std::string minimal_with(const std::string& from, const std::string& to) {
   std::string xml = slurp(fixture("io_minimal_2020a.xml"));
-  const std::string lanelet_goal = "<position><lanelet ref=\"11\"/></position>";
-  const auto at = xml.find(lanelet_goal);
-  ASSERT_NE(at, std::string::npos);
-  xml.replace(at, lanelet_goal.size(), "<position>\n <point><x> 88.25 </x><y>1.5</y></point> </position>");
+  const auto at = xml.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) xml.replace(at, from.size(), to);
+  return xml;
+}
+
+TEST(Reader, GoalPointIsARegionOfZeroAreaAndWritesBackAsAPoint) {
+  const std::string xml = minimal_with("<position><lanelet ref=\"11\"/></position>",
+                                       "<position>\n <point><x> 88.25 </x><y>1.5</y></point> </position>");
   const Scenario s = read_commonroad_string(xml, "point-goal.xml");
   const GoalState& g = s.problems.at(0).goals.at(0);
   ASSERT_EQ(g.position.size(), 1u);
@@ -577,13 +583,9 @@ TEST(Reader, GoalPointIsARegionOfZeroAreaAndWritesBackAsAPoint) {
 // Found by fuzz_commonroad (long run): a ring closed twice (the first point repeated twice at the
 // end) lost one copy per read, so writing it back changed the text a second time.
 TEST(Reader, APolygonClosedTwiceReadsAsClosedOnceAndWritesBackTheSame) {
-  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
-  const std::string last = "<point><x>1</x><y>1</y></point>\n      </polygon>";
-  const auto at = xml.find(last);
-  ASSERT_NE(at, std::string::npos);
-  xml.replace(at, last.size(),
-              "<point><x>1</x><y>1</y></point><point><x>0</x><y>0</y></point><point><x>0</x><y>0</y></point>\n"
-              "      </polygon>");
+  const std::string xml = minimal_with("<point><x>1</x><y>1</y></point>\n      </polygon>",
+                                       "<point><x>1</x><y>1</y></point><point><x>0</x><y>0</y></point><point><x>0</"
+                                       "x><y>0</y></point>\n      </polygon>");
   const Scenario s = read_commonroad_string(xml, "closed-twice.xml");
   const auto& poly = std::get<Polygon>(by_id(s, 20).shape.at(0));
   EXPECT_EQ(poly.vertices, (std::vector<Vec2>{{0, 0}, {2, 0}, {1, 1}}));
@@ -593,11 +595,8 @@ TEST(Reader, APolygonClosedTwiceReadsAsClosedOnceAndWritesBackTheSame) {
 
 TEST(Reader, BoundsThatOnlyTouchAreALanelet) {
   // A lane that ends in a point (its bounds share their last point) is legal CommonRoad.
-  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
-  const std::string end = "<point><x>50</x><y>4</y></point>\n    </leftBound>";
-  const auto at = xml.find(end);
-  ASSERT_NE(at, std::string::npos);
-  xml.replace(at, end.size(), "<point><x>50</x><y>0</y></point>\n    </leftBound>");
+  const std::string xml = minimal_with("<point><x>50</x><y>4</y></point>\n    </leftBound>",
+                                       "<point><x>50</x><y>0</y></point>\n    </leftBound>");
   EXPECT_EQ(read_commonroad_string(xml, "taper.xml").lanelets.at(0).left_bound.back(), (Vec2{50, 0}));
 }
 
