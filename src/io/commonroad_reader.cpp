@@ -375,8 +375,11 @@ class Reader {
     const pugi::xml_node t = required_child(state, "time", "<time><exact>step</exact></time>");
     const Value v = value(t, true);
     if (!v.exact) fail(t, "expected an exact time (<exact>); " + std::string(why));
-    if (v.lo < 0) fail(t.child("exact"), "expected a time step >= 0");
-    return static_cast<long long>(v.lo);
+    // The step as the integer it was written as: through the double, a step near 2^63 rounds up past
+    // what a long long holds (found by fuzz_plan under UBSan).
+    const long long step = integer(t.child("exact"));
+    if (step < 0) fail(t.child("exact"), "expected a time step >= 0");
+    return step;
   }
 
   Vec2 point(pugi::xml_node n) const { return {number_child(n, "x"), number_child(n, "y")}; }
