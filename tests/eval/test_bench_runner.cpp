@@ -32,15 +32,18 @@ Scenario empty_world(const std::string& name) {
   return s;
 }
 
-// Deterministic fake planners. test-fake: time_ms = seed; seed % 4 == 2 fails; seed % 4 == 0 returns a
+// Deterministic fake planners. test-fake: time_ms = seed seconds; seed % 4 == 2 fails; seed % 4 == 0 returns a
 // path that misses the goal (solved but invalid); else a straight valid path. test-fake2: same with
-// time_ms = 2 * seed. test-throw always throws.
+// time_ms = 2 * seed seconds. test-throw always throws. The times are seconds because run_planner reports the
+// longer of the planner's figure and the call's own wall time: a figure of a few milliseconds would be
+// overtaken by a slow call (a sanitizer build on a loaded machine).
+constexpr double kFakeMsPerSeed = 1000.0;
 template <int TimeFactor>
 class FakePlanner : public Planner {
  public:
   PlanResult solve(const PlanRequest& r) override {
     PlanResult out;
-    out.time_ms = TimeFactor * static_cast<double>(r.seed);
+    out.time_ms = TimeFactor * kFakeMsPerSeed * static_cast<double>(r.seed);
     out.iterations = r.seed * 10;
     out.tree_nodes = r.seed;
     out.stats.search = SearchStats{};
@@ -151,11 +154,11 @@ TEST(BenchRunner, SummaryMatchesHandComputedValues) {
   EXPECT_EQ(c.solved, 3u);
   EXPECT_EQ(c.invalid, 1u);
   EXPECT_DOUBLE_EQ(c.success_rate, 0.75);
-  EXPECT_DOUBLE_EQ(c.median_time_ms, 2.5);
-  EXPECT_NEAR(c.geomean_time_ms, std::pow(24.0, 0.25), 1e-12);
+  EXPECT_DOUBLE_EQ(c.median_time_ms, 2.5 * kFakeMsPerSeed);
+  EXPECT_NEAR(c.geomean_time_ms, kFakeMsPerSeed * std::pow(24.0, 0.25), 1e-9);
   // Solved lengths: seeds 1, 3 -> 10*sqrt2, seed 4 -> 5*sqrt2; median 10*sqrt2.
   EXPECT_NEAR(c.median_length_xy, 10 * std::sqrt(2.0), 1e-12);
-  EXPECT_DOUBLE_EQ(s.cells[1].median_time_ms, 5.0);
+  EXPECT_DOUBLE_EQ(s.cells[1].median_time_ms, 5.0 * kFakeMsPerSeed);
   EXPECT_DOUBLE_EQ(s.median_time_ratio[0][0], 1.0);
   EXPECT_DOUBLE_EQ(s.median_time_ratio[0][1], 2.0);
   EXPECT_DOUBLE_EQ(s.overall_speedup[1], 2.0);
