@@ -67,8 +67,7 @@ using ompl_detail::Counters;
 using ompl_detail::derive_seed32;
 using ompl_detail::derive_seed64;
 using ompl_detail::GoalXYT;
-using ompl_detail::ompl_process_init;
-using ompl_detail::OmplProcessSeed;
+using ompl_detail::PeerRun;
 using ompl_detail::SamplingMotionValidator;
 using ompl_detail::SeededSampler;
 using ompl_detail::SeedStream;
@@ -140,28 +139,14 @@ class OmplRrtPlanner final : public Planner {
 };
 
 PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
-  using Clock = std::chrono::steady_clock;
-  const auto started = Clock::now();
-  const auto elapsed_s = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
-
-  PlanResult result;
-  const auto finish = [&](PlanStatus status, std::string message) {
-    result.status = status;
-    result.message = std::move(message);
-    result.time_ms = elapsed_s() * 1000.0;
-    return result;
-  };
-
-  const OmplProcessSeed& process_seed = ompl_process_init(request.seed);
-  OmplStats& stats = result.stats.ompl.emplace();
-  stats.global_seed = process_seed.effective;
-  stats.global_seed_preempted = process_seed.preempted;
-
   // Throws InputError on a bad problem index / no goal, TimeLimitReached when set-up outlasts the limit.
-  const PlanningSpace space(request, Deadline(started, CommonParams::from(request.params).time_limit_s));
+  PeerRun run(request);
+  PlanResult& result = run.result;
+  OmplStats& stats = run.stats;
+  const PlanningSpace& space = run.space;
   const PlanningProblem& problem = space.problem();
   const OmplRrtParams params = OmplRrtParams::table().read(request.params);
-  const CommonParams limits = CommonParams::from(request.params);
+  const CommonParams& limits = run.limits;
   const double step = params.step;
   const double goal_bias = params.goal_bias;
   const double w = params.time_weight;
@@ -177,14 +162,14 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     if (report.valid) {
       result.path = path;
       result.tree_nodes = 1;
-      return finish(PlanStatus::Solved, "");
+      return run.finish(PlanStatus::Solved, "");
     }
   }
   const Aabb2& box = space.sampling_box();
-  if (box.empty()) return finish(PlanStatus::Failed, "empty sampling box");
+  if (box.empty()) return run.finish(PlanStatus::Failed, "empty sampling box");
   if (!(space.t_max() > space.t0())) {
-    return finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
-                                          " is not after the initial time " + std::to_string(space.t0()));
+    return run.finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
+                                              " is not after the initial time " + std::to_string(space.t0()));
   }
 
   Counters counters;
@@ -239,7 +224,7 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     ob::PlannerTerminationCondition ptc([&counters, iteration_cap] { return counters.motion_checks >= iteration_cap; });
     if (time_limit > 0.0) {
       ptc = ob::plannerOrTerminationCondition(
-          ptc, ob::timedPlannerTerminationCondition(std::max(0.0, time_limit - elapsed_s())));
+          ptc, ob::timedPlannerTerminationCondition(std::max(0.0, time_limit - run.elapsed_s())));
     }
     const ob::PlannerStatus status = rrt->solve(ptc);
 
@@ -249,7 +234,7 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
 
     if (status == ob::PlannerStatus::INVALID_START) {
       const auto v = space.validator().check_state(problem.initial);
-      return finish(PlanStatus::Failed, "initial state invalid" + (v ? ": " + v->detail : std::string()));
+      return run.finish(PlanStatus::Failed, "initial state invalid" + (v ? ": " + v->detail : std::string()));
     }
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       std::string why = "no exact solution";
@@ -260,7 +245,7 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
       } else {
         why += " (OMPL status: " + status.asString() + ")";
       }
-      return finish(PlanStatus::Failed, why);
+      return run.finish(PlanStatus::Failed, why);
     }
 
     const auto& ompl_path = *pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -270,12 +255,12 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     if (!path.empty()) path.front() = problem.initial;  // exact, without the w round trip
 
     if (std::optional<std::string> invalid = validate_result(space, path, stats)) {
-      return finish(PlanStatus::Failed, std::move(*invalid));
+      return run.finish(PlanStatus::Failed, std::move(*invalid));
     }
     result.path = std::move(path);
-    return finish(PlanStatus::Solved, "");
+    return run.finish(PlanStatus::Solved, "");
   } catch (const ompl::Exception& e) {
-    return finish(PlanStatus::Failed, std::string("OMPL error: ") + e.what());
+    return run.finish(PlanStatus::Failed, std::string("OMPL error: ") + e.what());
   }
 }
 

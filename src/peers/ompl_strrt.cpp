@@ -150,28 +150,14 @@ class OmplStrrtPlanner final : public Planner {
 };
 
 PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
-  using Clock = std::chrono::steady_clock;
-  const auto started = Clock::now();
-  const auto elapsed_s = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
-
-  PlanResult result;
-  const auto finish = [&](PlanStatus status, std::string message) {
-    result.status = status;
-    result.message = std::move(message);
-    result.time_ms = elapsed_s() * 1000.0;
-    return result;
-  };
-
-  const OmplProcessSeed& process_seed = ompl_process_init(request.seed);
-  OmplStats& stats = result.stats.ompl.emplace();
-  stats.global_seed = process_seed.effective;
-  stats.global_seed_preempted = process_seed.preempted;
-
   // Throws InputError on a bad problem index / no goal, TimeLimitReached when set-up outlasts the limit.
-  const PlanningSpace space(request, Deadline(started, CommonParams::from(request.params).time_limit_s));
+  PeerRun run(request);
+  PlanResult& result = run.result;
+  OmplStats& stats = run.stats;
+  const PlanningSpace& space = run.space;
   const PlanningProblem& problem = space.problem();
   const OmplStrrtParams params = OmplStrrtParams::table().read(request.params);
-  const CommonParams limits = CommonParams::from(request.params);
+  const CommonParams& limits = run.limits;
   const bool anytime = params.anytime_ms > 0.0;
   // The deadline [s]: time-limit, or the anytime budget when that is shorter.
   const double deadline_s = anytime ? std::min(limits.time_limit_s, params.anytime_ms / 1000.0) : limits.time_limit_s;
@@ -183,14 +169,14 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
     if (validate_path(space.validator(), problem, path).valid) {
       result.path = path;
       result.tree_nodes = 1;
-      return finish(PlanStatus::Solved, "");
+      return run.finish(PlanStatus::Solved, "");
     }
   }
   const Aabb2& box = space.sampling_box();
-  if (box.empty()) return finish(PlanStatus::Failed, "empty sampling box");
+  if (box.empty()) return run.finish(PlanStatus::Failed, "empty sampling box");
   if (!(space.t_max() > space.t0())) {
-    return finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
-                                          " is not after the initial time " + std::to_string(space.t0()));
+    return run.finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
+                                              " is not after the initial time " + std::to_string(space.t0()));
   }
   const double max_speed = space.constraints().max_speed;  // [map units per time step], 0 = unlimited
   const double v_max = max_speed > 0.0 ? max_speed : kUnlimitedVMaxFactor * norm(box.hi - box.lo);
@@ -235,9 +221,9 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
           Path p;
           p.reserve(states.size());
           for (const ob::State* st : states) p.push_back(map.to_xyt(st));
-          result.progress.push_back({elapsed_s() * 1000.0, length_xyt(p, 1.0), length_xy(p)});
+          result.progress.push_back({run.elapsed_s() * 1000.0, length_xyt(p, 1.0), length_xy(p)});
           if (solutions++ == 0) {
-            stats.first_solution_ms = elapsed_s() * 1000.0;
+            stats.first_solution_ms = run.elapsed_s() * 1000.0;
             stats.first_arrival_t = cost.value();
           }
         });
@@ -263,7 +249,7 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
       return p->iterations() >= iteration_cap || (!anytime && solutions > 0);
     });
     ptc = ob::plannerOrTerminationCondition(
-        ptc, ob::timedPlannerTerminationCondition(std::max(0.0, deadline_s - elapsed_s())));
+        ptc, ob::timedPlannerTerminationCondition(std::max(0.0, deadline_s - run.elapsed_s())));
     const ob::PlannerStatus status = planner->solve(ptc);
 
     result.iterations = planner->iterations();
@@ -274,7 +260,7 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
 
     if (status == ob::PlannerStatus::INVALID_START) {
       const auto v = space.validator().check_state(problem.initial);
-      return finish(PlanStatus::Failed, "initial state invalid" + (v ? ": " + v->detail : std::string()));
+      return run.finish(PlanStatus::Failed, "initial state invalid" + (v ? ": " + v->detail : std::string()));
     }
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       std::string why = "no exact solution";
@@ -291,7 +277,7 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
                " tree connections reached a goal region outside its time interval (ST-RRT* chooses goal times "
                "itself, ignoring the goal's time interval)";
       }
-      return finish(PlanStatus::Failed, why);
+      return run.finish(PlanStatus::Failed, why);
     }
 
     const auto& ompl_path = *pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -300,12 +286,12 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
     for (std::size_t i = 0; i < ompl_path.getStateCount(); ++i) path.push_back(map.to_xyt(ompl_path.getState(i)));
     if (!path.empty()) stats.arrival_t = path.back().t;
     if (std::optional<std::string> invalid = validate_result(space, path, stats)) {
-      return finish(PlanStatus::Failed, std::move(*invalid));
+      return run.finish(PlanStatus::Failed, std::move(*invalid));
     }
     result.path = std::move(path);
-    return finish(PlanStatus::Solved, "");
+    return run.finish(PlanStatus::Solved, "");
   } catch (const ompl::Exception& e) {
-    return finish(PlanStatus::Failed, std::string("OMPL error: ") + e.what());
+    return run.finish(PlanStatus::Failed, std::string("OMPL error: ") + e.what());
   }
 }
 

@@ -5,10 +5,12 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/splitmix64.hpp"
@@ -41,6 +43,37 @@ const OmplProcessSeed& ompl_process_init(std::uint64_t first_request_seed) {
 std::mutex& ompl_seed_sequence_mutex() {
   static std::mutex m;
   return m;
+}
+
+namespace {
+
+/// The result's OMPL statistics with the process seed, which is set (once per process) before the
+/// planning space is built: a first request whose set-up throws still seeds the process.
+OmplStats& seeded_stats(PlanResult& result, std::uint64_t request_seed) {
+  const OmplProcessSeed& process_seed = ompl_process_init(request_seed);
+  OmplStats& stats = result.stats.ompl.emplace();
+  stats.global_seed = process_seed.effective;
+  stats.global_seed_preempted = process_seed.preempted;
+  return stats;
+}
+
+}  // namespace
+
+PeerRun::PeerRun(const PlanRequest& request)
+    : started(std::chrono::steady_clock::now()),
+      stats(seeded_stats(result, request.seed)),
+      limits(CommonParams::from(request.params)),
+      space(request, Deadline(started, limits.time_limit_s)) {}
+
+double PeerRun::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+}
+
+PlanResult PeerRun::finish(PlanStatus status, std::string message) {
+  result.status = status;
+  result.message = std::move(message);
+  result.time_ms = elapsed_s() * 1000.0;
+  return std::move(result);
 }
 
 void copy_counters(const Counters& counters, OmplStats& stats) {

@@ -19,6 +19,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -72,6 +73,31 @@ class SeededSampler final : public ob::RealVectorStateSampler {
   SeededSampler(const ob::StateSpace* space, std::uint32_t seed) : ob::RealVectorStateSampler(space) {
     rng_.setLocalSeed(seed);
   }
+};
+
+// ---- a run's opening --------------------------------------------------------------------------
+
+/// What both peers' solve() begin with: the run's clock (started before anything else, so set-up
+/// counts toward time_ms and the deadline), the result with its OMPL statistics (the process seed
+/// recorded), the common limits, and the planning space built against the run's deadline.
+/// The constructor throws as PlanningSpace does: InputError on a bad problem index or a problem
+/// without goal, TimeLimitReached when set-up outlasts the limit. Not copyable: `stats` refers into
+/// `result`.
+struct PeerRun {
+  explicit PeerRun(const PlanRequest& request);
+  PeerRun(const PeerRun&) = delete;
+  PeerRun& operator=(const PeerRun&) = delete;
+
+  /// Time since the run started [s].
+  double elapsed_s() const;
+  /// The result with `status`, `message` and the time so far; the run ends with it (result is moved).
+  PlanResult finish(PlanStatus status, std::string message);
+
+  std::chrono::steady_clock::time_point started;
+  PlanResult result;
+  OmplStats& stats;
+  CommonParams limits;
+  PlanningSpace space;
 };
 
 // ---- counters ---------------------------------------------------------------------------------
