@@ -567,8 +567,7 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   if (backend == CollisionBackend::Fcl) {
     boxes.clear();
     for (const Piece& pc : m.pieces) boxes.push_back(pc.box);
-    deadline.check("the collision world build");
-    m.fcl = detail::FclBroadPhase(boxes);  // FCL's build cannot be interrupted: checked before and after
+    m.fcl = detail::FclBroadPhase(boxes, deadline);  // checks the deadline, predicts FCL's uninterruptible part
     deadline.check("the collision world build");
   }
 }

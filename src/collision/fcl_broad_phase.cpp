@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace mortonplan::detail {
@@ -54,9 +56,15 @@ struct FclBroadPhase::Impl {
   fcl::DynamicAABBTreeCollisionManager<double> manager;
 };
 
+double predicted_fcl_build_ms(std::size_t n) {
+  if (n < 2) return 0.0;
+  const double objects = static_cast<double>(n);
+  return kFclBuildNsPerObjectLevel * 1e-6 * objects * std::log2(objects);
+}
+
 FclBroadPhase::FclBroadPhase() = default;
 
-FclBroadPhase::FclBroadPhase(std::span<const Aabb3> boxes) : impl_(std::make_unique<Impl>()) {
+FclBroadPhase::FclBroadPhase(std::span<const Aabb3> boxes, const Deadline& deadline) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   double lo = 0.0, hi = 0.0;
   for (const Aabb3& b : boxes) {
@@ -68,6 +76,7 @@ FclBroadPhase::FclBroadPhase(std::span<const Aabb3> boxes) : impl_(std::make_uni
   m.t_hi = hi + 1.0;
   std::vector<Object*> raw;
   for (std::size_t i = 0; i < boxes.size(); ++i) {
+    if ((i & 1023u) == 1023u) deadline.check("the collision world build (FCL objects)");
     if (boxes[i].empty()) continue;
     fcl::Vector3d centre, side;
     fcl_box(boxes[i], m.t_lo, m.t_hi, centre, side);
@@ -77,6 +86,16 @@ FclBroadPhase::FclBroadPhase(std::span<const Aabb3> boxes) : impl_(std::make_uni
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(i)));
     raw.push_back(obj.get());
     m.objects.push_back(std::move(obj));
+  }
+  // The bulk build runs to its end once started: start it only when it is predicted to end in time,
+  // so that a run whose set-up cannot fit answers "time limit reached" at once instead of late.
+  if (deadline.bounded()) {
+    const double predicted_ms = predicted_fcl_build_ms(raw.size());
+    const auto left = deadline.end() - Deadline::Clock::now();
+    if (std::chrono::duration<double, std::milli>(left).count() < predicted_ms)
+      throw TimeLimitReached("time limit reached during the collision world build (FCL's tree of " +
+                             std::to_string(raw.size()) + " boxes, predicted " + std::to_string(predicted_ms) +
+                             " ms, does not fit)");
   }
   m.manager.registerObjects(raw);
   m.manager.setup();

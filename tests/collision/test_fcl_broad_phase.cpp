@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -12,11 +13,14 @@
 #include <vector>
 
 #include "mortonplan/collision/detail/fcl_broad_phase.hpp"
+#include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
 
 using detail::FclBroadPhase;
+using detail::kFclBuildNsPerObjectLevel;
+using detail::predicted_fcl_build_ms;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -95,6 +99,47 @@ TEST(FclBroadPhase, EmptyAndDefault) {
   EXPECT_FALSE(none.visit(q, [](std::uint32_t) { return true; }));
   const FclBroadPhase empty(std::vector<Aabb3>{});
   EXPECT_FALSE(empty.visit(q, [](std::uint32_t) { return true; }));
+}
+
+// FCL's bulk build cannot be interrupted, so it must not start when it cannot end before the
+// deadline: the run answers "time limit reached" at once instead of after the build.
+std::vector<Aabb3> unit_boxes(std::size_t n) {
+  std::vector<Aabb3> boxes(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = static_cast<double>(i % 100), y = static_cast<double>(i / 100);
+    boxes[i].xy.expand(Vec2{x, y});
+    boxes[i].xy.expand(Vec2{x + 0.5, y + 0.5});
+    boxes[i].t0 = 0.0;
+    boxes[i].t1 = 1.0;
+  }
+  return boxes;
+}
+
+TEST(FclBroadPhase, BuildThatCannotEndBeforeTheDeadlineDoesNotStart) {
+  // 1000 boxes: predicted about 0.45 ms; a deadline 0.1 ms away (or already passed) cannot hold it.
+  const std::vector<Aabb3> boxes = unit_boxes(1000);
+  ASSERT_GT(predicted_fcl_build_ms(boxes.size()), 0.1);
+  EXPECT_THROWS_MESSAGE(FclBroadPhase(boxes, Deadline::from_now(1e-4)), TimeLimitReached,
+                        "FCL's tree of 1000 boxes, predicted");
+  // Passed while the objects are made (checked every 1024 boxes).
+  const Deadline passed(Deadline::Clock::now() - std::chrono::seconds(2), 1.0);
+  EXPECT_THROWS_MESSAGE(FclBroadPhase(unit_boxes(5000), passed), TimeLimitReached,
+                        "collision world build (FCL objects)");
+  // With time to spare, or no deadline, it builds.
+  EXPECT_EQ(FclBroadPhase(boxes, Deadline::from_now(1000.0)).size(), 1000u);
+  EXPECT_EQ(FclBroadPhase(boxes).size(), 1000u);
+}
+
+TEST(FclBroadPhase, PredictedBuildTimeGrowsAsNLogN) {
+  EXPECT_EQ(predicted_fcl_build_ms(0), 0.0);
+  EXPECT_EQ(predicted_fcl_build_ms(1), 0.0);
+  double last = 0.0;
+  for (std::size_t n = 2; n < 2'000'000; n *= 3) {
+    const double p = predicted_fcl_build_ms(n);
+    EXPECT_GT(p, last) << n;
+    last = p;
+  }
+  EXPECT_NEAR(predicted_fcl_build_ms(1024), kFclBuildNsPerObjectLevel * 1024 * 10 * 1e-6, 1e-12);
 }
 
 }  // namespace

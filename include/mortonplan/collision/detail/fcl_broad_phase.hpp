@@ -10,6 +10,9 @@
 // Time is clamped into [t_lo, t_hi] = [earliest finite box time - 1, latest + 1] on both sides
 // (clamping is monotone, so it never separates overlapping intervals): infinite boxes (static
 // obstacles) become finite ones FCL can hold, and no box dominates the tree's longest-axis splits.
+// Building checks a Deadline: while the FCL objects are made (every 1024 boxes), and once before
+// FCL's bulk tree build, which cannot be interrupted and therefore starts only when its predicted
+// time fits before the deadline (predicted_fcl_build_ms; docs/collision.md, "Set-up and deadlines").
 // Thread safety: build once; const visit() may run concurrently (FCL's collide() is a const
 // traversal; each call builds its own query object on the stack).
 
@@ -20,15 +23,25 @@
 #include <type_traits>
 
 #include "mortonplan/core/aabb.hpp"
+#include "mortonplan/core/deadline.hpp"
 
 namespace mortonplan::detail {
+
+/// Predicted wall time [ms] of FCL's bulk build (DynamicAABBTreeCollisionManager::registerObjects,
+/// a top-down tree) over n objects: kFclBuildNsPerObjectLevel * n * log2(n), the rate measured on
+/// the development machine (2-core AMD EPYC VM) from 1 000 to 50 000 boxes. A machine k times slower
+/// builds k times longer than predicted.
+inline constexpr double kFclBuildNsPerObjectLevel = 45.0;
+double predicted_fcl_build_ms(std::size_t n);
 
 class FclBroadPhase {
  public:
   /// Empty; allocates nothing (the other backends keep one of these unused).
   FclBroadPhase();
-  /// Registers boxes[i] as item i (boxes that are empty are left out).
-  explicit FclBroadPhase(std::span<const Aabb3> boxes);
+  /// Registers boxes[i] as item i (boxes that are empty are left out). Throws TimeLimitReached
+  /// ("time limit reached during the collision world build (FCL ...)") when `deadline` passes while
+  /// the objects are made, or when the bulk build is predicted to end after it.
+  explicit FclBroadPhase(std::span<const Aabb3> boxes, const Deadline& deadline = Deadline());
   ~FclBroadPhase();
   FclBroadPhase(FclBroadPhase&&) noexcept;
   FclBroadPhase& operator=(FclBroadPhase&&) noexcept;
