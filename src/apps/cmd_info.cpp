@@ -60,6 +60,14 @@ class InfoCommand : public Command {
     if (!s.info.author.empty()) os << "author         " << s.info.author << "\n";
     if (!s.info.tags.empty()) os << "tags           " << s.info.tags << "\n";
     os << "lanelets       " << s.lanelets.size() << "\n";
+    if (!s.traffic_signs.empty() || !s.traffic_lights.empty()) {
+      std::size_t limits = 0, stop_lines = 0;
+      for (const TrafficSign& t : s.traffic_signs)
+        for (const TrafficSignElement& e : t.elements) limits += is_speed_limit_sign(e.sign_id);
+      for (const Lanelet& l : s.lanelets) stop_lines += l.stop_line.has_value();
+      os << "traffic        " << s.traffic_signs.size() << " signs (" << limits << " speed limits), "
+         << s.traffic_lights.size() << " lights, " << stop_lines << " stop lines (read, not enforced)\n";
+    }
     std::map<std::string, int> by_motion, by_type;
     int first = 0, last = 0;
     bool any_dynamic = false;

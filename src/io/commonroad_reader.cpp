@@ -8,10 +8,12 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <pugixml.hpp>
 #include <sstream>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "mortonplan/core/error.hpp"
@@ -153,6 +155,11 @@ class Reader {
     for (std::size_t i = 0; i < s.lanelets.size(); ++i) lanelet_index_.emplace(s.lanelets[i].id, i);
     lanelets_ = &s.lanelets;
     for (const pugi::xml_node n : root.children("lanelet")) check_lanelet_refs(n);
+    if (version_ == Version::V2020a) {
+      for (const pugi::xml_node n : root.children("trafficSign")) s.traffic_signs.push_back(read_traffic_sign(n));
+      for (const pugi::xml_node n : root.children("trafficLight")) s.traffic_lights.push_back(read_traffic_light(n));
+      check_traffic_refs(root, s);
+    }
 
     for (const pugi::xml_node n : root.children()) {
       const std::string_view tag = n.name();
@@ -487,7 +494,150 @@ class Reader {
     }
     for (const pugi::xml_node p : n.children("predecessor")) l.predecessors.push_back(ref_of(p));
     for (const pugi::xml_node p : n.children("successor")) l.successors.push_back(ref_of(p));
+    l.adjacent_left = adjacent(n, "adjacentLeft");
+    l.adjacent_right = adjacent(n, "adjacentRight");
+    if (version_ == Version::V2018b) {
+      if (const pugi::xml_node v = at_most_one(n, "speedLimit")) {
+        l.speed_limit = number(v);
+        if (!(*l.speed_limit > 0.0)) fail(v, "expected a positive speed limit [m/s], found " + quoted(text_of(v)));
+      }
+      return l;
+    }
+    if (const pugi::xml_node sl = at_most_one(n, "stopLine")) {
+      StopLine line;
+      line.points = points(sl);
+      if (line.points.size() != 0 && line.points.size() != 2)
+        fail(sl, "expected 0 or 2 <point>s (the line's ends), found " + std::to_string(line.points.size()));
+      if (line.points.size() == 2 && line.points[0] == line.points[1])
+        fail(sl, "its two <point>s are the same point: not a line");
+      line.line_marking = sl.child("lineMarking") ? text_of(sl.child("lineMarking")) : "unknown";
+      for (const pugi::xml_node r : sl.children("trafficSignRef")) line.traffic_sign_refs.push_back(ref_of(r));
+      for (const pugi::xml_node r : sl.children("trafficLightRef")) line.traffic_light_refs.push_back(ref_of(r));
+      l.stop_line = std::move(line);
+    }
+    for (const pugi::xml_node r : n.children("trafficSignRef")) l.traffic_sign_refs.push_back(ref_of(r));
+    for (const pugi::xml_node r : n.children("trafficLightRef")) l.traffic_light_refs.push_back(ref_of(r));
     return l;
+  }
+
+  /// The single child `name` of n, or an empty node; a second one is an error.
+  pugi::xml_node at_most_one(pugi::xml_node n, const char* name) const {
+    const pugi::xml_node c = n.child(name);
+    if (c && c.next_sibling(name))
+      fail(c.next_sibling(name), std::string("a second <") + name + ">: at most one is allowed");
+    return c;
+  }
+
+  /// <adjacentLeft ref="..." drivingDir="same|opposite"/>, or nullopt when absent.
+  std::optional<AdjacentLanelet> adjacent(pugi::xml_node n, const char* name) const {
+    const pugi::xml_node c = at_most_one(n, name);
+    if (!c) return std::nullopt;
+    AdjacentLanelet a;
+    a.id = ref_of(c);
+    const std::string dir = required_attribute(c, "drivingDir");
+    if (dir != "same" && dir != "opposite") fail(c, "drivingDir=" + quoted(dir) + ": expected same or opposite");
+    a.same_direction = dir == "same";
+    return a;
+  }
+
+  /// Without surrounding blanks (XML's whitespace: space, tab, CR, LF).
+  static std::string trimmed(std::string_view t) {
+    const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+    while (!t.empty() && blank(t.front())) t.remove_prefix(1);
+    while (!t.empty() && blank(t.back())) t.remove_suffix(1);
+    return std::string(t);
+  }
+
+  /// xs:boolean: true, false, 1 or 0 (surrounding blanks allowed).
+  bool boolean(pugi::xml_node n) const {
+    const std::string t = trimmed(n.text().get());
+    if (t == "true" || t == "1") return true;
+    if (t == "false" || t == "0") return false;
+    fail(n, "expected true or false, found " + quoted(n.text().get()));
+  }
+
+  // ---- traffic signs and lights (2020a) --------------------------------------------------------
+
+  TrafficSign read_traffic_sign(pugi::xml_node n) const {
+    TrafficSign sign;
+    sign.id = id_of(n);
+    for (const pugi::xml_node e : n.children("trafficSignElement")) {
+      TrafficSignElement el;
+      const pugi::xml_node id = required_child(e, "trafficSignID", "a sign id (e.g. 274)");
+      el.sign_id = trimmed(text_of(id));
+      if (el.sign_id.empty()) fail(id, "expected a sign id (e.g. 274), found nothing");
+      for (const pugi::xml_node v : e.children("additionalValue")) el.additional_values.push_back(text_of(v));
+      if (is_speed_limit_sign(el.sign_id)) {
+        const pugi::xml_node v = e.child("additionalValue");
+        if (!v) fail_missing(e, "additionalValue", "the speed limit [m/s] of sign " + el.sign_id);
+        if (!(number(v) > 0.0)) fail(v, "expected a positive speed limit [m/s], found " + quoted(text_of(v)));
+      }
+      sign.elements.push_back(std::move(el));
+    }
+    if (sign.elements.empty()) fail_missing(n, "trafficSignElement", "at least one <trafficSignElement>");
+    if (const pugi::xml_node pos = at_most_one(n, "position")) sign.position = point(required_child(pos, "point"));
+    for (const pugi::xml_node v : n.children("virtual")) sign.is_virtual = sign.is_virtual || boolean(v);
+    return sign;
+  }
+
+  TrafficLight read_traffic_light(pugi::xml_node n) const {
+    TrafficLight light;
+    light.id = id_of(n);
+    const pugi::xml_node cycle = required_child(n, "cycle", "<cycle> with <cycleElement>s");
+    // Durations are bounded so that the cycle's length and any step's place in it stay exact.
+    constexpr long long kMaxDuration = 1'000'000'000'000LL;  // [time steps]
+    for (const pugi::xml_node e : cycle.children("cycleElement")) {
+      LightPhase phase;
+      const pugi::xml_node d = required_child(e, "duration", "a positive integer [time steps]");
+      phase.duration = integer(d);
+      if (phase.duration < 1 || phase.duration > kMaxDuration)
+        fail(d, "expected a duration in [1, 10^12] time steps, found " + quoted(text_of(d)));
+      const pugi::xml_node c = required_child(e, "color", "red, redYellow, green, yellow or inactive");
+      const auto color = parse_light_color(text_of(c));
+      if (!color) fail(c, quoted(text_of(c)) + ": expected red, redYellow, green, yellow or inactive");
+      phase.color = *color;
+      light.cycle.push_back(phase);
+    }
+    if (light.cycle.empty()) fail_missing(cycle, "cycleElement", "at least one <cycleElement>");
+    if (light.cycle.size() > 1'000'000) fail(cycle, "more than 10^6 <cycleElement>s");
+    // The schema puts <timeOffset> in <cycle>; some writers put it beside it.
+    pugi::xml_node offset = at_most_one(cycle, "timeOffset");
+    if (!offset) offset = at_most_one(n, "timeOffset");
+    if (offset) {
+      light.time_offset = integer(offset);
+      if (light.time_offset < 0 || light.time_offset > kMaxDuration)
+        fail(offset, "expected a time offset in [0, 10^12] time steps, found " + quoted(text_of(offset)));
+    }
+    if (const pugi::xml_node pos = at_most_one(n, "position")) light.position = point(required_child(pos, "point"));
+    if (const pugi::xml_node d = at_most_one(n, "direction")) {
+      static constexpr std::string_view kDirections[] = {"right",         "straight",  "left", "leftStraight",
+                                                         "straightRight", "leftRight", "all"};
+      light.direction = text_of(d);
+      if (std::find(std::begin(kDirections), std::end(kDirections), light.direction) == std::end(kDirections))
+        fail(d, quoted(light.direction) +
+                    ": expected right, straight, left, leftStraight, straightRight, leftRight or all");
+    }
+    if (const pugi::xml_node a = at_most_one(n, "active")) light.active = boolean(a);
+    return light;
+  }
+
+  /// Every trafficSignRef / trafficLightRef of a lanelet or its stop line names a sign / light.
+  void check_traffic_refs(pugi::xml_node root, const Scenario& s) const {
+    std::unordered_set<std::int64_t> signs, lights;
+    for (const TrafficSign& t : s.traffic_signs) signs.insert(t.id);
+    for (const TrafficLight& t : s.traffic_lights) lights.insert(t.id);
+    auto check = [&](pugi::xml_node parent) {
+      for (const pugi::xml_node r : parent.children("trafficSignRef"))
+        if (!signs.contains(ref_of(r)))
+          fail(r, "ref=" + std::string(r.attribute("ref").value()) + ": no traffic sign with that id");
+      for (const pugi::xml_node r : parent.children("trafficLightRef"))
+        if (!lights.contains(ref_of(r)))
+          fail(r, "ref=" + std::string(r.attribute("ref").value()) + ": no traffic light with that id");
+    };
+    for (const pugi::xml_node n : root.children("lanelet")) {
+      check(n);
+      if (const pugi::xml_node sl = n.child("stopLine")) check(sl);
+    }
   }
 
   void check_lanelet_refs(pugi::xml_node n) const {

@@ -7,6 +7,7 @@
 #include <cassert>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <pugixml.hpp>
 #include <sstream>
 #include <string_view>
@@ -63,6 +64,22 @@ class Writer {
  public:
   explicit Writer(const Scenario& s) : s_(s) {
     for (const Lanelet& l : s.lanelets) lanelets_.emplace(l.id, &l);
+    // A 2018b <speedLimit> has no 2020a element: it is written as a virtual speed-limit sign (274)
+    // with an id above every id of the scenario, referenced by its lanelet.
+    std::int64_t largest = 0;
+    auto above = [&](std::int64_t id) { largest = std::max(largest, id); };
+    for (const Lanelet& l : s.lanelets) above(l.id);
+    for (const TrafficSign& t : s.traffic_signs) above(t.id);
+    for (const TrafficLight& t : s.traffic_lights) above(t.id);
+    for (const Obstacle& o : s.obstacles) above(o.id);
+    for (const PlanningProblem& p : s.problems) above(p.id);
+    for (const Lanelet& l : s.lanelets) {
+      if (!l.speed_limit) continue;
+      if (largest == std::numeric_limits<std::int64_t>::max())
+        throw InputError("write_commonroad: lanelet[id=" + std::to_string(l.id) +
+                         "]/speedLimit: no id is left above the scenario's largest for the sign that carries it");
+      limit_signs_.push_back({++largest, &l});
+    }
   }
 
   std::string write() {
@@ -85,6 +102,15 @@ class Writer {
     integer_element(2, "gpsLongitude", 999);
     write_tags();
     for (const Lanelet& l : s_.lanelets) write_lanelet(l);
+    for (const TrafficSign& t : s_.traffic_signs) write_sign(t);
+    for (const LimitSign& t : limit_signs_) {
+      TrafficSign sign;
+      sign.id = t.id;
+      sign.elements.push_back({"274", {num(*t.lanelet->speed_limit, "speedLimit")}});
+      sign.is_virtual = true;
+      write_sign(sign);
+    }
+    for (const TrafficLight& t : s_.traffic_lights) write_light(t);
     // Schema order: staticObstacle*, dynamicObstacle*, environmentObstacle*.
     for (const Obstacle& o : s_.obstacles)
       if (o.motion == ObstacleMotion::Static && !is_environment(o)) write_static(o);
@@ -187,8 +213,66 @@ class Writer {
     close(2, "rightBound");
     for (std::int64_t id : l.predecessors) ref(2, "predecessor", id);
     for (std::int64_t id : l.successors) ref(2, "successor", id);
+    for (const auto& [tag, adjacent] :
+         {std::pair{"adjacentLeft", &l.adjacent_left}, {"adjacentRight", &l.adjacent_right}}) {
+      if (!*adjacent) continue;
+      ref(2, tag, (*adjacent)->id);
+      stack_.back().last_child().append_attribute("drivingDir") = (*adjacent)->same_direction ? "same" : "opposite";
+    }
+    if (l.stop_line) {
+      open(2, "stopLine");
+      for (Vec2 p : l.stop_line->points) point(3, p);
+      text_element(3, "lineMarking", l.stop_line->line_marking.empty() ? "unknown" : l.stop_line->line_marking);
+      for (std::int64_t id : l.stop_line->traffic_sign_refs) ref(3, "trafficSignRef", id);
+      for (std::int64_t id : l.stop_line->traffic_light_refs) ref(3, "trafficLightRef", id);
+      close(2, "stopLine");
+    }
     text_element(2, "laneletType", "unknown");
+    for (std::int64_t id : l.traffic_sign_refs) ref(2, "trafficSignRef", id);
+    for (const LimitSign& t : limit_signs_)
+      if (t.lanelet == &l) ref(2, "trafficSignRef", t.id);
+    for (std::int64_t id : l.traffic_light_refs) ref(2, "trafficLightRef", id);
     close(1, "lanelet");
+  }
+
+  void write_sign(const TrafficSign& t) {
+    ctx_ = "trafficSign[id=" + std::to_string(t.id) + "]/";
+    open_with_id(1, "trafficSign", t.id);
+    for (const TrafficSignElement& e : t.elements) {
+      open(2, "trafficSignElement");
+      text_element(3, "trafficSignID", e.sign_id);
+      for (const std::string& v : e.additional_values) text_element(3, "additionalValue", v);
+      close(2, "trafficSignElement");
+    }
+    if (t.position) {
+      open(2, "position");
+      point(3, *t.position);
+      close(2, "position");
+    }
+    if (t.is_virtual) text_element(2, "virtual", "true");
+    close(1, "trafficSign");
+  }
+
+  void write_light(const TrafficLight& t) {
+    ctx_ = "trafficLight[id=" + std::to_string(t.id) + "]/";
+    open_with_id(1, "trafficLight", t.id);
+    open(2, "cycle");
+    for (const LightPhase& p : t.cycle) {
+      open(3, "cycleElement");
+      integer_element(4, "duration", p.duration);
+      text_element(4, "color", light_color_name(p.color));
+      close(3, "cycleElement");
+    }
+    if (t.time_offset != 0) integer_element(3, "timeOffset", t.time_offset);
+    close(2, "cycle");
+    if (t.position) {
+      open(2, "position");
+      point(3, *t.position);
+      close(2, "position");
+    }
+    if (!t.direction.empty()) text_element(2, "direction", t.direction);
+    if (!t.active) text_element(2, "active", "false");
+    close(1, "trafficLight");
   }
 
   void shape(int level, const Shape& sh) {
@@ -390,6 +474,11 @@ class Writer {
   std::vector<pugi::xml_node> stack_;  ///< stack_[k] is the element open at level k - 1 (stack_[0]: the document)
   std::string ctx_;                    ///< "dynamicObstacle[id=11]/" etc., for error messages
   std::unordered_map<std::int64_t, const Lanelet*> lanelets_;
+  struct LimitSign {
+    std::int64_t id;
+    const Lanelet* lanelet;
+  };
+  std::vector<LimitSign> limit_signs_;  ///< the signs that carry 2018b speed limits
 };
 
 }  // namespace

@@ -326,6 +326,16 @@ TEST_F(Cli, InfoDescribesTheScenario) {
     EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
 }
 
+TEST_F(Cli, InfoCountsTrafficSignsAndLights) {
+  const CliRun r = run(std::string("info ") + MORTONPLAN_FIXTURES + "/io_traffic_2020a.xml");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("traffic        1 signs (1 speed limits), 1 lights, 1 stop lines (read, not enforced)"),
+            std::string::npos)
+      << r.out;
+  // A scenario without any says nothing of them.
+  EXPECT_EQ(run("info " + p("a.xml")).out.find("traffic "), std::string::npos);
+}
+
 TEST_F(Cli, GenerateSuiteWritesTwelveTimesM) {
   const CliRun r = run("generate --suite " + p("suite2") + " --seeds 2");
   ASSERT_EQ(r.rc, 0) << r.err;

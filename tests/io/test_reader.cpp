@@ -284,7 +284,10 @@ struct BadCase {
   const char* anchor;           ///< text in the mutated XML whose line must be the reported line ("" = no check)
   const char* find2 = nullptr;  ///< optional second replacement (to keep the XML well-formed)
   const char* replace2 = nullptr;
+  const char* base = "io_minimal_2020a.xml";  ///< the fixture mutated
 };
+
+constexpr const char* kTraffic = "io_traffic_2020a.xml";
 
 // Mutations of io_minimal_2020a.xml. docs/bad-inputs-io.md is generated from this table
 // (MORTONPLAN_BAD_INPUTS_MD=<file> ./test_io --gtest_filter=BadInputs.*).
@@ -442,6 +445,64 @@ const BadCase kBadCases[] = {
      ""},
     {"empty goal position", "<position><lanelet ref=\"11\"/></position>", "<position></position>",
      "goalState[1]/position: expected <point>, <rectangle>, <circle>, <polygon> or <lanelet>", ""},
+    // Traffic signs, lights and lane relations (io_traffic_2020a.xml).
+    {"unknown light colour", "<color>yellow</color>", "<color>amber</color>",
+     "trafficLight[id=31]/cycle/cycleElement[2]/color: \"amber\": expected red, redYellow, green, yellow or inactive",
+     "<color>amber</color>", nullptr, nullptr, kTraffic},
+    {"light phase of zero steps", "<duration>5</duration>", "<duration>0</duration>",
+     "cycleElement[2]/duration: expected a duration in [1, 10^12] time steps, found \"0\"", "<duration>0</duration>",
+     nullptr, nullptr, kTraffic},
+    {"light without phases",
+     "<cycleElement><duration>20</duration><color>green</color></cycleElement>\n      "
+     "<cycleElement><duration>5</duration><color>yellow</color></cycleElement>\n      "
+     "<cycleElement><duration>30</duration><color>red</color></cycleElement>",
+     "", "trafficLight[id=31]/cycle/cycleElement: missing; expected at least one <cycleElement>", "", nullptr, nullptr,
+     kTraffic},
+    {"negative light offset", "<timeOffset>7</timeOffset>", "<timeOffset>-7</timeOffset>",
+     "cycle/timeOffset: expected a time offset in [0, 10^12] time steps, found \"-7\"", "<timeOffset>-7</timeOffset>",
+     nullptr, nullptr, kTraffic},
+    {"light direction unknown", "<direction>all</direction>", "<direction>up</direction>",
+     "trafficLight[id=31]/direction: \"up\": expected right, straight, left", "", nullptr, nullptr, kTraffic},
+    {"light active not a boolean", "<active>true</active>", "<active>yes</active>",
+     "trafficLight[id=31]/active: expected true or false, found \"yes\"", "", nullptr, nullptr, kTraffic},
+    {"speed limit not a number", "<additionalValue>13.8889</additionalValue>",
+     "<additionalValue>fast</additionalValue>", "trafficSignElement/additionalValue: expected a finite number",
+     "<additionalValue>fast</additionalValue>", nullptr, nullptr, kTraffic},
+    {"speed limit not positive", "<additionalValue>13.8889</additionalValue>", "<additionalValue>0</additionalValue>",
+     "expected a positive speed limit [m/s], found \"0\"", "", nullptr, nullptr, kTraffic},
+    {"speed limit without value", "<additionalValue>13.8889</additionalValue>", "",
+     "trafficSign[id=30]/trafficSignElement/additionalValue: missing; expected the speed limit [m/s] of sign 274", "",
+     nullptr, nullptr, kTraffic},
+    {"sign without elements",
+     "<trafficSignElement>\n      <trafficSignID>274</trafficSignID>\n      "
+     "<additionalValue>13.8889</additionalValue>\n    </trafficSignElement>",
+     "", "trafficSign[id=30]/trafficSignElement: missing; expected at least one <trafficSignElement>", "", nullptr,
+     nullptr, kTraffic},
+    {"dangling traffic sign ref", "<trafficSignRef ref=\"30\"/>", "<trafficSignRef ref=\"99\"/>",
+     "lanelet[id=10]/trafficSignRef: ref=99: no traffic sign with that id", "<trafficSignRef ref=\"99\"/>", nullptr,
+     nullptr, kTraffic},
+    {"dangling traffic light ref on a stop line", "<trafficLightRef ref=\"31\"/>", "<trafficLightRef ref=\"77\"/>",
+     "lanelet[id=10]/stopLine/trafficLightRef: ref=77: no traffic light with that id", "", nullptr, nullptr, kTraffic},
+    {"traffic light ref naming a sign",
+     "<laneletType>urban</laneletType>\n    <trafficSignRef ref=\"30\"/>\n    "
+     "<trafficLightRef ref=\"31\"/>",
+     "<laneletType>urban</laneletType>\n    <trafficSignRef ref=\"30\"/>\n    <trafficLightRef ref=\"30\"/>",
+     "lanelet[id=10]/trafficLightRef: ref=30: no traffic light with that id", "", nullptr, nullptr, kTraffic},
+    {"stop line of one point", "<point><x>90</x><y>0</y></point>\n      <point><x>90</x><y>4</y></point>",
+     "<point><x>90</x><y>0</y></point>", "lanelet[id=10]/stopLine: expected 0 or 2 <point>s (the line's ends), found 1",
+     "", nullptr, nullptr, kTraffic},
+    {"stop line of one repeated point", "<point><x>90</x><y>4</y></point>\n      <lineMarking>",
+     "<point><x>90</x><y>0</y></point>\n      <lineMarking>", "stopLine: its two <point>s are the same point", "",
+     nullptr, nullptr, kTraffic},
+    {"driving direction unknown", "drivingDir=\"same\"", "drivingDir=\"forward\"",
+     "lanelet[id=10]/adjacentLeft: drivingDir=\"forward\": expected same or opposite", "", nullptr, nullptr, kTraffic},
+    {"driving direction missing", "<adjacentLeft ref=\"11\" drivingDir=\"same\"/>", "<adjacentLeft ref=\"11\"/>",
+     "lanelet[id=10]/adjacentLeft: missing attribute drivingDir", "", nullptr, nullptr, kTraffic},
+    {"two left neighbours", "<adjacentLeft ref=\"11\" drivingDir=\"same\"/>",
+     "<adjacentLeft ref=\"11\" drivingDir=\"same\"/><adjacentLeft ref=\"12\" drivingDir=\"same\"/>",
+     "lanelet[id=10]/adjacentLeft[2]: a second <adjacentLeft>: at most one is allowed", "", nullptr, nullptr, kTraffic},
+    {"sign id reused by a light", "<trafficLight id=\"31\">", "<trafficLight id=\"30\">",
+     "trafficLight[id=30]: id 30 is already the id of trafficSign[id=30]", "", nullptr, nullptr, kTraffic},
 };
 
 std::string mutate(std::string xml, const BadCase& c) {
@@ -481,11 +542,11 @@ std::string escape_md(std::string s) {
 }
 
 TEST(BadInputs, EachIsRejectedWithALocatedOneLineMessage) {
-  const std::string base = slurp(fixture("io_minimal_2020a.xml"));
-  ASSERT_NO_THROW(read_commonroad_string(base, "base.xml"));
   std::string table;
   for (const BadCase& c : kBadCases) {
     SCOPED_TRACE(c.name);
+    const std::string base = slurp(fixture(c.base));
+    ASSERT_NO_THROW(read_commonroad_string(base, "base.xml"));
     const std::string xml = mutate(base, c);
     std::string msg;
     try {
@@ -506,9 +567,11 @@ TEST(BadInputs, EachIsRejectedWithALocatedOneLineMessage) {
     if (*c.anchor) {
       EXPECT_EQ(line, line_of(xml, c.anchor)) << msg;
     }
-    std::string input = std::string("`") + c.find + "` -> `" + c.replace + "`";
-    if (c.find2 != nullptr) input += std::string(" and `") + c.find2 + "` -> `" + c.replace2 + "`";
+    const auto replacement = [](const char* r) { return *r ? std::string("`") + r + "`" : std::string("(removed)"); };
+    std::string input = std::string("`") + c.find + "` -> " + replacement(c.replace);
+    if (c.find2 != nullptr) input += std::string(" and `") + c.find2 + "` -> " + replacement(c.replace2);
     if (std::string(c.name) == "planning problem without goal") input = "every `<goalState>` renamed";
+    if (std::string(c.base) != "io_minimal_2020a.xml") input = std::string("(") + c.base + ") " + input;
     table += "| " + escape_md(c.name) + " | " + escape_md(input) + " | `" + escape_md(msg) + "` |\n";
   }
   if (const char* md = std::getenv("MORTONPLAN_BAD_INPUTS_MD")) {
@@ -598,6 +661,119 @@ TEST(Reader, BoundsThatOnlyTouchAreALanelet) {
   const std::string xml = minimal_with("<point><x>50</x><y>4</y></point>\n    </leftBound>",
                                        "<point><x>50</x><y>0</y></point>\n    </leftBound>");
   EXPECT_EQ(read_commonroad_string(xml, "taper.xml").lanelets.at(0).left_bound.back(), (Vec2{50, 0}));
+}
+
+// ---- traffic signs, lights and lane relations ------------------------------------------------
+
+TEST(Reader, TrafficSignsLightsAndLaneRelations) {
+  const Scenario s = read_commonroad(fixture("io_traffic_2020a.xml"));
+  ASSERT_EQ(s.lanelets.size(), 3u);
+  const Lanelet& a = s.lanelets[0];
+  ASSERT_TRUE(a.adjacent_left.has_value());
+  EXPECT_EQ(*a.adjacent_left, (AdjacentLanelet{11, true}));
+  EXPECT_FALSE(a.adjacent_right.has_value());
+  ASSERT_TRUE(a.stop_line.has_value());
+  EXPECT_EQ(a.stop_line->points, (std::vector<Vec2>{{90, 0}, {90, 4}}));
+  EXPECT_EQ(a.stop_line->line_marking, "solid");
+  EXPECT_TRUE(a.stop_line->traffic_sign_refs.empty());
+  EXPECT_EQ(a.stop_line->traffic_light_refs, (std::vector<std::int64_t>{31}));
+  EXPECT_EQ(a.traffic_sign_refs, (std::vector<std::int64_t>{30}));
+  EXPECT_EQ(a.traffic_light_refs, (std::vector<std::int64_t>{31}));
+  EXPECT_FALSE(a.speed_limit.has_value());
+  const Lanelet& b = s.lanelets[1];
+  EXPECT_EQ(*b.adjacent_left, (AdjacentLanelet{12, false}));
+  EXPECT_EQ(*b.adjacent_right, (AdjacentLanelet{10, true}));
+  EXPECT_FALSE(b.stop_line.has_value());
+  EXPECT_TRUE(b.traffic_light_refs.empty());
+
+  ASSERT_EQ(s.traffic_signs.size(), 1u);
+  const TrafficSign& sign = s.traffic_signs[0];
+  EXPECT_EQ(sign.id, 30);
+  ASSERT_EQ(sign.elements.size(), 1u);
+  EXPECT_EQ(sign.elements[0].sign_id, "274");
+  EXPECT_EQ(sign.elements[0].additional_values, (std::vector<std::string>{"13.8889"}));
+  EXPECT_EQ(sign.position, (Vec2{1, -1}));
+  EXPECT_FALSE(sign.is_virtual);
+
+  ASSERT_EQ(s.traffic_lights.size(), 1u);
+  const TrafficLight& light = s.traffic_lights[0];
+  EXPECT_EQ(light.id, 31);
+  EXPECT_EQ(light.cycle,
+            (std::vector<LightPhase>{{20, LightColor::Green}, {5, LightColor::Yellow}, {30, LightColor::Red}}));
+  EXPECT_EQ(light.time_offset, 7);
+  EXPECT_EQ(light.position, (Vec2{91, -1}));
+  EXPECT_EQ(light.direction, "all");
+  EXPECT_TRUE(light.active);
+  EXPECT_EQ(light.color_at(7), LightColor::Green);
+  EXPECT_EQ(light.color_at(27), LightColor::Yellow);
+  EXPECT_EQ(light.color_at(32), LightColor::Red);
+  EXPECT_EQ(light.color_at(6), LightColor::Red);  // before the offset: the cycle's end
+}
+
+TEST(Reader, TrafficElementsRoundTripAndValidate) {
+  const Scenario s = read_commonroad(fixture("io_traffic_2020a.xml"));
+  const std::string xml = write_commonroad_string(s);
+  EXPECT_TRUE(read_commonroad_string(xml, "again.xml") == s);
+  if (!test::have_xmllint()) GTEST_SKIP() << "xmllint is absent";
+  const auto schema = test::shared_commonroad() / "schema" / "XML_commonRoad_XSD_2020a.xsd";
+  if (!std::filesystem::exists(schema)) GTEST_SKIP() << "no shared 2020a schema";
+  const auto f = test::temp_file("traffic");
+  {
+    std::ofstream out(f, std::ios::binary);
+    out << xml;
+  }
+  EXPECT_EQ(test::xmllint_errors(f, schema), "");
+  std::filesystem::remove(f);
+}
+
+TEST(Reader, SpeedLimitOf2018bIsWrittenAsAVirtualSign) {
+  const std::string xml = slurp(fixture("io_uncertain_2018b.xml"));
+  std::string with = xml;
+  const std::string end_of_bounds = "<point><x>100</x><y>0</y></point>\n    </rightBound>\n";
+  const auto at = with.find(end_of_bounds);
+  ASSERT_NE(at, std::string::npos);
+  with.insert(at + end_of_bounds.size(), "    <speedLimit>22.5</speedLimit>\n");
+  const Scenario s = read_commonroad_string(with, "limit.xml");
+  ASSERT_EQ(s.lanelets.size(), 1u);
+  EXPECT_EQ(s.lanelets[0].speed_limit, 22.5);
+  const Scenario back = read_commonroad_string(write_commonroad_string(s), "back.xml");
+  ASSERT_EQ(back.traffic_signs.size(), 1u);
+  const TrafficSign& sign = back.traffic_signs[0];
+  EXPECT_TRUE(sign.is_virtual);
+  ASSERT_EQ(sign.elements.size(), 1u);
+  EXPECT_EQ(sign.elements[0].sign_id, "274");
+  EXPECT_EQ(sign.elements[0].additional_values, (std::vector<std::string>{"22.5"}));
+  EXPECT_EQ(back.lanelets[0].traffic_sign_refs, (std::vector<std::int64_t>{sign.id}));
+  for (const Obstacle& o : back.obstacles) EXPECT_NE(o.id, sign.id);
+  EXPECT_NE(back.lanelets[0].id, sign.id);
+  EXPECT_THROWS_MESSAGE(read_commonroad_string(with.replace(with.find("22.5"), 4, "-1"), "neg.xml"), InputError,
+                        "lanelet[id=1]/speedLimit: expected a positive speed limit [m/s], found \"-1\"");
+}
+
+TEST(RealData, TrafficLightsAndSignsOfLankershim) {
+  const auto file = test::shared_commonroad() / "scenarios" / "2020a" / "USA_Lanker-1_2_T-1.xml";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no shared data";
+  const Scenario s = read_commonroad(file);
+  EXPECT_EQ(s.traffic_lights.size(), 8u);
+  EXPECT_EQ(s.traffic_signs.size(), 95u);
+  std::size_t stop_lines = 0, light_refs = 0, limits = 0;
+  for (const Lanelet& l : s.lanelets) {
+    stop_lines += l.stop_line.has_value();
+    light_refs += l.traffic_light_refs.size() + (l.stop_line ? l.stop_line->traffic_light_refs.size() : 0);
+  }
+  for (const TrafficSign& t : s.traffic_signs)
+    for (const TrafficSignElement& e : t.elements) limits += is_speed_limit_sign(e.sign_id);
+  EXPECT_EQ(stop_lines, 17u);
+  EXPECT_GT(light_refs, 0u);
+  EXPECT_GT(limits, 0u);
+  const TrafficLight& first = s.traffic_lights[0];  // id 11521: 170 green, 30 yellow, 800 red
+  EXPECT_EQ(first.id, 11521);
+  EXPECT_EQ(first.cycle_length(), 1000);
+  EXPECT_EQ(first.color_at(first.time_offset + 169), LightColor::Green);
+  EXPECT_EQ(first.color_at(first.time_offset + 170), LightColor::Yellow);
+  EXPECT_EQ(first.color_at(first.time_offset + 200), LightColor::Red);
+  // Written back and read again, the same scenario.
+  EXPECT_TRUE(read_commonroad_string(write_commonroad_string(s), "lanker.xml") == s);
 }
 
 }  // namespace

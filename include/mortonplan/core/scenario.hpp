@@ -9,6 +9,7 @@
 #include "mortonplan/core/lanelet.hpp"
 #include "mortonplan/core/obstacle.hpp"
 #include "mortonplan/core/planning_problem.hpp"
+#include "mortonplan/core/traffic.hpp"
 
 namespace mortonplan {
 
@@ -27,6 +28,8 @@ struct Scenario {
   ScenarioInfo info;
   double dt = 0.1;  ///< [s per time step]
   std::vector<Lanelet> lanelets;
+  std::vector<TrafficSign> traffic_signs;
+  std::vector<TrafficLight> traffic_lights;
   std::vector<Obstacle> obstacles;
   std::vector<PlanningProblem> problems;
   /// Explicit map bounds (API users); CommonRoad files carry none. Synthetic scenarios express
@@ -42,8 +45,9 @@ struct Scenario {
   int last_obstacle_step() const;
 
   bool operator==(const Scenario& o) const {
-    return info == o.info && dt == o.dt && lanelets == o.lanelets && obstacles == o.obstacles &&
-           problems == o.problems && bounds == o.bounds;
+    return info == o.info && dt == o.dt && lanelets == o.lanelets && traffic_signs == o.traffic_signs &&
+           traffic_lights == o.traffic_lights && obstacles == o.obstacles && problems == o.problems &&
+           bounds == o.bounds;
   }
 };
 
