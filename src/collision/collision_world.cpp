@@ -161,11 +161,10 @@ struct CollisionWorld::Impl {
     o.vertices = Aabb2{};
     for (const auto& [b, e] : {std::pair{pc.a0, pc.a1}, std::pair{pc.b0, pc.b1}})
       for (std::uint32_t i = b; i < e; ++i)
-        for (std::uint32_t k = 0; k < prims[i].nv; ++k) o.vertices.expand(rotate(o, verts[prims[i].v0 + k]));
+        for (std::uint32_t k = 0; k < prims[i].nv; ++k) o.vertices.expand(rotate(verts[prims[i].v0 + k], o.c, o.s));
     std::swap(orientation_cache[0], orientation_cache[1]);  // the new one first
     return orientation_cache[0];
   }
-  static Vec2 rotate(const Orientation& o, Vec2 q) { return {o.c * q.x - o.s * q.y, o.s * q.x + o.c * q.y}; }
 
   /// Expands `box` by the prims of the piece at orientation o placed at each of the positions.
   /// Placing the rotated vertex bounds equals placing every vertex (rounding is monotonic).
@@ -180,7 +179,7 @@ struct CollisionWorld::Impl {
       for (std::uint32_t i = b; i < e; ++i) {
         const Prim& p = prims[i];
         if (p.nv != 0) continue;
-        const Vec2 rc = rotate(o, p.c);
+        const Vec2 rc = rotate(p.c, o.c, o.s);
         for (Vec2 pos : positions) {
           box.expand(pos + rc - Vec2{p.R, p.R});
           box.expand(pos + rc + Vec2{p.R, p.R});

@@ -33,11 +33,11 @@ constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 constexpr double norm2(Vec2 a) { return dot(a, a); }
 inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+/// Rotates v counter-clockwise by the angle whose cosine and sine are c and s (computed once for
+/// many vectors).
+constexpr Vec2 rotate(Vec2 v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
 /// Rotates v counter-clockwise by angle [rad].
-inline Vec2 rotate(Vec2 v, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return {c * v.x - s * v.y, s * v.x + c * v.y};
-}
+inline Vec2 rotate(Vec2 v, double angle) { return rotate(v, std::cos(angle), std::sin(angle)); }
 constexpr Vec2 lerp(Vec2 a, Vec2 b, double s) { return a + (b - a) * s; }
 
 }  // namespace mortonplan
