@@ -1,0 +1,261 @@
+#include "mortonplan/collision/lane_directions.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+#include "mortonplan/collision/detail/bvh.hpp"
+
+namespace mortonplan {
+namespace {
+
+/// Pieces of a motion that break the rule but are shorter than this are forgiven [map units].
+constexpr double kSeam = 1e-4;
+
+struct Span {
+  double lo, hi;
+};
+
+/// A stretch: a triangle of a lanelet with the direction of its centre line there.
+struct Stretch {
+  Vec2 v[3];
+  double orient;  ///< +1 counter-clockwise, -1 clockwise
+  Vec2 dir;       ///< m_i+1 - m_i (not normalised; zero: any direction)
+  bool both_ways;
+  std::int64_t lanelet;
+};
+
+/// The polyline's points at the normalised arc-length parameters `at` (each in [0, 1], sorted,
+/// containing the polyline's own parameters).
+std::vector<Vec2> resample(const std::vector<Vec2>& line, const std::vector<double>& own,
+                           const std::vector<double>& at) {
+  std::vector<Vec2> out;
+  out.reserve(at.size());
+  std::size_t seg = 0;
+  for (double u : at) {
+    while (seg + 2 < line.size() && own[seg + 1] < u) ++seg;
+    const double a = own[seg], b = own[seg + 1];
+    if (u == a) {
+      out.push_back(line[seg]);
+    } else if (u == b) {
+      out.push_back(line[seg + 1]);
+    } else {
+      out.push_back(lerp(line[seg], line[seg + 1], (u - a) / (b - a)));
+    }
+  }
+  return out;
+}
+
+/// Normalised arc-length parameter of each point (0 .. 1; all 0 for a line of zero length).
+std::vector<double> arc_parameters(const std::vector<Vec2>& line) {
+  std::vector<double> u(line.size(), 0.0);
+  for (std::size_t i = 1; i < line.size(); ++i) u[i] = u[i - 1] + norm(line[i] - line[i - 1]);
+  const double total = u.back();
+  for (double& x : u) x = total > 0.0 ? x / total : 0.0;
+  if (total > 0.0) u.back() = 1.0;
+  return u;
+}
+
+bool segments_cross(Vec2 p, Vec2 q, Vec2 a, Vec2 b) {
+  const double o1 = cross(q - p, a - p), o2 = cross(q - p, b - p);
+  const double o3 = cross(b - a, p - a), o4 = cross(b - a, q - a);
+  return ((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0));
+}
+
+/// The parameter span of a + u (b - a), u in [0, 1], inside the closed triangle; false when empty.
+bool triangle_span(const Stretch& t, Vec2 a, Vec2 b, Span& out) {
+  const Vec2 d = b - a;
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const Vec2 e = t.v[(k + 1) % 3] - t.v[k];
+    const double c0 = cross(e, a - t.v[k]) * t.orient, c1 = cross(e, d) * t.orient;  // inside: c0 + u c1 >= 0
+    if (c1 == 0.0) {
+      if (c0 < 0.0) return false;
+    } else if (c1 > 0.0) {
+      lo = std::max(lo, -c0 / c1);
+    } else {
+      hi = std::min(hi, -c0 / c1);
+    }
+    if (lo > hi) return false;
+  }
+  out = {lo, hi};
+  return true;
+}
+
+/// Sorts spans by their start and merges those that overlap or touch.
+template <class Less>
+void merge(std::vector<Span>& spans, Less less) {
+  std::sort(spans.begin(), spans.end(), less);
+  std::size_t n = 0;
+  for (const Span& sp : spans) {
+    if (n > 0 && sp.lo <= spans[n - 1].hi) {
+      spans[n - 1].hi = std::max(spans[n - 1].hi, sp.hi);
+    } else {
+      spans[n++] = sp;
+    }
+  }
+  spans.resize(n);
+}
+
+struct Scratch {
+  std::vector<Span> good, bad, merged_bad;
+  std::vector<std::uint32_t> bad_slot;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+}  // namespace
+
+struct LaneDirections::Impl {
+  Options options;
+  double cos_max = 0.0;            ///< cos(max angle), exactly 0 at 90 deg
+  std::vector<Stretch> stretches;  ///< in BVH slot order
+  detail::Bvh bvh;
+
+  bool agrees(const Stretch& t, Vec2 d) const {
+    if (t.dir.x == 0.0 && t.dir.y == 0.0) return true;
+    const double along = dot(d, t.dir), need = norm(d) * norm(t.dir) * cos_max;
+    return along >= need || (t.both_ways && -along >= need);
+  }
+  static double angle_deg(const Stretch& t, Vec2 d) {
+    return std::atan2(std::abs(cross(t.dir, d)), dot(t.dir, d)) * 180.0 / std::numbers::pi;
+  }
+
+  void add_lanelet(const Lanelet& l) {
+    bool both_ways = false;
+    if (options.opposite_both_ways)
+      for (const auto* n : {&l.adjacent_left, &l.adjacent_right})
+        both_ways = both_ways || (*n && !(*n)->same_direction);
+    std::vector<Vec2> left = l.left_bound, right = l.right_bound;
+    if (left.size() != right.size()) {
+      const std::vector<double> ul = arc_parameters(left), ur = arc_parameters(right);
+      std::vector<double> at(ul);
+      at.insert(at.end(), ur.begin(), ur.end());
+      std::sort(at.begin(), at.end());
+      at.erase(std::unique(at.begin(), at.end()), at.end());
+      left = resample(l.left_bound, ul, at);
+      right = resample(l.right_bound, ur, at);
+    }
+    for (std::size_t i = 0; i + 1 < left.size(); ++i) {
+      const Vec2 A = right[i], B = right[i + 1], C = left[i + 1], D = left[i];
+      // A bow tie (an edge crossing the opposite one) is no region: no stretch.
+      if (segments_cross(A, B, C, D) || segments_cross(B, C, D, A)) continue;
+      const Vec2 dir = (C + B) * 0.5 - (D + A) * 0.5;
+      // The diagonal that separates the other two corners lies inside the quad.
+      const double b_side = cross(C - A, B - A), d_side = cross(C - A, D - A);
+      const bool use_ac = (b_side > 0 && d_side < 0) || (b_side < 0 && d_side > 0);
+      const std::pair<std::array<Vec2, 3>, std::array<Vec2, 3>> tris =
+          use_ac ? std::pair{std::array<Vec2, 3>{A, B, C}, std::array<Vec2, 3>{A, C, D}}
+                 : std::pair{std::array<Vec2, 3>{A, B, D}, std::array<Vec2, 3>{B, C, D}};
+      for (const std::array<Vec2, 3>& v : {tris.first, tris.second}) {
+        const double area2 = cross(v[1] - v[0], v[2] - v[0]);
+        if (area2 == 0.0) continue;  // no area: covers no stretch of a motion worth a rule
+        stretches.push_back({{v[0], v[1], v[2]}, area2 > 0.0 ? 1.0 : -1.0, dir, both_ways, l.id});
+      }
+    }
+  }
+
+  /// The first piece of a -> b that breaks the rule and is at least kSeam long, as [lo, hi].
+  std::optional<Span> broken(Vec2 a, Vec2 b, std::uint32_t* slot) const {
+    const Vec2 d = b - a;
+    const double len = norm(d);
+    if (len == 0.0 || stretches.empty()) return std::nullopt;
+    Scratch& sc = scratch();
+    sc.good.clear();
+    sc.bad.clear();
+    sc.bad_slot.clear();
+    Aabb3 q;
+    q.xy.expand(a);
+    q.xy.expand(b);
+    q.t0 = q.t1 = 0.0;
+    bvh.visit(q, [&](std::uint32_t s) {
+      Span sp;
+      if (!triangle_span(stretches[s], a, b, sp)) return false;
+      if (agrees(stretches[s], d)) {
+        sc.good.push_back(sp);
+      } else {
+        sc.bad.push_back(sp);
+        sc.bad_slot.push_back(s);
+      }
+      return false;
+    });
+    if (sc.bad.empty()) return std::nullopt;
+    const auto by_lo = [](const Span& x, const Span& y) { return x.lo < y.lo; };
+    merge(sc.good, by_lo);
+    sc.merged_bad = sc.bad;
+    merge(sc.merged_bad, by_lo);
+    // The first piece of the disagreeing spans' union that the agreeing spans leave uncovered.
+    const double tol = kSeam / len;  // [parameter]
+    std::optional<Span> first;
+    std::size_t g = 0;
+    for (const Span& bad : sc.merged_bad) {
+      double at = bad.lo;
+      while (g < sc.good.size() && sc.good[g].hi < at) ++g;
+      for (std::size_t k = g; k < sc.good.size() && sc.good[k].lo <= bad.hi && at < bad.hi; ++k) {
+        if (sc.good[k].lo - at >= tol) {
+          first = Span{at, sc.good[k].lo};
+          break;
+        }
+        at = std::max(at, sc.good[k].hi);
+      }
+      if (!first && bad.hi - at >= tol) first = Span{at, bad.hi};
+      if (first) break;
+    }
+    if (first && slot) {
+      const double mid = 0.5 * (first->lo + first->hi);
+      for (std::size_t k = 0; k < sc.bad.size(); ++k)
+        if (sc.bad[k].lo <= mid && mid <= sc.bad[k].hi) *slot = sc.bad_slot[k];
+    }
+    return first;
+  }
+};
+
+LaneDirections::LaneDirections() : impl_(std::make_unique<Impl>()) {}
+
+LaneDirections::LaneDirections(std::span<const Lanelet> lanelets, const Options& options, const Deadline& deadline)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.options = options;
+  m.options.max_angle_deg = std::clamp(options.max_angle_deg, 0.0, 180.0);
+  m.cos_max = m.options.max_angle_deg == 90.0 ? 0.0 : std::cos(m.options.max_angle_deg * std::numbers::pi / 180.0);
+  if (m.options.max_angle_deg == 180.0) m.cos_max = -1.0;
+  for (const Lanelet& l : lanelets) {
+    deadline.check("the lane directions build");
+    m.add_lanelet(l);
+  }
+  std::vector<Aabb3> boxes(m.stretches.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    for (const Vec2& v : m.stretches[i].v) boxes[i].xy.expand(v);
+    boxes[i].t0 = boxes[i].t1 = 0.0;
+  }
+  m.bvh = detail::Bvh(boxes, 4, &deadline);
+  std::vector<Stretch> sorted;
+  sorted.reserve(m.stretches.size());
+  for (std::uint32_t i : m.bvh.order()) sorted.push_back(m.stretches[i]);
+  m.stretches = std::move(sorted);
+}
+
+LaneDirections::~LaneDirections() = default;
+LaneDirections::LaneDirections(LaneDirections&&) noexcept = default;
+LaneDirections& LaneDirections::operator=(LaneDirections&&) noexcept = default;
+
+bool LaneDirections::empty() const { return impl_->stretches.empty(); }
+std::size_t LaneDirections::stretch_count() const { return impl_->stretches.size(); }
+const LaneDirections::Options& LaneDirections::options() const { return impl_->options; }
+
+bool LaneDirections::allows(Vec2 a, Vec2 b) const { return !impl_->broken(a, b, nullptr).has_value(); }
+
+std::optional<LaneDirections::Breach> LaneDirections::breach(Vec2 a, Vec2 b) const {
+  std::uint32_t slot = 0;
+  const std::optional<Span> piece = impl_->broken(a, b, &slot);
+  if (!piece) return std::nullopt;
+  const Stretch& t = impl_->stretches[slot];
+  return Breach{0.5 * (piece->lo + piece->hi), t.lanelet, Impl::angle_deg(t, b - a)};
+}
+
+}  // namespace mortonplan
