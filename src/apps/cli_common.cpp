@@ -97,6 +97,16 @@ void ConstraintFlags::add_to(CLI::App& app) {
           ->group("Constraints");
   app.add_flag("--off-road", off_road_, "turn road keeping off (default: on when the scenario has lanelets)")
       ->group("Constraints");
+  app.add_flag("--lane-direction", lane_direction_,
+               "drive every lanelet only within --lane-angle of its direction (docs/semantics.md, \"Traffic "
+               "rules\"; default off)")
+      ->group("Constraints");
+  lane_angle_opt_ =
+      app.add_option("--lane-angle", lane_angle_, "the lane-direction rule's allowed angle [deg], 0..180 (default 90)")
+          ->group("Constraints");
+  app.add_flag("--opposite-lanes", opposite_lanes_,
+               "with --lane-direction: a lanelet with an opposite-direction neighbour may be driven both ways")
+      ->group("Constraints");
 }
 
 ConstraintOptions ConstraintFlags::options() const {
@@ -105,6 +115,9 @@ ConstraintOptions ConstraintFlags::options() const {
   if (clearance_opt_->count()) o.clearance = parse_real_in(clearance_, "--clearance", 0.0, 1e300);
   if (max_speed_opt_->count()) o.max_speed_mps = parse_real_in(max_speed_, "--max-speed", 0.0, 1e300);
   o.off_road = off_road_;
+  o.lane_direction = lane_direction_;
+  if (lane_angle_opt_->count()) o.lane_angle_deg = parse_real_in(lane_angle_, "--lane-angle", 0.0, 180.0);
+  o.opposite_lanes = opposite_lanes_;
   return o;
 }
 

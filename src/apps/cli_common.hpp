@@ -32,18 +32,19 @@ class ParamFlags {
   std::vector<std::pair<std::string, CLI::Option*>> options_;
 };
 
-/// --radius, --clearance, --max-speed, --off-road.
+/// --radius, --clearance, --max-speed, --off-road, --lane-direction, --lane-angle, --opposite-lanes.
 class ConstraintFlags {
  public:
   void add_to(CLI::App& app);
   ConstraintOptions options() const;
 
  private:
-  std::string radius_, clearance_, max_speed_;
-  bool off_road_ = false;
+  std::string radius_, clearance_, max_speed_, lane_angle_;
+  bool off_road_ = false, lane_direction_ = false, opposite_lanes_ = false;
   CLI::Option* radius_opt_ = nullptr;
   CLI::Option* clearance_opt_ = nullptr;
   CLI::Option* max_speed_opt_ = nullptr;
+  CLI::Option* lane_angle_opt_ = nullptr;
 };
 
 /// --planning-problem ID.

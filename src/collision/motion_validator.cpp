@@ -37,7 +37,14 @@ MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& co
     : scenario_(&scenario),
       constraints_(constraints),
       world_(scenario, constraints.radius + constraints.clearance, collision, deadline),
-      area_(scenario.lanelets, DrivableArea::Pieces::Use, deadline) {}
+      area_(scenario.lanelets, DrivableArea::Pieces::Use, deadline) {
+  if (constraints.lane_direction) {
+    LaneDirections::Options o;
+    o.max_angle_deg = constraints.lane_angle_deg;
+    o.opposite_both_ways = constraints.opposite_lanes;
+    lanes_ = LaneDirections(scenario.lanelets, o, deadline);
+  }
+}
 
 std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
   if (constraints_.keep_in_bounds && scenario_->bounds && !scenario_->bounds->contains(s.xy()))
@@ -71,6 +78,7 @@ std::optional<ViolationKind> MotionValidator::kinematic_fault(const StateXYT& a,
     return ViolationKind::OutOfBounds;
   if (constraints_.road_keeping && !area_.empty() && !area_.contains_segment(a.xy(), b.xy()))
     return ViolationKind::OffRoad;
+  if (constraints_.lane_direction && !lanes_.allows(a.xy(), b.xy())) return ViolationKind::WrongWay;
   return std::nullopt;
 }
 
@@ -87,6 +95,15 @@ std::optional<Violation> MotionValidator::check_motion_kinematics(const StateXYT
     }
     case ViolationKind::OutOfBounds:
       return Violation{*kind, std::nullopt, std::nullopt, "leaves the map bounds"};
+    case ViolationKind::WrongWay: {
+      const auto w = lanes_.breach(a.xy(), b.xy());
+      if (!w) return Violation{*kind, std::nullopt, std::nullopt, "drives against a lanelet's direction"};
+      const Vec2 at = lerp(a.xy(), b.xy(), w->s);
+      return Violation{*kind, std::nullopt, a.t + (b.t - a.t) * w->s,
+                       "drives against lanelet " + std::to_string(w->lanelet) + " at " + point_text(at.x, at.y) + " (" +
+                           num(w->angle_deg) + " deg from its direction, at most " +
+                           num(lanes_.options().max_angle_deg) + " allowed)"};
+    }
     default:
       return Violation{*kind, std::nullopt, std::nullopt, "leaves the drivable area"};
   }

@@ -97,7 +97,10 @@ nlohmann::json constraints_to_json(const Constraints& c, double dt) {
           {"max_speed", c.max_speed},
           {"max_speed_mps", dt > 0 ? c.max_speed / dt : 0.0},
           {"road_keeping", c.road_keeping},
-          {"keep_in_bounds", c.keep_in_bounds}};
+          {"keep_in_bounds", c.keep_in_bounds},
+          {"lane_direction", c.lane_direction},
+          {"lane_angle_deg", c.lane_angle_deg},
+          {"opposite_lanes", c.opposite_lanes}};
 }
 
 nlohmann::json params_to_json(const ParamSet& params) {
@@ -155,6 +158,14 @@ ResultFile read_result_file(const std::filesystem::path& file) {
     if (it->contains("max_speed")) c.max_speed = finite_nonneg(*it, "max_speed", file);
     if (it->contains("road_keeping")) c.road_keeping = boolean(*it, "road_keeping", file);
     if (it->contains("keep_in_bounds")) c.keep_in_bounds = boolean(*it, "keep_in_bounds", file);
+    if (it->contains("lane_direction")) c.lane_direction = boolean(*it, "lane_direction", file);
+    if (it->contains("lane_angle_deg")) {
+      c.lane_angle_deg = finite_nonneg(*it, "lane_angle_deg", file);
+      if (c.lane_angle_deg > 180.0)
+        fail(file, "constraints.lane_angle_deg: expected an angle in [0, 180] degrees, got " +
+                       (*it)["lane_angle_deg"].dump());
+    }
+    if (it->contains("opposite_lanes")) c.opposite_lanes = boolean(*it, "opposite_lanes", file);
     r.constraints = c;
   }
   return r;

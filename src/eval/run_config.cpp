@@ -38,6 +38,13 @@ Constraints apply_constraint_options(Constraints base, const Scenario& scenario,
     base.max_speed = v * scenario.dt;
   }
   if (options.off_road) base.road_keeping = false;
+  if (options.lane_direction) base.lane_direction = true;
+  if (options.lane_angle_deg) {
+    const double a = *options.lane_angle_deg;
+    if (!(a >= 0.0 && a <= 180.0)) throw InputError("--lane-angle: expected an angle in [0, 180] degrees");
+    base.lane_angle_deg = a;
+  }
+  if (options.opposite_lanes) base.opposite_lanes = true;
   return base;
 }
 

@@ -198,6 +198,8 @@ TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
   write("nopath.json", R"({"status": "solved"})");
   const std::string a = p("a.xml");
   expect_bad("plan " + a + " --bogus", "--bogus");
+  expect_bad("plan " + a + " --lane-angle 200", "--lane-angle");
+  expect_bad("plan " + a + " --lane-angle -1", "--lane-angle");
   expect_bad("plan " + a + " --seed abc", "--seed");
   expect_bad("plan " + a + " --seed -3", "--seed");
   expect_bad("plan " + a + " --step -1", "--step");
@@ -324,6 +326,23 @@ TEST_F(Cli, InfoDescribesTheScenario) {
   for (const char* k : {"benchmark id", "l100_T10_N5_s1", "dt", "lanelets       1", "obstacles      5",
                         "planning problems 1", "goal 0", "circle r=1"})
     EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
+}
+
+TEST_F(Cli, LaneDirectionIsAskedForAndRecorded) {
+  // The traffic fixture's lanelets 10 and 11 run east; its goal is on lanelet 10.
+  const std::string f = std::string(MORTONPLAN_FIXTURES) + "/io_traffic_2020a.xml";
+  const CliRun r = run("plan " + f + " --lane-direction --lane-angle 60 --opposite-lanes --seed 2 --json -");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["constraints"]["lane_direction"], true);
+  EXPECT_EQ(j["constraints"]["lane_angle_deg"], 60.0);
+  EXPECT_EQ(j["constraints"]["opposite_lanes"], true);
+  EXPECT_EQ(nlohmann::json::parse(run("plan " + f + " --json -").out)["constraints"]["lane_direction"], false);
+  // A result that drives west on lanelet 10 is refused by validate under the rule.
+  write("west.json", R"({"path": [[5, 2, 0], [60, 2, 20], [40, 2, 60]], "constraints": {"lane_direction": true}})");
+  const CliRun v = run("validate " + f + " " + p("west.json"));
+  EXPECT_EQ(v.rc, 1) << v.out << v.err;
+  EXPECT_NE((v.out + v.err).find("drives against lanelet 10"), std::string::npos) << v.out << v.err;
 }
 
 TEST_F(Cli, InfoCountsTrafficSignsAndLights) {

@@ -103,7 +103,8 @@ TEST(MotionValidator, KindsAndDetails) {
 }
 
 // The planners' message-free checks give exactly the kind of the full checks, on random states and
-// motions that break every rule (backwards time, speed, bounds, road, the moving obstacle).
+// motions that break every rule (backwards time, speed, bounds, road, lane direction, the moving
+// obstacle).
 TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
   Scenario sc = test_scenario();
   sc.bounds = Aabb2{{-2, -2}, {18, 7}};  // wider than the road except at x > 18
@@ -111,11 +112,12 @@ TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
   c.radius = 0.5;
   c.max_speed = 2.0;
   c.road_keeping = true;
+  c.lane_direction = true;  // both lanelets run east
   const MotionValidator v(sc, c);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> ux(-1, 21), uy(-1, 6), ut(0, 12);
   auto kind = [](const std::optional<Violation>& x) { return x ? std::optional(x->kind) : std::nullopt; };
-  std::array<int, 5> seen{};
+  std::array<int, 6> seen{};
   for (int i = 0; i < 20000; ++i) {
     const StateXYT a{ux(rng), uy(rng), ut(rng)};
     const StateXYT b{a.x + (ux(rng) - 10) * 0.3, a.y + (uy(rng) - 2.5) * 0.3, a.t + (ut(rng) - 1) * 0.3};
@@ -123,9 +125,30 @@ TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
     ASSERT_EQ(v.motion_fault(a, b), full) << "motion " << i;
     ASSERT_EQ(v.kinematic_fault(a, b), kind(v.check_motion_kinematics(a, b))) << "motion " << i;
     ASSERT_EQ(v.state_fault(a), kind(v.check_state(a))) << "state " << i;
-    if (full && static_cast<int>(*full) < 5) ++seen[static_cast<std::size_t>(*full)];
+    if (full && static_cast<int>(*full) < 6) ++seen[static_cast<std::size_t>(*full)];
   }
-  for (int k = 0; k < 5; ++k) EXPECT_GT(seen[static_cast<std::size_t>(k)], 50) << "violation kind " << k;
+  for (int k = 0; k < 6; ++k) EXPECT_GT(seen[static_cast<std::size_t>(k)], 50) << "violation kind " << k;
+}
+
+TEST(MotionValidator, LaneDirectionNamesTheLaneletAndTheAngle) {
+  const Scenario sc = test_scenario();
+  Constraints c;
+  c.road_keeping = true;
+  c.lane_direction = true;
+  const MotionValidator v(sc, c);
+  EXPECT_FALSE(v.check_motion({1, 1, 0}, {2, 1, 1}));  // east, with the lanelets
+  const auto w = v.check_motion({14, 1, 0}, {12, 1, 1});
+  ASSERT_TRUE(w);
+  EXPECT_EQ(w->kind, ViolationKind::WrongWay);
+  EXPECT_EQ(w->detail, "drives against lanelet 2 at (13, 1) (180 deg from its direction, at most 90 allowed)");
+  EXPECT_FALSE(v.check_motion({1, 1, 0}, {1, 3, 1}));  // across: 90 degrees
+  Constraints wide = c;
+  wide.lane_angle_deg = 180.0;
+  EXPECT_FALSE(MotionValidator(sc, wide).check_motion({14, 1, 0}, {12, 1, 1}));
+  Constraints off = c;
+  off.lane_direction = false;
+  EXPECT_FALSE(MotionValidator(sc, off).check_motion({14, 1, 0}, {12, 1, 1}));
+  EXPECT_TRUE(MotionValidator(sc, off).lane_directions().empty());
 }
 
 TEST(ValidatePath, ReasonsForEveryKind) {

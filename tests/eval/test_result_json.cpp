@@ -45,7 +45,10 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
                                   .clearance = trial % 7 == 0 ? std::abs(u(rng)) : 0.0,
                                   .max_speed = std::abs(u(rng)),
                                   .road_keeping = trial % 3 == 0,
-                                  .keep_in_bounds = trial % 5 == 0};
+                                  .keep_in_bounds = trial % 5 == 0,
+                                  .lane_direction = trial % 4 == 0,
+                                  .lane_angle_deg = 180.0 * std::abs(std::sin(u(rng))),
+                                  .opposite_lanes = trial % 6 == 0};
     rec.params = default_params(find_planner("rrt"));
     write(file, run_to_json(r, rec).dump());
     const ResultFile back = read_result_file(file);
@@ -55,6 +58,9 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
     EXPECT_EQ(back.constraints->max_speed, rec.constraints.max_speed);
     EXPECT_EQ(back.constraints->road_keeping, rec.constraints.road_keeping);
     EXPECT_EQ(back.constraints->keep_in_bounds, rec.constraints.keep_in_bounds);
+    EXPECT_EQ(back.constraints->lane_direction, rec.constraints.lane_direction);
+    EXPECT_EQ(back.constraints->lane_angle_deg, rec.constraints.lane_angle_deg);
+    EXPECT_EQ(back.constraints->opposite_lanes, rec.constraints.opposite_lanes);
     EXPECT_EQ(back.planning_problem, rec.planning_problem);
     EXPECT_EQ(back.status, trial % 2 ? "solved" : "failed");
     EXPECT_EQ(read_result_path(file), r.path);
@@ -130,6 +136,18 @@ TEST(RunConfig, ConstraintsFromOptions) {
   bad = {};
   bad.clearance = -1.0;
   EXPECT_THROW(apply_constraint_options(c, s, bad), InputError);
+  bad = {};
+  bad.lane_angle_deg = 180.5;
+  EXPECT_THROW(apply_constraint_options(c, s, bad), InputError);
+  ConstraintOptions lanes;
+  lanes.lane_direction = true;
+  lanes.lane_angle_deg = 30.0;
+  lanes.opposite_lanes = true;
+  c = apply_constraint_options(default_constraints(s), s, lanes);
+  EXPECT_TRUE(c.lane_direction);
+  EXPECT_EQ(c.lane_angle_deg, 30.0);
+  EXPECT_TRUE(c.opposite_lanes);
+  EXPECT_FALSE(default_constraints(s).lane_direction);  // off unless asked
   const PlannerInfo& rrt = find_planner("rrt");
   EXPECT_EQ(planner_params(rrt, {{"step", "2.5"}}).real("step"), 2.5);
   EXPECT_THROW(planner_params(rrt, {{"nope", "1"}}), InputError);

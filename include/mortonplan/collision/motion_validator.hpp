@@ -1,6 +1,6 @@
 #pragma once
 // Every constraint of one motion between two waypoints (docs/semantics.md): forward time, speed,
-// map bounds, road keeping, collisions. Planners and the path validator share it, so what a
+// map bounds, road keeping, lane direction, collisions. Planners and the path validator share it, so what a
 // planner accepts is exactly what the validator accepts.
 // Thread safety: const methods may be called concurrently.
 
@@ -10,6 +10,7 @@
 
 #include "mortonplan/collision/collision_world.hpp"
 #include "mortonplan/collision/drivable_area.hpp"
+#include "mortonplan/collision/lane_directions.hpp"
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/scenario.hpp"
 
@@ -20,6 +21,7 @@ enum class ViolationKind {
   Speed,
   OutOfBounds,
   OffRoad,
+  WrongWay,  ///< against a lanelet's direction (Constraints::lane_direction)
   Collision,
   NotAtStart,
   GoalNotReached,
@@ -60,6 +62,8 @@ class MotionValidator {
 
   const CollisionWorld& collision() const { return world_; }
   const DrivableArea& drivable_area() const { return area_; }
+  /// The lanelets' directions (empty unless Constraints::lane_direction).
+  const LaneDirections& lane_directions() const { return lanes_; }
   const Constraints& constraints() const { return constraints_; }
   const Scenario& scenario() const { return *scenario_; }
 
@@ -68,6 +72,7 @@ class MotionValidator {
   Constraints constraints_;
   CollisionWorld world_;
   DrivableArea area_;
+  LaneDirections lanes_;
 };
 
 }  // namespace mortonplan

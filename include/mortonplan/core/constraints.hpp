@@ -17,6 +17,13 @@ struct Constraints {
   bool road_keeping = false;
   /// The vehicle's centre stays inside Scenario::bounds when the scenario has them.
   bool keep_in_bounds = true;
+  /// On a lanelet, every motion's planar direction is within lane_angle_deg of the lanelet's
+  /// direction there (the lane-direction rule, docs/semantics.md "Traffic rules").
+  bool lane_direction = false;
+  /// The allowed angle of the lane-direction rule [deg], in [0, 180].
+  double lane_angle_deg = 90.0;
+  /// With lane_direction: a lanelet that has an opposite-direction neighbour may be driven both ways.
+  bool opposite_lanes = false;
 };
 
 }  // namespace mortonplan

@@ -16,16 +16,20 @@ namespace mortonplan {
 
 /// Constraint flags as the user gives them; unset fields keep the base value.
 struct ConstraintOptions {
-  std::optional<double> radius;         ///< [map units], finite, >= 0
-  std::optional<double> max_speed_mps;  ///< [map units per second], finite, >= 0; 0 = unlimited
-  bool off_road = false;                ///< turn road keeping off
-  std::optional<double> clearance;      ///< [map units], finite, >= 0
+  std::optional<double> radius;          ///< [map units], finite, >= 0
+  std::optional<double> max_speed_mps;   ///< [map units per second], finite, >= 0; 0 = unlimited
+  bool off_road = false;                 ///< turn road keeping off
+  std::optional<double> clearance;       ///< [map units], finite, >= 0
+  bool lane_direction = false;           ///< turn the lane-direction rule on
+  std::optional<double> lane_angle_deg;  ///< the rule's allowed angle [deg], in [0, 180]
+  bool opposite_lanes = false;           ///< lanelets with an opposite neighbour may be driven both ways
 };
 
 /// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in bounds.
 Constraints default_constraints(const Scenario& scenario);
 /// base with the given options applied; max_speed = max_speed_mps * scenario.dt [map units per step].
-/// Throws InputError "--radius: ..." / "--clearance: ..." / "--max-speed: ..." on negative or non-finite values.
+/// Throws InputError "--radius: ..." / "--clearance: ..." / "--max-speed: ..." on negative or non-finite values,
+/// "--lane-angle: ..." outside [0, 180].
 Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options);
 
 /// Parameter flags the user gave, in the order given: (name without "--", value text).
