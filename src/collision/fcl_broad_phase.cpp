@@ -20,10 +20,18 @@ using Object = fcl::CollisionObject<double>;
 /// the rounding of FCL's centre +- side / 2 (a few ulps of max(|lo|, |hi|)).
 double margin(double lo, double hi) { return 1e-9 * (1.0 + std::max(std::abs(lo), std::abs(hi))); }
 
-/// Centre and side lengths of the inflated box (x, y, t), t clamped into [t_lo, t_hi].
+/// FCL's tree build compares the squared diagonals of merged boxes: a box side above about 1e154
+/// makes them infinite, no comparison succeeds, and its bottom-up merge dereferences a null node
+/// (found by fuzz_plan: an obstacle 1.4e308 wide). Every coordinate is clamped into [-kCoordinateClamp,
+/// kCoordinateClamp] first: monotone, so boxes that overlap still do (callers re-test the exact box).
+constexpr double kCoordinateClamp = 1e100;
+double clamped(double v) { return std::clamp(v, -kCoordinateClamp, kCoordinateClamp); }
+
+/// Centre and side lengths of the inflated box (x, y, t), t clamped into [t_lo, t_hi], every
+/// coordinate into [-kCoordinateClamp, kCoordinateClamp].
 void fcl_box(const Aabb3& b, double t_lo, double t_hi, fcl::Vector3d& centre, fcl::Vector3d& side) {
-  const double lo[3] = {b.xy.lo.x, b.xy.lo.y, std::clamp(b.t0, t_lo, t_hi)};
-  const double hi[3] = {b.xy.hi.x, b.xy.hi.y, std::clamp(b.t1, t_lo, t_hi)};
+  const double lo[3] = {clamped(b.xy.lo.x), clamped(b.xy.lo.y), clamped(std::clamp(b.t0, t_lo, t_hi))};
+  const double hi[3] = {clamped(b.xy.hi.x), clamped(b.xy.hi.y), clamped(std::clamp(b.t1, t_lo, t_hi))};
   for (int k = 0; k < 3; ++k) {
     const double m = margin(lo[k], hi[k]);
     const double l = lo[k] - m, h = hi[k] + m;

@@ -130,6 +130,38 @@ TEST(FclBroadPhase, BuildThatCannotEndBeforeTheDeadlineDoesNotStart) {
   EXPECT_EQ(FclBroadPhase(boxes).size(), 1000u);
 }
 
+TEST(FclBroadPhase, BoxesOfHugeExtentAreStillFound) {
+  // A box 1.4e308 wide (its squared diagonal overflows) among ordinary ones: FCL's build crashed on it
+  // (fuzz_plan). Clamped, every overlap is still visited.
+  std::vector<Aabb3> boxes = unit_boxes(40);
+  Aabb3 huge;
+  huge.xy.expand(Vec2{-6.9e307, 3.0});
+  huge.xy.expand(Vec2{6.9e307, 4.0});
+  huge.t0 = 0.0;
+  huge.t1 = 1.0;
+  boxes.push_back(huge);
+  const FclBroadPhase fcl(boxes);
+  EXPECT_EQ(fcl.size(), boxes.size());
+  Aabb3 q;
+  q.xy.expand(Vec2{1e300, 3.5});
+  q.t0 = q.t1 = 0.5;
+  std::set<std::uint32_t> seen;
+  fcl.visit(q, [&](std::uint32_t i) {
+    seen.insert(i);
+    return false;
+  });
+  EXPECT_TRUE(seen.count(40)) << "the huge box overlaps a query far out on it";
+  Aabb3 near;
+  near.xy.expand(Vec2{0.25, 0.25});
+  near.t0 = near.t1 = 0.5;
+  seen.clear();
+  fcl.visit(near, [&](std::uint32_t i) {
+    seen.insert(i);
+    return false;
+  });
+  EXPECT_TRUE(seen.count(0));
+}
+
 TEST(FclBroadPhase, PredictedBuildTimeGrowsAsNLogN) {
   EXPECT_EQ(predicted_fcl_build_ms(0), 0.0);
   EXPECT_EQ(predicted_fcl_build_ms(1), 0.0);

@@ -7,7 +7,8 @@
 // counts), and possibly for a few more (the boxes given to FCL are inflated outward by
 // 1e-9 * (1 + max |coordinate|) on every axis, the query box as well, so that FCL's centre +- half
 // side arithmetic can never shrink a box below the exact one; callers re-test the exact box).
-// Time is clamped into [t_lo, t_hi] = [earliest finite box time - 1, latest + 1] on both sides
+// Every coordinate is clamped into [-1e100, 1e100] (FCL's tree build breaks on boxes whose squared
+// diagonal is infinite), and time into [t_lo, t_hi] = [earliest finite box time - 1, latest + 1] on both sides
 // (clamping is monotone, so it never separates overlapping intervals): infinite boxes (static
 // obstacles) become finite ones FCL can hold, and no box dominates the tree's longest-axis splits.
 // Building checks a Deadline: while the FCL objects are made (every 1024 boxes), and once before
