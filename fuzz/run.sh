@@ -3,7 +3,8 @@
 #   run.sh BINARY SEEDS_DIR WORK_DIR SECONDS [DICT]
 # WORK_DIR/corpus: the working corpus (new inputs go here; the seeds and fuzz/regressions/<target>/,
 # the inputs of past findings, are read, never written);
-# WORK_DIR/crashes: crash-*, leak-*, timeout-*, oom-* inputs of findings; WORK_DIR/fuzz.log: the log.
+# WORK_DIR/crashes: crash-*, leak-*, timeout-*, oom-* inputs of findings, and slow-unit-* inputs (kept,
+# reported, not findings); WORK_DIR/fuzz.log: the log.
 # Exit 0 when the time ran out without a finding, non-zero (naming the saved inputs) on a finding.
 # FUZZ_JOBS (default 1): parallel fuzzing processes sharing the corpus (-fork); FUZZ_ARGS: more flags.
 set -uo pipefail
@@ -32,7 +33,12 @@ echo "run.sh: $bin ${args[*]} ${dirs[*]}"
 rc=$?
 grep -E '^#[0-9]+[[:space:]]+(INITED|DONE)|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb' \
   "$work/fuzz.log" || true
-mapfile -t found < <(find "$work/crashes" -type f -newer "$marker")
+# slow-unit-* inputs (one run over libFuzzer's -report_slow_units, 10 s) are not findings: on a
+# loaded machine they are usually the fuzzer waiting for a CPU. They are listed, kept, and left to
+# the -timeout (30 s) to judge.
+mapfile -t found < <(find "$work/crashes" -type f -newer "$marker" ! -name 'slow-unit-*')
+mapfile -t slow < <(find "$work/crashes" -type f -newer "$marker" -name 'slow-unit-*')
+((${#slow[@]})) && echo "run.sh: $(basename "$bin"): slow inputs (over 10 s once; not findings): ${slow[*]}"
 if [ "$rc" -ne 0 ] || ((${#found[@]})); then
   echo "run.sh: FINDING (exit $rc) in $(basename "$bin"); inputs kept: ${found[*]:-none}"
   echo "run.sh: reproduce with: $bin INPUT   (log: $work/fuzz.log, last lines follow)"
