@@ -120,22 +120,7 @@ struct DrivableArea::Impl {
 
   /// The parameter span of a + u (b - a), u in [0, 1], inside the convex piece; false when empty.
   static bool piece_span(const Piece& p, Vec2 a, Vec2 b, Span& out) {
-    const Vec2 d = b - a;
-    double lo = 0.0, hi = 1.0;
-    for (int k = 0; k < 4; ++k) {
-      const Vec2 e = p.v[(k + 1) % 4] - p.v[k];
-      const double c0 = cross(e, a - p.v[k]) * p.orient, c1 = cross(e, d) * p.orient;  // inside: c0 + u c1 >= 0
-      if (c1 == 0.0) {
-        if (c0 < 0.0) return false;
-      } else if (c1 > 0.0) {
-        lo = std::max(lo, -c0 / c1);
-      } else {
-        hi = std::min(hi, -c0 / c1);
-      }
-      if (lo > hi) return false;
-    }
-    out = {lo, hi};
-    return true;
+    return detail::convex_span(p.v, p.orient, a, b, &out.lo, &out.hi);
   }
 
   /// Every point of a-b is covered by polygon p (no gap at all, unlike contains_segment's union).

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mortonplan/collision/detail/bvh.hpp"
+#include "mortonplan/collision/detail/geometry.hpp"
 
 namespace mortonplan {
 namespace {
@@ -67,22 +68,7 @@ bool segments_cross(Vec2 p, Vec2 q, Vec2 a, Vec2 b) {
 
 /// The parameter span of a + u (b - a), u in [0, 1], inside the closed triangle; false when empty.
 bool triangle_span(const Stretch& t, Vec2 a, Vec2 b, Span& out) {
-  const Vec2 d = b - a;
-  double lo = 0.0, hi = 1.0;
-  for (int k = 0; k < 3; ++k) {
-    const Vec2 e = t.v[(k + 1) % 3] - t.v[k];
-    const double c0 = cross(e, a - t.v[k]) * t.orient, c1 = cross(e, d) * t.orient;  // inside: c0 + u c1 >= 0
-    if (c1 == 0.0) {
-      if (c0 < 0.0) return false;
-    } else if (c1 > 0.0) {
-      lo = std::max(lo, -c0 / c1);
-    } else {
-      hi = std::min(hi, -c0 / c1);
-    }
-    if (lo > hi) return false;
-  }
-  out = {lo, hi};
-  return true;
+  return detail::convex_span(t.v, t.orient, a, b, &out.lo, &out.hi);
 }
 
 /// Sorts spans by their start and merges those that overlap or touch.

@@ -45,4 +45,28 @@ inline bool point_in_polygon_parity(const Vec2* v, std::size_t n, Vec2 p) {
 
 /// Squared distance from p to the boundary of the polygon v[0..n).
 
+/// The parameter span [*lo, *hi] of a + u (b - a), u in [0, 1], inside the closed convex polygon
+/// v[0..N) whose vertices turn the way `orient` says (+1 counter-clockwise, -1 clockwise): clipped
+/// against each edge's half-plane (Cyrus-Beck). False when the span is empty.
+template <int N>
+bool convex_span(const Vec2 (&v)[N], double orient, Vec2 a, Vec2 b, double* lo, double* hi) {
+  const Vec2 d = b - a;
+  double l = 0.0, h = 1.0;
+  for (int k = 0; k < N; ++k) {
+    const Vec2 e = v[(k + 1) % N] - v[k];
+    const double c0 = cross(e, a - v[k]) * orient, c1 = cross(e, d) * orient;  // inside: c0 + u c1 >= 0
+    if (c1 == 0.0) {
+      if (c0 < 0.0) return false;
+    } else if (c1 > 0.0) {
+      l = std::max(l, -c0 / c1);
+    } else {
+      h = std::min(h, -c0 / c1);
+    }
+    if (l > h) return false;
+  }
+  *lo = l;
+  *hi = h;
+  return true;
+}
+
 }  // namespace mortonplan::detail
