@@ -97,16 +97,22 @@ void ConstraintFlags::add_to(CLI::App& app) {
           ->group("Constraints");
   app.add_flag("--off-road", off_road_, "turn road keeping off (default: on when the scenario has lanelets)")
       ->group("Constraints");
-  app.add_flag("--lane-direction", lane_direction_,
-               "drive every lanelet only within --lane-angle of its direction (docs/semantics.md, \"Traffic "
-               "rules\"; default off)")
-      ->group("Constraints");
+  app.add_flag("--ignore-lane-direction", ignore_lane_direction_,
+               "turn the lane-direction rule off (default: on for a road network, i.e. a scenario with lanelets "
+               "that is not synthetic; docs/semantics.md, \"Traffic rules\")")
+      ->group("Traffic rules");
   lane_angle_opt_ =
       app.add_option("--lane-angle", lane_angle_, "the lane-direction rule's allowed angle [deg], 0..180 (default 90)")
-          ->group("Constraints");
+          ->group("Traffic rules");
   app.add_flag("--opposite-lanes", opposite_lanes_,
-               "with --lane-direction: a lanelet with an opposite-direction neighbour may be driven both ways")
-      ->group("Constraints");
+               "a lanelet with an opposite-direction neighbour may be driven both ways (overtaking)")
+      ->group("Traffic rules");
+  app.add_flag("--ignore-speed-limits", ignore_speed_limits_,
+               "turn the lanelets' posted speed limits off (default: on when a lanelet has one)")
+      ->group("Traffic rules");
+  app.add_flag("--ignore-traffic-rules", ignore_traffic_rules_,
+               "turn every traffic rule off: the paper's setting (space, time and obstacles only)")
+      ->group("Traffic rules");
 }
 
 ConstraintOptions ConstraintFlags::options() const {
@@ -115,7 +121,9 @@ ConstraintOptions ConstraintFlags::options() const {
   if (clearance_opt_->count()) o.clearance = parse_real_in(clearance_, "--clearance", 0.0, 1e300);
   if (max_speed_opt_->count()) o.max_speed_mps = parse_real_in(max_speed_, "--max-speed", 0.0, 1e300);
   o.off_road = off_road_;
-  o.lane_direction = lane_direction_;
+  o.ignore_lane_direction = ignore_lane_direction_;
+  o.ignore_speed_limits = ignore_speed_limits_;
+  o.ignore_traffic_rules = ignore_traffic_rules_;
   if (lane_angle_opt_->count()) o.lane_angle_deg = parse_real_in(lane_angle_, "--lane-angle", 0.0, 180.0);
   o.opposite_lanes = opposite_lanes_;
   return o;

@@ -32,7 +32,8 @@ class ParamFlags {
   std::vector<std::pair<std::string, CLI::Option*>> options_;
 };
 
-/// --radius, --clearance, --max-speed, --off-road, --lane-direction, --lane-angle, --opposite-lanes.
+/// --radius, --clearance, --max-speed, --off-road, the traffic rules' --ignore-* flags, --lane-angle,
+/// --opposite-lanes.
 class ConstraintFlags {
  public:
   void add_to(CLI::App& app);
@@ -40,7 +41,8 @@ class ConstraintFlags {
 
  private:
   std::string radius_, clearance_, max_speed_, lane_angle_;
-  bool off_road_ = false, lane_direction_ = false, opposite_lanes_ = false;
+  bool off_road_ = false, ignore_lane_direction_ = false, opposite_lanes_ = false, ignore_speed_limits_ = false,
+       ignore_traffic_rules_ = false;
   CLI::Option* radius_opt_ = nullptr;
   CLI::Option* clearance_opt_ = nullptr;
   CLI::Option* max_speed_opt_ = nullptr;

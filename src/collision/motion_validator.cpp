@@ -38,11 +38,14 @@ MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& co
       constraints_(constraints),
       world_(scenario, constraints.radius + constraints.clearance, collision, deadline),
       area_(scenario.lanelets, DrivableArea::Pieces::Use, deadline) {
-  if (constraints.lane_direction) {
-    LaneDirections::Options o;
+  if (constraints.lane_direction || constraints.speed_limits) {
+    LaneRules::Options o;
+    o.direction = constraints.lane_direction;
     o.max_angle_deg = constraints.lane_angle_deg;
     o.opposite_both_ways = constraints.opposite_lanes;
-    lanes_ = LaneDirections(scenario.lanelets, o, deadline);
+    o.speed_limits = constraints.speed_limits;
+    o.dt = scenario.dt;
+    lanes_ = LaneRules(scenario.lanelets, scenario.traffic_signs, o, deadline);
   }
 }
 
@@ -78,7 +81,9 @@ std::optional<ViolationKind> MotionValidator::kinematic_fault(const StateXYT& a,
     return ViolationKind::OutOfBounds;
   if (constraints_.road_keeping && !area_.empty() && !area_.contains_segment(a.xy(), b.xy()))
     return ViolationKind::OffRoad;
-  if (constraints_.lane_direction && !lanes_.allows(a.xy(), b.xy())) return ViolationKind::WrongWay;
+  if (!lanes_.empty())
+    if (const auto w = lanes_.breach(a.xy(), b.xy(), dt))
+      return w->rule == LaneRules::Rule::Direction ? ViolationKind::WrongWay : ViolationKind::SpeedLimit;
   return std::nullopt;
 }
 
@@ -95,14 +100,22 @@ std::optional<Violation> MotionValidator::check_motion_kinematics(const StateXYT
     }
     case ViolationKind::OutOfBounds:
       return Violation{*kind, std::nullopt, std::nullopt, "leaves the map bounds"};
-    case ViolationKind::WrongWay: {
-      const auto w = lanes_.breach(a.xy(), b.xy());
-      if (!w) return Violation{*kind, std::nullopt, std::nullopt, "drives against a lanelet's direction"};
+    case ViolationKind::WrongWay:
+    case ViolationKind::SpeedLimit: {
+      const auto w = lanes_.breach(a.xy(), b.xy(), b.t - a.t);
+      if (!w) return Violation{*kind, std::nullopt, std::nullopt, "breaks a lanelet's rule"};  // cannot happen
       const Vec2 at = lerp(a.xy(), b.xy(), w->s);
-      return Violation{*kind, std::nullopt, a.t + (b.t - a.t) * w->s,
-                       "drives against lanelet " + std::to_string(w->lanelet) + " at " + point_text(at.x, at.y) + " (" +
-                           num(w->angle_deg) + " deg from its direction, at most " +
-                           num(lanes_.options().max_angle_deg) + " allowed)"};
+      const double t = a.t + (b.t - a.t) * w->s;
+      if (w->rule == LaneRules::Rule::Direction)
+        return Violation{*kind, std::nullopt, t,
+                         "drives against lanelet " + std::to_string(w->lanelet) + " at " + point_text(at.x, at.y) +
+                             " (" + num(w->angle_deg) + " deg from its direction, at most " +
+                             num(lanes_.options().max_angle_deg) + " allowed)"};
+      const double per_second = 1.0 / scenario_->dt;  // [time steps per s]
+      return Violation{*kind, std::nullopt, t,
+                       "exceeds the speed limit of lanelet " + std::to_string(w->lanelet) + " at " +
+                           point_text(at.x, at.y) + " (" + num(w->speed * per_second) + " > " +
+                           num(w->limit * per_second) + " m/s)"};
     }
     default:
       return Violation{*kind, std::nullopt, std::nullopt, "leaves the drivable area"};

@@ -483,6 +483,7 @@ void run_reproduce(const ReproduceRequest& rq) {
     b.threads = rq.jobs;
     b.params = n.variant.params;
     if (n.us101) b.constraints.max_speed_mps = p.us101_max_speed_mps;
+    b.constraints.ignore_traffic_rules = true;  // the paper's setting
     b.progress = progress.part(n.part);
     const BenchOutcome out = run_bench(b);
     for (const BenchRow& row : out.rows) {
@@ -513,7 +514,8 @@ void run_reproduce(const ReproduceRequest& rq) {
     pr.mortonplan = rq.mortonplan;
     // Under valgrind a run is 50-100x slower: no wall-clock limit (the iteration limit bounds it).
     pr.params = {{"time-limit", "86400"}};
-    if (c.us101) pr.extra_args = {"--max-speed", format_general(p.us101_max_speed_mps, 17)};
+    pr.extra_args = {"--ignore-traffic-rules"};  // the paper's setting
+    if (c.us101) pr.extra_args.insert(pr.extra_args.end(), {"--max-speed", format_general(p.us101_max_speed_mps, 17)});
     pr.work_dir = work;
     pr.progress = progress.part({c.part.name, cycle_left[i], c.part.weight});
     pr.select = [&](const ProfileJob& j) {

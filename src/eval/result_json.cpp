@@ -100,7 +100,8 @@ nlohmann::json constraints_to_json(const Constraints& c, double dt) {
           {"keep_in_bounds", c.keep_in_bounds},
           {"lane_direction", c.lane_direction},
           {"lane_angle_deg", c.lane_angle_deg},
-          {"opposite_lanes", c.opposite_lanes}};
+          {"opposite_lanes", c.opposite_lanes},
+          {"speed_limits", c.speed_limits}};
 }
 
 nlohmann::json params_to_json(const ParamSet& params) {
@@ -166,6 +167,7 @@ ResultFile read_result_file(const std::filesystem::path& file) {
                        (*it)["lane_angle_deg"].dump());
     }
     if (it->contains("opposite_lanes")) c.opposite_lanes = boolean(*it, "opposite_lanes", file);
+    if (it->contains("speed_limits")) c.speed_limits = boolean(*it, "speed_limits", file);
     r.constraints = c;
   }
   return r;

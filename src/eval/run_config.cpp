@@ -1,10 +1,13 @@
 #include "mortonplan/eval/run_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 
+#include "mortonplan/collision/lane_rules.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
+#include "mortonplan/io/synthetic.hpp"
 
 namespace mortonplan {
 namespace {
@@ -18,6 +21,11 @@ std::string param_names(const ParamSet& p) {
 Constraints default_constraints(const Scenario& scenario) {
   Constraints c;
   c.road_keeping = !scenario.lanelets.empty();
+  const bool road = !scenario.lanelets.empty() && !is_synthetic(scenario);
+  c.lane_direction = road;
+  c.speed_limits = road && std::any_of(scenario.lanelets.begin(), scenario.lanelets.end(), [&](const Lanelet& l) {
+                     return lanelet_speed_limit_mps(l, scenario.traffic_signs).has_value();
+                   });
   return c;
 }
 
@@ -38,7 +46,8 @@ Constraints apply_constraint_options(Constraints base, const Scenario& scenario,
     base.max_speed = v * scenario.dt;
   }
   if (options.off_road) base.road_keeping = false;
-  if (options.lane_direction) base.lane_direction = true;
+  if (options.ignore_lane_direction || options.ignore_traffic_rules) base.lane_direction = false;
+  if (options.ignore_speed_limits || options.ignore_traffic_rules) base.speed_limits = false;
   if (options.lane_angle_deg) {
     const double a = *options.lane_angle_deg;
     if (!(a >= 0.0 && a <= 180.0)) throw InputError("--lane-angle: expected an angle in [0, 180] degrees");

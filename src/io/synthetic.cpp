@@ -191,7 +191,7 @@ Scenario generate_synthetic(const SyntheticConfig& c) {
   Scenario s;
   s.info.benchmark_id = synthetic_name(c);
   s.info.version = "2020a";
-  s.info.author = "mortonplan synthetic generator";
+  s.info.author = kSyntheticAuthor;
   s.info.affiliation = "mortonplan";
   s.info.source = "Synthetic benchmark after Luo and Suh (generated)";
   s.info.date = "2024-01-01";

@@ -65,6 +65,8 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
   // motion is invalid. A target that b's nearest node cannot reach in time or within the speed
   // limit is given up at once.
   const double step2 = params.step * params.step;
+  SteerParams straight = setup.steer;  // a connection goes straight at its target
+  straight.follow_lanes = false;
   auto connect = [&](SearchTree<NN, Memo>& b, const StateXYT& target) -> std::optional<std::uint32_t> {
     if (b.size() == 0) return std::nullopt;
     ++c.connect_attempts;
@@ -76,10 +78,9 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
       const StateXYT& from = b.state(*n);
       const double dt = goal.t - from.t;
       if (!(dt > 0.0)) return std::nullopt;
-      if (setup.steer.max_speed > 0.0 && std::hypot(goal.x - from.x, goal.y - from.y) > setup.steer.max_speed * dt)
-        return std::nullopt;
+      if (!within_speed_limits(setup.steer, from, goal)) return std::nullopt;
       if (distance2_xyt(from, goal, params.time_weight) <= step2) return b.extend(*n, goal, goal, target);
-      n = b.extend(*n, goal, steer(from, goal, setup.steer));
+      n = b.extend(*n, goal, steer(from, goal, straight));
     }
     return std::nullopt;
   };
@@ -105,7 +106,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     const StateXYT sample = a.frame(space.sample_uniform(rng));
     const auto near = a.nearest(sample);
     if (!near || !a.ready_to_extend(*near)) continue;
-    const auto added = a.extend(*near, sample, steer(a.state(*near), sample, setup.steer));
+    const auto added = a.extend(*near, sample, steer(a.state(*near), sample, setup.steer, a.backward()));
     if (!added) continue;
     if (grow_forward && setup.problem.goal_reached(a.real(*added))) {
       if (forward.verify_branch(*added)) {

@@ -111,6 +111,8 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   // segment from b's nearest node, each inserted with rewiring, until target is reached exactly or a
   // motion is invalid; a target b's nearest node cannot reach at all is given up at once.
   const double step2 = params.step * params.step;
+  SteerParams straight = setup.steer;  // a connection goes straight at its target
+  straight.follow_lanes = false;
   auto connect = [&](Tree& b, const StateXYT& target) -> std::optional<std::uint32_t> {
     if (b.size() == 0) return std::nullopt;
     ++search.goal_attempts;
@@ -121,10 +123,9 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
       const StateXYT& from = b.state(*n);
       const double dt = goal.t - from.t;
       if (!(dt > 0.0)) return std::nullopt;
-      if (setup.steer.max_speed > 0.0 && std::hypot(goal.x - from.x, goal.y - from.y) > setup.steer.max_speed * dt)
-        return std::nullopt;
+      if (!within_speed_limits(setup.steer, from, goal)) return std::nullopt;
       const bool last = distance2_xyt(from, goal, params.time_weight) <= step2;
-      const StateXYT next = last ? target : b.steer_to(*n, goal, setup.steer);
+      const StateXYT next = last ? target : b.steer_to(*n, goal, straight);
       if (!b.motion_ok(*n, next)) return std::nullopt;
       const std::uint32_t added = b.insert(*n, goal, next);
       if (last) return added;

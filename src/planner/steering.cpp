@@ -3,10 +3,34 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 namespace mortonplan {
 
-StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p) {
+SteerParams steer_params_for(const PlanningSpace& space, double step, double time_weight) {
+  SteerParams p{step, time_weight, space.constraints().max_speed};
+  if (!space.validator().lane_rules().empty()) p.lanes = &space.validator().lane_rules();
+  return p;
+}
+
+namespace {
+
+/// The speed limit [map units per time step] of a planar step from p by d: max_speed and the lanes'.
+double speed_limit_of(const SteerParams& p, Vec2 from, Vec2 d) {
+  double limit = p.max_speed > 0.0 ? p.max_speed : std::numeric_limits<double>::infinity();
+  if (p.lanes) limit = std::min(limit, p.lanes->speed_bound(from, from + d));
+  return limit;
+}
+
+}  // namespace
+
+bool within_speed_limits(const SteerParams& p, const StateXYT& from, const StateXYT& to) {
+  if (p.max_speed <= 0.0 && !p.lanes) return true;
+  const Vec2 d = to.xy() - from.xy();
+  return norm(d) <= speed_limit_of(p, from.xy(), d) * (to.t - from.t);
+}
+
+StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p, bool reverse) {
   assert(to.t > from.t);
   Vec2 d = to.xy() - from.xy();
   double dt = to.t - from.t;
@@ -16,14 +40,16 @@ StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p) {
     d = d * s;
     dt *= s;
   }
+  if (p.lanes && p.follow_lanes)
+    d = reverse ? -p.lanes->steer_direction(from.xy(), -d) : p.lanes->steer_direction(from.xy(), d);
   // Time moves forward even when the scaled dt is below half an ulp of from.t (a step that is tiny
   // against a far sample at a late time; found by fuzz_plan): the next double after from.t then,
   // which to.t > from.t is at least.
   double t = from.t + dt;
   if (!(t > from.t)) t = std::nextafter(from.t, to.t);
-  if (p.max_speed > 0.0) {
+  if (p.max_speed > 0.0 || p.lanes) {
     // The time difference the validator will see, after rounding of from.t + dt.
-    const double limit = p.max_speed * (t - from.t);
+    const double limit = speed_limit_of(p, from.xy(), d) * (t - from.t);
     const double n = norm(d);
     if (n > limit) d = d * (limit / n);
   }
@@ -39,7 +65,9 @@ std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateX
     const double dxy = norm(target - from.xy());
     // Earliest admissible arrival: after `from`, inside the goal window, within the speed limit.
     double dt_min = 1e-6;
-    if (p.max_speed > 0.0) dt_min = std::max(dt_min, dxy / p.max_speed * (1.0 + 1e-12));
+    const double vmax = p.max_speed > 0.0 || p.lanes ? speed_limit_of(p, from.xy(), target - from.xy())
+                                                     : std::numeric_limits<double>::infinity();
+    if (vmax < std::numeric_limits<double>::infinity()) dt_min = std::max(dt_min, dxy / vmax * (1.0 + 1e-12));
     const double t = std::max(goals[g].time.lo, from.t + dt_min);
     if (t > goals[g].time.hi || t > space.t_max()) continue;
     const double wt = (t - from.t) * p.time_weight;

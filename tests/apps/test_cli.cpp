@@ -328,21 +328,41 @@ TEST_F(Cli, InfoDescribesTheScenario) {
     EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
 }
 
-TEST_F(Cli, LaneDirectionIsAskedForAndRecorded) {
-  // The traffic fixture's lanelets 10 and 11 run east; its goal is on lanelet 10.
+TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
+  // The traffic fixture's lanelets 10 and 11 run east with a 13.8889 m/s limit; its goal is on lanelet 10.
   const std::string f = std::string(MORTONPLAN_FIXTURES) + "/io_traffic_2020a.xml";
-  const CliRun r = run("plan " + f + " --lane-direction --lane-angle 60 --opposite-lanes --seed 2 --json -");
+  const CliRun r = run("plan " + f + " --lane-angle 60 --opposite-lanes --seed 2 --json -");
   ASSERT_EQ(r.rc, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["constraints"]["lane_direction"], true);
+  EXPECT_EQ(j["constraints"]["speed_limits"], true);
   EXPECT_EQ(j["constraints"]["lane_angle_deg"], 60.0);
   EXPECT_EQ(j["constraints"]["opposite_lanes"], true);
-  EXPECT_EQ(nlohmann::json::parse(run("plan " + f + " --json -").out)["constraints"]["lane_direction"], false);
-  // A result that drives west on lanelet 10 is refused by validate under the rule.
-  write("west.json", R"({"path": [[5, 2, 0], [60, 2, 20], [40, 2, 60]], "constraints": {"lane_direction": true}})");
+  const auto constraints = [&](const std::string& flags) {
+    const CliRun c = run("plan " + f + " " + flags + " --json -");
+    EXPECT_EQ(c.rc, 0) << c.err;
+    return nlohmann::json::parse(c.out)["constraints"];
+  };
+  EXPECT_EQ(constraints("--ignore-lane-direction")["lane_direction"], false);
+  EXPECT_EQ(constraints("--ignore-lane-direction")["speed_limits"], true);
+  EXPECT_EQ(constraints("--ignore-speed-limits")["speed_limits"], false);
+  EXPECT_EQ(constraints("--ignore-traffic-rules")["lane_direction"], false);
+  EXPECT_EQ(constraints("--ignore-traffic-rules")["speed_limits"], false);
+  // A result that drives west on lanelet 10 is refused by validate under the default rules, and
+  // accepted with them off.
+  write("west.json", R"({"path": [[5, 2, 0], [60, 2, 60], [40, 2, 90]]})");
   const CliRun v = run("validate " + f + " " + p("west.json"));
   EXPECT_EQ(v.rc, 1) << v.out << v.err;
   EXPECT_NE((v.out + v.err).find("drives against lanelet 10"), std::string::npos) << v.out << v.err;
+  const CliRun off = run("validate " + f + " " + p("west.json") + " --ignore-traffic-rules");
+  EXPECT_EQ(off.rc, 0) << off.out << off.err;
+  // Faster than the posted limit: 55 units in 20 steps of 0.1 s is 27.5 m/s.
+  write("fast.json", R"({"path": [[5, 2, 0], [60, 2, 20], [70, 2, 60]]})");
+  const CliRun fast = run("validate " + f + " " + p("fast.json"));
+  EXPECT_EQ(fast.rc, 1) << fast.out << fast.err;
+  EXPECT_NE((fast.out + fast.err).find("exceeds the speed limit of lanelet 10"), std::string::npos)
+      << fast.out << fast.err;
+  EXPECT_NE((fast.out + fast.err).find("27.5 > 13.8889 m/s"), std::string::npos) << fast.out << fast.err;
 }
 
 TEST_F(Cli, InfoCountsTrafficSignsAndLights) {

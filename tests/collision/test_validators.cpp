@@ -103,8 +103,8 @@ TEST(MotionValidator, KindsAndDetails) {
 }
 
 // The planners' message-free checks give exactly the kind of the full checks, on random states and
-// motions that break every rule (backwards time, speed, bounds, road, lane direction, the moving
-// obstacle).
+// motions that break every rule (backwards time, speed, bounds, road, lane direction, a lane's speed
+// limit, the moving obstacle).
 TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
   Scenario sc = test_scenario();
   sc.bounds = Aabb2{{-2, -2}, {18, 7}};  // wider than the road except at x > 18
@@ -113,11 +113,15 @@ TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
   c.max_speed = 2.0;
   c.road_keeping = true;
   c.lane_direction = true;  // both lanelets run east
+  sc.dt = 0.1;
+  sc.lanelets[0].speed_limit = 10.0;  // 1 map unit per step, below max_speed
+  c.speed_limits = true;
   const MotionValidator v(sc, c);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> ux(-1, 21), uy(-1, 6), ut(0, 12);
   auto kind = [](const std::optional<Violation>& x) { return x ? std::optional(x->kind) : std::nullopt; };
-  std::array<int, 6> seen{};
+  constexpr int kKinds = static_cast<int>(ViolationKind::Collision) + 1;  // those of a motion
+  std::array<int, kKinds> seen{};
   for (int i = 0; i < 20000; ++i) {
     const StateXYT a{ux(rng), uy(rng), ut(rng)};
     const StateXYT b{a.x + (ux(rng) - 10) * 0.3, a.y + (uy(rng) - 2.5) * 0.3, a.t + (ut(rng) - 1) * 0.3};
@@ -125,9 +129,9 @@ TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
     ASSERT_EQ(v.motion_fault(a, b), full) << "motion " << i;
     ASSERT_EQ(v.kinematic_fault(a, b), kind(v.check_motion_kinematics(a, b))) << "motion " << i;
     ASSERT_EQ(v.state_fault(a), kind(v.check_state(a))) << "state " << i;
-    if (full && static_cast<int>(*full) < 6) ++seen[static_cast<std::size_t>(*full)];
+    if (full && static_cast<int>(*full) < kKinds) ++seen[static_cast<std::size_t>(*full)];
   }
-  for (int k = 0; k < 6; ++k) EXPECT_GT(seen[static_cast<std::size_t>(k)], 50) << "violation kind " << k;
+  for (int k = 0; k < kKinds; ++k) EXPECT_GT(seen[static_cast<std::size_t>(k)], 50) << "violation kind " << k;
 }
 
 TEST(MotionValidator, LaneDirectionNamesTheLaneletAndTheAngle) {
@@ -148,7 +152,7 @@ TEST(MotionValidator, LaneDirectionNamesTheLaneletAndTheAngle) {
   Constraints off = c;
   off.lane_direction = false;
   EXPECT_FALSE(MotionValidator(sc, off).check_motion({14, 1, 0}, {12, 1, 1}));
-  EXPECT_TRUE(MotionValidator(sc, off).lane_directions().empty());
+  EXPECT_TRUE(MotionValidator(sc, off).lane_rules().empty());
 }
 
 TEST(ValidatePath, ReasonsForEveryKind) {

@@ -48,7 +48,8 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
                                   .keep_in_bounds = trial % 5 == 0,
                                   .lane_direction = trial % 4 == 0,
                                   .lane_angle_deg = 180.0 * std::abs(std::sin(u(rng))),
-                                  .opposite_lanes = trial % 6 == 0};
+                                  .opposite_lanes = trial % 6 == 0,
+                                  .speed_limits = trial % 8 < 3};
     rec.params = default_params(find_planner("rrt"));
     write(file, run_to_json(r, rec).dump());
     const ResultFile back = read_result_file(file);
@@ -61,6 +62,7 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
     EXPECT_EQ(back.constraints->lane_direction, rec.constraints.lane_direction);
     EXPECT_EQ(back.constraints->lane_angle_deg, rec.constraints.lane_angle_deg);
     EXPECT_EQ(back.constraints->opposite_lanes, rec.constraints.opposite_lanes);
+    EXPECT_EQ(back.constraints->speed_limits, rec.constraints.speed_limits);
     EXPECT_EQ(back.planning_problem, rec.planning_problem);
     EXPECT_EQ(back.status, trial % 2 ? "solved" : "failed");
     EXPECT_EQ(read_result_path(file), r.path);
@@ -139,15 +141,40 @@ TEST(RunConfig, ConstraintsFromOptions) {
   bad = {};
   bad.lane_angle_deg = 180.5;
   EXPECT_THROW(apply_constraint_options(c, s, bad), InputError);
+  // The traffic rules: off for the synthetic scenario (its lanelet is the map, not a road) ...
+  EXPECT_FALSE(default_constraints(s).lane_direction);
+  EXPECT_FALSE(default_constraints(s).speed_limits);
+  // ... on for a road network, speed limits only where a lanelet has one.
+  Scenario road = s;
+  road.info.author = "someone";
+  EXPECT_TRUE(default_constraints(road).lane_direction);
+  EXPECT_FALSE(default_constraints(road).speed_limits);
+  road.lanelets[0].speed_limit = 13.9;
+  EXPECT_TRUE(default_constraints(road).speed_limits);
   ConstraintOptions lanes;
-  lanes.lane_direction = true;
   lanes.lane_angle_deg = 30.0;
   lanes.opposite_lanes = true;
-  c = apply_constraint_options(default_constraints(s), s, lanes);
+  c = apply_constraint_options(default_constraints(road), road, lanes);
   EXPECT_TRUE(c.lane_direction);
+  EXPECT_TRUE(c.speed_limits);
   EXPECT_EQ(c.lane_angle_deg, 30.0);
   EXPECT_TRUE(c.opposite_lanes);
-  EXPECT_FALSE(default_constraints(s).lane_direction);  // off unless asked
+  ConstraintOptions ignore;
+  ignore.ignore_lane_direction = true;
+  c = apply_constraint_options(default_constraints(road), road, ignore);
+  EXPECT_FALSE(c.lane_direction);
+  EXPECT_TRUE(c.speed_limits);
+  ignore = {};
+  ignore.ignore_speed_limits = true;
+  c = apply_constraint_options(default_constraints(road), road, ignore);
+  EXPECT_TRUE(c.lane_direction);
+  EXPECT_FALSE(c.speed_limits);
+  ignore = {};
+  ignore.ignore_traffic_rules = true;
+  c = apply_constraint_options(default_constraints(road), road, ignore);
+  EXPECT_FALSE(c.lane_direction);
+  EXPECT_FALSE(c.speed_limits);
+  EXPECT_TRUE(c.road_keeping);  // not a traffic rule
   const PlannerInfo& rrt = find_planner("rrt");
   EXPECT_EQ(planner_params(rrt, {{"step", "2.5"}}).real("step"), 2.5);
   EXPECT_THROW(planner_params(rrt, {{"nope", "1"}}), InputError);

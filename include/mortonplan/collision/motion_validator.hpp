@@ -1,8 +1,8 @@
 #pragma once
 // Every constraint of one motion between two waypoints (docs/semantics.md): forward time, speed,
-// map bounds, road keeping, lane direction, collisions. Planners and the path validator share it, so what a
-// planner accepts is exactly what the validator accepts.
-// Thread safety: const methods may be called concurrently.
+// map bounds, road keeping, lane direction and speed limits, collisions. Planners and the path validator share it, so
+// what a planner accepts is exactly what the validator accepts. Thread safety: const methods may be called
+// concurrently.
 
 #include <cstdint>
 #include <optional>
@@ -10,7 +10,7 @@
 
 #include "mortonplan/collision/collision_world.hpp"
 #include "mortonplan/collision/drivable_area.hpp"
-#include "mortonplan/collision/lane_directions.hpp"
+#include "mortonplan/collision/lane_rules.hpp"
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/scenario.hpp"
 
@@ -21,7 +21,8 @@ enum class ViolationKind {
   Speed,
   OutOfBounds,
   OffRoad,
-  WrongWay,  ///< against a lanelet's direction (Constraints::lane_direction)
+  WrongWay,    ///< against a lanelet's direction (Constraints::lane_direction)
+  SpeedLimit,  ///< faster than a lanelet's posted limit (Constraints::speed_limits)
   Collision,
   NotAtStart,
   GoalNotReached,
@@ -62,8 +63,9 @@ class MotionValidator {
 
   const CollisionWorld& collision() const { return world_; }
   const DrivableArea& drivable_area() const { return area_; }
-  /// The lanelets' directions (empty unless Constraints::lane_direction).
-  const LaneDirections& lane_directions() const { return lanes_; }
+  /// The lanelets' directions and speed limits (empty unless Constraints::lane_direction or
+  /// Constraints::speed_limits binds somewhere).
+  const LaneRules& lane_rules() const { return lanes_; }
   const Constraints& constraints() const { return constraints_; }
   const Scenario& scenario() const { return *scenario_; }
 
@@ -72,7 +74,7 @@ class MotionValidator {
   Constraints constraints_;
   CollisionWorld world_;
   DrivableArea area_;
-  LaneDirections lanes_;
+  LaneRules lanes_;
 };
 
 }  // namespace mortonplan

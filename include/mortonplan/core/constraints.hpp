@@ -24,6 +24,9 @@ struct Constraints {
   double lane_angle_deg = 90.0;
   /// With lane_direction: a lanelet that has an opposite-direction neighbour may be driven both ways.
   bool opposite_lanes = false;
+  /// On a lanelet with a posted speed limit (its speed-limit signs, 2018b's speedLimit), every
+  /// motion's planar speed is within it (docs/semantics.md "Traffic rules"); combined with max_speed.
+  bool speed_limits = false;
 };
 
 }  // namespace mortonplan

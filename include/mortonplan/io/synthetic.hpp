@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mortonplan/core/choice.hpp"
@@ -54,6 +55,12 @@ struct SyntheticConfig {
 Scenario generate_synthetic(const SyntheticConfig& config);
 /// CommonRoad-style benchmark id, used as Scenario::info.benchmark_id: "ZAM_Synthetic-l100_T10_N5_s1".
 std::string synthetic_name(const SyntheticConfig& config);
+
+/// The author the generator writes into every scenario (ScenarioInfo::author): what tells a synthetic
+/// scenario, whose bounds lanelet is a map and not a road, from a real one.
+inline constexpr std::string_view kSyntheticAuthor = "mortonplan synthetic generator";
+/// Whether the scenario was made by the generator (its author is kSyntheticAuthor).
+inline bool is_synthetic(const Scenario& s) { return s.info.author == kSyntheticAuthor; }
 /// The configuration key used in summaries, without the seed: "l100_T10_N5"; other styles add the
 /// style in front and what differs from the defaults behind: "gate-l200_T100_N5_w3", "mixed-l100_T10_N5_exact".
 std::string synthetic_config_key(const SyntheticConfig& config);

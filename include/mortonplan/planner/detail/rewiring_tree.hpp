@@ -134,7 +134,7 @@ class RewiringTree {
   /// mirroring rounds the time, so a step steered to the speed limit over the frame's time
   /// difference is shortened (direction kept) to the limit over the real one.
   StateXYT steer_to(std::uint32_t from, const StateXYT& sample, const SteerParams& p) const {
-    StateXYT r = frame(steer(nodes_[from].state, sample, p));
+    StateXYT r = frame(steer(nodes_[from].state, sample, p, backward_));
     if (backward_ && p.max_speed > 0.0) {
       const StateXYT& later = nodes_[from].real;
       const Vec2 d = r.xy() - later.xy();

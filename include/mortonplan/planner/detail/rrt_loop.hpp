@@ -37,7 +37,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   const PlanningSpace space(request, clock.deadline());
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();
-  const SteerParams steer_params{params.step, params.time_weight, request.constraints.max_speed};
+  const SteerParams steer_params = steer_params_for(space, params.step, params.time_weight);
   auto memo = make_memo(space);
   using Memo = decltype(memo);
 

@@ -49,7 +49,7 @@ struct SolveSetup {
         space(request, clock.deadline()),
         validator(space.validator()),
         problem(space.problem()),
-        steer{params.step, params.time_weight, request.constraints.max_speed} {}
+        steer(steer_params_for(space, params.step, params.time_weight)) {}
   /// The end of every finish: the path re-validated (validate_or_fail, below) and the run's time.
   void conclude(PlanResult& r) const;
   /// The start state's violation as a Failed result's message, if it breaks a rule.

@@ -1,14 +1,17 @@
-#include "mortonplan/collision/lane_directions.hpp"
+#include "mortonplan/collision/lane_rules.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "mortonplan/collision/detail/bvh.hpp"
 #include "mortonplan/collision/detail/geometry.hpp"
+#include "mortonplan/core/text.hpp"
 
 namespace mortonplan {
 namespace {
@@ -20,12 +23,17 @@ struct Span {
   double lo, hi;
 };
 
-/// A stretch: a triangle of a lanelet with the direction of its centre line there.
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// The tolerance of a speed test [map units], the global speed limit's (MotionValidator).
+constexpr double kSpeedSlack = 1e-9;
+
+/// A stretch: a triangle of a lanelet with the direction of its centre line there and its limit.
 struct Stretch {
   Vec2 v[3];
   double orient;  ///< +1 counter-clockwise, -1 clockwise
   Vec2 dir;       ///< m_i+1 - m_i (not normalised; zero: any direction)
   bool both_ways;
+  double limit;  ///< [map units per time step]; +inf: none (or speed limits off)
   std::int64_t lanelet;
 };
 
@@ -97,22 +105,52 @@ Scratch& scratch() {
 
 }  // namespace
 
-struct LaneDirections::Impl {
+std::optional<double> lanelet_speed_limit_mps(const Lanelet& lanelet, std::span<const TrafficSign> signs) {
+  std::optional<double> limit = lanelet.speed_limit;
+  const auto lower = [&](double v) {
+    if (!limit || v < *limit) limit = v;
+  };
+  for (const std::int64_t ref : lanelet.traffic_sign_refs)
+    for (const TrafficSign& sign : signs) {
+      if (sign.id != ref) continue;
+      for (const TrafficSignElement& e : sign.elements) {
+        if (!is_speed_limit_sign(e.sign_id) || e.additional_values.empty()) continue;
+        const auto v = parse_double(trim(e.additional_values.front(), kXmlWhitespace));
+        if (v && v.value > 0.0) lower(v.value);  // the reader refuses others; a hand-made one is skipped
+      }
+    }
+  return limit;
+}
+
+namespace {
+
+/// The angle between direction u and d [rad], in [0, pi].
+double angle_between(Vec2 u, Vec2 d) { return std::atan2(std::abs(cross(u, d)), dot(u, d)); }
+
+}  // namespace
+
+struct LaneRules::Impl {
   Options options;
   double cos_max = 0.0;            ///< cos(max angle), exactly 0 at 90 deg
   std::vector<Stretch> stretches;  ///< in BVH slot order
   detail::Bvh bvh;
+  std::size_t limited = 0;  ///< lanelets with a speed limit
 
-  bool agrees(const Stretch& t, Vec2 d) const {
-    if (t.dir.x == 0.0 && t.dir.y == 0.0) return true;
+  bool direction_agrees(const Stretch& t, Vec2 d) const {
+    if (!options.direction || (t.dir.x == 0.0 && t.dir.y == 0.0)) return true;
     const double along = dot(d, t.dir), need = norm(d) * norm(t.dir) * cos_max;
     return along >= need || (t.both_ways && -along >= need);
   }
-  static double angle_deg(const Stretch& t, Vec2 d) {
-    return std::atan2(std::abs(cross(t.dir, d)), dot(t.dir, d)) * 180.0 / std::numbers::pi;
+  static bool speed_agrees(const Stretch& t, double len, double dt) { return len <= t.limit * dt + kSpeedSlack; }
+  bool agrees(const Stretch& t, Vec2 d, double len, double dt) const {
+    return direction_agrees(t, d) && speed_agrees(t, len, dt);
   }
+  static double angle_deg(const Stretch& t, Vec2 d) { return angle_between(t.dir, d) * 180.0 / std::numbers::pi; }
 
-  void add_lanelet(const Lanelet& l) {
+  void add_lanelet(const Lanelet& l, std::span<const TrafficSign> signs) {
+    const std::optional<double> mps = lanelet_speed_limit_mps(l, signs);
+    limited += mps.has_value();
+    const double limit = options.speed_limits && mps ? *mps * options.dt : kInf;
     bool both_ways = false;
     if (options.opposite_both_ways)
       for (const auto* n : {&l.adjacent_left, &l.adjacent_right})
@@ -141,13 +179,21 @@ struct LaneDirections::Impl {
       for (const std::array<Vec2, 3>& v : {tris.first, tris.second}) {
         const double area2 = cross(v[1] - v[0], v[2] - v[0]);
         if (area2 == 0.0) continue;  // no area: covers no stretch of a motion worth a rule
-        stretches.push_back({{v[0], v[1], v[2]}, area2 > 0.0 ? 1.0 : -1.0, dir, both_ways, l.id});
+        stretches.push_back({{v[0], v[1], v[2]}, area2 > 0.0 ? 1.0 : -1.0, dir, both_ways, limit, l.id});
       }
     }
   }
 
   /// The first piece of a -> b that breaks the rule and is at least kSeam long, as [lo, hi].
-  std::optional<Span> broken(Vec2 a, Vec2 b, std::uint32_t* slot) const {
+  static Aabb3 query_box(Vec2 a, Vec2 b) {
+    Aabb3 q;
+    q.xy.expand(a);
+    q.xy.expand(b);
+    q.t0 = q.t1 = 0.0;
+    return q;
+  }
+
+  std::optional<Span> broken(Vec2 a, Vec2 b, double dt, std::uint32_t* slot) const {
     const Vec2 d = b - a;
     const double len = norm(d);
     if (len == 0.0 || stretches.empty()) return std::nullopt;
@@ -155,14 +201,10 @@ struct LaneDirections::Impl {
     sc.good.clear();
     sc.bad.clear();
     sc.bad_slot.clear();
-    Aabb3 q;
-    q.xy.expand(a);
-    q.xy.expand(b);
-    q.t0 = q.t1 = 0.0;
-    bvh.visit(q, [&](std::uint32_t s) {
+    bvh.visit(query_box(a, b), [&](std::uint32_t s) {
       Span sp;
       if (!triangle_span(stretches[s], a, b, sp)) return false;
-      if (agrees(stretches[s], d)) {
+      if (agrees(stretches[s], d, len, dt)) {
         sc.good.push_back(sp);
       } else {
         sc.bad.push_back(sp);
@@ -201,19 +243,24 @@ struct LaneDirections::Impl {
   }
 };
 
-LaneDirections::LaneDirections() : impl_(std::make_unique<Impl>()) {}
+LaneRules::LaneRules() : impl_(std::make_unique<Impl>()) {}
 
-LaneDirections::LaneDirections(std::span<const Lanelet> lanelets, const Options& options, const Deadline& deadline)
+LaneRules::LaneRules(std::span<const Lanelet> lanelets, std::span<const TrafficSign> signs, const Options& options,
+                     const Deadline& deadline)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.options = options;
   m.options.max_angle_deg = std::clamp(options.max_angle_deg, 0.0, 180.0);
   m.cos_max = m.options.max_angle_deg == 90.0 ? 0.0 : std::cos(m.options.max_angle_deg * std::numbers::pi / 180.0);
   if (m.options.max_angle_deg == 180.0) m.cos_max = -1.0;
+  if (!options.direction && !options.speed_limits) return;
   for (const Lanelet& l : lanelets) {
-    deadline.check("the lane directions build");
-    m.add_lanelet(l);
+    deadline.check("the lane rules build");
+    m.add_lanelet(l, signs);
   }
+  if (!options.direction &&
+      std::all_of(m.stretches.begin(), m.stretches.end(), [](const Stretch& t) { return t.limit == kInf; }))
+    m.stretches.clear();  // no limit to keep and no direction: nothing binds
   std::vector<Aabb3> boxes(m.stretches.size());
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     for (const Vec2& v : m.stretches[i].v) boxes[i].xy.expand(v);
@@ -226,22 +273,71 @@ LaneDirections::LaneDirections(std::span<const Lanelet> lanelets, const Options&
   m.stretches = std::move(sorted);
 }
 
-LaneDirections::~LaneDirections() = default;
-LaneDirections::LaneDirections(LaneDirections&&) noexcept = default;
-LaneDirections& LaneDirections::operator=(LaneDirections&&) noexcept = default;
+LaneRules::~LaneRules() = default;
+LaneRules::LaneRules(LaneRules&&) noexcept = default;
+LaneRules& LaneRules::operator=(LaneRules&&) noexcept = default;
 
-bool LaneDirections::empty() const { return impl_->stretches.empty(); }
-std::size_t LaneDirections::stretch_count() const { return impl_->stretches.size(); }
-const LaneDirections::Options& LaneDirections::options() const { return impl_->options; }
+bool LaneRules::empty() const { return impl_->stretches.empty(); }
+std::size_t LaneRules::stretch_count() const { return impl_->stretches.size(); }
+const LaneRules::Options& LaneRules::options() const { return impl_->options; }
 
-bool LaneDirections::allows(Vec2 a, Vec2 b) const { return !impl_->broken(a, b, nullptr).has_value(); }
+std::size_t LaneRules::limited_lanelets() const { return impl_->limited; }
 
-std::optional<LaneDirections::Breach> LaneDirections::breach(Vec2 a, Vec2 b) const {
+bool LaneRules::allows(Vec2 a, Vec2 b, double dt) const { return !impl_->broken(a, b, dt, nullptr).has_value(); }
+
+std::optional<LaneRules::Breach> LaneRules::breach(Vec2 a, Vec2 b, double dt) const {
   std::uint32_t slot = 0;
-  const std::optional<Span> piece = impl_->broken(a, b, &slot);
+  const std::optional<Span> piece = impl_->broken(a, b, dt, &slot);
   if (!piece) return std::nullopt;
   const Stretch& t = impl_->stretches[slot];
-  return Breach{0.5 * (piece->lo + piece->hi), t.lanelet, Impl::angle_deg(t, b - a)};
+  const Vec2 d = b - a;
+  const bool direction = !impl_->direction_agrees(t, d);
+  return Breach{0.5 * (piece->lo + piece->hi), t.lanelet,    direction ? Rule::Direction : Rule::SpeedLimit,
+                Impl::angle_deg(t, d),         norm(d) / dt, t.limit};
+}
+
+double LaneRules::speed_bound(Vec2 a, Vec2 b) const {
+  const Impl& m = *impl_;
+  double bound = kInf;
+  if (!m.options.speed_limits || m.stretches.empty()) return bound;
+  m.bvh.visit(Impl::query_box(a, b), [&](std::uint32_t s) {
+    const Stretch& t = m.stretches[s];
+    Span sp;
+    if (t.limit < bound && triangle_span(t, a, b, sp)) bound = t.limit;
+    return false;
+  });
+  return bound;
+}
+
+Vec2 LaneRules::steer_direction(Vec2 p, Vec2 d) const {
+  const Impl& m = *impl_;
+  if (!m.options.direction || m.stretches.empty() || (d.x == 0.0 && d.y == 0.0)) return d;
+  // The stretch at p whose direction (either way, where it may be driven both ways) is nearest d.
+  double best = kInf;
+  Vec2 toward{};
+  bool agreed = false;
+  m.bvh.visit(Impl::query_box(p, p), [&](std::uint32_t s) {
+    const Stretch& t = m.stretches[s];
+    Span sp;
+    if (!triangle_span(t, p, p, sp)) return false;
+    if (m.direction_agrees(t, d)) {
+      agreed = true;
+      return true;  // stops the visit
+    }
+    for (const Vec2 u : {t.dir, t.both_ways ? Vec2{-t.dir.x, -t.dir.y} : t.dir}) {
+      const double a = angle_between(u, d);
+      if (a < best) {
+        best = a;
+        toward = u;
+      }
+    }
+    return false;
+  });
+  if (agreed || best == kInf) return d;
+  // Turn the unit direction of `toward` by 0.9 of the allowed angle, on d's side of it.
+  const double turn = 0.9 * m.options.max_angle_deg * std::numbers::pi / 180.0;
+  const double side = cross(toward, d) >= 0.0 ? 1.0 : -1.0;
+  return rotate(toward * (norm(d) / norm(toward)), std::cos(turn), side * std::sin(turn));
 }
 
 }  // namespace mortonplan
