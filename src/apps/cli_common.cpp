@@ -110,6 +110,12 @@ void ConstraintFlags::add_to(CLI::App& app) {
   app.add_flag("--ignore-speed-limits", ignore_speed_limits_,
                "turn the lanelets' posted speed limits off (default: on when a lanelet has one)")
       ->group("Traffic rules");
+  app.add_flag("--ignore-traffic-lights", ignore_traffic_lights_,
+               "turn the traffic lights off (default: on when a lanelet refers to one: its stop line is an obstacle "
+               "while the light shows red or red-and-yellow)")
+      ->group("Traffic rules");
+  app.add_flag("--stop-at-yellow", stop_at_yellow_, "a traffic light's yellow binds like its red")
+      ->group("Traffic rules");
   app.add_flag("--ignore-traffic-rules", ignore_traffic_rules_,
                "turn every traffic rule off: the paper's setting (space, time and obstacles only)")
       ->group("Traffic rules");
@@ -124,6 +130,8 @@ ConstraintOptions ConstraintFlags::options() const {
   o.ignore_lane_direction = ignore_lane_direction_;
   o.ignore_speed_limits = ignore_speed_limits_;
   o.ignore_traffic_rules = ignore_traffic_rules_;
+  o.ignore_traffic_lights = ignore_traffic_lights_;
+  o.stop_at_yellow = stop_at_yellow_;
   if (lane_angle_opt_->count()) o.lane_angle_deg = parse_real_in(lane_angle_, "--lane-angle", 0.0, 180.0);
   o.opposite_lanes = opposite_lanes_;
   return o;

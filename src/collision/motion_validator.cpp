@@ -47,6 +47,11 @@ MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& co
     o.dt = scenario.dt;
     lanes_ = LaneRules(scenario.lanelets, scenario.traffic_signs, o, deadline);
   }
+  if (constraints.traffic_lights) {
+    StopLines::Options o;
+    o.stop_at_yellow = constraints.stop_at_yellow;
+    lights_ = StopLines(scenario, constraints.radius, o, deadline);
+  }
 }
 
 std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
@@ -55,8 +60,17 @@ std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
                      point_text(s.x, s.y) + " is outside the map bounds"};
   if (constraints_.road_keeping && !area_.empty() && !area_.contains(s.xy()))
     return Violation{ViolationKind::OffRoad, std::nullopt, s.t, point_text(s.x, s.y) + " is outside the drivable area"};
+  if (!lights_.empty())
+    if (const auto c = lights_.check_state(s)) return red_light_violation(*c);
   if (const auto hit = world_.check_state(s)) return collision_violation(*hit);
   return std::nullopt;
+}
+
+Violation MotionValidator::red_light_violation(const StopLines::Crossing& c) const {
+  return Violation{ViolationKind::RedLight, std::nullopt, c.t,
+                   "on the stop line of lanelet " + std::to_string(c.lanelet) + " while traffic light " +
+                       std::to_string(c.light) + " shows " + std::string(light_color_name(c.color)) + " at t=" +
+                       num(c.t)};
 }
 
 Violation MotionValidator::collision_violation(const CollisionHit& hit) const {
@@ -67,6 +81,7 @@ std::optional<ViolationKind> MotionValidator::state_fault(const StateXYT& s) con
   if (constraints_.keep_in_bounds && scenario_->bounds && !scenario_->bounds->contains(s.xy()))
     return ViolationKind::OutOfBounds;
   if (constraints_.road_keeping && !area_.empty() && !area_.contains(s.xy())) return ViolationKind::OffRoad;
+  if (!lights_.empty() && lights_.check_state(s)) return ViolationKind::RedLight;
   if (!world_.state_free(s)) return ViolationKind::Collision;
   return std::nullopt;
 }
@@ -84,6 +99,7 @@ std::optional<ViolationKind> MotionValidator::kinematic_fault(const StateXYT& a,
   if (!lanes_.empty())
     if (const auto w = lanes_.breach(a.xy(), b.xy(), dt))
       return w->rule == LaneRules::Rule::Direction ? ViolationKind::WrongWay : ViolationKind::SpeedLimit;
+  if (!lights_.empty() && lights_.check_motion(a, b)) return ViolationKind::RedLight;
   return std::nullopt;
 }
 
@@ -117,6 +133,8 @@ std::optional<Violation> MotionValidator::check_motion_kinematics(const StateXYT
                            point_text(at.x, at.y) + " (" + num(w->speed * per_second) + " > " +
                            num(w->limit * per_second) + " m/s)"};
     }
+    case ViolationKind::RedLight:
+      return red_light_violation(*lights_.check_motion(a, b));
     default:
       return Violation{*kind, std::nullopt, std::nullopt, "leaves the drivable area"};
   }

@@ -101,7 +101,9 @@ nlohmann::json constraints_to_json(const Constraints& c, double dt) {
           {"lane_direction", c.lane_direction},
           {"lane_angle_deg", c.lane_angle_deg},
           {"opposite_lanes", c.opposite_lanes},
-          {"speed_limits", c.speed_limits}};
+          {"speed_limits", c.speed_limits},
+          {"traffic_lights", c.traffic_lights},
+          {"stop_at_yellow", c.stop_at_yellow}};
 }
 
 nlohmann::json params_to_json(const ParamSet& params) {
@@ -168,6 +170,8 @@ ResultFile read_result_file(const std::filesystem::path& file) {
     }
     if (it->contains("opposite_lanes")) c.opposite_lanes = boolean(*it, "opposite_lanes", file);
     if (it->contains("speed_limits")) c.speed_limits = boolean(*it, "speed_limits", file);
+    if (it->contains("traffic_lights")) c.traffic_lights = boolean(*it, "traffic_lights", file);
+    if (it->contains("stop_at_yellow")) c.stop_at_yellow = boolean(*it, "stop_at_yellow", file);
     r.constraints = c;
   }
   return r;

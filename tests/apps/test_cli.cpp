@@ -329,7 +329,8 @@ TEST_F(Cli, InfoDescribesTheScenario) {
 }
 
 TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
-  // The traffic fixture's lanelets 10 and 11 run east with a 13.8889 m/s limit; its goal is on lanelet 10.
+  // The traffic fixture's lanelets 10 and 11 run east with a 13.8889 m/s limit, lanelet 10's stop line
+  // has a traffic light; its goal is on lanelet 10.
   const std::string f = std::string(MORTONPLAN_FIXTURES) + "/io_traffic_2020a.xml";
   const CliRun r = run("plan " + f + " --lane-angle 60 --opposite-lanes --seed 2 --json -");
   ASSERT_EQ(r.rc, 0) << r.err;
@@ -363,6 +364,20 @@ TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
   EXPECT_NE((fast.out + fast.err).find("exceeds the speed limit of lanelet 10"), std::string::npos)
       << fast.out << fast.err;
   EXPECT_NE((fast.out + fast.err).find("27.5 > 13.8889 m/s"), std::string::npos) << fast.out << fast.err;
+  // Across lanelet 10's stop line (x = 90) at t = 89, red (red on [32, 62], [87, 117], ...), and at
+  // t = 85, yellow, which binds only with --stop-at-yellow.
+  write("red.json", R"({"path": [[5, 2, 0], [85, 2, 84], [95, 2, 94]]})");
+  const CliRun red = run("validate " + f + " " + p("red.json"));
+  EXPECT_EQ(red.rc, 1) << red.out << red.err;
+  EXPECT_NE((red.out + red.err).find("on the stop line of lanelet 10 while traffic light 31 shows red at t=89"),
+            std::string::npos)
+      << red.out << red.err;
+  EXPECT_EQ(run("validate " + f + " " + p("red.json") + " --ignore-traffic-lights").rc, 0);
+  write("yellow.json", R"({"path": [[5, 2, 0], [85, 2, 80], [95, 2, 90]]})");
+  EXPECT_EQ(run("validate " + f + " " + p("yellow.json")).rc, 0);
+  EXPECT_EQ(run("validate " + f + " " + p("yellow.json") + " --stop-at-yellow").rc, 1);
+  EXPECT_EQ(j["constraints"]["traffic_lights"], true);
+  EXPECT_EQ(constraints("--ignore-traffic-rules")["traffic_lights"], false);
 }
 
 TEST_F(Cli, InfoCountsTrafficSignsAndLights) {

@@ -104,7 +104,7 @@ TEST(MotionValidator, KindsAndDetails) {
 
 // The planners' message-free checks give exactly the kind of the full checks, on random states and
 // motions that break every rule (backwards time, speed, bounds, road, lane direction, a lane's speed
-// limit, the moving obstacle).
+// limit, a red light, the moving obstacle).
 TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
   Scenario sc = test_scenario();
   sc.bounds = Aabb2{{-2, -2}, {18, 7}};  // wider than the road except at x > 18
@@ -116,6 +116,12 @@ TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
   sc.dt = 0.1;
   sc.lanelets[0].speed_limit = 10.0;  // 1 map unit per step, below max_speed
   c.speed_limits = true;
+  TrafficLight light;  // at the end of lanelet 1 (x = 10), red on [3, 6], [9, 12], ...
+  light.id = 7;
+  light.cycle = {{3, LightColor::Green}, {3, LightColor::Red}};
+  sc.traffic_lights = {light};
+  sc.lanelets[0].traffic_light_refs = {7};
+  c.traffic_lights = true;
   const MotionValidator v(sc, c);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> ux(-1, 21), uy(-1, 6), ut(0, 12);
@@ -132,6 +138,31 @@ TEST(MotionValidator, FaultKindsAgreeWithFullChecks) {
     if (full && static_cast<int>(*full) < kKinds) ++seen[static_cast<std::size_t>(*full)];
   }
   for (int k = 0; k < kKinds; ++k) EXPECT_GT(seen[static_cast<std::size_t>(k)], 50) << "violation kind " << k;
+}
+
+TEST(MotionValidator, RedLightNamesTheStopLineAndTheLight) {
+  Scenario sc = test_scenario();
+  TrafficLight light;
+  light.id = 7;
+  light.cycle = {{3, LightColor::Green}, {2, LightColor::Yellow}, {3, LightColor::Red}};
+  sc.traffic_lights = {light};
+  sc.lanelets[0].traffic_light_refs = {7};  // its stop line: the lanelet's end, x = 10
+  Constraints c;  // the motions below run at y = 0.5, beside obstacle 438
+  c.traffic_lights = true;
+  const MotionValidator v(sc, c);
+  EXPECT_FALSE(v.check_motion({8, 0.5, 0}, {12, 0.5, 2}));  // across at t = 1: green
+  const auto red = v.check_motion({8, 0.5, 4}, {12, 0.5, 8});  // across at t = 6: red
+  ASSERT_TRUE(red);
+  EXPECT_EQ(red->kind, ViolationKind::RedLight);
+  EXPECT_EQ(red->detail, "on the stop line of lanelet 1 while traffic light 7 shows red at t=6");
+  EXPECT_FALSE(v.check_motion({8, 0.5, 2}, {12, 0.5, 6}));  // across at t = 4: yellow does not bind ...
+  c.stop_at_yellow = true;
+  const auto yellow = MotionValidator(sc, c).check_motion({8, 0.5, 2}, {12, 0.5, 6});  // ... unless asked
+  ASSERT_TRUE(yellow);
+  EXPECT_EQ(yellow->detail, "on the stop line of lanelet 1 while traffic light 7 shows yellow at t=4");
+  EXPECT_EQ(MotionValidator(sc, c).check_state({10, 0.5, 7})->kind, ViolationKind::RedLight);
+  c.traffic_lights = false;
+  EXPECT_TRUE(MotionValidator(sc, c).stop_lines().empty());
 }
 
 TEST(MotionValidator, LaneDirectionNamesTheLaneletAndTheAngle) {

@@ -49,7 +49,9 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
                                   .lane_direction = trial % 4 == 0,
                                   .lane_angle_deg = 180.0 * std::abs(std::sin(u(rng))),
                                   .opposite_lanes = trial % 6 == 0,
-                                  .speed_limits = trial % 8 < 3};
+                                  .speed_limits = trial % 8 < 3,
+                                  .traffic_lights = trial % 9 < 4,
+                                  .stop_at_yellow = trial % 10 < 3};
     rec.params = default_params(find_planner("rrt"));
     write(file, run_to_json(r, rec).dump());
     const ResultFile back = read_result_file(file);
@@ -63,6 +65,8 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
     EXPECT_EQ(back.constraints->lane_angle_deg, rec.constraints.lane_angle_deg);
     EXPECT_EQ(back.constraints->opposite_lanes, rec.constraints.opposite_lanes);
     EXPECT_EQ(back.constraints->speed_limits, rec.constraints.speed_limits);
+    EXPECT_EQ(back.constraints->traffic_lights, rec.constraints.traffic_lights);
+    EXPECT_EQ(back.constraints->stop_at_yellow, rec.constraints.stop_at_yellow);
     EXPECT_EQ(back.planning_problem, rec.planning_problem);
     EXPECT_EQ(back.status, trial % 2 ? "solved" : "failed");
     EXPECT_EQ(read_result_path(file), r.path);
@@ -151,6 +155,9 @@ TEST(RunConfig, ConstraintsFromOptions) {
   EXPECT_FALSE(default_constraints(road).speed_limits);
   road.lanelets[0].speed_limit = 13.9;
   EXPECT_TRUE(default_constraints(road).speed_limits);
+  EXPECT_FALSE(default_constraints(road).traffic_lights);
+  road.lanelets[0].traffic_light_refs = {7};
+  EXPECT_TRUE(default_constraints(road).traffic_lights);
   ConstraintOptions lanes;
   lanes.lane_angle_deg = 30.0;
   lanes.opposite_lanes = true;
@@ -170,10 +177,18 @@ TEST(RunConfig, ConstraintsFromOptions) {
   EXPECT_TRUE(c.lane_direction);
   EXPECT_FALSE(c.speed_limits);
   ignore = {};
+  ignore.ignore_traffic_lights = true;
+  ignore.stop_at_yellow = true;
+  c = apply_constraint_options(default_constraints(road), road, ignore);
+  EXPECT_FALSE(c.traffic_lights);
+  EXPECT_TRUE(c.stop_at_yellow);
+  EXPECT_TRUE(c.speed_limits);
+  ignore = {};
   ignore.ignore_traffic_rules = true;
   c = apply_constraint_options(default_constraints(road), road, ignore);
   EXPECT_FALSE(c.lane_direction);
   EXPECT_FALSE(c.speed_limits);
+  EXPECT_FALSE(c.traffic_lights);
   EXPECT_TRUE(c.road_keeping);  // not a traffic rule
   const PlannerInfo& rrt = find_planner("rrt");
   EXPECT_EQ(planner_params(rrt, {{"step", "2.5"}}).real("step"), 2.5);

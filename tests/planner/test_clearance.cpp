@@ -10,6 +10,7 @@
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "support/oracle.hpp"
+#include "support/plan.hpp"
 
 namespace mortonplan {
 namespace {
@@ -55,19 +56,13 @@ TEST(Clearance, EveryPlannerAndRefinementKeepIt) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const Scenario s = generate_synthetic(SyntheticConfig{100.0, 10, 8, seed});
       SCOPED_TRACE(info.name + " seed " + std::to_string(seed));
-      PlanRequest req;
-      req.scenario = &s;
-      req.seed = seed;
-      req.constraints.road_keeping = true;
-      req.constraints.clearance = 2.0;
-      req.params = default_params(info);
-      req.params.set("max-iterations", "50000");
-      req.params.set("time-limit", "86400");
-      req.params.set("refine", seed == 2 ? "true" : "false");
-      const PlanResult r = run_planner(info, req);
+      Constraints c;
+      c.road_keeping = true;
+      c.clearance = 2.0;
+      const PlanResult r = test::plan(s, info.name, seed, c, test::iterations_only(50000, seed == 2));
       if (r.status != PlanStatus::Solved) continue;
-      EXPECT_EQ(test::oracle_path_violation(s, s.problems[0], req.constraints, r.path), std::nullopt);
-      EXPECT_TRUE(validate_path(MotionValidator(s, req.constraints), s.problems[0], r.path).valid);
+      EXPECT_EQ(test::oracle_path_violation(s, s.problems[0], c, r.path), std::nullopt);
+      EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);
     }
   }
 }

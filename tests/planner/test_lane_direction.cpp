@@ -11,6 +11,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/shape.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "support/plan.hpp"
 
 namespace mortonplan {
 namespace {
@@ -85,15 +86,7 @@ TEST(LaneDirection, EveryPlannerKeepsToTheLanes) {
   for (const PlannerInfo& info : planner_table()) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       SCOPED_TRACE(info.name + " seed " + std::to_string(seed));
-      PlanRequest req;
-      req.scenario = &s;
-      req.seed = seed;
-      req.constraints = c;
-      req.params = default_params(info);
-      req.params.set("max-iterations", "50000");
-      req.params.set("time-limit", "86400");
-      req.params.set("refine", seed == 2 ? "true" : "false");
-      const PlanResult r = run_planner(info, req);
+      const PlanResult r = test::plan(s, info.name, seed, c, test::iterations_only(50000, seed == 2));
       if (r.status != PlanStatus::Solved) continue;
       ++solved;
       EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);

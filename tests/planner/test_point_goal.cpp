@@ -10,6 +10,7 @@
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "support/oracle.hpp"
+#include "support/plan.hpp"
 
 namespace mortonplan {
 namespace {
@@ -43,23 +44,17 @@ TEST(PointGoal, EveryPlannerEndsExactlyOnThePoint) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       const Scenario s = point_goal_scenario(10, seed, goal);
       SCOPED_TRACE(info.name + " seed " + std::to_string(seed));
-      PlanRequest req;
-      req.scenario = &s;
-      req.seed = seed;
-      req.constraints.road_keeping = true;
-      req.params = default_params(info);
-      req.params.set("max-iterations", "100000");
-      req.params.set("time-limit", "86400");
-      req.params.set("refine", seed % 2 == 0 ? "true" : "false");
-      const PlanResult r = run_planner(info, req);
+      Constraints c;
+      c.road_keeping = true;
+      const PlanResult r = test::plan(s, info.name, seed, c, test::iterations_only(100000, seed % 2 == 0));
       if (r.status != PlanStatus::Solved) continue;
       ++solved;
       ASSERT_FALSE(r.path.empty());
       EXPECT_EQ(r.path.back().x, goal.x);
       EXPECT_EQ(r.path.back().y, goal.y);
       EXPECT_TRUE(s.problems[0].goal_reached(r.path.back()).has_value());
-      EXPECT_EQ(test::oracle_path_violation(s, s.problems[0], req.constraints, r.path), std::nullopt);
-      EXPECT_TRUE(validate_path(MotionValidator(s, req.constraints), s.problems[0], r.path).valid);
+      EXPECT_EQ(test::oracle_path_violation(s, s.problems[0], c, r.path), std::nullopt);
+      EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);
     }
     // The baseline solves these four every time with a disc goal; a point goal must not be harder
     // for a planner that steers its last motion to the goal point.

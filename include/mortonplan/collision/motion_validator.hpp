@@ -1,6 +1,6 @@
 #pragma once
 // Every constraint of one motion between two waypoints (docs/semantics.md): forward time, speed,
-// map bounds, road keeping, lane direction and speed limits, collisions. Planners and the path validator share it, so
+// map bounds, road keeping, lane direction, speed limits and traffic lights, collisions. Planners and the path validator share it, so
 // what a planner accepts is exactly what the validator accepts. Thread safety: const methods may be called
 // concurrently.
 
@@ -11,6 +11,7 @@
 #include "mortonplan/collision/collision_world.hpp"
 #include "mortonplan/collision/drivable_area.hpp"
 #include "mortonplan/collision/lane_rules.hpp"
+#include "mortonplan/collision/stop_lines.hpp"
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/scenario.hpp"
 
@@ -23,6 +24,7 @@ enum class ViolationKind {
   OffRoad,
   WrongWay,    ///< against a lanelet's direction (Constraints::lane_direction)
   SpeedLimit,  ///< faster than a lanelet's posted limit (Constraints::speed_limits)
+  RedLight,    ///< on a stop line while its light binds (Constraints::traffic_lights)
   Collision,
   NotAtStart,
   GoalNotReached,
@@ -45,7 +47,7 @@ class MotionValidator {
   MotionValidator(const Scenario& scenario, const Constraints& constraints,
                   CollisionBackend collision = CollisionBackend::Bvh, const Deadline& deadline = Deadline());
 
-  /// Bounds, road and collision at one state.
+  /// Bounds, road, traffic lights and collision at one state.
   std::optional<Violation> check_state(const StateXYT& s) const;
   /// The whole motion a->b: a.t < b.t, speed, bounds and road along the segment, collisions.
   std::optional<Violation> check_motion(const StateXYT& a, const StateXYT& b) const;
@@ -66,6 +68,8 @@ class MotionValidator {
   /// The lanelets' directions and speed limits (empty unless Constraints::lane_direction or
   /// Constraints::speed_limits binds somewhere).
   const LaneRules& lane_rules() const { return lanes_; }
+  /// The stop lines of the traffic lights (empty unless Constraints::traffic_lights binds somewhere).
+  const StopLines& stop_lines() const { return lights_; }
   const Constraints& constraints() const { return constraints_; }
   const Scenario& scenario() const { return *scenario_; }
 
@@ -75,6 +79,8 @@ class MotionValidator {
   CollisionWorld world_;
   DrivableArea area_;
   LaneRules lanes_;
+  StopLines lights_;
+  Violation red_light_violation(const StopLines::Crossing& c) const;
 };
 
 }  // namespace mortonplan

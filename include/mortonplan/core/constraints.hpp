@@ -27,6 +27,11 @@ struct Constraints {
   /// On a lanelet with a posted speed limit (its speed-limit signs, 2018b's speedLimit), every
   /// motion's planar speed is within it (docs/semantics.md "Traffic rules"); combined with max_speed.
   bool speed_limits = false;
+  /// While a light binds (red, red-and-yellow; yellow with stop_at_yellow), the disc does not touch
+  /// the stop line of a lanelet that refers to it (docs/semantics.md "Traffic rules").
+  bool traffic_lights = false;
+  /// With traffic_lights: yellow binds too.
+  bool stop_at_yellow = false;
 };
 
 }  // namespace mortonplan
