@@ -69,8 +69,8 @@ std::optional<Violation> MotionValidator::check_state(const StateXYT& s) const {
 Violation MotionValidator::red_light_violation(const StopLines::Crossing& c) const {
   return Violation{ViolationKind::RedLight, std::nullopt, c.t,
                    "on the stop line of lanelet " + std::to_string(c.lanelet) + " while traffic light " +
-                       std::to_string(c.light) + " shows " + std::string(light_color_name(c.color)) + " at t=" +
-                       num(c.t)};
+                       std::to_string(c.light) + " shows " + std::string(light_color_name(c.color)) +
+                       " at t=" + num(c.t)};
 }
 
 Violation MotionValidator::collision_violation(const CollisionHit& hit) const {

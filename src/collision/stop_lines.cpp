@@ -83,7 +83,8 @@ StopLines::StopLines(const Scenario& scenario, double radius, const Options& opt
   for (const Lanelet& l : scenario.lanelets) {
     deadline.check("the stop lines build");
     refs = l.traffic_light_refs;
-    if (l.stop_line) refs.insert(refs.end(), l.stop_line->traffic_light_refs.begin(), l.stop_line->traffic_light_refs.end());
+    if (l.stop_line)
+      refs.insert(refs.end(), l.stop_line->traffic_light_refs.begin(), l.stop_line->traffic_light_refs.end());
     std::sort(refs.begin(), refs.end());
     refs.erase(std::unique(refs.begin(), refs.end()), refs.end());
     for (const std::int64_t ref : refs) {
@@ -103,7 +104,8 @@ StopLines::StopLines(const Scenario& scenario, double radius, const Options& opt
         continue;
       }
       line.lanelet = l.id;
-      const auto known = std::find_if(lights_.begin(), lights_.end(), [&](const TrafficLight& t) { return t.id == ref; });
+      const auto known =
+          std::find_if(lights_.begin(), lights_.end(), [&](const TrafficLight& t) { return t.id == ref; });
       line.light = static_cast<std::size_t>(known - lights_.begin());
       if (known == lights_.end()) lights_.push_back(*it);
       lines_.push_back(line);

@@ -26,9 +26,10 @@ Constraints default_constraints(const Scenario& scenario) {
   c.speed_limits = road && std::any_of(scenario.lanelets.begin(), scenario.lanelets.end(), [&](const Lanelet& l) {
                      return lanelet_speed_limit_mps(l, scenario.traffic_signs).has_value();
                    });
-  c.traffic_lights = road && std::any_of(scenario.lanelets.begin(), scenario.lanelets.end(), [](const Lanelet& l) {
-                       return !l.traffic_light_refs.empty() || (l.stop_line && !l.stop_line->traffic_light_refs.empty());
-                     });
+  c.traffic_lights =
+      road && std::any_of(scenario.lanelets.begin(), scenario.lanelets.end(), [](const Lanelet& l) {
+        return !l.traffic_light_refs.empty() || (l.stop_line && !l.stop_line->traffic_light_refs.empty());
+      });
   return c;
 }
 

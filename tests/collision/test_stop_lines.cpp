@@ -117,18 +117,18 @@ TEST(StopLines, PhaseWalkAgreesWithStepByStepReference) {
 TEST(StopLines, MotionsAcrossTheLine) {
   const Scenario s = junction(fixture_light());
   const StopLines point(s, 0.0, {});
-  EXPECT_FALSE(point.check_motion({80, 2, 10}, {95, 2, 20}));  // across at t = 16.7: green
+  EXPECT_FALSE(point.check_motion({80, 2, 10}, {95, 2, 20}));     // across at t = 16.7: green
   const auto red = point.check_motion({80, 2, 30}, {95, 2, 40});  // across at t = 36.7: red
   ASSERT_TRUE(red);
   EXPECT_EQ(red->lanelet, 10);
   EXPECT_EQ(red->light, 31);
   EXPECT_EQ(red->color, LightColor::Red);
   EXPECT_NEAR(red->t, 30 + 10 * 10.0 / 15.0, 1e-9);
-  EXPECT_FALSE(point.check_motion({80, 2, 30}, {89.9, 2, 40}));  // stops short of it
+  EXPECT_FALSE(point.check_motion({80, 2, 30}, {89.9, 2, 40}));    // stops short of it
   EXPECT_FALSE(point.check_motion({89.9, 2, 40}, {89.9, 2, 60}));  // waits at red
-  EXPECT_FALSE(point.check_motion({80, 6, 30}, {95, 6, 40}));    // the lane without a light
-  EXPECT_TRUE(point.check_motion({89.9, 2, 40}, {90, 2, 50}));   // reaches the line at red
-  EXPECT_TRUE(point.check_state({90, 4, 35}));                    // on its end point
+  EXPECT_FALSE(point.check_motion({80, 6, 30}, {95, 6, 40}));      // the lane without a light
+  EXPECT_TRUE(point.check_motion({89.9, 2, 40}, {90, 2, 50}));     // reaches the line at red
+  EXPECT_TRUE(point.check_state({90, 4, 35}));                     // on its end point
   EXPECT_FALSE(point.check_state({90, 4.001, 35}));
   // Crossing just as it turns red: contact at t = 32 exactly.
   EXPECT_TRUE(point.check_motion({80, 2, 22}, {100, 2, 42}));

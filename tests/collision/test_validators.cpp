@@ -147,10 +147,10 @@ TEST(MotionValidator, RedLightNamesTheStopLineAndTheLight) {
   light.cycle = {{3, LightColor::Green}, {2, LightColor::Yellow}, {3, LightColor::Red}};
   sc.traffic_lights = {light};
   sc.lanelets[0].traffic_light_refs = {7};  // its stop line: the lanelet's end, x = 10
-  Constraints c;  // the motions below run at y = 0.5, beside obstacle 438
+  Constraints c;                            // the motions below run at y = 0.5, beside obstacle 438
   c.traffic_lights = true;
   const MotionValidator v(sc, c);
-  EXPECT_FALSE(v.check_motion({8, 0.5, 0}, {12, 0.5, 2}));  // across at t = 1: green
+  EXPECT_FALSE(v.check_motion({8, 0.5, 0}, {12, 0.5, 2}));     // across at t = 1: green
   const auto red = v.check_motion({8, 0.5, 4}, {12, 0.5, 8});  // across at t = 6: red
   ASSERT_TRUE(red);
   EXPECT_EQ(red->kind, ViolationKind::RedLight);

@@ -15,7 +15,9 @@ using ParamOverrides = std::vector<std::pair<std::string, std::string>>;
 /// The parameters of the tests that run every planner on a hard problem: an iteration limit and no
 /// time limit (so the outcome is a function of the seed), refinement on or off.
 inline ParamOverrides iterations_only(long long max_iterations, bool refine) {
-  return {{"max-iterations", std::to_string(max_iterations)}, {"time-limit", "86400"}, {"refine", refine ? "true" : "false"}};
+  return {{"max-iterations", std::to_string(max_iterations)},
+          {"time-limit", "86400"},
+          {"refine", refine ? "true" : "false"}};
 }
 
 inline PlanResult plan(const Scenario& s, const std::string& planner, std::uint64_t seed, const Constraints& c = {},

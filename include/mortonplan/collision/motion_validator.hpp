@@ -1,8 +1,8 @@
 #pragma once
 // Every constraint of one motion between two waypoints (docs/semantics.md): forward time, speed,
-// map bounds, road keeping, lane direction, speed limits and traffic lights, collisions. Planners and the path validator share it, so
-// what a planner accepts is exactly what the validator accepts. Thread safety: const methods may be called
-// concurrently.
+// map bounds, road keeping, lane direction, speed limits and traffic lights, collisions. Planners and the path
+// validator share it, so what a planner accepts is exactly what the validator accepts. Thread safety: const methods may
+// be called concurrently.
 
 #include <cstdint>
 #include <optional>

@@ -32,9 +32,9 @@ class StopLines {
   };
   /// Where a state or motion breaks the rule.
   struct Crossing {
-    std::int64_t lanelet = 0;  ///< whose stop line
-    std::int64_t light = 0;    ///< the light that binds it
-    double t = 0.0;            ///< an instant of the contact while bound [time steps]
+    std::int64_t lanelet = 0;            ///< whose stop line
+    std::int64_t light = 0;              ///< the light that binds it
+    double t = 0.0;                      ///< an instant of the contact while bound [time steps]
     LightColor color = LightColor::Red;  ///< the colour then
   };
 
