@@ -116,6 +116,14 @@ void ConstraintFlags::add_to(CLI::App& app) {
       ->group("Traffic rules");
   app.add_flag("--stop-at-yellow", stop_at_yellow_, "a traffic light's yellow binds like its red")
       ->group("Traffic rules");
+  app.add_flag("--ignore-goal-velocity", ignore_goal_velocity_,
+               "do not ask the last motion's speed to lie in the goal's velocity interval (default: asked when the "
+               "goal has one)")
+      ->group("Traffic rules");
+  app.add_flag("--ignore-goal-orientation", ignore_goal_orientation_,
+               "do not ask the arrival's heading to lie in the goal's orientation interval (default: asked when the "
+               "goal has one)")
+      ->group("Traffic rules");
   app.add_flag("--ignore-traffic-rules", ignore_traffic_rules_,
                "turn every traffic rule off: the paper's setting (space, time and obstacles only)")
       ->group("Traffic rules");
@@ -132,6 +140,8 @@ ConstraintOptions ConstraintFlags::options() const {
   o.ignore_traffic_rules = ignore_traffic_rules_;
   o.ignore_traffic_lights = ignore_traffic_lights_;
   o.stop_at_yellow = stop_at_yellow_;
+  o.ignore_goal_velocity = ignore_goal_velocity_;
+  o.ignore_goal_orientation = ignore_goal_orientation_;
   if (lane_angle_opt_->count()) o.lane_angle_deg = parse_real_in(lane_angle_, "--lane-angle", 0.0, 180.0);
   o.opposite_lanes = opposite_lanes_;
   return o;

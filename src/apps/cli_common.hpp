@@ -42,7 +42,8 @@ class ConstraintFlags {
  private:
   std::string radius_, clearance_, max_speed_, lane_angle_;
   bool off_road_ = false, ignore_lane_direction_ = false, opposite_lanes_ = false, ignore_speed_limits_ = false,
-       ignore_traffic_rules_ = false, ignore_traffic_lights_ = false, stop_at_yellow_ = false;
+       ignore_traffic_rules_ = false, ignore_traffic_lights_ = false, stop_at_yellow_ = false,
+       ignore_goal_velocity_ = false, ignore_goal_orientation_ = false;
   CLI::Option* radius_opt_ = nullptr;
   CLI::Option* clearance_opt_ = nullptr;
   CLI::Option* max_speed_opt_ = nullptr;

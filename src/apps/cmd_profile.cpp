@@ -99,6 +99,8 @@ class ProfileCommand : public Command {
     if (c.ignore_speed_limits) rq.extra_args.push_back("--ignore-speed-limits");
     if (c.ignore_traffic_lights) rq.extra_args.push_back("--ignore-traffic-lights");
     if (c.stop_at_yellow) rq.extra_args.push_back("--stop-at-yellow");
+    if (c.ignore_goal_velocity) rq.extra_args.push_back("--ignore-goal-velocity");
+    if (c.ignore_goal_orientation) rq.extra_args.push_back("--ignore-goal-orientation");
     if (c.ignore_traffic_rules) rq.extra_args.push_back("--ignore-traffic-rules");
     if (problem_.id())
       rq.extra_args.insert(rq.extra_args.end(), {"--planning-problem", std::to_string(*problem_.id())});

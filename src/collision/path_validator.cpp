@@ -67,9 +67,24 @@ ValidationReport validate_path(const MotionValidator& validator, const PlanningP
     ok.reason = "valid (no goal)";
     return ok;
   }
-  if (const auto g = problem.goal_reached(last)) {
-    ok.goal_index = *g;
-    ok.reason = "valid (goal " + std::to_string(*g) + ")";
+  const Constraints& c = validator.constraints();
+  const Arrival arrival = arrival_of(path);
+  const double mps = arrival.speed / validator.scenario().dt;
+  const std::optional<double> heading = arrival.heading ? arrival.heading : problem.initial_orientation;
+  // Why an alternative that the last state reaches refuses the arrival ("" when it accepts it).
+  const auto refused = [&](const GoalState& goal) -> std::string {
+    if (c.goal_velocity && !goal.speed_ok(mps))
+      return "arrives at " + num(mps) + " m/s, not in [" + num(goal.velocity->lo) + ", " + num(goal.velocity->hi) +
+             "] m/s";
+    if (c.goal_orientation && goal.orientation && !(heading && goal.heading_ok(*heading)))
+      return (heading ? "arrives heading " + num(*heading) + " rad" : std::string("arrives with no heading")) +
+             ", not in [" + num(goal.orientation->lo) + ", " + num(goal.orientation->hi) + "] rad";
+    return "";
+  };
+  for (std::size_t g = 0; g < problem.goals.size(); ++g) {
+    if (!problem.goals[g].reached(last) || !refused(problem.goals[g]).empty()) continue;
+    ok.goal_index = g;
+    ok.reason = "valid (goal " + std::to_string(g) + ")";
     return ok;
   }
   std::string why;
@@ -78,8 +93,10 @@ ValidationReport validate_path(const MotionValidator& validator, const PlanningP
     why += (g ? "; goal " : "goal ") + std::to_string(g) + ": ";
     if (!goal.time.contains(last.t))
       why += "t=" + num(last.t) + " not in [" + num(goal.time.lo) + ", " + num(goal.time.hi) + "]";
-    else
+    else if (!goal.reached(last))
       why += "outside the goal region";
+    else
+      why += refused(goal);
   }
   std::string d = "last waypoint " + std::to_string(li) + " " + state_text(last) + " reaches no goal (" + why + ")";
   return fail(li, {ViolationKind::GoalNotReached, std::nullopt, last.t, d}, d);

@@ -103,7 +103,9 @@ nlohmann::json constraints_to_json(const Constraints& c, double dt) {
           {"opposite_lanes", c.opposite_lanes},
           {"speed_limits", c.speed_limits},
           {"traffic_lights", c.traffic_lights},
-          {"stop_at_yellow", c.stop_at_yellow}};
+          {"stop_at_yellow", c.stop_at_yellow},
+          {"goal_velocity", c.goal_velocity},
+          {"goal_orientation", c.goal_orientation}};
 }
 
 nlohmann::json params_to_json(const ParamSet& params) {
@@ -172,6 +174,8 @@ ResultFile read_result_file(const std::filesystem::path& file) {
     if (it->contains("speed_limits")) c.speed_limits = boolean(*it, "speed_limits", file);
     if (it->contains("traffic_lights")) c.traffic_lights = boolean(*it, "traffic_lights", file);
     if (it->contains("stop_at_yellow")) c.stop_at_yellow = boolean(*it, "stop_at_yellow", file);
+    if (it->contains("goal_velocity")) c.goal_velocity = boolean(*it, "goal_velocity", file);
+    if (it->contains("goal_orientation")) c.goal_orientation = boolean(*it, "goal_orientation", file);
     r.constraints = c;
   }
   return r;

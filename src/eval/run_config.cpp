@@ -26,6 +26,11 @@ Constraints default_constraints(const Scenario& scenario) {
   c.speed_limits = road && std::any_of(scenario.lanelets.begin(), scenario.lanelets.end(), [&](const Lanelet& l) {
                      return lanelet_speed_limit_mps(l, scenario.traffic_signs).has_value();
                    });
+  for (const PlanningProblem& p : scenario.problems)
+    for (const GoalState& g : p.goals) {
+      c.goal_velocity = c.goal_velocity || (road && g.velocity.has_value());
+      c.goal_orientation = c.goal_orientation || (road && g.orientation.has_value());
+    }
   c.traffic_lights =
       road && std::any_of(scenario.lanelets.begin(), scenario.lanelets.end(), [](const Lanelet& l) {
         return !l.traffic_light_refs.empty() || (l.stop_line && !l.stop_line->traffic_light_refs.empty());
@@ -54,6 +59,8 @@ Constraints apply_constraint_options(Constraints base, const Scenario& scenario,
   if (options.ignore_speed_limits || options.ignore_traffic_rules) base.speed_limits = false;
   if (options.ignore_traffic_lights || options.ignore_traffic_rules) base.traffic_lights = false;
   if (options.stop_at_yellow) base.stop_at_yellow = true;
+  if (options.ignore_goal_velocity || options.ignore_traffic_rules) base.goal_velocity = false;
+  if (options.ignore_goal_orientation || options.ignore_traffic_rules) base.goal_orientation = false;
   if (options.lane_angle_deg) {
     const double a = *options.lane_angle_deg;
     if (!(a >= 0.0 && a <= 180.0)) throw InputError("--lane-angle: expected an angle in [0, 180] degrees");

@@ -110,6 +110,7 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   options.seed = request.seed;
   if (request.params.has("time-weight")) options.time_weight = request.params.real("time-weight");
   options.deadline = deadline;
+  options.keep_arrival = request.constraints.goal_velocity || request.constraints.goal_orientation;
   RefineStats rs;
   try {
     const MotionValidator validator(*request.scenario, request.constraints, CommonParams::collision_of(request.params),

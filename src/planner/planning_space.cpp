@@ -78,6 +78,53 @@ StateXYT PlanningSpace::sample_goal(std::mt19937_64& rng) const {
   return {c.x, c.y, t};
 }
 
+bool PlanningSpace::accepts_arrival(std::size_t g, double speed, std::optional<double> heading) const {
+  const GoalState& goal = problem_->goals[g];
+  const Constraints& c = constraints();
+  if (c.goal_velocity && !goal.speed_ok(speed / scenario_->dt)) return false;
+  if (c.goal_orientation && goal.orientation && !(heading && goal.heading_ok(*heading))) return false;
+  return true;
+}
+
+bool PlanningSpace::arrives(const StateXYT& prev, const StateXYT& last) const {
+  const StateXYT motion[2] = {prev, last};
+  const Arrival a = arrival_of(motion);  // validate_path's arithmetic
+  for (std::size_t g = 0; g < problem_->goals.size(); ++g)
+    if (problem_->goals[g].reached(last) && accepts_arrival(g, a.speed, a.heading)) return true;
+  return false;
+}
+
+bool PlanningSpace::start_arrives() const {
+  for (std::size_t g = 0; g < problem_->goals.size(); ++g)
+    if (problem_->goals[g].reached(problem_->initial) && accepts_arrival(g, 0.0, problem_->initial_orientation))
+      return true;
+  return false;
+}
+
+std::optional<Vec2> PlanningSpace::goal_along(std::size_t g, Vec2 p, double heading, double reach) const {
+  const GoalState& goal = problem_->goals.at(g);
+  if (!goal.has_position()) return p + Vec2{std::cos(heading), std::sin(heading)} * (0.25 * reach);
+  const Vec2 dir{std::cos(heading), std::sin(heading)};
+  const auto inside = [&](double u) { return contains(goal.position, p + dir * u); };
+  if (inside(0.0)) {
+    for (double u : {0.25 * reach, reach / 16.0})
+      if (inside(u)) return p + dir * u;
+    return std::nullopt;
+  }
+  constexpr int kSamples = 16;
+  for (int k = 1; k <= kSamples; ++k) {
+    double hi = reach * k / kSamples;
+    if (!inside(hi)) continue;
+    double lo = reach * (k - 1) / kSamples;  // outside
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (inside(mid) ? hi : lo) = mid;
+    }
+    return p + dir * hi;
+  }
+  return std::nullopt;
+}
+
 Vec2 PlanningSpace::goal_target(std::size_t g, Vec2 p) const {
   const GoalState& goal = problem_->goals.at(g);
   if (!goal.has_position()) return p;

@@ -199,18 +199,27 @@ Path refine_path(const MotionValidator& validator, const Path& path, const Refin
   st.waypoints_before = path.size();
   st.length_xy_before = length_xy(path);
   st.length_xyt_before = length_xyt(path, options.time_weight);
-  Path out = path;
-  if (path.size() >= 3) {
+  if (path.empty()) return path;
+  // The part refined: waypoints 0 .. end; with keep_arrival, end is the start of the last motion that
+  // moves in the plane, and the waypoints after it are kept as they are.
+  std::size_t end = path.size() - 1;
+  if (options.keep_arrival) {
+    while (end > 0 && path[end].x == path[end - 1].x && path[end].y == path[end - 1].y) --end;
+    if (end > 0) --end;
+  }
+  Path out(path.begin(), path.begin() + std::ptrdiff_t(end) + 1);
+  if (out.size() >= 3) {
     Refiner r(validator, options, st);
     greedy_rounds(r, out, options);
     r.random_phase(out);
     greedy_rounds(r, out, options);
-    assert(out.front() == path.front() && out.back() == path.back());
-    // Rounding guard: the contract promises no length increase in either metric.
-    if (length_xy(out) > st.length_xy_before || length_xyt(out, options.time_weight) > st.length_xyt_before) {
-      out = path;
-      st.shortcuts = 0;
-    }
+    assert(out.front() == path.front() && out.back() == path[end]);
+  }
+  out.insert(out.end(), path.begin() + std::ptrdiff_t(end) + 1, path.end());
+  // Rounding guard: the contract promises no length increase in either metric.
+  if (length_xy(out) > st.length_xy_before || length_xyt(out, options.time_weight) > st.length_xyt_before) {
+    out = path;
+    st.shortcuts = 0;
   }
   st.waypoints_after = out.size();
   st.length_xy_after = length_xy(out);

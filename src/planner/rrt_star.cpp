@@ -58,17 +58,21 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
   if (auto bad = setup.start_invalid()) return finish(PlanStatus::Failed, *bad);
   tree.add_root(root);
   AnytimeBest solutions(result, anytime, setup.clock);
-  if (setup.problem.goal_reached(root)) {
+  if (space.start_arrives()) {
     best = 0;
     solutions.offer(0.0, [] { return 0.0; });
     return finish(PlanStatus::Solved, "");
   }
-  // The best goal node by cost (costs fall under rewiring); a better one is an improvement.
+  // Whether goal node g's path arrives as the goal asks: its last motion is the edge from its
+  // current parent, which insertion chose and rewiring may change.
+  auto arrives = [&](std::uint32_t g) { return space.arrives(tree.real(tree.parent(g)), tree.real(g)); };
+  // The best goal node by cost (costs fall under rewiring) that arrives; a better one is an improvement.
   auto note_best = [&] {
     std::optional<std::uint32_t> b;
     for (const std::uint32_t g : goal_nodes)
-      if (!b || tree.cost(g) < tree.cost(*b)) b = g;
+      if ((!b || tree.cost(g) < tree.cost(*b)) && arrives(g)) b = g;
     if (b && solutions.offer(tree.cost(*b), [&] { return length_xy(path_to(*b)); })) best = b;
+    if (best && !arrives(*best)) best = b;  // rewired away from an arrival the goal accepts
   };
 
   std::mt19937_64 rng(request.seed);
@@ -82,7 +86,7 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
     const StateXYT target = steer(tree.state(*near), sample, setup.steer);
     if (!tree.motion_ok(*near, target)) continue;
     const std::uint32_t added = tree.insert(*near, sample, target);
-    if (setup.problem.goal_reached(target)) {
+    if (setup.problem.goal_reached(target)) {  // note_best checks how it arrives
       goal_nodes.push_back(added);
     } else if (auto g = goal_connection(space, target, setup.steer)) {
       ++search.goal_attempts;

@@ -52,7 +52,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
 
   const StateXYT root = setup.problem.initial;
   if (auto bad = setup.start_invalid()) return finish(PlanStatus::Failed, *bad);
-  if (setup.problem.goal_reached(root)) {
+  if (space.start_arrives()) {
     result.path = {root};
     return finish(PlanStatus::Solved, "");
   }
@@ -85,13 +85,16 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     return std::nullopt;
   };
   auto join = [&](std::uint32_t forward_leaf, std::uint32_t backward_leaf) {
-    if (!forward.verify_branch(forward_leaf) || !backward.verify_branch(backward_leaf)) return false;
-    result.path.clear();
-    forward.append_branch(forward_leaf, result.path);
+    Path path;
+    forward.append_branch(forward_leaf, path);
     Path tail;
     backward.append_branch(backward_leaf, tail);
     // The two leaves hold the same state: the joined one keeps the exact copy of the other.
-    result.path.insert(result.path.end(), tail.begin() + 1, tail.end());
+    path.insert(path.end(), tail.begin() + 1, tail.end());
+    // The backward tree's roots are goal states; the goal may also ask how the path arrives there.
+    if (path.size() < 2 || !space.arrives(path[path.size() - 2], path.back())) return false;
+    if (!forward.verify_branch(forward_leaf) || !backward.verify_branch(backward_leaf)) return false;
+    result.path = std::move(path);
     return true;
   };
 
@@ -108,7 +111,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     if (!near || !a.ready_to_extend(*near)) continue;
     const auto added = a.extend(*near, sample, steer(a.state(*near), sample, setup.steer, a.backward()));
     if (!added) continue;
-    if (grow_forward && setup.problem.goal_reached(a.real(*added))) {
+    if (grow_forward && space.arrives(a.real(*near), a.real(*added))) {
       if (forward.verify_branch(*added)) {
         result.path.clear();
         forward.append_branch(*added, result.path);

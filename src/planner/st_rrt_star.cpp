@@ -65,6 +65,18 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   std::vector<Join> joins;
   std::optional<std::size_t> best;  // into joins
   auto join_cost = [&](const Join& j) { return forward.cost(j.f) + (j.b ? backward.cost(*j.b) : 0.0); };
+  // Whether a join's path arrives as its goal asks: its last motion runs into the backward root at
+  // the end of j.b's branch (or, without j.b, into the forward leaf), from the node before it, which
+  // rewiring may change.
+  auto arrives = [&](const Join& j) {
+    if (!j.b) return space.arrives(forward.real(forward.parent(j.f)), forward.real(j.f));
+    std::uint32_t n = *j.b;
+    if (backward.parent(n) == TreeNode::kNoParent)  // the joined state is the root itself
+      return forward.parent(j.f) != TreeNode::kNoParent &&
+             space.arrives(forward.real(forward.parent(j.f)), backward.real(n));
+    while (backward.parent(backward.parent(n)) != TreeNode::kNoParent) n = backward.parent(n);
+    return space.arrives(backward.real(n), backward.real(backward.parent(n)));
+  };
   auto path_of = [&](const Join& j) {
     Path p;
     forward.append_branch(j.f, p);
@@ -91,7 +103,7 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   if (auto bad = setup.start_invalid()) return finish(PlanStatus::Failed, *bad);
   forward.add_root(root);
   AnytimeBest solutions(result, anytime, setup.clock);
-  if (setup.problem.goal_reached(root)) {
+  if (space.start_arrives()) {
     joins.push_back({0, std::nullopt});
     best = 0;
     solutions.offer(0.0, [] { return 0.0; });
@@ -104,8 +116,9 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   auto note_best = [&] {
     std::optional<std::size_t> b;
     for (std::size_t i = 0; i < joins.size(); ++i)
-      if (!b || join_cost(joins[i]) < join_cost(joins[*b])) b = i;
+      if ((!b || join_cost(joins[i]) < join_cost(joins[*b])) && arrives(joins[i])) b = i;
     if (b && solutions.offer(join_cost(joins[*b]), [&] { return length_xy(path_of(joins[*b])); })) best = b;
+    if (best && !arrives(joins[*best])) best = b;  // rewired away from an arrival the goal accepts
   };
   // Greedily connects tree b to the real state `target` of the other tree: steps along the straight
   // segment from b's nearest node, each inserted with rewiring, until target is reached exactly or a

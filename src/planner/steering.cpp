@@ -58,24 +58,47 @@ StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p, b
 
 std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateXYT& from, const SteerParams& p) {
   const auto& goals = space.problem().goals;
+  const Constraints& c = space.constraints();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   std::optional<StateXYT> best;
   double best_d2 = p.step * p.step;
-  for (std::size_t g = 0; g < goals.size(); ++g) {
-    const Vec2 target = space.goal_target(g, from.xy());
+  const auto consider = [&](std::size_t g, Vec2 target) {
+    const GoalState& goal = goals[g];
     const double dxy = norm(target - from.xy());
-    // Earliest admissible arrival: after `from`, inside the goal window, within the speed limit.
-    double dt_min = 1e-6;
-    const double vmax = p.max_speed > 0.0 || p.lanes ? speed_limit_of(p, from.xy(), target - from.xy())
-                                                     : std::numeric_limits<double>::infinity();
-    if (vmax < std::numeric_limits<double>::infinity()) dt_min = std::max(dt_min, dxy / vmax * (1.0 + 1e-12));
-    const double t = std::max(goals[g].time.lo, from.t + dt_min);
-    if (t > goals[g].time.hi || t > space.t_max()) continue;
+    // Earliest admissible arrival: after `from`, inside the goal window, within the speed limits
+    // and, under the goal's velocity interval, at a speed in it.
+    double dt_min = 1e-6, dt_max = kInf;
+    const double vmax = p.max_speed > 0.0 || p.lanes ? speed_limit_of(p, from.xy(), target - from.xy()) : kInf;
+    if (vmax < kInf) dt_min = std::max(dt_min, dxy / vmax * (1.0 + 1e-12));
+    if (c.goal_velocity && goal.velocity) {
+      const double dt_s = space.scenario().dt;  // [s per step]
+      if (goal.velocity->hi * dt_s > 0.0) dt_min = std::max(dt_min, dxy / (goal.velocity->hi * dt_s) * (1.0 + 1e-12));
+      if (goal.velocity->lo > 0.0) dt_max = dxy / (goal.velocity->lo * dt_s) * (1.0 - 1e-12);
+    }
+    const double t = std::max(goal.time.lo, from.t + dt_min);
+    if (t > goal.time.hi || t > space.t_max() || t - from.t > dt_max) return;
     const double wt = (t - from.t) * p.time_weight;
     const double d2 = dxy * dxy + wt * wt;
-    if (d2 <= best_d2) {
-      best_d2 = d2;
-      best = StateXYT{target.x, target.y, t};
+    if (d2 > best_d2) return;
+    const StateXYT arrival{target.x, target.y, t};
+    const StateXYT motion[2] = {from, arrival};
+    const Arrival a = arrival_of(motion);  // the arithmetic validate_path uses
+    if (!space.accepts_arrival(g, a.speed, a.heading)) return;
+    best_d2 = d2;
+    best = arrival;
+  };
+  for (std::size_t g = 0; g < goals.size(); ++g) {
+    const Vec2 target = space.goal_target(g, from.xy());
+    const GoalState& goal = goals[g];
+    const Vec2 d = target - from.xy();
+    if (c.goal_orientation && goal.orientation && (d == Vec2{} || !goal.heading_ok(std::atan2(d.y, d.x)))) {
+      // The nearest goal point lies in a direction the goal does not accept: aim along the middle of
+      // its orientation interval instead.
+      const double mid = 0.5 * (goal.orientation->lo + goal.orientation->hi);
+      if (const auto along = space.goal_along(g, from.xy(), mid, p.step)) consider(g, *along);
+      continue;
     }
+    consider(g, target);
   }
   return best;
 }

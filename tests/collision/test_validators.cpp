@@ -186,6 +186,38 @@ TEST(MotionValidator, LaneDirectionNamesTheLaneletAndTheAngle) {
   EXPECT_TRUE(MotionValidator(sc, off).lane_rules().empty());
 }
 
+TEST(ValidatePath, GoalSpeedAndHeading) {
+  Scenario sc = test_scenario();
+  sc.dt = 0.1;
+  GoalState& g = sc.problems[0].goals[0];
+  g.velocity = Interval{5, 15};         // [m/s]: 0.5 .. 1.5 map units per step
+  g.orientation = Interval{-0.2, 0.2};  // [rad]
+  Constraints c;
+  c.goal_velocity = c.goal_orientation = true;
+  const MotionValidator v(sc, c);
+  const PlanningProblem& p = sc.problems[0];
+  // Below obstacle 438 (y in [1, 3], gone after t = 10), then east into the goal at 7.5 m/s.
+  Path path = {{1, 2, 0}, {1, 0.5, 1}, {17.5, 0.5, 10.5}, {17.5, 2, 11}, {19, 2, 13}};
+  EXPECT_TRUE(validate_path(v, p, path).valid) << validate_path(v, p, path).reason;
+  // Then waiting in the goal: 0 m/s.
+  path.push_back({19, 2, 15});
+  ValidationReport r = validate_path(v, p, path);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.violation->kind, ViolationKind::GoalNotReached);
+  EXPECT_NE(r.reason.find("arrives at 0 m/s, not in [5, 15] m/s"), std::string::npos) << r.reason;
+  // A goal that asks to stop accepts it; the heading is still the drive's (east).
+  sc.problems[0].goals[0].velocity = Interval{0, 1};
+  EXPECT_TRUE(validate_path(MotionValidator(sc, c), sc.problems[0], path).valid);
+  // Entering northward.
+  path = {{1, 2, 0}, {1, 0.5, 1}, {19, 0.5, 11}, {19, 2, 13}};
+  sc.problems[0].goals[0].velocity = Interval{5, 15};
+  r = validate_path(MotionValidator(sc, c), sc.problems[0], path);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NE(r.reason.find("arrives heading 1.5708 rad, not in [-0.2, 0.2] rad"), std::string::npos) << r.reason;
+  // Without the goal rules both are valid.
+  EXPECT_TRUE(validate_path(MotionValidator(sc, Constraints{}), sc.problems[0], path).valid);
+}
+
 TEST(ValidatePath, ReasonsForEveryKind) {
   const Scenario sc = test_scenario();
   const PlanningProblem& pb = sc.problems[0];

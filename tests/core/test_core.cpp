@@ -128,6 +128,60 @@ TEST(PlanningProblem, GoalAlternativesAndTime) {
   EXPECT_DOUBLE_EQ(p.latest_goal_time(), 30);
 }
 
+TEST(PlanningProblem, GoalSpeedAndHeading) {
+  GoalState g;
+  EXPECT_TRUE(g.speed_ok(1e9));
+  EXPECT_TRUE(g.heading_ok(-3.0));
+  g.velocity = Interval{5.0, 10.0};
+  EXPECT_TRUE(g.speed_ok(5.0));
+  EXPECT_TRUE(g.speed_ok(10.0));
+  EXPECT_FALSE(g.speed_ok(10.0001));
+  EXPECT_FALSE(g.speed_ok(0.0));
+  // Intervals beyond [-pi, pi] compare modulo 2 pi (Peach's goal: [-3.2059, -3.0313]).
+  const double pi = std::numbers::pi;
+  g.orientation = Interval{-3.2059, -3.0313};
+  EXPECT_TRUE(g.heading_ok(-3.1));
+  EXPECT_TRUE(g.heading_ok(3.1));  // 3.1 - 2 pi = -3.18
+  EXPECT_FALSE(g.heading_ok(3.0));
+  EXPECT_FALSE(g.heading_ok(-3.0));
+  EXPECT_TRUE(g.heading_ok(-3.1 + 4 * pi));
+  g.orientation = Interval{2.5394, 3.3248};  // Muc's: across pi
+  EXPECT_TRUE(g.heading_ok(pi));
+  EXPECT_TRUE(g.heading_ok(-3.0));  // + 2 pi = 3.28
+  EXPECT_FALSE(g.heading_ok(-2.9));
+  EXPECT_TRUE(g.heading_ok(2.5394));      // the ends are in
+  g.orientation = Interval{-10.0, 10.0};  // wider than a turn: every heading
+  for (double h = -pi; h <= pi; h += 0.1) EXPECT_TRUE(g.heading_ok(h)) << h;
+  // A random differential check against a plain search over k.
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-8.0, 8.0);
+  for (int i = 0; i < 20000; ++i) {
+    const double lo = u(rng), hi = lo + std::abs(u(rng)) / 2, h = u(rng);
+    g.orientation = Interval{lo, hi};
+    bool want = false;
+    for (int k = -4; k <= 4; ++k) want = want || (lo <= h + 2 * pi * k && h + 2 * pi * k <= hi);
+    // Away from the ends, where rounding of h + 2 pi k decides.
+    bool near_end = false;
+    for (int k = -4; k <= 4; ++k)
+      near_end = near_end || std::abs(h + 2 * pi * k - lo) < 1e-9 || std::abs(h + 2 * pi * k - hi) < 1e-9;
+    if (!near_end) {
+      ASSERT_EQ(g.heading_ok(h), want) << lo << " " << hi << " " << h;
+    }
+  }
+}
+
+TEST(PlanningProblem, ArrivalOfAPath) {
+  EXPECT_EQ(arrival_of(std::vector<StateXYT>{{1, 1, 0}}).speed, 0.0);
+  EXPECT_FALSE(arrival_of(std::vector<StateXYT>{{1, 1, 0}}).heading);
+  const std::vector<StateXYT> drive = {{0, 0, 0}, {3, 4, 2}};
+  EXPECT_DOUBLE_EQ(arrival_of(drive).speed, 2.5);
+  EXPECT_DOUBLE_EQ(*arrival_of(drive).heading, std::atan2(4.0, 3.0));
+  // Driving, then waiting: speed 0, the heading of the drive.
+  const std::vector<StateXYT> stop = {{0, 0, 0}, {0, -2, 1}, {0, -2, 5}};
+  EXPECT_EQ(arrival_of(stop).speed, 0.0);
+  EXPECT_DOUBLE_EQ(*arrival_of(stop).heading, -std::numbers::pi / 2);
+}
+
 TEST(Params, ValidatesOnSet) {
   ParamSet set({{"step", "", ParamKind::Real, "1", 0.001, 10, {}},
                 {"iters", "", ParamKind::Integer, "5", 1, 100, {}},

@@ -51,7 +51,9 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
                                   .opposite_lanes = trial % 6 == 0,
                                   .speed_limits = trial % 8 < 3,
                                   .traffic_lights = trial % 9 < 4,
-                                  .stop_at_yellow = trial % 10 < 3};
+                                  .stop_at_yellow = trial % 10 < 3,
+                                  .goal_velocity = trial % 11 < 5,
+                                  .goal_orientation = trial % 12 < 7};
     rec.params = default_params(find_planner("rrt"));
     write(file, run_to_json(r, rec).dump());
     const ResultFile back = read_result_file(file);
@@ -67,6 +69,8 @@ TEST(ResultJson, RoundTripsPathsAndConstraintsExactly) {
     EXPECT_EQ(back.constraints->speed_limits, rec.constraints.speed_limits);
     EXPECT_EQ(back.constraints->traffic_lights, rec.constraints.traffic_lights);
     EXPECT_EQ(back.constraints->stop_at_yellow, rec.constraints.stop_at_yellow);
+    EXPECT_EQ(back.constraints->goal_velocity, rec.constraints.goal_velocity);
+    EXPECT_EQ(back.constraints->goal_orientation, rec.constraints.goal_orientation);
     EXPECT_EQ(back.planning_problem, rec.planning_problem);
     EXPECT_EQ(back.status, trial % 2 ? "solved" : "failed");
     EXPECT_EQ(read_result_path(file), r.path);

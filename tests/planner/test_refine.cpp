@@ -115,6 +115,32 @@ TEST(Refine, DetourInFreeSpaceBecomesStraight) {
   }
 }
 
+TEST(Refine, KeepArrivalKeepsTheLastMovingMotion) {
+  const Scenario s = empty_square(100.0, 10);
+  const MotionValidator v(s, road_constraints());
+  RefineOptions keep;
+  keep.keep_arrival = true;
+  // The detour straightens up to the start of the last motion, which stays (and so its speed and
+  // heading): 0 -> 3 becomes one motion, 3 -> 4 is kept.
+  const Path detour{{0, 0, 0}, {80, 10, 2}, {60, 90, 5}, {20, 95, 7}, {100, 100, 10}};
+  Path p = refine_path(v, detour, keep);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0], detour[0]);
+  EXPECT_EQ(p[1], detour[3]);
+  EXPECT_EQ(p[2], detour[4]);
+  // Waiting at the end: the last moving motion (3 -> 4) and the wait after it are kept.
+  Path stop = detour;
+  stop.push_back({100, 100, 12});
+  p = refine_path(v, stop, keep);
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_EQ(p[1], stop[3]);
+  EXPECT_EQ(p[2], stop[4]);
+  EXPECT_EQ(p[3], stop[5]);
+  // A path of one motion, or of one waypoint, is returned as it is.
+  EXPECT_TRUE(same_path(refine_path(v, Path{detour[0], detour[1]}, keep), Path{detour[0], detour[1]}));
+  EXPECT_TRUE(same_path(refine_path(v, Path{detour[0]}, keep), Path{detour[0]}));
+}
+
 TEST(Refine, BendsAroundAStaticObstacleAndStaysValid) {
   Scenario s = empty_square(100.0, 10);
   Obstacle box;

@@ -87,6 +87,37 @@ TEST(TrafficRules, EveryPlannerWaitsForGreenAndKeepsTheLimit) {
   EXPECT_GE(solved, runs - 2) << solved << " of " << runs;  // 18 of 18 when written
 }
 
+TEST(TrafficRules, EveryPlannerArrivesAsTheGoalAsks) {
+  // The same road, the goal asking for 5..8 m/s (0.5..0.8 map units per step) and a heading within
+  // 0.1 rad of east.
+  Scenario s = light_road();
+  s.problems[0].goals[0].velocity = Interval{5.0, 8.0};
+  s.problems[0].goals[0].orientation = Interval{-0.1, 0.1};
+  Constraints c;
+  c.road_keeping = c.lane_direction = c.speed_limits = c.traffic_lights = true;
+  c.goal_velocity = c.goal_orientation = true;
+  int solved = 0, runs = 0;
+  for (const PlannerInfo& info : planner_table()) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      SCOPED_TRACE(info.name + " seed " + std::to_string(seed));
+      ++runs;
+      const PlanResult r = test::plan(s, info.name, seed, c, test::iterations_only(50000, seed == 2));
+      if (r.status != PlanStatus::Solved) continue;
+      ++solved;
+      EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);
+      EXPECT_EQ(oracle(r.path), "");
+      ASSERT_GE(r.path.size(), 2u);
+      const StateXYT& a = r.path[r.path.size() - 2];
+      const StateXYT& b = r.path.back();
+      const double mps = std::hypot(b.x - a.x, b.y - a.y) / (b.t - a.t) / 0.1;
+      EXPECT_GE(mps, 5.0);
+      EXPECT_LE(mps, 8.0);
+      EXPECT_LE(std::abs(std::atan2(b.y - a.y, b.x - a.x)), 0.1);
+    }
+  }
+  EXPECT_GE(solved, runs - 2) << solved << " of " << runs;
+}
+
 TEST(TrafficRules, WithoutTheRulesThePathsRunTheLight) {
   const Scenario s = light_road();
   Constraints off;

@@ -32,6 +32,12 @@ struct Constraints {
   bool traffic_lights = false;
   /// With traffic_lights: yellow binds too.
   bool stop_at_yellow = false;
+  /// A path arrives at a goal with a velocity interval at a speed in it: its last motion's planar
+  /// speed (docs/semantics.md "Goal speed and heading").
+  bool goal_velocity = false;
+  /// A path arrives at a goal with an orientation interval at a heading in it: the direction of its
+  /// last motion that moves in the plane (the initial orientation when none does).
+  bool goal_orientation = false;
 };
 
 }  // namespace mortonplan

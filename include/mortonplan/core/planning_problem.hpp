@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "mortonplan/core/shape.hpp"
@@ -10,8 +11,9 @@
 
 namespace mortonplan {
 
-/// One goal state; a path ends in the goal when its last waypoint satisfies position and time.
-/// Velocity and orientation intervals are read and shown, not enforced (docs/semantics.md).
+/// One goal state; a path ends in the goal when its last waypoint satisfies position and time, and,
+/// under the goal rules (Constraints::goal_velocity / goal_orientation), when its arrival's speed and
+/// heading lie in the velocity and orientation intervals (docs/semantics.md, "Goal speed and heading").
 struct GoalState {
   /// World-frame goal region given as shapes; empty together with lanelet_ids = anywhere.
   ShapeSet position;
@@ -19,14 +21,27 @@ struct GoalState {
   /// by the reader, ids kept for output.
   std::vector<std::int64_t> lanelet_ids;
   Interval time;                        ///< [time steps]
-  std::optional<Interval> velocity;     ///< [m/s], informational
-  std::optional<Interval> orientation;  ///< [rad], informational
+  std::optional<Interval> velocity;     ///< [m/s]
+  std::optional<Interval> orientation;  ///< [rad], any real bounds (compared modulo 2 pi)
 
   bool has_position() const { return !position.empty(); }
   /// Position and time test of a state.
   bool reached(const StateXYT& s) const;
+  /// Whether a speed [m/s] lies in the velocity interval (true without one).
+  bool speed_ok(double mps) const { return !velocity || velocity->contains(mps); }
+  /// Whether a heading [rad] lies in the orientation interval modulo 2 pi (true without one).
+  bool heading_ok(double rad) const;
   bool operator==(const GoalState&) const = default;
 };
+
+/// How a path arrives (docs/semantics.md, "Goal speed and heading"): the planar speed of its last
+/// motion [map units per time step] (0 for a path of one state), and the heading [rad, atan2] of its
+/// last motion that moves in the plane (nullopt when none does).
+struct Arrival {
+  double speed = 0.0;
+  std::optional<double> heading;
+};
+Arrival arrival_of(std::span<const StateXYT> path);
 
 struct PlanningProblem {
   std::int64_t id = 0;

@@ -26,13 +26,16 @@ struct ConstraintOptions {
   bool ignore_speed_limits = false;      ///< turn the lanelets' speed limits off
   bool ignore_traffic_lights = false;    ///< turn the traffic lights off
   bool stop_at_yellow = false;           ///< yellow binds like red
+  bool ignore_goal_velocity = false;     ///< turn the goal's velocity interval off
+  bool ignore_goal_orientation = false;  ///< turn the goal's orientation interval off
   bool ignore_traffic_rules = false;     ///< every traffic rule off: the paper's setting
 };
 
 /// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in
 /// bounds; the traffic rules it carries on (docs/semantics.md "Traffic rules"): the lane direction
 /// when it has lanelets and is not synthetic (io/synthetic.hpp is_synthetic: its bounds lanelet is a
-/// map, not a road), speed limits when a lanelet has one, traffic lights when a lanelet refers to one.
+/// map, not a road), speed limits when a lanelet has one, traffic lights when a lanelet refers to one,
+/// the goal's velocity and orientation when a goal of a problem has them.
 Constraints default_constraints(const Scenario& scenario);
 /// base with the given options applied; max_speed = max_speed_mps * scenario.dt [map units per step].
 /// Throws InputError "--radius: ..." / "--clearance: ..." / "--max-speed: ..." on negative or non-finite values,

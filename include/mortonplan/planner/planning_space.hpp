@@ -7,6 +7,7 @@
 // keeping is on; else the box around start, goals, lanelets and obstacles. Time: [t0, t_max],
 // t0 the initial time, t_max the latest goal time.
 
+#include <optional>
 #include <random>
 
 #include "mortonplan/collision/motion_validator.hpp"
@@ -42,6 +43,20 @@ class PlanningSpace {
   /// A point of goal `g` closest to p (p itself when inside; for shapes without a closed form, the
   /// centre of the nearest shape).
   Vec2 goal_target(std::size_t g, Vec2 p) const;
+  /// A point of goal `g`'s region on the ray from p in direction `heading` [rad] within `reach`
+  /// [map units] of p, near where the ray enters it (p + reach / 4 along the ray when p is inside), or
+  /// nullopt when the ray misses it (found by sampling 16 points, then bisection).
+  std::optional<Vec2> goal_along(std::size_t g, Vec2 p, double heading, double reach) const;
+
+  /// Whether a path whose last motion is prev -> last ends in a goal that accepts its arrival under
+  /// the constraints' goal rules (GoalState::reached, and with goal_velocity / goal_orientation the
+  /// speed and heading of this motion, as validate_path computes them; a motion that does not move in
+  /// the plane is refused by an orientation interval, since its heading is an earlier motion's).
+  bool arrives(const StateXYT& prev, const StateXYT& last) const;
+  /// The same for a path that is only the initial state (its heading: the initial orientation).
+  bool start_arrives() const;
+  /// Whether goal g accepts an arrival (speed [map units per time step], heading) under the goal rules.
+  bool accepts_arrival(std::size_t g, double speed, std::optional<double> heading) const;
 
  private:
   const Scenario* scenario_;

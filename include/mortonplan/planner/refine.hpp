@@ -34,6 +34,10 @@ struct RefineOptions {
   /// Once it passes, every further shortcut is refused without a check, so refine_path returns
   /// soon after with what it has (a valid path whenever the input is).
   Deadline deadline;
+  /// Keep the path's arrival (its last motion's speed and the heading of its last motion that moves
+  /// in the plane: what a goal's velocity and orientation ask of it): the waypoints from the start of
+  /// that last moving motion on are kept as they are, and only the path up to it is refined.
+  bool keep_arrival = false;
 };
 
 struct RefineStats {

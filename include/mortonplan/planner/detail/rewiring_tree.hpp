@@ -43,7 +43,8 @@ class RewiringTree {
   /// counters must outlive the tree. max_radius: the cap of the rewiring radius (the step).
   RewiringTree(const PlanningSpace& space, double time_weight, bool backward, double rewire_factor, double max_radius,
                Memo& memo, SearchStats& search, AnytimeStats& anytime)
-      : validator_(space.validator()),
+      : space_(space),
+        validator_(space.validator()),
         w_(time_weight),
         backward_(backward),
         mirror_(space.t0() + space.t_max()),
@@ -63,6 +64,8 @@ class RewiringTree {
   const StateXYT& state(std::uint32_t i) const { return nodes_[i].state; }
   const StateXYT& real(std::uint32_t i) const { return nodes_[i].real; }
   double cost(std::uint32_t i) const { return nodes_[i].cost; }
+  /// Node i's parent (kNoParent for a root); rewiring may change it.
+  std::uint32_t parent(std::uint32_t i) const { return nodes_[i].parent; }
 
   std::uint32_t add_root(const StateXYT& real_state) {
     return push(TreeNode::kNoParent, frame(real_state), real_state, 0.0);
@@ -84,8 +87,15 @@ class RewiringTree {
     return found->index;
   }
 
-  /// Checks the motion from node `from` to the real state `to` (later in the frame) exactly.
-  bool motion_ok(std::uint32_t from, const StateXYT& to) const { return motion_ok(nodes_[from].real, to); }
+  /// Checks the motion from node `from` to the real state `to` (later in the frame) exactly; into a
+  /// backward root (a goal state), also the arrival the goal asks for (PlanningSpace::arrives).
+  bool motion_ok(std::uint32_t from, const StateXYT& to) const {
+    if (backward_ && nodes_[from].parent == TreeNode::kNoParent && !space_.arrives(to, nodes_[from].real)) {
+      ++search_.kinematic_rejects;
+      return false;
+    }
+    return motion_ok(nodes_[from].real, to);
+  }
 
   /// Adds the real state `to`, reached validly from node `from` (checked by the caller), under the
   /// cheapest valid parent among the earlier nodes within the radius, then rewires the later
@@ -107,7 +117,7 @@ class RewiringTree {
     });
     for (const Candidate& c : parents_) {
       if (!(c.cost < best)) break;
-      if (motion_ok(nodes_[c.node].real, to)) {
+      if (motion_ok(c.node, to)) {
         parent = c.node;
         best = c.cost;
         break;
@@ -202,6 +212,7 @@ class RewiringTree {
     ++anytime_.rewires;
   }
 
+  const PlanningSpace& space_;
   const MotionValidator& validator_;
   double w_;
   bool backward_;

@@ -157,7 +157,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
   };
 
   std::optional<std::uint32_t> goal_leaf;
-  if (problem.goal_reached(root)) goal_leaf = 0;
+  if (space.start_arrives()) goal_leaf = 0;
   for (long long it = 0; !goal_leaf && it < limits.max_iterations; ++it) {
     if (clock.poll()) break;
     ++result.iterations;
@@ -201,7 +201,7 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     const std::uint32_t added = add_node(near, target, checked);
     memo.record_node(sample, target, added);
     std::optional<std::uint32_t> leaf;
-    if (problem.goal_reached(target)) {
+    if (space.arrives(nodes[near].state, target)) {
       leaf = added;
     } else if (auto g = goal_connection(space, target, steer_params)) {
       ++goal_attempts;

@@ -102,6 +102,11 @@ class SearchTree {
     if (backward_ && !exact_real) keep_speed_limit(real_from_(from), real_target);
     const StateXYT& a = backward_ ? real_target : real_[from];  // the motion in real time: a -> b
     const StateXYT& b = backward_ ? real_[from] : real_target;
+    // Into a backward root (a goal state): the path's last motion, which the goal may constrain.
+    if (backward_ && nodes_[from].parent == TreeNode::kNoParent && !space_.arrives(a, b)) {
+      ++c_.kinematic_rejects;
+      return std::nullopt;
+    }
     bool checked = true;
     if (memo_.collision(real_target) == CollisionState::NoCollision) {
       if (validator_.kinematic_fault(a, b)) {
