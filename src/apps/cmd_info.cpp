@@ -2,8 +2,12 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_common.hpp"
+#include "mortonplan/core/text.hpp"
+#include "mortonplan/io/synthetic.hpp"
 
 namespace mortonplan::cli {
 namespace {
@@ -66,7 +70,19 @@ class InfoCommand : public Command {
         for (const TrafficSignElement& e : t.elements) limits += is_speed_limit_sign(e.sign_id);
       for (const Lanelet& l : s.lanelets) stop_lines += l.stop_line.has_value();
       os << "traffic        " << s.traffic_signs.size() << " signs (" << limits << " speed limits), "
-         << s.traffic_lights.size() << " lights, " << stop_lines << " stop lines (read, not enforced)\n";
+         << s.traffic_lights.size() << " lights, " << stop_lines << " stop lines\n";
+    }
+    {
+      // The traffic rules `plan` applies by default (docs/semantics.md, "Traffic rules").
+      const Constraints c = default_constraints(s);
+      std::vector<std::string> rules;
+      if (c.lane_direction) rules.emplace_back("lane direction");
+      if (c.speed_limits) rules.emplace_back("speed limits");
+      if (c.traffic_lights) rules.emplace_back("traffic lights");
+      if (c.goal_velocity) rules.emplace_back("goal velocity");
+      if (c.goal_orientation) rules.emplace_back("goal orientation");
+      os << "traffic rules  " << (rules.empty() ? std::string("none") : join(rules, ", "))
+         << (is_synthetic(s) ? " (synthetic: its lanelet is the map)" : "") << "\n";
     }
     std::map<std::string, int> by_motion, by_type;
     int first = 0, last = 0;

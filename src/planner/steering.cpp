@@ -91,6 +91,7 @@ std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateX
     const Vec2 target = space.goal_target(g, from.xy());
     const GoalState& goal = goals[g];
     const Vec2 d = target - from.xy();
+    if (norm2(d) > best_d2) continue;  // the goal is out of reach: no point of it is nearer
     if (c.goal_orientation && goal.orientation && (d == Vec2{} || !goal.heading_ok(std::atan2(d.y, d.x)))) {
       // The nearest goal point lies in a direction the goal does not accept: aim along the middle of
       // its orientation interval instead.

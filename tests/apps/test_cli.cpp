@@ -383,11 +383,14 @@ TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
 TEST_F(Cli, InfoCountsTrafficSignsAndLights) {
   const CliRun r = run(std::string("info ") + MORTONPLAN_FIXTURES + "/io_traffic_2020a.xml");
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("traffic        1 signs (1 speed limits), 1 lights, 1 stop lines (read, not enforced)"),
+  EXPECT_NE(r.out.find("traffic        1 signs (1 speed limits), 1 lights, 1 stop lines\ntraffic rules  lane direction, speed "
+                       "limits, traffic lights"),
             std::string::npos)
       << r.out;
-  // A scenario without any says nothing of them.
-  EXPECT_EQ(run("info " + p("a.xml")).out.find("traffic "), std::string::npos);
+  // A synthetic scenario has no traffic elements and no rules.
+  const std::string synthetic = run("info " + p("a.xml")).out;
+  EXPECT_EQ(synthetic.find("traffic        "), std::string::npos) << synthetic;
+  EXPECT_NE(synthetic.find("traffic rules  none (synthetic: its lanelet is the map)"), std::string::npos) << synthetic;
 }
 
 TEST_F(Cli, GenerateSuiteWritesTwelveTimesM) {
