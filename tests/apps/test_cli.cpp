@@ -383,8 +383,9 @@ TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
 TEST_F(Cli, InfoCountsTrafficSignsAndLights) {
   const CliRun r = run(std::string("info ") + MORTONPLAN_FIXTURES + "/io_traffic_2020a.xml");
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("traffic        1 signs (1 speed limits), 1 lights, 1 stop lines\ntraffic rules  lane direction, speed "
-                       "limits, traffic lights"),
+  EXPECT_NE(r.out.find(
+                "traffic        1 signs (1 speed limits), 1 lights, 1 stop lines\ntraffic rules  lane direction, speed "
+                "limits, traffic lights"),
             std::string::npos)
       << r.out;
   // A synthetic scenario has no traffic elements and no rules.
