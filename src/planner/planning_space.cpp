@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "mortonplan/core/error.hpp"
@@ -88,10 +89,31 @@ bool PlanningSpace::accepts_arrival(std::size_t g, double speed, std::optional<d
 
 bool PlanningSpace::arrives(const StateXYT& prev, const StateXYT& last) const {
   const StateXYT motion[2] = {prev, last};
-  const Arrival a = arrival_of(motion);  // validate_path's arithmetic
+  return arrives(motion);
+}
+
+bool PlanningSpace::arrives(std::span<const StateXYT> tail) const {
+  const Arrival a = arrival_of(tail);  // validate_path's arithmetic
   for (std::size_t g = 0; g < problem_->goals.size(); ++g)
-    if (problem_->goals[g].reached(last) && accepts_arrival(g, a.speed, a.heading)) return true;
+    if (problem_->goals[g].reached(tail.back()) && accepts_arrival(g, a.speed, a.heading)) return true;
   return false;
+}
+
+std::optional<StateXYT> PlanningSpace::stop_in_goal(const StateXYT& prev, const StateXYT& last) const {
+  if (!constraints().goal_velocity) return std::nullopt;
+  const StateXYT motion[2] = {prev, last};
+  const Arrival a = arrival_of(motion);
+  if (!a.heading) return std::nullopt;
+  for (std::size_t g = 0; g < problem_->goals.size(); ++g) {
+    const GoalState& goal = problem_->goals[g];
+    if (!goal.velocity || !goal.velocity->contains(0.0)) continue;
+    if (goal.has_position() && !contains(goal.position, last.xy())) continue;
+    if (!accepts_arrival(g, 0.0, a.heading)) continue;
+    const double end = std::min(goal.time.hi, t_max_);
+    const double t = std::max(goal.time.lo, std::min(last.t + 1.0, end));
+    if (t > last.t && t <= end) return StateXYT{last.x, last.y, t};
+  }
+  return std::nullopt;
 }
 
 bool PlanningSpace::start_arrives() const {

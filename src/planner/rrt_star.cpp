@@ -65,7 +65,12 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
   }
   // Whether goal node g's path arrives as the goal asks: its last motion is the edge from its
   // current parent, which insertion chose and rewiring may change.
-  auto arrives = [&](std::uint32_t g) { return space.arrives(tree.real(tree.parent(g)), tree.real(g)); };
+  auto arrives = [&](std::uint32_t g) {
+    const std::uint32_t p = tree.parent(g);
+    if (tree.parent(p) == TreeNode::kNoParent) return space.arrives(tree.real(p), tree.real(g));
+    const StateXYT tail[3] = {tree.real(tree.parent(p)), tree.real(p), tree.real(g)};  // a wait needs the motion before
+    return space.arrives(tail);
+  };
   // The best goal node by cost (costs fall under rewiring) that arrives; a better one is an improvement.
   auto note_best = [&] {
     std::optional<std::uint32_t> b;
@@ -90,7 +95,13 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
       goal_nodes.push_back(added);
     } else if (auto g = goal_connection(space, target, setup.steer)) {
       ++search.goal_attempts;
-      if (tree.motion_ok(added, *g)) goal_nodes.push_back(tree.insert(added, *g, *g));
+      if (tree.motion_ok(added, *g)) {
+        const std::uint32_t reached = tree.insert(added, *g, *g);
+        goal_nodes.push_back(reached);
+        // Where the goal asks for a stop: the wait after it (note_best judges how each arrives).
+        if (const auto w = space.stop_in_goal(tree.real(tree.parent(reached)), *g); w && tree.motion_ok(reached, *w))
+          goal_nodes.push_back(tree.insert(reached, *w, *w));
+      }
     }
     note_best();
     if (best && star.anytime_ms <= 0.0) break;

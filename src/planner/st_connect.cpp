@@ -91,8 +91,14 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     backward.append_branch(backward_leaf, tail);
     // The two leaves hold the same state: the joined one keeps the exact copy of the other.
     path.insert(path.end(), tail.begin() + 1, tail.end());
-    // The backward tree's roots are goal states; the goal may also ask how the path arrives there.
-    if (path.size() < 2 || !space.arrives(path[path.size() - 2], path.back())) return false;
+    // The backward tree's roots are goal states; the goal may also ask how the path arrives there,
+    // or to stop there: then a wait is appended (when valid).
+    if (path.size() < 2) return false;
+    if (!space.arrives(path[path.size() - 2], path.back())) {
+      const auto w = space.stop_in_goal(path[path.size() - 2], path.back());
+      if (!w || setup.validator.motion_fault(path.back(), *w)) return false;
+      path.push_back(*w);
+    }
     if (!forward.verify_branch(forward_leaf) || !backward.verify_branch(backward_leaf)) return false;
     result.path = std::move(path);
     return true;
@@ -111,10 +117,17 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     if (!near || !a.ready_to_extend(*near)) continue;
     const auto added = a.extend(*near, sample, steer(a.state(*near), sample, setup.steer, a.backward()));
     if (!added) continue;
-    if (grow_forward && space.arrives(a.real(*near), a.real(*added))) {
+    if (grow_forward &&
+        (space.arrives(a.real(*near), a.real(*added)) || space.stop_in_goal(a.real(*near), a.real(*added)))) {
       if (forward.verify_branch(*added)) {
-        result.path.clear();
-        forward.append_branch(*added, result.path);
+        Path path;
+        forward.append_branch(*added, path);
+        if (!space.arrives(path[path.size() - 2], path.back())) {  // stops in the goal: the wait
+          const auto w = space.stop_in_goal(path[path.size() - 2], path.back());
+          if (setup.validator.motion_fault(path.back(), *w)) continue;
+          path.push_back(*w);
+        }
+        result.path = std::move(path);
         return finish(PlanStatus::Solved, "");
       }
       continue;

@@ -65,17 +65,32 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   std::vector<Join> joins;
   std::optional<std::size_t> best;  // into joins
   auto join_cost = [&](const Join& j) { return forward.cost(j.f) + (j.b ? backward.cost(*j.b) : 0.0); };
-  // Whether a join's path arrives as its goal asks: its last motion runs into the backward root at
-  // the end of j.b's branch (or, without j.b, into the forward leaf), from the node before it, which
-  // rewiring may change.
-  auto arrives = [&](const Join& j) {
-    if (!j.b) return space.arrives(forward.real(forward.parent(j.f)), forward.real(j.f));
+
+  // The last motion of a join's path: into the backward root at the end of j.b's branch (or, without
+  // j.b, into the forward leaf), from the node before it, which rewiring may change.
+  auto last_motion = [&](const Join& j) -> std::optional<std::pair<StateXYT, StateXYT>> {
+    if (!j.b) return std::pair{forward.real(forward.parent(j.f)), forward.real(j.f)};
     std::uint32_t n = *j.b;
-    if (backward.parent(n) == TreeNode::kNoParent)  // the joined state is the root itself
-      return forward.parent(j.f) != TreeNode::kNoParent &&
-             space.arrives(forward.real(forward.parent(j.f)), backward.real(n));
+    if (backward.parent(n) == TreeNode::kNoParent) {  // the joined state is the root itself
+      if (forward.parent(j.f) == TreeNode::kNoParent) return std::nullopt;
+      return std::pair{forward.real(forward.parent(j.f)), backward.real(n)};
+    }
     while (backward.parent(backward.parent(n)) != TreeNode::kNoParent) n = backward.parent(n);
-    return space.arrives(backward.real(n), backward.real(backward.parent(n)));
+    return std::pair{backward.real(n), backward.real(backward.parent(n))};
+  };
+  // The wait a join's path ends with where its goal asks for a stop and the path does not arrive
+  // otherwise (nullopt: no wait needed, or none possible).
+  auto stop_of = [&](const Join& j) -> std::optional<StateXYT> {
+    const auto m = last_motion(j);
+    if (!m || space.arrives(m->first, m->second)) return std::nullopt;
+    const auto w = space.stop_in_goal(m->first, m->second);
+    if (!w || setup.validator.motion_fault(m->second, *w)) return std::nullopt;
+    return w;
+  };
+  // Whether a join's path arrives as its goal asks (directly, or by stopping).
+  auto arrives = [&](const Join& j) {
+    const auto m = last_motion(j);
+    return m && (space.arrives(m->first, m->second) || stop_of(j));
   };
   auto path_of = [&](const Join& j) {
     Path p;
@@ -85,6 +100,7 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
       backward.append_branch(*j.b, tail);
       p.insert(p.end(), tail.begin() + 1, tail.end());  // the joined state once
     }
+    if (const auto w = stop_of(j)) p.push_back(*w);
     return p;
   };
   auto finish = [&](PlanStatus status, std::string message) {

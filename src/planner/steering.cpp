@@ -75,7 +75,17 @@ std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateX
       if (goal.velocity->hi * dt_s > 0.0) dt_min = std::max(dt_min, dxy / (goal.velocity->hi * dt_s) * (1.0 + 1e-12));
       if (goal.velocity->lo > 0.0) dt_max = dxy / (goal.velocity->lo * dt_s) * (1.0 - 1e-12);
     }
-    const double t = std::max(goal.time.lo, from.t + dt_min);
+    // A goal that accepts a stop may be reached at any speed the limits allow, before its window
+    // too: the caller then waits there (PlanningSpace::stop_in_goal).
+    const bool stop = c.goal_velocity && goal.velocity && goal.velocity->contains(0.0);
+    double t = std::max(goal.time.lo, from.t + dt_min);
+    if (stop && (t > goal.time.hi || t - from.t > dt_max)) {
+      dt_min = 1e-6;
+      if (vmax < kInf) dt_min = std::max(dt_min, dxy / vmax * (1.0 + 1e-12));
+      t = from.t + dt_min;
+      dt_max = kInf;
+      if (!(t < std::min(goal.time.hi, space.t_max()))) return;  // no time left to wait
+    }
     if (t > goal.time.hi || t > space.t_max() || t - from.t > dt_max) return;
     const double wt = (t - from.t) * p.time_weight;
     const double d2 = dxy * dxy + wt * wt;
@@ -83,7 +93,7 @@ std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateX
     const StateXYT arrival{target.x, target.y, t};
     const StateXYT motion[2] = {from, arrival};
     const Arrival a = arrival_of(motion);  // the arithmetic validate_path uses
-    if (!space.accepts_arrival(g, a.speed, a.heading)) return;
+    if (!space.accepts_arrival(g, a.speed, a.heading) && !(stop && space.stop_in_goal(from, arrival))) return;
     best_d2 = d2;
     best = arrival;
   };

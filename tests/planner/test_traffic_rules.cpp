@@ -118,6 +118,38 @@ TEST(TrafficRules, EveryPlannerArrivesAsTheGoalAsks) {
   EXPECT_GE(solved, runs - 2) << solved << " of " << runs;
 }
 
+TEST(TrafficRules, EveryPlannerStopsWhereTheGoalAsks) {
+  // The goal asks for at most 0.5 m/s (0.05 map units per step) heading east: a stop, after driving
+  // in eastward.
+  Scenario s = light_road();
+  s.problems[0].goals[0].velocity = Interval{0.0, 0.5};
+  s.problems[0].goals[0].orientation = Interval{-0.1, 0.1};
+  Constraints c;
+  c.road_keeping = c.lane_direction = c.speed_limits = c.traffic_lights = true;
+  c.goal_velocity = c.goal_orientation = true;
+  int solved = 0, runs = 0;
+  for (const PlannerInfo& info : planner_table()) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      SCOPED_TRACE(info.name + " seed " + std::to_string(seed));
+      ++runs;
+      const PlanResult r = test::plan(s, info.name, seed, c, test::iterations_only(50000, seed == 2));
+      if (r.status != PlanStatus::Solved) continue;
+      ++solved;
+      EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);
+      EXPECT_EQ(oracle(r.path), "");
+      ASSERT_GE(r.path.size(), 3u);
+      const StateXYT& a = r.path[r.path.size() - 2];
+      const StateXYT& b = r.path.back();
+      EXPECT_LE(std::hypot(b.x - a.x, b.y - a.y) / (b.t - a.t) / 0.1, 0.5);
+      std::size_t m = r.path.size() - 1;
+      while (m > 0 && r.path[m].x == r.path[m - 1].x && r.path[m].y == r.path[m - 1].y) --m;
+      ASSERT_GT(m, 0u);
+      EXPECT_LE(std::abs(std::atan2(r.path[m].y - r.path[m - 1].y, r.path[m].x - r.path[m - 1].x)), 0.1);
+    }
+  }
+  EXPECT_GE(solved, runs - 2) << solved << " of " << runs;
+}
+
 TEST(TrafficRules, WithoutTheRulesThePathsRunTheLight) {
   const Scenario s = light_road();
   Constraints off;

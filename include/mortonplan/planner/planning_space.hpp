@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <random>
+#include <span>
 
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/core/aabb.hpp"
@@ -53,6 +54,15 @@ class PlanningSpace {
   /// speed and heading of this motion, as validate_path computes them; a motion that does not move in
   /// the plane is refused by an orientation interval, since its heading is an earlier motion's).
   bool arrives(const StateXYT& prev, const StateXYT& last) const;
+  /// The same for a path ending in the states `tail` (in path order; its heading is that of the
+  /// tail's last motion that moves, so a tail that ends by waiting needs the motion before the wait).
+  bool arrives(std::span<const StateXYT> tail) const;
+  /// For a goal that accepts a stop (goal_velocity on, 0 in its velocity interval): when `last`
+  /// lies in its region, the motion prev -> last moves in a heading it accepts, and its time window
+  /// is open after last.t, the state that waits at last.xy until max(window start, last.t + 1 step)
+  /// (capped at the window's end); a path ...prev, last, wait then arrives at speed 0. nullopt
+  /// otherwise. The caller checks the waiting motion.
+  std::optional<StateXYT> stop_in_goal(const StateXYT& prev, const StateXYT& last) const;
   /// The same for a path that is only the initial state (its heading: the initial orientation).
   bool start_arrives() const;
   /// Whether goal g accepts an arrival (speed [map units per time step], heading) under the goal rules.

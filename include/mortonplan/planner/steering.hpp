@@ -47,6 +47,8 @@ StateXYT steer(const StateXYT& from, const StateXYT& to, const SteerParams& p, b
 /// up at once on a target that fails it rather than step toward it until time runs out.
 bool within_speed_limits(const SteerParams& p, const StateXYT& from, const StateXYT& to);
 
+/// (Goal rules: the motion arrives as the goal asks, or, for a goal that accepts a stop, ends in its
+/// region where PlanningSpace::stop_in_goal then waits: callers add that wait.)
 /// A goal state reachable from `from` in one motion of at most `step`, or nullopt: for each goal
 /// alternative, the nearest goal point in the plane and the earliest admissible arrival time
 /// (after from.t, inside the goal interval, obeying the speed limit).

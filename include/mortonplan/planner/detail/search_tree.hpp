@@ -102,8 +102,10 @@ class SearchTree {
     if (backward_ && !exact_real) keep_speed_limit(real_from_(from), real_target);
     const StateXYT& a = backward_ ? real_target : real_[from];  // the motion in real time: a -> b
     const StateXYT& b = backward_ ? real_[from] : real_target;
-    // Into a backward root (a goal state): the path's last motion, which the goal may constrain.
-    if (backward_ && nodes_[from].parent == TreeNode::kNoParent && !space_.arrives(a, b)) {
+    // Into a backward root (a goal state): the path's last motion, which the goal may constrain (or
+    // the one before a stop there, which a join appends).
+    if (backward_ && nodes_[from].parent == TreeNode::kNoParent && !space_.arrives(a, b) &&
+        !space_.stop_in_goal(a, b)) {
       ++c_.kinematic_rejects;
       return std::nullopt;
     }
