@@ -86,6 +86,34 @@ const std::vector<ParamSpec>& common_planner_params() {
   return specs;
 }
 
+namespace {
+
+/// The traffic rules a run was under, as its failure message names them ("" for none).
+std::string rules_of(const Constraints& c) {
+  std::string out;
+  const auto add = [&](bool on, const char* name) {
+    if (on) out += (out.empty() ? "" : ", ") + std::string(name);
+  };
+  add(c.lane_direction, "lane direction");
+  add(c.speed_limits, "speed limits");
+  add(c.traffic_lights, "traffic lights");
+  add(c.goal_velocity, "goal velocity");
+  add(c.goal_orientation, "goal orientation");
+  return out;
+}
+
+/// A failed run under traffic rules says so: a user then knows what to relax.
+PlanResult& name_the_rules(PlanResult& r, const Constraints& c) {
+  if (r.status == PlanStatus::Failed) {
+    const std::string rules = rules_of(c);
+    if (!rules.empty())
+      r.message += " (under the traffic rules: " + rules + "; --ignore-traffic-rules plans without them)";
+  }
+  return r;
+}
+
+}  // namespace
+
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   // The run's deadline: the planner starts its own clock a moment later, so this one is never late.
   const Deadline deadline = Deadline::from_now(CommonParams::from(request.params).time_limit_s);
@@ -101,10 +129,10 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
     result.status = PlanStatus::Failed;
     result.message = "time limit reached";
     result.time_ms = deadline.elapsed_ms();
-    return result;
+    return name_the_rules(result, request.constraints);
   }
-  if (result.status != PlanStatus::Solved || !request.params.has("refine") || !request.params.boolean("refine"))
-    return result;
+  if (result.status != PlanStatus::Solved) return name_the_rules(result, request.constraints);
+  if (!request.params.has("refine") || !request.params.boolean("refine")) return result;
   const auto start = std::chrono::steady_clock::now();
   RefineOptions options;
   options.seed = request.seed;

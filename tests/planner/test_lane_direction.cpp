@@ -143,6 +143,10 @@ TEST(LaneDirection, NoPathWhenTheGoalLiesBehind) {
     req.params.set("max-iterations", "5000");
     const PlanResult r = run_planner(find_planner(name), req);
     EXPECT_NE(r.status, PlanStatus::Solved) << name;
+    // The failure names the rules it was under, and how to plan without them.
+    EXPECT_NE(r.message.find("(under the traffic rules: lane direction; --ignore-traffic-rules plans without them)"),
+              std::string::npos)
+        << r.message;
   }
 }
 
