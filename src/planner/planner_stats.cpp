@@ -88,6 +88,7 @@ nlohmann::json PlannerStats::to_json() const {
     put(j, "motion_checks", o.motion_checks);
     put(j, "motions_rejected_time", o.motions_rejected_time);
     put(j, "motions_rejected_speed", o.motions_rejected_speed);
+    put(j, "motions_rejected_rules", o.motions_rejected_rules);
     put(j, "motions_rejected_state", o.motions_rejected_state);
     put(j, "goal_samples", o.goal_samples);
     if (o.solutions) put(j, "ompl_solutions", *o.solutions);

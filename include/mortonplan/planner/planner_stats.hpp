@@ -74,6 +74,7 @@ struct OmplStats {
   std::uint64_t motion_checks = 0;
   std::uint64_t motions_rejected_time = 0;
   std::uint64_t motions_rejected_speed = 0;
+  std::uint64_t motions_rejected_rules = 0;  ///< the lanes' direction or speed limits, a red light
   std::uint64_t motions_rejected_state = 0;
   std::uint64_t goal_samples = 0;
   // ST-RRT* (ompl-strrt) only:

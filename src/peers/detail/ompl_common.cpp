@@ -81,6 +81,7 @@ void copy_counters(const Counters& counters, OmplStats& stats) {
   stats.motion_checks = counters.motion_checks;
   stats.motions_rejected_time = counters.motions_rejected_time;
   stats.motions_rejected_speed = counters.motions_rejected_speed;
+  stats.motions_rejected_rules = counters.motions_rejected_rules;
   stats.motions_rejected_state = counters.motions_rejected_state;
   stats.goal_samples = counters.goal_samples;
 }

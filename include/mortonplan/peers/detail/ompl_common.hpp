@@ -108,6 +108,7 @@ struct Counters {
   std::size_t motion_checks = 0;  ///< ompl-rrt: == RRT iterations (RRT::solve calls checkMotion once per loop)
   std::size_t motions_rejected_time = 0;
   std::size_t motions_rejected_speed = 0;
+  std::size_t motions_rejected_rules = 0;  ///< the lanes' direction or speed limit, a red light (exact)
   std::size_t motions_rejected_state = 0;
   std::size_t goal_samples = 0;
   std::size_t goal_time_rejections = 0;  ///< ompl-strrt: tree connections to a goal outside its time interval
@@ -131,6 +132,7 @@ class StateChecker final : public ob::StateValidityChecker {
     ++counters_->validity_checks;
     return !validator_->state_fault(s).has_value();
   }
+  const MotionValidator& validator() const { return *validator_; }
 
  private:
   const MotionValidator* validator_;
@@ -139,7 +141,9 @@ class StateChecker final : public ob::StateValidityChecker {
 };
 
 /// The sampling local planner (like ompl::base::DiscreteMotionValidator): exact tests of forward
-/// time (t strictly increases) and planar speed, then StateChecker at n evenly spaced states
+/// time (t strictly increases), planar speed and the traffic rules that belong to a motion rather
+/// than a state (the lanes' direction and speed limits, the stop lines at red: no state check can
+/// see them), then StateChecker at n evenly spaced states
 /// s1 + (s2 - s1) * i / n, i = 1..n, n = max(1, M::segments(s1, s2)). s1 is assumed valid (OMPL's
 /// contract). What happens between the checked states is not looked at: that is why the peers'
 /// paths are re-validated (validate_result).
@@ -185,6 +189,12 @@ class SamplingMotionValidator final : public ob::MotionValidator {
     }
     if (max_speed_ > 0.0 && norm(b.xy() - a.xy()) > max_speed_ * (b.t - a.t)) {
       ++counters_->motions_rejected_speed;
+      return 0.0;
+    }
+    const mortonplan::MotionValidator& v = checker_->validator();
+    if ((!v.lane_rules().empty() && !v.lane_rules().allows(a.xy(), b.xy(), b.t - a.t)) ||
+        (!v.stop_lines().empty() && v.stop_lines().check_motion(a, b))) {
+      ++counters_->motions_rejected_rules;
       return 0.0;
     }
     const unsigned n = std::max(1u, map_.segments(*si_, s1, s2));
