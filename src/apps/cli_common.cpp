@@ -273,6 +273,16 @@ std::string summary_text(const nlohmann::json& run) {
   os << "scenario     " << run.value("scenario", "") << " (" << run.value("benchmark_id", "") << ", planning problem "
      << run.value("planning_problem", 0LL) << ")\n";
   os << "planner      " << run.value("planner", "") << ", seed " << run.value("seed", 0ULL) << "\n";
+  if (const auto c = run.find("constraints"); c != run.end() && c->is_object()) {
+    Constraints on;
+    on.lane_direction = c->value("lane_direction", false);
+    on.speed_limits = c->value("speed_limits", false);
+    on.traffic_lights = c->value("traffic_lights", false);
+    on.goal_velocity = c->value("goal_velocity", false);
+    on.goal_orientation = c->value("goal_orientation", false);
+    const std::string rules = traffic_rules_text(on);
+    os << "rules        " << (rules.empty() ? std::string("none") : rules) << "\n";
+  }
   os << "status       " << run.value("status", "");
   if (!run.value("message", "").empty()) os << " (" << run.value("message", "") << ")";
   os << "\n";

@@ -74,14 +74,8 @@ class InfoCommand : public Command {
     }
     {
       // The traffic rules `plan` applies by default (docs/semantics.md, "Traffic rules").
-      const Constraints c = default_constraints(s);
-      std::vector<std::string> rules;
-      if (c.lane_direction) rules.emplace_back("lane direction");
-      if (c.speed_limits) rules.emplace_back("speed limits");
-      if (c.traffic_lights) rules.emplace_back("traffic lights");
-      if (c.goal_velocity) rules.emplace_back("goal velocity");
-      if (c.goal_orientation) rules.emplace_back("goal orientation");
-      os << "traffic rules  " << (rules.empty() ? std::string("none") : join(rules, ", "))
+      const std::string rules = traffic_rules_text(default_constraints(s));
+      os << "traffic rules  " << (rules.empty() ? std::string("none") : rules)
          << (is_synthetic(s) ? " (synthetic: its lanelet is the map)" : "") << "\n";
     }
     std::map<std::string, int> by_motion, by_type;

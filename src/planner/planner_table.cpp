@@ -88,24 +88,10 @@ const std::vector<ParamSpec>& common_planner_params() {
 
 namespace {
 
-/// The traffic rules a run was under, as its failure message names them ("" for none).
-std::string rules_of(const Constraints& c) {
-  std::string out;
-  const auto add = [&](bool on, const char* name) {
-    if (on) out += (out.empty() ? "" : ", ") + std::string(name);
-  };
-  add(c.lane_direction, "lane direction");
-  add(c.speed_limits, "speed limits");
-  add(c.traffic_lights, "traffic lights");
-  add(c.goal_velocity, "goal velocity");
-  add(c.goal_orientation, "goal orientation");
-  return out;
-}
-
 /// A failed run under traffic rules says so: a user then knows what to relax.
 PlanResult& name_the_rules(PlanResult& r, const Constraints& c) {
   if (r.status == PlanStatus::Failed) {
-    const std::string rules = rules_of(c);
+    const std::string rules = traffic_rules_text(c);
     if (!rules.empty())
       r.message += " (under the traffic rules: " + rules + "; --ignore-traffic-rules plans without them)";
   }

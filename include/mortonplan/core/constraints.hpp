@@ -1,6 +1,8 @@
 #pragma once
 // The motion constraints a path must satisfy besides collision freedom (docs/semantics.md).
 
+#include <string>
+
 namespace mortonplan {
 
 struct Constraints {
@@ -39,5 +41,20 @@ struct Constraints {
   /// last motion that moves in the plane (the initial orientation when none does).
   bool goal_orientation = false;
 };
+
+/// The traffic rules that are on, in the order of docs/semantics.md ("lane direction, speed limits,
+/// traffic lights, goal velocity, goal orientation"); "" for none. What messages and summaries name.
+inline std::string traffic_rules_text(const Constraints& c) {
+  std::string out;
+  const auto add = [&](bool on, const char* name) {
+    if (on) out += (out.empty() ? "" : ", ") + std::string(name);
+  };
+  add(c.lane_direction, "lane direction");
+  add(c.speed_limits, "speed limits");
+  add(c.traffic_lights, "traffic lights");
+  add(c.goal_velocity, "goal velocity");
+  add(c.goal_orientation, "goal orientation");
+  return out;
+}
 
 }  // namespace mortonplan
