@@ -710,10 +710,13 @@ class Reader {
         if (tv.lo != static_cast<double>(last + 1))
           fail(t, "expected time " + std::to_string(last + 1) + " (one step after the previous occupancy), found " +
                       std::to_string(static_cast<long long>(tv.lo)));
-        // An interval [a, b] occupies its shape at every step a..b (conservative).
+        // An interval [a, b] occupies its shape at every step a..b (conservative). The length is
+        // checked before the copies are made: a long interval is refused at once, not after
+        // gigabytes of copies.
+        if (tv.hi - tv.lo + 1.0 + static_cast<double>(o.occupancies.size()) > 10'000'000.0)
+          fail(t, "occupancy set too long");
         for (long long k = static_cast<long long>(tv.lo); k <= static_cast<long long>(tv.hi); ++k) {
           o.occupancies.push_back(set);
-          if (o.occupancies.size() > 10'000'000) fail(t, "occupancy set too long");
         }
         last = static_cast<long long>(tv.hi);
       }

@@ -409,6 +409,10 @@ const BadCase kBadCases[] = {
     {"occupancy interval reversed", "<time><exact>1</exact></time>\n      </occupancy>",
      "<time><intervalStart>2</intervalStart><intervalEnd>1</intervalEnd></time></occupancy>",
      "occupancy[1]/time: interval start 2 > end 1", ""},
+    // Refused before any copy is made (a 1-KB file once took 3 s and gigabytes to be refused).
+    {"occupancy interval too long", "<time><exact>1</exact></time>\n      </occupancy>",
+     "<time><intervalStart>1</intervalStart><intervalEnd>1000000000</intervalEnd></time></occupancy>",
+     "occupancy[1]/time: occupancy set too long", ""},
     {"position without point or region", "<position><point><x>2</x><y>2</y></point></position>", "<position/>",
      "state[1]/position: expected <point>, <rectangle>, <circle>, <polygon> or <lanelet>", ""},
     {"state position with dangling lanelet", "<position><point><x>2</x><y>2</y></point></position>",
