@@ -64,13 +64,11 @@ std::string oracle(const Path& path) {
   return "";
 }
 
-TEST(TrafficRules, EveryPlannerWaitsForGreenAndKeepsTheLimit) {
-  const Scenario s = light_road();
-  Constraints c;
-  c.road_keeping = true;
-  c.lane_direction = true;
-  c.speed_limits = true;
-  c.traffic_lights = true;
+/// Every planner of the table, seeds 1-3 (refinement on seed 2), 50 000 iterations: each solved
+/// path must pass the validator and the oracle, then `check`. Expects all but two runs solved (all
+/// of them when written).
+template <class Check>
+void every_planner(const Scenario& s, const Constraints& c, Check&& check) {
   int solved = 0, runs = 0;
   for (const PlannerInfo& info : planner_table()) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -81,10 +79,24 @@ TEST(TrafficRules, EveryPlannerWaitsForGreenAndKeepsTheLimit) {
       ++solved;
       EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);
       EXPECT_EQ(oracle(r.path), "");
-      EXPECT_GE(r.path.back().t, 70.0);  // 40 steps of red, then 30 units at 1 per step
+      check(r.path);
     }
   }
-  EXPECT_GE(solved, runs - 2) << solved << " of " << runs;  // 18 of 18 when written
+  EXPECT_GE(solved, runs - 2) << solved << " of " << runs;
+}
+
+/// Every rule on.
+Constraints all_rules() {
+  Constraints c;
+  c.road_keeping = c.lane_direction = c.speed_limits = c.traffic_lights = true;
+  c.goal_velocity = c.goal_orientation = true;
+  return c;
+}
+
+TEST(TrafficRules, EveryPlannerWaitsForGreenAndKeepsTheLimit) {
+  every_planner(light_road(), all_rules(), [](const Path& path) {
+    EXPECT_GE(path.back().t, 70.0);  // 40 steps of red, then 30 units at 1 per step
+  });
 }
 
 TEST(TrafficRules, EveryPlannerArrivesAsTheGoalAsks) {
@@ -93,29 +105,15 @@ TEST(TrafficRules, EveryPlannerArrivesAsTheGoalAsks) {
   Scenario s = light_road();
   s.problems[0].goals[0].velocity = Interval{5.0, 8.0};
   s.problems[0].goals[0].orientation = Interval{-0.1, 0.1};
-  Constraints c;
-  c.road_keeping = c.lane_direction = c.speed_limits = c.traffic_lights = true;
-  c.goal_velocity = c.goal_orientation = true;
-  int solved = 0, runs = 0;
-  for (const PlannerInfo& info : planner_table()) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      SCOPED_TRACE(info.name + " seed " + std::to_string(seed));
-      ++runs;
-      const PlanResult r = test::plan(s, info.name, seed, c, test::iterations_only(50000, seed == 2));
-      if (r.status != PlanStatus::Solved) continue;
-      ++solved;
-      EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);
-      EXPECT_EQ(oracle(r.path), "");
-      ASSERT_GE(r.path.size(), 2u);
-      const StateXYT& a = r.path[r.path.size() - 2];
-      const StateXYT& b = r.path.back();
-      const double mps = std::hypot(b.x - a.x, b.y - a.y) / (b.t - a.t) / 0.1;
-      EXPECT_GE(mps, 5.0);
-      EXPECT_LE(mps, 8.0);
-      EXPECT_LE(std::abs(std::atan2(b.y - a.y, b.x - a.x)), 0.1);
-    }
-  }
-  EXPECT_GE(solved, runs - 2) << solved << " of " << runs;
+  every_planner(s, all_rules(), [](const Path& path) {
+    ASSERT_GE(path.size(), 2u);
+    const StateXYT& a = path[path.size() - 2];
+    const StateXYT& b = path.back();
+    const double mps = std::hypot(b.x - a.x, b.y - a.y) / (b.t - a.t) / 0.1;
+    EXPECT_GE(mps, 5.0);
+    EXPECT_LE(mps, 8.0);
+    EXPECT_LE(std::abs(std::atan2(b.y - a.y, b.x - a.x)), 0.1);
+  });
 }
 
 TEST(TrafficRules, EveryPlannerStopsWhereTheGoalAsks) {
@@ -124,30 +122,16 @@ TEST(TrafficRules, EveryPlannerStopsWhereTheGoalAsks) {
   Scenario s = light_road();
   s.problems[0].goals[0].velocity = Interval{0.0, 0.5};
   s.problems[0].goals[0].orientation = Interval{-0.1, 0.1};
-  Constraints c;
-  c.road_keeping = c.lane_direction = c.speed_limits = c.traffic_lights = true;
-  c.goal_velocity = c.goal_orientation = true;
-  int solved = 0, runs = 0;
-  for (const PlannerInfo& info : planner_table()) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      SCOPED_TRACE(info.name + " seed " + std::to_string(seed));
-      ++runs;
-      const PlanResult r = test::plan(s, info.name, seed, c, test::iterations_only(50000, seed == 2));
-      if (r.status != PlanStatus::Solved) continue;
-      ++solved;
-      EXPECT_TRUE(validate_path(MotionValidator(s, c), s.problems[0], r.path).valid);
-      EXPECT_EQ(oracle(r.path), "");
-      ASSERT_GE(r.path.size(), 3u);
-      const StateXYT& a = r.path[r.path.size() - 2];
-      const StateXYT& b = r.path.back();
-      EXPECT_LE(std::hypot(b.x - a.x, b.y - a.y) / (b.t - a.t) / 0.1, 0.5);
-      std::size_t m = r.path.size() - 1;
-      while (m > 0 && r.path[m].x == r.path[m - 1].x && r.path[m].y == r.path[m - 1].y) --m;
-      ASSERT_GT(m, 0u);
-      EXPECT_LE(std::abs(std::atan2(r.path[m].y - r.path[m - 1].y, r.path[m].x - r.path[m - 1].x)), 0.1);
-    }
-  }
-  EXPECT_GE(solved, runs - 2) << solved << " of " << runs;
+  every_planner(s, all_rules(), [](const Path& path) {
+    ASSERT_GE(path.size(), 3u);
+    const StateXYT& a = path[path.size() - 2];
+    const StateXYT& b = path.back();
+    EXPECT_LE(std::hypot(b.x - a.x, b.y - a.y) / (b.t - a.t) / 0.1, 0.5);
+    std::size_t m = path.size() - 1;
+    while (m > 0 && path[m].x == path[m - 1].x && path[m].y == path[m - 1].y) --m;
+    ASSERT_GT(m, 0u);
+    EXPECT_LE(std::abs(std::atan2(path[m].y - path[m - 1].y, path[m].x - path[m - 1].x)), 0.1);
+  });
 }
 
 TEST(TrafficRules, WithoutTheRulesThePathsRunTheLight) {
