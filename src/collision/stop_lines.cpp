@@ -92,8 +92,7 @@ StopLines::StopLines(const Scenario& scenario, double radius, const Options& opt
                                    [&](const TrafficLight& t) { return t.id == ref; });
       if (it == scenario.traffic_lights.end() || !it->active || it->cycle.empty()) continue;
       // The reader guarantees durations >= 1; a light built otherwise without one binds no one.
-      if (std::any_of(it->cycle.begin(), it->cycle.end(), [](const LightPhase& p) { return p.duration < 1; }))
-        continue;
+      if (std::any_of(it->cycle.begin(), it->cycle.end(), [](const LightPhase& p) { return p.duration < 1; })) continue;
       if (std::none_of(it->cycle.begin(), it->cycle.end(), [&](const LightPhase& p) { return binds(p.color); }))
         continue;
       Line line{};
