@@ -1,5 +1,10 @@
 // `mortonplan plan` and `mortonplan validate`.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cli_common.hpp"
 #include "mortonplan/collision/motion_validator.hpp"
@@ -7,10 +12,31 @@
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/result_json.hpp"
+#include "mortonplan/io/commonroad_solution.hpp"
 #include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan::cli {
 namespace {
+
+/// Fails before any work when `file` cannot be a file to write: a directory, or in a directory
+/// that does not exist. (Whether it can really be written shows when it is written.)
+void check_output_path(const std::string& file, const std::string& flag) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (file.empty()) throw InputError(flag + ": expected a file name, found \"\"");
+  if (fs::is_directory(file, ec)) throw InputError(flag + ": cannot write " + file + " (it is a directory)");
+  const fs::path parent = fs::path(file).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(flag + ": cannot write " + file + " (no directory " + parent.string() + ")");
+}
+
+/// "N states at steps a..b" of a solution trajectory.
+std::string states_text(const Path& path) {
+  std::ostringstream os;
+  os << path.size() << " state" << (path.size() == 1 ? "" : "s") << " at steps " << std::llround(path.front().t) << ".."
+     << std::llround(path.back().t);
+  return os.str();
+}
 
 class PlanCommand : public Command {
  public:
@@ -21,6 +47,9 @@ class PlanCommand : public Command {
     sub->add_option("--planner", planner_, "planner name: " + names + " (default rrt)");
     seed_opt_ = sub->add_option("--seed", seed_, "random seed, integer >= 0 (default 1)");
     sub->add_option("--json", json_, "write the result as one JSON object to FILE ('-' = stdout, no summary)");
+    solution_opt_ = sub->add_option("--solution", solution_,
+                                    "when solved, write the path as a CommonRoad solution file (pmTrajectory at the "
+                                    "integer time steps, docs/commonroad.md) and check that trajectory");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
     params_.add_to(*sub);
@@ -31,6 +60,7 @@ class PlanCommand : public Command {
     const PlannerInfo& info = find_planner(planner_, "--planner");
     ParamSet params = planner_params(info, params_.given());
     const ConstraintOptions copt = constraints_.options();
+    if (solution_opt_->count()) check_output_path(solution_, "--solution");
     const Scenario scenario = load_scenario(scenario_);
     const std::size_t pi = choose_problem(scenario, problem_.id(), scenario_);
     PlanRequest req;
@@ -53,12 +83,43 @@ class PlanCommand : public Command {
     const nlohmann::json doc = run_to_json(result, rec);
     if (json_ != "-") std::cout << summary_text(doc) << std::flush;
     if (!json_.empty()) write_json(doc, json_, "--json");
-    return result.status == PlanStatus::Solved ? 0 : 1;
+    const bool solved = result.status == PlanStatus::Solved;
+    if (solution_opt_->count()) {
+      if (solved) {
+        write_and_check_solution(scenario, pi, req.constraints, result.path);
+      } else {
+        std::cerr << "mortonplan: --solution: " << solution_ << " not written (no path was found)\n";
+      }
+    }
+    return solved ? 0 : 1;
   }
 
  private:
-  std::string scenario_, planner_ = "rrt", seed_, json_;
+  /// Writes the solution file, reads it back and validates its integer-step trajectory (linear
+  /// between states) under the plan's constraints: one line "solution: FILE (...)" on stdout (on
+  /// stderr with --json -, which keeps stdout one JSON object).
+  void write_and_check_solution(const Scenario& scenario, std::size_t pi, const Constraints& constraints,
+                                const Path& path) const {
+    try {
+      write_solution(scenario, pi, path, solution_);
+    } catch (const InputError& e) {
+      throw InputError("--solution: " + std::string(e.what()));
+    }
+    const SolutionFile back = read_solution(solution_);
+    const Path& states = back.trajectories.front().path;
+    const MotionValidator validator(scenario, constraints);
+    const ValidationReport rep = validate_path(validator, scenario.problems[pi], states);
+    std::ostream& os = json_ == "-" ? std::cerr : std::cout;
+    os << "solution: " << solution_ << " (" << states_text(states) << "; "
+       << (rep.valid ? std::string("valid as written")
+                     : "the integer-step trajectory breaks the semantics: " + rep.reason)
+       << ")\n"
+       << std::flush;
+  }
+
+  std::string scenario_, planner_ = "rrt", seed_, json_, solution_;
   CLI::Option* seed_opt_ = nullptr;
+  CLI::Option* solution_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;
   ParamFlags params_;
@@ -69,7 +130,9 @@ class ValidateCommand : public Command {
   void add_to(CLI::App& app) override {
     sub = app.add_subcommand("validate", "check a result's path against a scenario (docs/semantics.md)");
     sub->add_option("scenario", scenario_, "CommonRoad XML file")->required();
-    sub->add_option("result", result_, "result JSON (as written by `plan --json`)")->required();
+    sub->add_option("result", result_,
+                    "result JSON (as written by `plan --json`) or CommonRoad solution file (`plan --solution`)")
+        ->required();
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
   }
@@ -78,6 +141,19 @@ class ValidateCommand : public Command {
     const ConstraintOptions copt = constraints_.options();
     const std::optional<std::int64_t> flag_problem = problem_.id();
     const Scenario scenario = load_scenario(scenario_);
+    if (is_xml_file(result_)) {
+      // A CommonRoad solution file: its trajectory for the flag's problem (else its first), judged
+      // under the scenario's default constraints and the flags.
+      const SolutionFile sol = read_solution(result_);
+      if (sol.benchmark_id != scenario.info.benchmark_id)
+        throw InputError(result_ + ": a solution for scenario '" + sol.benchmark_id + "', not for " + scenario_ +
+                         " (benchmark id '" + scenario.info.benchmark_id + "')");
+      const SolutionTrajectory* t = flag_problem ? sol.find(*flag_problem) : nullptr;
+      if (!t) t = &sol.trajectories.front();
+      const std::size_t pi = choose_problem(scenario, flag_problem ? flag_problem : t->planning_problem, scenario_);
+      const Constraints c = apply_constraint_options(default_constraints(scenario), scenario, copt);
+      return report(scenario, pi, c, t->path, "states");
+    }
     const ResultFile rf = read_result_file(result_);
     if (!rf.benchmark_id.empty() && rf.benchmark_id != scenario.info.benchmark_id)
       throw InputError(result_ + ": a result for scenario '" + rf.benchmark_id + "', not for " + scenario_ +
@@ -85,19 +161,36 @@ class ValidateCommand : public Command {
     const std::size_t pi = choose_problem(scenario, flag_problem ? flag_problem : rf.planning_problem, scenario_);
     const Constraints c =
         apply_constraint_options(rf.constraints ? *rf.constraints : default_constraints(scenario), scenario, copt);
+    return report(scenario, pi, c, rf.path, "waypoints");
+  }
+
+ private:
+  /// Whether the file's text starts as XML (a solution file); false when it cannot be read, so that
+  /// the result reader names the problem.
+  static bool is_xml_file(const std::string& file) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) return false;
+    std::ifstream in(file, std::ios::binary);
+    std::string head(4096, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+    return looks_like_xml(head);
+  }
+
+  static int report(const Scenario& scenario, std::size_t pi, const Constraints& c, const Path& path,
+                    const char* what) {
     const MotionValidator validator(scenario, c);
-    const ValidationReport rep = validate_path(validator, scenario.problems[pi], rf.path);
+    const ValidationReport rep = validate_path(validator, scenario.problems[pi], path);
     if (rep.valid) {
-      std::cout << "valid: " << rf.path.size() << " waypoints, planning problem " << scenario.problems[pi].id;
+      std::cout << "valid: " << path.size() << " " << what << ", planning problem " << scenario.problems[pi].id;
       if (rep.goal_index) std::cout << ", goal " << *rep.goal_index << " reached";
-      std::cout << " at t=" << rf.path.back().t << " [steps]\n";
+      std::cout << " at t=" << path.back().t << " [steps]\n";
       return 0;
     }
     std::cout << "invalid: " << rep.reason << "\n";
     return 1;
   }
 
- private:
   std::string scenario_, result_;
   ProblemFlag problem_;
   ConstraintFlags constraints_;

@@ -19,6 +19,7 @@
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
+#include "mortonplan/io/detail/xml_input.hpp"
 
 namespace mortonplan {
 namespace {
@@ -97,28 +98,12 @@ struct StateRead {
   long long time = 0;
 };
 
-class Reader {
+class Reader : detail::XmlInput {
  public:
-  Reader(std::string_view xml, std::string_view name) : xml_(xml), name_(name) {}
+  Reader(std::string_view xml, std::string_view name) : XmlInput(xml, name) {}
 
   Scenario read() {
-    const unsigned options = pugi::parse_default & ~pugi::parse_eol;  // keep offsets exact
-    const pugi::xml_parse_result res = doc_.load_buffer(xml_.data(), xml_.size(), options, pugi::encoding_utf8);
-    if (!res) fail_at(res.offset, "document", std::string("malformed XML: ") + res.description());
-    // pugixml is lenient about content outside the root element; XML is not.
-    int elements = 0;
-    for (const pugi::xml_node n : doc_.children()) {
-      if (n.type() == pugi::node_element && ++elements > 1)
-        fail_at(n.offset_debug(), "document", "malformed XML: more than one root element");
-      if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata)
-        fail_at(n.offset_debug(), "document", "malformed XML: text outside the root element");
-    }
-    const pugi::xml_node root = doc_.document_element();
-    if (root) check_prolog_and_tail(root.offset_debug());
-    if (!root || std::strcmp(root.name(), "commonRoad") != 0)
-      fail_at(root ? root.offset_debug() : 0, root ? root.name() : "document",
-              "expected the root element <commonRoad>");
-    root_ = root;
+    const pugi::xml_node root = load("commonRoad");
 
     Scenario s;
     s.source_file = std::string(name_);
@@ -187,104 +172,7 @@ class Reader {
   }
 
  private:
-  /// pugixml silently drops text outside the root element; XML forbids it. Checks that only the
-  /// XML declaration, comments, processing instructions and a DOCTYPE precede the root element
-  /// (whose name starts at root_offset) and that the document ends with '>' after trailing space.
-  void check_prolog_and_tail(std::ptrdiff_t root_offset) const {
-    const std::string_view x = xml_;
-    std::size_t i = x.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
-    const std::size_t root_lt = root_offset > 0 ? static_cast<std::size_t>(root_offset - 1) : 0;
-    auto skip_to = [&](std::string_view end) {
-      const std::size_t e = x.find(end, i);
-      i = e == std::string_view::npos ? root_lt : e + end.size();
-    };
-    while (i < root_lt) {
-      const char c = x[i];
-      if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
-        ++i;
-      } else if (x.substr(i, 2) == "<?") {
-        skip_to("?>");
-      } else if (x.substr(i, 4) == "<!--") {
-        skip_to("-->");
-      } else if (x.substr(i, 9) == "<!DOCTYPE") {
-        const std::size_t gt = x.find('>', i), lb = x.find('[', i);
-        skip_to(lb != std::string_view::npos && lb < gt ? "]>" : ">");
-      } else {
-        fail_at(static_cast<std::ptrdiff_t>(i), "document", "malformed XML: text outside the root element");
-      }
-    }
-    const std::size_t end = trim_right(x, kXmlWhitespace).size();
-    if (end == 0 || x[end - 1] != '>')
-      fail_at(static_cast<std::ptrdiff_t>(end), "document", "malformed XML: text outside the root element");
-  }
-
-  // ---- error reporting -------------------------------------------------------------------------
-
-  int line_at(std::ptrdiff_t offset) const {
-    if (offset < 0) return 0;
-    const auto end = xml_.begin() + std::min<std::ptrdiff_t>(offset, static_cast<std::ptrdiff_t>(xml_.size()));
-    return 1 + static_cast<int>(std::count(xml_.begin(), end, '\n'));
-  }
-
-  /// "dynamicObstacle[id=438]/trajectory/state[3]/time" (the root element is left out).
-  std::string path_of(pugi::xml_node n) const {
-    std::vector<std::string> parts;
-    for (; n && n != root_ && n.type() == pugi::node_element; n = n.parent()) {
-      std::string p = n.name();
-      if (const pugi::xml_attribute id = n.attribute("id")) {
-        p += "[id=" + std::string(id.value()) + "]";
-      } else {
-        int index = 1, count = 0;
-        for (pugi::xml_node s = n.previous_sibling(n.name()); s; s = s.previous_sibling(n.name())) ++index;
-        for (pugi::xml_node s = n.parent().child(n.name()); s; s = s.next_sibling(n.name())) ++count;
-        if (count > 1) p += "[" + std::to_string(index) + "]";
-      }
-      parts.push_back(std::move(p));
-    }
-    if (parts.empty()) return "commonRoad";
-    // Reversed in place, not through std::views::reverse: clang before 16 cannot instantiate
-    // libstdc++ 12's views over a container (ref_view), and the asan preset builds with clang-15.
-    std::reverse(parts.begin(), parts.end());
-    return join(parts, "/");
-  }
-
-  [[noreturn]] void fail_at(std::ptrdiff_t offset, std::string_view path, std::string_view what) const {
-    std::string msg = std::string(name_) + ":" + std::to_string(line_at(offset)) + ": " + std::string(path) + ": " +
-                      std::string(what);
-    std::replace(msg.begin(), msg.end(), '\n', ' ');
-    throw InputError(msg);
-  }
-  [[noreturn]] void fail(pugi::xml_node n, std::string_view what) const { fail_at(n.offset_debug(), path_of(n), what); }
-  /// Error about a missing child `child` of `n`.
-  [[noreturn]] void fail_missing(pugi::xml_node n, std::string_view child, std::string_view expected) const {
-    const std::string path = n == root_ ? std::string(child) : path_of(n) + "/" + std::string(child);
-    fail_at(n.offset_debug(), path, "missing; expected " + std::string(expected));
-  }
-
   // ---- primitive values ------------------------------------------------------------------------
-
-  static std::string text_of(pugi::xml_node n) { return n.text().get(); }
-
-  static std::string quoted(std::string_view s) {
-    constexpr std::size_t max_len = 40;
-    std::string q(1, '"');
-    q.append(s.substr(0, max_len));
-    q.append(s.size() > max_len ? "...\"" : "\"");
-    std::replace(q.begin(), q.end(), '\n', ' ');
-    return q;
-  }
-
-  pugi::xml_node required_child(pugi::xml_node n, const char* name, std::string_view expected = {}) const {
-    const pugi::xml_node c = n.child(name);
-    if (!c) fail_missing(n, name, expected.empty() ? "<" + std::string(name) + ">" : std::string(expected));
-    return c;
-  }
-
-  std::string required_attribute(pugi::xml_node n, const char* name) const {
-    const pugi::xml_attribute a = n.attribute(name);
-    if (!a) fail(n, "missing attribute " + std::string(name));
-    return a.value();
-  }
 
   double positive_attribute(pugi::xml_node n, const char* name) const {
     const std::string text = required_attribute(n, name);
@@ -292,14 +180,6 @@ class Reader {
     range_fault(n, std::string(name) + "=", v.fault, text, false);
     if (!v || v.value <= 0.0) fail(n, std::string(name) + "=" + quoted(text) + ": expected a positive finite number");
     return v.value;
-  }
-
-  /// A number beyond its type, or a decimal underflowing to 0: fails with that reason (the text
-  /// quoted, surrounding white space dropped), `prefix` naming the attribute ("id=") or "" for text.
-  void range_fault(pugi::xml_node n, const std::string& prefix, NumberFault fault, std::string_view text,
-                   bool integer) const {
-    if (fault != NumberFault::OutOfRange && fault != NumberFault::Underflow) return;
-    fail(n, prefix + number_range_reason(fault, quoted(trim(text, kXmlWhitespace)), integer));
   }
 
   std::int64_t id_of(pugi::xml_node n) const {
@@ -338,13 +218,6 @@ class Reader {
     return v.value;
   }
 
-  double number(pugi::xml_node n) const {
-    const char* text = n.text().get();
-    const auto v = detail::parse_decimal(text);
-    range_fault(n, "", v.fault, text, false);
-    if (!v) fail(n, "expected a finite number, found " + quoted(text));
-    return v.value;
-  }
   double number_child(pugi::xml_node n, const char* name) const { return number(required_child(n, name, "a number")); }
   double positive_child(pugi::xml_node n, const char* name) const {
     const pugi::xml_node c = required_child(n, name, "a positive number");
@@ -352,14 +225,6 @@ class Reader {
     if (!(v > 0.0)) fail(c, "expected a positive number, found " + quoted(c.text().get()));
     return v;
   }
-  long long integer(pugi::xml_node n) const {
-    const char* text = n.text().get();
-    const auto v = detail::parse_integer_text(text);
-    range_fault(n, "", v.fault, text, true);
-    if (!v) fail(n, "expected an integer, found " + quoted(text));
-    return v.value;
-  }
-
   /// <exact>v</exact> or <intervalStart>a</intervalStart><intervalEnd>b</intervalEnd> (a <= b).
   Value value(pugi::xml_node n, bool integral) const {
     auto get = [&](pugi::xml_node c) { return integral ? static_cast<double>(integer(c)) : number(c); };
@@ -518,14 +383,6 @@ class Reader {
     for (const pugi::xml_node r : n.children("trafficSignRef")) l.traffic_sign_refs.push_back(ref_of(r));
     for (const pugi::xml_node r : n.children("trafficLightRef")) l.traffic_light_refs.push_back(ref_of(r));
     return l;
-  }
-
-  /// The single child `name` of n, or an empty node; a second one is an error.
-  pugi::xml_node at_most_one(pugi::xml_node n, const char* name) const {
-    const pugi::xml_node c = n.child(name);
-    if (c && c.next_sibling(name))
-      fail(c.next_sibling(name), std::string("a second <") + name + ">: at most one is allowed");
-    return c;
   }
 
   /// <adjacentLeft ref="..." drivingDir="same|opposite"/>, or nullopt when absent.
@@ -826,10 +683,6 @@ class Reader {
     return p;
   }
 
-  std::string_view xml_;
-  std::string_view name_;
-  pugi::xml_document doc_;
-  pugi::xml_node root_;
   Version version_ = Version::V2020a;
   std::unordered_map<std::int64_t, std::size_t> lanelet_index_;
   const std::vector<Lanelet>* lanelets_ = nullptr;
@@ -840,9 +693,18 @@ class Reader {
 Scenario read_commonroad_string(std::string_view xml, std::string_view name) { return Reader(xml, name).read(); }
 
 Scenario read_commonroad(const std::filesystem::path& file) {
+  const std::string text = detail::read_text_file(file, "a CommonRoad XML file");
+  return read_commonroad_string(text, file.string());
+}
+
+// ---- detail::XmlInput: shared with the solution reader (io/detail/xml_input.hpp) -----------------
+
+namespace detail {
+
+std::string read_text_file(const std::filesystem::path& file, std::string_view expected) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
-    throw InputError(file.string() + ":0: file: is a directory, expected a CommonRoad XML file");
+    throw InputError(file.string() + ":0: file: is a directory, expected " + std::string(expected));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ":0: file: cannot be opened for reading");
   // One read of the whole file (an istreambuf_iterator copy costs about 15 instructions per byte,
@@ -860,7 +722,149 @@ Scenario read_commonroad(const std::filesystem::path& file) {
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   if (in.bad()) throw InputError(file.string() + ":0: file: read error");
-  return read_commonroad_string(text, file.string());
+  return text;
 }
 
+pugi::xml_node XmlInput::load(const char* root_name) {
+  const unsigned options = pugi::parse_default & ~pugi::parse_eol;  // keep offsets exact
+  const pugi::xml_parse_result res = doc_.load_buffer(xml_.data(), xml_.size(), options, pugi::encoding_utf8);
+  if (!res) fail_at(res.offset, "document", std::string("malformed XML: ") + res.description());
+  // pugixml is lenient about content outside the root element; XML is not.
+  int elements = 0;
+  for (const pugi::xml_node n : doc_.children()) {
+    if (n.type() == pugi::node_element && ++elements > 1)
+      fail_at(n.offset_debug(), "document", "malformed XML: more than one root element");
+    if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata)
+      fail_at(n.offset_debug(), "document", "malformed XML: text outside the root element");
+  }
+  const pugi::xml_node root = doc_.document_element();
+  if (root) check_prolog_and_tail(root.offset_debug());
+  if (!root || std::strcmp(root.name(), root_name) != 0)
+    fail_at(root ? root.offset_debug() : 0, root ? root.name() : "document",
+            "expected the root element <" + std::string(root_name) + ">");
+  root_ = root;
+  return root;
+}
+
+// pugixml silently drops text outside the root element; XML forbids it.
+void XmlInput::check_prolog_and_tail(std::ptrdiff_t root_offset) const {
+  const std::string_view x = xml_;
+  std::size_t i = x.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
+  const std::size_t root_lt = root_offset > 0 ? static_cast<std::size_t>(root_offset - 1) : 0;
+  auto skip_to = [&](std::string_view end) {
+    const std::size_t e = x.find(end, i);
+    i = e == std::string_view::npos ? root_lt : e + end.size();
+  };
+  while (i < root_lt) {
+    const char c = x[i];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+      ++i;
+    } else if (x.substr(i, 2) == "<?") {
+      skip_to("?>");
+    } else if (x.substr(i, 4) == "<!--") {
+      skip_to("-->");
+    } else if (x.substr(i, 9) == "<!DOCTYPE") {
+      const std::size_t gt = x.find('>', i), lb = x.find('[', i);
+      skip_to(lb != std::string_view::npos && lb < gt ? "]>" : ">");
+    } else {
+      fail_at(static_cast<std::ptrdiff_t>(i), "document", "malformed XML: text outside the root element");
+    }
+  }
+  const std::size_t end = trim_right(x, kXmlWhitespace).size();
+  if (end == 0 || x[end - 1] != '>')
+    fail_at(static_cast<std::ptrdiff_t>(end), "document", "malformed XML: text outside the root element");
+}
+
+int XmlInput::line_at(std::ptrdiff_t offset) const {
+  if (offset < 0) return 0;
+  const auto end = xml_.begin() + std::min<std::ptrdiff_t>(offset, static_cast<std::ptrdiff_t>(xml_.size()));
+  return 1 + static_cast<int>(std::count(xml_.begin(), end, '\n'));
+}
+
+std::string XmlInput::path_of(pugi::xml_node n) const {
+  std::vector<std::string> parts;
+  for (; n && n != root_ && n.type() == pugi::node_element; n = n.parent()) {
+    std::string p = n.name();
+    if (const pugi::xml_attribute id = n.attribute("id")) {
+      p += "[id=" + std::string(id.value()) + "]";
+    } else {
+      int index = 1, count = 0;
+      for (pugi::xml_node s = n.previous_sibling(n.name()); s; s = s.previous_sibling(n.name())) ++index;
+      for (pugi::xml_node s = n.parent().child(n.name()); s; s = s.next_sibling(n.name())) ++count;
+      if (count > 1) p += "[" + std::to_string(index) + "]";
+    }
+    parts.push_back(std::move(p));
+  }
+  if (parts.empty()) return root_ ? root_.name() : "document";
+  // Reversed in place, not through std::views::reverse: clang before 16 cannot instantiate
+  // libstdc++ 12's views over a container (ref_view), and the asan preset builds with clang-15.
+  std::reverse(parts.begin(), parts.end());
+  return join(parts, "/");
+}
+
+void XmlInput::fail_at(std::ptrdiff_t offset, std::string_view path, std::string_view what) const {
+  std::string msg =
+      std::string(name_) + ":" + std::to_string(line_at(offset)) + ": " + std::string(path) + ": " + std::string(what);
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  throw InputError(msg);
+}
+
+void XmlInput::fail(pugi::xml_node n, std::string_view what) const { fail_at(n.offset_debug(), path_of(n), what); }
+
+void XmlInput::fail_missing(pugi::xml_node n, std::string_view child, std::string_view expected) const {
+  const std::string path = n == root_ ? std::string(child) : path_of(n) + "/" + std::string(child);
+  fail_at(n.offset_debug(), path, "missing; expected " + std::string(expected));
+}
+
+std::string XmlInput::quoted(std::string_view s) {
+  constexpr std::size_t max_len = 40;
+  std::string q(1, '"');
+  q.append(s.substr(0, max_len));
+  q.append(s.size() > max_len ? "...\"" : "\"");
+  std::replace(q.begin(), q.end(), '\n', ' ');
+  return q;
+}
+
+pugi::xml_node XmlInput::required_child(pugi::xml_node n, const char* name, std::string_view expected) const {
+  const pugi::xml_node c = n.child(name);
+  if (!c) fail_missing(n, name, expected.empty() ? "<" + std::string(name) + ">" : std::string(expected));
+  return c;
+}
+
+std::string XmlInput::required_attribute(pugi::xml_node n, const char* name) const {
+  const pugi::xml_attribute a = n.attribute(name);
+  if (!a) fail(n, "missing attribute " + std::string(name));
+  return a.value();
+}
+
+pugi::xml_node XmlInput::at_most_one(pugi::xml_node n, const char* name) const {
+  const pugi::xml_node c = n.child(name);
+  if (c && c.next_sibling(name))
+    fail(c.next_sibling(name), std::string("a second <") + name + ">: at most one is allowed");
+  return c;
+}
+
+void XmlInput::range_fault(pugi::xml_node n, const std::string& prefix, NumberFault fault, std::string_view text,
+                           bool integer) const {
+  if (fault != NumberFault::OutOfRange && fault != NumberFault::Underflow) return;
+  fail(n, prefix + number_range_reason(fault, quoted(trim(text, kXmlWhitespace)), integer));
+}
+
+double XmlInput::number(pugi::xml_node n) const {
+  const char* text = n.text().get();
+  const auto v = parse_decimal(text);
+  range_fault(n, "", v.fault, text, false);
+  if (!v) fail(n, "expected a finite number, found " + quoted(text));
+  return v.value;
+}
+
+long long XmlInput::integer(pugi::xml_node n) const {
+  const char* text = n.text().get();
+  const auto v = parse_integer_text(text);
+  range_fault(n, "", v.fault, text, true);
+  if (!v) fail(n, "expected an integer, found " + quoted(text));
+  return v.value;
+}
+
+}  // namespace detail
 }  // namespace mortonplan

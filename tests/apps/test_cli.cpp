@@ -517,6 +517,106 @@ TEST_F(Cli, DemoWritesItsFolder) {
   EXPECT_EQ(run("validate " + p("demo/scenario.xml") + " " + p("demo/result.json")).rc, 0);
 }
 
+// ---- CommonRoad solution files (plan --solution, validate on a solution) -------------------------
+
+fs::path solution_schema() {
+  return fs::path(MORTONPLAN_SHARED_DATA) / "commonroad/schema/commonroad-io/CommonRoadSolution_schema.xsd";
+}
+
+/// "" when xmllint accepts the file against the solution schema, "skip" without xmllint or schema.
+std::string lint_solution(const fs::path& file) {
+  if (std::system("command -v xmllint >/dev/null 2>&1") != 0 || !fs::exists(solution_schema())) return "skip";
+  const fs::path log = file.string() + ".lint";
+  const int rc = std::system(("xmllint --noout --schema '" + solution_schema().string() + "' '" + file.string() +
+                              "' >'" + log.string() + "' 2>&1")
+                                 .c_str());
+  return rc == 0 ? std::string() : slurp(log);
+}
+
+TEST_F(Cli, PlanSolutionThenValidateTheFile) {
+  for (const int seed : {1, 2, 3}) {
+    const std::string sol = p("sol" + std::to_string(seed) + ".xml");
+    const CliRun r = run("plan " + p("a.xml") + " --seed " + std::to_string(seed) + " --solution " + sol);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const auto out = lines(r.out);
+    ASSERT_FALSE(out.empty());
+    const std::string& line = out.back();
+    EXPECT_EQ(line.rfind("solution: " + sol + " (", 0), 0u) << line;
+    EXPECT_NE(line.find(" states at steps 0.."), std::string::npos) << line;
+    const bool valid_as_written = line.find("; valid as written)") != std::string::npos;
+    EXPECT_TRUE(valid_as_written ||
+                line.find("; the integer-step trajectory breaks the semantics: ") != std::string::npos)
+        << line;
+    ASSERT_TRUE(fs::exists(sol));
+    const std::string lint = lint_solution(sol);
+    if (lint != "skip") {
+      EXPECT_EQ(lint, "") << sol;
+    }
+    // validate reads it back as what plan checked: the same verdict.
+    const CliRun v = run("validate " + p("a.xml") + " " + sol);
+    EXPECT_EQ(v.rc, valid_as_written ? 0 : 1) << v.out << v.err;
+    EXPECT_EQ(v.out.rfind(valid_as_written ? "valid: " : "invalid: ", 0), 0u) << v.out;
+    if (valid_as_written) {
+      EXPECT_NE(v.out.find(" states, planning problem 1"), std::string::npos) << v.out;
+    }
+  }
+}
+
+TEST_F(Cli, PlanSolutionWithJsonToStdoutKeepsStdoutOneObject) {
+  const CliRun r = run("plan " + p("a.xml") + " --seed 4 --json - --solution " + p("sol4.xml"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "solved");
+  EXPECT_EQ(r.err.rfind("solution: " + p("sol4.xml") + " (", 0), 0u) << r.err;
+  EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+}
+
+TEST_F(Cli, ValidateJudgesASolutionFileUnderTheFlags) {
+  // A hand-written trajectory: straight to the goal (100, 100) in 10 steps, through the obstacles or
+  // not; under --max-speed 1 [m/s] (dt = 1) its 14.1 m per step is too fast, whatever else holds.
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n<CommonRoadSolution benchmark_id=\"PM1:JB1:ZAM_Synthetic-l100_T10_N5_s1:2020a\">"
+      "<pmTrajectory planningProblem=\"1\">";
+  for (int k = 0; k <= 10; ++k)
+    xml += "<pmState><x>" + std::to_string(10 * k) + "</x><y>" + std::to_string(10 * k) +
+           "</y><xVelocity>10</xVelocity><yVelocity>10</yVelocity><time>" + std::to_string(k) + "</time></pmState>";
+  xml += "</pmTrajectory></CommonRoadSolution>\n";
+  write("hand.xml", xml);
+  const CliRun v = run("validate " + p("a.xml") + " " + p("hand.xml") + " --max-speed 1");
+  EXPECT_EQ(v.rc, 1) << v.out << v.err;
+  EXPECT_EQ(v.out.rfind("invalid: ", 0), 0u) << v.out;
+  // Another planning problem than the scenario has: the flag is checked against the scenario.
+  expect_bad("validate " + p("a.xml") + " " + p("hand.xml") + " --planning-problem 5", "5");
+}
+
+TEST_F(Cli, ValidateRefusesASolutionForAnotherScenario) {
+  ASSERT_EQ(run("generate --map-size 100 --time-steps 10 --obstacles 5 --seed 2 -o " + p("other.xml")).rc, 0);
+  ASSERT_EQ(run("plan " + p("a.xml") + " --seed 1 --solution " + p("sol-a.xml")).rc, 0);
+  expect_bad("validate " + p("other.xml") + " " + p("sol-a.xml"),
+             p("sol-a.xml") + ": a solution for scenario 'ZAM_Synthetic-l100_T10_N5_s1', not for " + p("other.xml") +
+                 " (benchmark id 'ZAM_Synthetic-l100_T10_N5_s2')");
+  // A broken solution file: the reader's one line, naming the file.
+  write("broken.xml", "<CommonRoadSolution benchmark_id=\"ZAM_Synthetic-l100_T10_N5_s1\">\n</CommonRoadSolution>\n");
+  expect_bad("validate " + p("a.xml") + " " + p("broken.xml"), p("broken.xml") + ":1: pmTrajectory: missing");
+}
+
+TEST_F(Cli, BadSolutionPathIsAUsageErrorBeforePlanning) {
+  const CliRun r = run("plan " + p("a.xml") + " --solution " + p("no-such-dir/s.xml"));
+  EXPECT_EQ(r.out, "");  // nothing planned
+  expect_bad("plan " + p("a.xml") + " --solution " + p("no-such-dir/s.xml"),
+             "--solution: cannot write " + p("no-such-dir/s.xml") + " (no directory " + p("no-such-dir") + ")");
+  expect_bad("plan " + p("a.xml") + " --solution " + dir.string(),
+             "--solution: cannot write " + dir.string() + " (it is a directory)");
+  expect_bad("plan " + p("a.xml") + " --solution", "--solution");
+}
+
+TEST_F(Cli, UnsolvedPlanWritesNoSolution) {
+  const CliRun r = run("plan " + p("a.xml") + " --max-iterations 1 --solution " + p("unsolved.xml"));
+  EXPECT_EQ(r.rc, 1) << r.out << r.err;
+  EXPECT_EQ(r.err, "mortonplan: --solution: " + p("unsolved.xml") + " not written (no path was found)\n");
+  EXPECT_FALSE(fs::exists(dir / "unsolved.xml"));
+}
+
 }  // namespace
 
 namespace {
@@ -538,6 +638,37 @@ TEST(CliSharedData, PlanValidateInfoOnARealScenario) {
   EXPECT_EQ(j["planning_problem"], 396);
   EXPECT_EQ(j["constraints"]["road_keeping"], true);
   EXPECT_EQ(std::system((cli + " validate '" + file.string() + "' " + res + " >/dev/null").c_str()), 0);
+  fs::remove_all(dir);
+}
+
+TEST(CliSharedData, PlanSolutionsOnRealScenariosValidate) {
+  const fs::path root = fs::path(MORTONPLAN_SHARED_DATA) / "commonroad/scenarios/2020a";
+  if (!fs::exists(root)) GTEST_SKIP() << "shared CommonRoad data not present: " << root;
+  const fs::path dir = fs::temp_directory_path() / ("mortonplan-cli-solution-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cli = "'" MORTONPLAN_CLI "'";
+  for (const char* name : {"USA_US101-3_5_T-1.xml", "DEU_Flensburg-16_1_T-1.xml"}) {
+    const fs::path file = root / name;
+    const fs::path sol = dir / (std::string(name) + ".solution.xml");
+    const fs::path out = dir / "out.txt";
+    const int plan = std::system((cli + " plan '" + file.string() + "' --seed 1 --time-limit 30 --solution '" +
+                                  sol.string() + "' >'" + out.string() + "' 2>&1")
+                                     .c_str());
+    ASSERT_TRUE(WIFEXITED(plan));
+    if (WEXITSTATUS(plan) == 1) continue;  // not solved within the limit: nothing written
+    ASSERT_EQ(WEXITSTATUS(plan), 0) << slurp(out);
+    const std::string text = slurp(out);
+    const bool valid_as_written = text.find("; valid as written)") != std::string::npos;
+    EXPECT_NE(text.find("solution: " + sol.string() + " ("), std::string::npos) << text;
+    const std::string lint = lint_solution(sol);
+    if (lint != "skip") {
+      EXPECT_EQ(lint, "") << name;
+    }
+    const int v =
+        std::system((cli + " validate '" + file.string() + "' '" + sol.string() + "' >'" + out.string() + "'").c_str());
+    ASSERT_TRUE(WIFEXITED(v));
+    EXPECT_EQ(WEXITSTATUS(v), valid_as_written ? 0 : 1) << name << ": " << slurp(out);
+  }
   fs::remove_all(dir);
 }
 

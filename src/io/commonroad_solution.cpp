@@ -1,0 +1,277 @@
+// CommonRoad solution files. See docs/commonroad.md ("Solution files").
+
+#include "mortonplan/io/commonroad_solution.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <pugixml.hpp>
+#include <sstream>
+#include <tuple>
+#include <utility>
+
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
+#include "mortonplan/io/detail/decimal.hpp"
+#include "mortonplan/io/detail/xml_input.hpp"
+
+namespace mortonplan {
+namespace {
+
+/// xs:int, the schema's type of a state's time.
+constexpr long long kMaxStep = 2147483647;
+/// Bounds the memory of a resampled path (10^7 states are about 400 MB of XML).
+constexpr long long kMaxStates = 10'000'000;
+
+constexpr const char* kTrajectoryKinds[] = {"pmTrajectory", "ksTrajectory", "stTrajectory", "mbTrajectory"};
+constexpr const char* kStateKinds[] = {"pmState", "ksState", "stState", "mbState"};
+
+[[noreturn]] void refuse(const std::string& what) { throw InputError("solution: " + what); }
+
+std::string shown(double v) { return std::isfinite(v) ? detail::format_decimal(v) : std::string("a non-finite value"); }
+
+/// "2024-05-01T12:00:00" (xs:dateTime, UTC).
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return buf;
+}
+
+class SolutionReader : detail::XmlInput {
+ public:
+  using XmlInput::XmlInput;
+
+  SolutionFile read() {
+    const pugi::xml_node root = load("CommonRoadSolution");
+    SolutionFile f;
+    read_benchmark_id(root, f);
+    f.date = root.attribute("date").value();
+    std::vector<pugi::xml_node> nodes;
+    for (const pugi::xml_node n : root.children()) {
+      if (n.type() != pugi::node_element) continue;
+      const std::string_view tag = n.name();
+      if (tag == "pmInputVector" || tag == "inputVector")
+        fail(n,
+             "input vectors are not read (they carry no positions); expected a trajectory: pmTrajectory, "
+             "ksTrajectory, stTrajectory or mbTrajectory");
+      int kind = -1;
+      for (int k = 0; k < 4; ++k)
+        if (tag == kTrajectoryKinds[k]) kind = k;
+      if (kind < 0) continue;
+      SolutionTrajectory t = read_trajectory(n, kind);
+      for (std::size_t i = 0; i < f.trajectories.size(); ++i)
+        if (f.trajectories[i].planning_problem == t.planning_problem)
+          fail(n, "a second trajectory for planning problem " + std::to_string(t.planning_problem) + " (the first is " +
+                      path_of(nodes[i]) + "); expected one per planning problem");
+      nodes.push_back(n);
+      f.trajectories.push_back(std::move(t));
+    }
+    if (f.trajectories.empty())
+      fail_missing(root, "pmTrajectory",
+                   "at least one trajectory (pmTrajectory, ksTrajectory, stTrajectory or mbTrajectory)");
+    return f;
+  }
+
+ private:
+  void read_benchmark_id(pugi::xml_node root, SolutionFile& f) const {
+    f.benchmark_attribute = required_attribute(root, "benchmark_id");
+    const std::string_view whole = trim(f.benchmark_attribute, kXmlWhitespace);
+    std::vector<std::string> fields;
+    std::size_t from = 0;
+    for (std::size_t colon; (colon = whole.find(':', from)) != std::string_view::npos; from = colon + 1)
+      fields.emplace_back(trim(whole.substr(from, colon - from), kXmlWhitespace));
+    fields.emplace_back(trim(whole.substr(from), kXmlWhitespace));
+    bool ok = fields.size() == 1 || fields.size() == 4;
+    for (const std::string& s : fields) ok = ok && !s.empty();
+    if (!ok)
+      fail(root, "benchmark_id=" + quoted(f.benchmark_attribute) +
+                     ": expected VEHICLE:COST:SCENARIO:VERSION (e.g. PM1:JB1:USA_US101-20_1_T-1:2020a) or a scenario's "
+                     "benchmark id");
+    if (fields.size() == 1) {
+      f.benchmark_id = fields[0];
+      return;
+    }
+    f.vehicle = fields[0];
+    f.cost_function = fields[1];
+    f.benchmark_id = fields[2];
+    f.version = fields[3];
+  }
+
+  /// The single child `name` of a state, required.
+  pugi::xml_node field(pugi::xml_node state, const char* name) const {
+    at_most_one(state, name);
+    return required_child(state, name, name == std::string_view("time") ? "an integer time step" : "a number");
+  }
+
+  SolutionTrajectory read_trajectory(pugi::xml_node n, int kind) const {
+    SolutionTrajectory t;
+    t.kind = kTrajectoryKinds[kind];
+    const std::string pp = required_attribute(n, "planningProblem");
+    const auto id = detail::parse_integer_text(pp);
+    range_fault(n, "planningProblem=", id.fault, pp, true);
+    if (!id) fail(n, "planningProblem=" + quoted(pp) + ": expected an integer (a planning problem id)");
+    t.planning_problem = id.value;
+    const char* state_tag = kStateKinds[kind];
+    const bool pm = kind == 0;
+    long long previous = 0;
+    for (const pugi::xml_node s : n.children()) {
+      if (s.type() != pugi::node_element) continue;
+      if (std::strcmp(s.name(), state_tag) != 0)
+        fail(s, std::string("unexpected element; expected <") + state_tag + ">");
+      const double x = number(field(s, "x"));
+      const double y = number(field(s, "y"));
+      Vec2 v;
+      if (pm) v = {number(field(s, "xVelocity")), number(field(s, "yVelocity"))};
+      const pugi::xml_node tn = field(s, "time");
+      const long long step = integer(tn);
+      if (step < 0 || step > kMaxStep)
+        fail(tn, "expected a time step in [0, 2147483647] (xs:int), found " + quoted(text_of(tn)));
+      if (!t.path.empty() && step != previous + 1)
+        fail(tn, "expected time " + std::to_string(previous + 1) + " (one step after the previous state), found " +
+                     std::to_string(step));
+      previous = step;
+      t.path.push_back({x, y, static_cast<double>(step)});
+      if (pm) t.velocity.push_back(v);
+    }
+    if (t.path.empty()) fail(n, std::string("expected at least one <") + state_tag + ">");
+    return t;
+  }
+};
+
+}  // namespace
+
+std::vector<SolutionState> solution_states(const Path& path, double dt) {
+  if (!(std::isfinite(dt) && dt > 0.0)) refuse("dt " + shown(dt) + ": expected a positive finite number");
+  if (path.empty()) refuse("the path is empty; expected at least one waypoint");
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const StateXYT& w = path[i];
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.t))
+      refuse("waypoint " + std::to_string(i) + ": expected finite x, y and t");
+    if (i > 0 && !(w.t > path[i - 1].t))
+      refuse("waypoint " + std::to_string(i) + ": t=" + shown(w.t) + " does not follow t=" + shown(path[i - 1].t) +
+             " (times must strictly increase)");
+  }
+  const double t0 = path.front().t, t_end = path.back().t;
+  if (t0 != std::floor(t0)) refuse("the path starts at t=" + shown(t0) + ", not at a whole time step");
+  const double last = std::ceil(t_end);
+  if (t0 < 0.0 || last > static_cast<double>(kMaxStep))
+    refuse("the path's steps " + shown(t0) + ".." + shown(last) + " leave xs:int's [0, 2147483647]");
+  const long long first = static_cast<long long>(t0), end = static_cast<long long>(last);
+  if (end - first + 1 > kMaxStates)
+    refuse("the path spans " + std::to_string(end - first + 1) + " time steps; at most 10000000 states are written");
+
+  const auto velocity = [&](std::size_t i) {  // of the segment path[i] -> path[i + 1] [map units per s]
+    const StateXYT &a = path[i], &b = path[i + 1];
+    const double per_step = dt * (b.t - a.t);
+    return std::pair{(b.x - a.x) / per_step, (b.y - a.y) / per_step};
+  };
+  std::vector<SolutionState> out;
+  out.reserve(static_cast<std::size_t>(end - first + 1));
+  std::size_t i = 0;  // path[i].t <= k < path[i + 1].t while k < t_end
+  for (long long k = first; k <= end; ++k) {
+    const double t = static_cast<double>(k);
+    SolutionState s;
+    s.step = k;
+    while (i + 1 < path.size() && path[i + 1].t <= t) ++i;
+    if (i + 1 == path.size()) {  // k >= t_end: the last state
+      s.x = path.back().x;
+      s.y = path.back().y;
+      if (t == t_end && path.size() > 1) std::tie(s.vx, s.vy) = velocity(path.size() - 2);
+    } else {
+      const StateXYT &a = path[i], &b = path[i + 1];
+      if (t == a.t) {
+        s.x = a.x;
+        s.y = a.y;
+      } else {
+        const double f = (t - a.t) / (b.t - a.t);
+        s.x = a.x + (b.x - a.x) * f;
+        s.y = a.y + (b.y - a.y) * f;
+      }
+      std::tie(s.vx, s.vy) = velocity(i);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+Path solution_path(const std::vector<SolutionState>& states) {
+  Path p;
+  p.reserve(states.size());
+  for (const SolutionState& s : states) p.push_back({s.x, s.y, static_cast<double>(s.step)});
+  return p;
+}
+
+std::string write_solution_string(const Scenario& scenario, std::size_t problem_index, const Path& path) {
+  if (problem_index >= scenario.problems.size())
+    throw InputError("write_solution: planning problem index " + std::to_string(problem_index) +
+                     " is out of range (the scenario has " + std::to_string(scenario.problems.size()) + ")");
+  const std::string& id = scenario.info.benchmark_id;
+  if (id.empty()) throw InputError("write_solution: the scenario has no benchmark id");
+  if (id.find(':') != std::string::npos)
+    throw InputError("write_solution: benchmark id '" + id + "' holds ':', which separates the solution's fields");
+  const std::vector<SolutionState> states = solution_states(path, scenario.dt);
+  const std::string version = scenario.info.version.empty() ? std::string("2020a") : scenario.info.version;
+
+  pugi::xml_document doc;
+  pugi::xml_node decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  decl.append_attribute("encoding") = "UTF-8";
+  pugi::xml_node root = doc.append_child("CommonRoadSolution");
+  const std::string benchmark =
+      std::string(kSolutionVehicleId) + ":" + std::string(kSolutionCostId) + ":" + id + ":" + version;
+  root.append_attribute("benchmark_id") = benchmark.c_str();
+  root.append_attribute("date") = utc_now().c_str();
+  pugi::xml_node traj = root.append_child("pmTrajectory");
+  traj.append_attribute("planningProblem") = static_cast<long long>(scenario.problems[problem_index].id);
+  const auto element = [](pugi::xml_node parent, const char* tag, double v) {
+    parent.append_child(tag).text().set(detail::format_decimal(v).c_str());
+  };
+  for (const SolutionState& s : states) {
+    pugi::xml_node st = traj.append_child("pmState");
+    element(st, "x", s.x);
+    element(st, "y", s.y);
+    element(st, "xVelocity", s.vx);
+    element(st, "yVelocity", s.vy);
+    st.append_child("time").text().set(static_cast<long long>(s.step));
+  }
+  std::ostringstream os;
+  doc.save(os, "  ", pugi::format_indent, pugi::encoding_utf8);
+  return std::move(os).str();
+}
+
+void write_solution(const Scenario& scenario, std::size_t problem_index, const Path& path,
+                    const std::filesystem::path& file) {
+  const std::string text = write_solution_string(scenario, problem_index, path);
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(file.string() + ": cannot be opened for writing");
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out) throw InputError(file.string() + ": write failed");
+}
+
+const SolutionTrajectory* SolutionFile::find(std::int64_t id) const {
+  for (const SolutionTrajectory& t : trajectories)
+    if (t.planning_problem == id) return &t;
+  return nullptr;
+}
+
+SolutionFile read_solution_string(std::string_view xml, std::string_view name) {
+  return SolutionReader(xml, name).read();
+}
+
+SolutionFile read_solution(const std::filesystem::path& file) {
+  const std::string text = detail::read_text_file(file, "a CommonRoad solution file");
+  return read_solution_string(text, file.string());
+}
+
+bool looks_like_xml(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = trim(text, kXmlWhitespace);
+  return !text.empty() && text.front() == '<';
+}
+
+}  // namespace mortonplan
