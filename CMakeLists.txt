@@ -15,6 +15,7 @@ set(MORTONPLAN_MORTON_IMPL "auto" CACHE STRING "Default Morton encoder of rrt-mo
 set_property(CACHE MORTONPLAN_MORTON_IMPL PROPERTY STRINGS auto bmi2 portable)
 option(MORTONPLAN_FUZZ "Build the libFuzzer targets of fuzz/ and their CTest runs (label fuzz); clang only, the asan and fuzz presets turn it on" OFF)
 option(MORTONPLAN_PCH "Precompile the heavy third-party headers (CLI11, nlohmann-json, GoogleTest) in the targets that use them in most of their files" ON)
+option(MORTONPLAN_PYTHON "Build the Python module `mortonplan` (pybind11, docs/python.md) when pybind11 and the Python headers are found" ON)
 option(MORTONPLAN_WITH_OMPL "Build the OMPL peer planners (ompl-rrt; ompl-strrt with OMPL >= 1.6) when OMPL is found" ON)
 
 include(GNUInstallDirs)
@@ -154,6 +155,7 @@ if(MORTONPLAN_HAVE_OMPL)
   # the imported target ompl::ompl for 2.x).
   list(GET OMPL_LIBRARIES 0 MORTONPLAN_OMPL_LIBRARY)
   target_link_libraries(mortonplan_ompl PUBLIC mortonplan_planner PRIVATE ${MORTONPLAN_OMPL_LIBRARY})
+  set_target_properties(mortonplan_ompl PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
   # Only what links the peer (the CLI, test_peers) sees the macros; the installed libraries and
   # headers do not depend on them.
   target_compile_definitions(mortonplan_ompl INTERFACE MORTONPLAN_HAVE_OMPL=1)
@@ -191,6 +193,44 @@ if(MORTONPLAN_PCH)
 endif()
 set_target_properties(mortonplan_cli PROPERTIES OUTPUT_NAME mortonplan)
 
+# ---- Python module (docs/python.md) ---------------------------------------------------------
+# `import mortonplan`: one extension module linking the static areas (and the OMPL peer), built
+# into <build dir>/python. The Python is the system's (/usr/bin/python3: Debian's, whose numpy and
+# pytest scripts/setup.sh installs) unless -DPython_EXECUTABLE=... names another; the module is
+# installed into its dist-packages (MORTONPLAN_PYTHON_INSTALL_DIR, under the install prefix: with
+# /usr/local, the prefix setup.sh installs to, and with /usr, the Debian package's, both are on
+# Debian's sys.path).
+set(MORTONPLAN_HAVE_PYTHON OFF)
+if(MORTONPLAN_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(MORTONPLAN_HAVE_PYTHON ON)
+    # NO_EXTRAS: no LTO (the areas are static archives built without it) and no stripping.
+    pybind11_add_module(mortonplan_python MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/src/python/module.cpp)
+    set_target_properties(mortonplan_python PROPERTIES OUTPUT_NAME mortonplan CXX_VISIBILITY_PRESET hidden
+      VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+    target_link_libraries(mortonplan_python PRIVATE mortonplan_eval)
+    target_compile_options(mortonplan_python PRIVATE ${MORTONPLAN_WARNINGS})
+    if(MORTONPLAN_HAVE_OMPL)
+      target_link_libraries(mortonplan_python PRIVATE mortonplan_ompl)
+      set_target_properties(mortonplan_python PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
+    endif()
+    set(MORTONPLAN_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+      CACHE STRING "where the Python module is installed, relative to the install prefix")
+    install(TARGETS mortonplan_python LIBRARY DESTINATION ${MORTONPLAN_PYTHON_INSTALL_DIR} COMPONENT python)
+    message(STATUS "mortonplan: Python module for ${Python_EXECUTABLE} (${Python_VERSION}), pybind11 ${pybind11_VERSION}")
+  else()
+    message(STATUS "mortonplan: no Python module (needs pybind11-dev and python3-dev: scripts/setup.sh installs them)")
+  endif()
+endif()
+
 # ---- install + exported package -------------------------------------------------------------
 # The peer's header stays out: mortonplan_ompl is not installed.
 install(DIRECTORY include/mortonplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN peers EXCLUDE)
@@ -205,6 +245,32 @@ configure_package_config_file(cmake/mortonplanConfig.cmake.in ${PROJECT_BINARY_D
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/mortonplanConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/mortonplanConfig.cmake ${PROJECT_BINARY_DIR}/mortonplanConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mortonplan)
+
+# ---- Debian package (docs/packaging.md) ------------------------------------------------------
+# `cpack -G DEB` in the build directory: one package with the CLI, the static libraries, the
+# headers, the CMake package, the plotting tools and the Python module, installed under /usr.
+# Run-time libraries are found by dpkg-shlibdeps; the headers' and CMake package's dependencies
+# (what mortonplanConfig.cmake finds) and the Python module's are named here.
+set(CPACK_PACKAGE_NAME mortonplan)
+set(CPACK_PACKAGE_VENDOR "mortonplan developers")
+set(CPACK_PACKAGE_CONTACT "mortonplan developers <mortonplan@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "space-time path planning among moving obstacles on CommonRoad scenarios")
+set(CPACK_PACKAGE_DESCRIPTION "RRT-family planners in (x, y, t) with exact continuous-time collision checking and the Morton-code memoization of Luo and Suh, with its hardware model; reads CommonRoad scenarios. Command-line tool, C++ library and CMake package, Python module.")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(MORTONPLAN_DEB_DEPENDS "libpugixml-dev, nlohmann-json3-dev, libnanoflann-dev, libfcl-dev")
+if(MORTONPLAN_HAVE_PYTHON)
+  math(EXPR MORTONPLAN_PY_NEXT_MINOR "${Python_VERSION_MINOR} + 1")
+  string(APPEND MORTONPLAN_DEB_DEPENDS ", python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), "
+    "python3 (<< ${Python_VERSION_MAJOR}.${MORTONPLAN_PY_NEXT_MINOR}), python3-numpy")
+endif()
+set(CPACK_DEBIAN_PACKAGE_DEPENDS ${MORTONPLAN_DEB_DEPENDS})
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, valgrind")
+set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://localhost/mortonplan")
+include(CPack)
 
 # ---- tests ------------------------------------------------------------------------------------
 if(MORTONPLAN_BUILD_TESTS)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # mortonplan setup: installs missing Debian packages, builds, then runs the main job or the tests.
-#   scripts/setup.sh          install + Release build + `mortonplan demo` (the quick start)
+#   scripts/setup.sh          install + Release build + the Python module into the system Python +
+#                             `mortonplan demo` (the quick start)
 #   scripts/setup.sh test     install + every check (what .ci/run runs), in this order:
 #     1. Release build (build/release), then ctest: every test
 #     2. sanitizer build (preset asan: clang-15, Debug, AddressSanitizer + UndefinedBehaviorSanitizer,
@@ -20,7 +21,8 @@ case "$mode" in demo|test) ;; *) echo "setup.sh: unknown mode '$mode' (expected 
 
 packages=(build-essential cmake pkg-config libnanoflann-dev libkdtree++-dev libpugixml-dev nlohmann-json3-dev
   libcli11-dev libfcl-dev libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib
-  libxml2-utils clang-format clang-15 libfuzzer-15-dev)
+  libxml2-utils clang-format clang-15 libfuzzer-15-dev python3-dev pybind11-dev python3-pybind11 python3-numpy
+  python3-pytest dpkg-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -36,6 +38,13 @@ build="${BUILD_DIR:-build/release}"
 jobs="${JOBS:-$(nproc)}"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$jobs"
+# The Python module into the system Python's dist-packages (under /usr/local), so that
+# `python3 -c "import mortonplan"` works (docs/python.md).
+if compgen -G "$build/python/mortonplan.*.so" >/dev/null; then
+  if [ "$(id -u)" -ne 0 ]; then sudo=sudo; else sudo=; fi
+  $sudo cmake --install "$build" --component python >/dev/null
+  echo "setup.sh: Python module installed ($(/usr/bin/python3 -c 'import mortonplan; print(mortonplan.__file__)'))"
+fi
 
 if [ "$mode" = demo ]; then
   "$build/mortonplan" demo

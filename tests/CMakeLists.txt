@@ -97,6 +97,24 @@ add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.
   "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
 
+# The Python module (docs/python.md): pytest on tests/python, against the module of this build and
+# its CLI. Not in the sanitizer build (MORTONPLAN_PYTHON is off there: the interpreter is not
+# instrumented).
+if(MORTONPLAN_HAVE_PYTHON)
+  add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider -o console_output_style=classic
+    ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MORTONPLAN_CLI=$<TARGET_FILE:mortonplan_cli>;MORTONPLAN_SHARED_DATA=${MORTONPLAN_SHARED_DATA};MORTONPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+# The Debian package (docs/packaging.md): cpack -G DEB, unpacked with dpkg -x into a scratch root,
+# whose CLI runs `demo` and whose Python module imports and plans. Not in the sanitizer build.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME debian_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/run.sh ${PROJECT_BINARY_DIR}
+    "${Python_EXECUTABLE}")
+  set_tests_properties(debian_package PROPERTIES LABELS package TIMEOUT 900 RUN_SERIAL ON SKIP_RETURN_CODE 77)
+endif()
+
 # The layering: an include against the area arrows fails to compile, a permitted one compiles.
 add_subdirectory(layering)
 

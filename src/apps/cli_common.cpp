@@ -17,6 +17,7 @@
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/process.hpp"
+#include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/planner/planner.hpp"
 
@@ -26,6 +27,11 @@ namespace {
 std::optional<std::filesystem::path> find_tool_script(const std::string& name) {
   std::vector<std::filesystem::path> dirs;
   if (const char* env = std::getenv("MORTONPLAN_TOOLS"); env && *env) dirs.emplace_back(env);
+  // An installed binary's own share/ (BIN/../share/mortonplan/tools): a package unpacked anywhere
+  // (dpkg -x) finds its tools; in the build tree this does not exist.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "mortonplan" / "tools");
 #ifdef MORTONPLAN_TOOLS_DIR
   dirs.emplace_back(MORTONPLAN_TOOLS_DIR);
 #endif
@@ -33,7 +39,6 @@ std::optional<std::filesystem::path> find_tool_script(const std::string& name) {
   dirs.emplace_back(MORTONPLAN_INSTALLED_TOOLS_DIR);
 #endif
   for (const auto& d : dirs) {
-    std::error_code ec;
     if (std::filesystem::is_regular_file(d / name, ec)) return d / name;
   }
   return std::nullopt;
@@ -131,9 +136,9 @@ void ConstraintFlags::add_to(CLI::App& app) {
 
 ConstraintOptions ConstraintFlags::options() const {
   ConstraintOptions o;
-  if (radius_opt_->count()) o.radius = parse_real_in(radius_, "--radius", 0.0, 1e300);
-  if (clearance_opt_->count()) o.clearance = parse_real_in(clearance_, "--clearance", 0.0, 1e300);
-  if (max_speed_opt_->count()) o.max_speed_mps = parse_real_in(max_speed_, "--max-speed", 0.0, 1e300);
+  if (radius_opt_->count()) set_constraint_option(o, "radius", radius_);
+  if (clearance_opt_->count()) set_constraint_option(o, "clearance", clearance_);
+  if (max_speed_opt_->count()) set_constraint_option(o, "max-speed", max_speed_);
   o.off_road = off_road_;
   o.ignore_lane_direction = ignore_lane_direction_;
   o.ignore_speed_limits = ignore_speed_limits_;
@@ -142,7 +147,7 @@ ConstraintOptions ConstraintFlags::options() const {
   o.stop_at_yellow = stop_at_yellow_;
   o.ignore_goal_velocity = ignore_goal_velocity_;
   o.ignore_goal_orientation = ignore_goal_orientation_;
-  if (lane_angle_opt_->count()) o.lane_angle_deg = parse_real_in(lane_angle_, "--lane-angle", 0.0, 180.0);
+  if (lane_angle_opt_->count()) set_constraint_option(o, "lane-angle", lane_angle_);
   o.opposite_lanes = opposite_lanes_;
   return o;
 }
@@ -273,14 +278,8 @@ std::string summary_text(const nlohmann::json& run) {
   os << "scenario     " << run.value("scenario", "") << " (" << run.value("benchmark_id", "") << ", planning problem "
      << run.value("planning_problem", 0LL) << ")\n";
   os << "planner      " << run.value("planner", "") << ", seed " << run.value("seed", 0ULL) << "\n";
-  if (const auto c = run.find("constraints"); c != run.end() && c->is_object()) {
-    Constraints on;
-    on.lane_direction = c->value("lane_direction", false);
-    on.speed_limits = c->value("speed_limits", false);
-    on.traffic_lights = c->value("traffic_lights", false);
-    on.goal_velocity = c->value("goal_velocity", false);
-    on.goal_orientation = c->value("goal_orientation", false);
-    const std::string rules = traffic_rules_text(on);
+  if (const std::optional<Constraints> on = read_result_json(run, "result").constraints) {
+    const std::string rules = traffic_rules_text(*on);
     os << "rules        " << (rules.empty() ? std::string("none") : rules) << "\n";
   }
   os << "status       " << run.value("status", "");

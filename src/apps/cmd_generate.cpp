@@ -32,15 +32,17 @@ class GenerateCommand : public Command {
     sub->add_flag("--exact-time-goal", exact_time_goal_, "the goal's time is exactly T instead of [0, T]");
   }
 
-  /// The style options (allowed with and without --suite) applied to c.
-  void apply_style(SyntheticConfig& c) const {
-    if (style_opt_->count()) c.style = parse_choice(kSyntheticStyleChoices, style_, "--style");
-    if (gap_opt_->count() && c.style != SyntheticStyle::Gate && c.style != SyntheticStyle::Corridor)
-      throw InputError("--gap: only with --style gate or corridor");
-    if (window_opt_->count() && c.style != SyntheticStyle::Gate) throw InputError("--window: only with --style gate");
-    if (gap_opt_->count()) c.gap = parse_real_in(gap_, "--gap", 1e-9, 1e6);
-    if (window_opt_->count()) c.window = static_cast<int>(parse_integer_in(window_, "--window", 1, 100000));
-    c.exact_time_goal = exact_time_goal_;
+  /// The options given, by flag name; with `all` false only the style options (allowed with --suite).
+  ParamOverrides given(bool all) const {
+    ParamOverrides out;
+    const std::pair<CLI::Option*, const std::string*> opts[] = {
+        {map_opt_, &map_size_}, {steps_opt_, &steps_}, {obst_opt_, &obstacles_}, {seed_opt_, &seed_},
+        {style_opt_, &style_},  {gap_opt_, &gap_},     {window_opt_, &window_}};
+    for (const auto& [o, v] : opts)
+      if (o->count() && (all || (o != map_opt_ && o != steps_opt_ && o != obst_opt_ && o != seed_opt_)))
+        out.emplace_back(o->get_name().substr(2), *v);
+    if (exact_time_goal_) out.emplace_back("exact-time-goal", "true");
+    return out;
   }
 
   int run() override {
@@ -54,7 +56,7 @@ class GenerateCommand : public Command {
         throw InputError("--suite: cannot create directory " + suite_ + (ec ? " (" + ec.message() + ")" : ""));
       std::size_t n = 0;
       for (SyntheticConfig c : paper_suite_configs()) {
-        apply_style(c);
+        apply_synthetic_options(c, given(false));
         for (long long s = 1; s <= m; ++s) {
           c.seed = static_cast<std::uint64_t>(s);
           write_commonroad(generate_synthetic(c), std::filesystem::path(suite_) / (synthetic_name(c) + ".xml"));
@@ -67,11 +69,7 @@ class GenerateCommand : public Command {
     if (seeds_opt_->count()) throw InputError("--seeds: only with --suite (use --seed for one scenario)");
     if (!out_opt_->count()) throw InputError("generate: expected -o FILE.xml or --suite DIR");
     SyntheticConfig c;
-    if (map_opt_->count()) c.map_size = parse_real_in(map_size_, "--map-size", 1e-9, 1e6);
-    if (steps_opt_->count()) c.time_steps = static_cast<int>(parse_integer_in(steps_, "--time-steps", 1, 100000));
-    if (obst_opt_->count()) c.obstacles = static_cast<int>(parse_integer_in(obstacles_, "--obstacles", 0, 100000));
-    if (seed_opt_->count()) c.seed = parse_seed(seed_, "--seed");
-    apply_style(c);
+    apply_synthetic_options(c, given(true));
     write_commonroad(generate_synthetic(c), out_);
     std::cout << "wrote " << synthetic_name(c) << " to " << out_ << "\n";
     return 0;

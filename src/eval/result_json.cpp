@@ -139,8 +139,10 @@ nlohmann::json run_to_json(const PlanResult& result, const RunRecord& record) {
   return j;
 }
 
-ResultFile read_result_file(const std::filesystem::path& file) {
-  const nlohmann::json doc = read_json_file(file);
+ResultFile read_result_file(const std::filesystem::path& file) { return read_result_json(read_json_file(file), file); }
+
+ResultFile read_result_json(const nlohmann::json& doc, const std::filesystem::path& file) {
+  if (!doc.is_object()) fail(file, "expected a JSON object");
   ResultFile r;
   r.path = parse_path(doc, file);
   if (auto it = doc.find("status"); it != doc.end()) {

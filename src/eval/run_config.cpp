@@ -1,7 +1,9 @@
 #include "mortonplan/eval/run_config.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <regex>
 
 #include "mortonplan/collision/lane_rules.hpp"
@@ -16,7 +18,94 @@ std::string param_names(const ParamSet& p) {
   return join(p.specs(), ", ", [](const ParamSpec& s) { return "--" + s.name; });
 }
 
+bool parse_flag_bool(std::string_view text, std::string_view flag) {
+  if (text == "1" || text == "true" || text == "on") return true;
+  if (text == "0" || text == "false" || text == "off") return false;
+  throw InputError("--" + std::string(flag) + ": expected true or false, got '" + std::string(text) + "'");
+}
+
+using NumberSlot = std::optional<double> ConstraintOptions::*;
+using BoolSlot = bool ConstraintOptions::*;
+struct ConstraintOptionSlot {
+  std::string_view name;
+  NumberSlot number = nullptr;
+  BoolSlot flag = nullptr;
+  double max = 1e300;  ///< numbers: the range is [0, max]
+};
+constexpr std::array<ConstraintOptionSlot, 13> kConstraintOptions{{
+    {"radius", &ConstraintOptions::radius, nullptr},
+    {"clearance", &ConstraintOptions::clearance, nullptr},
+    {"max-speed", &ConstraintOptions::max_speed_mps, nullptr},
+    {"lane-angle", &ConstraintOptions::lane_angle_deg, nullptr, 180.0},
+    {"off-road", nullptr, &ConstraintOptions::off_road},
+    {"ignore-lane-direction", nullptr, &ConstraintOptions::ignore_lane_direction},
+    {"opposite-lanes", nullptr, &ConstraintOptions::opposite_lanes},
+    {"ignore-speed-limits", nullptr, &ConstraintOptions::ignore_speed_limits},
+    {"ignore-traffic-lights", nullptr, &ConstraintOptions::ignore_traffic_lights},
+    {"stop-at-yellow", nullptr, &ConstraintOptions::stop_at_yellow},
+    {"ignore-goal-velocity", nullptr, &ConstraintOptions::ignore_goal_velocity},
+    {"ignore-goal-orientation", nullptr, &ConstraintOptions::ignore_goal_orientation},
+    {"ignore-traffic-rules", nullptr, &ConstraintOptions::ignore_traffic_rules},
+}};
+
 }  // namespace
+
+bool is_constraint_option(std::string_view name) {
+  return std::any_of(kConstraintOptions.begin(), kConstraintOptions.end(),
+                     [&](const ConstraintOptionSlot& s) { return s.name == name; });
+}
+
+const std::vector<std::string>& constraint_option_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const ConstraintOptionSlot& s : kConstraintOptions) out.emplace_back(s.name);
+    return out;
+  }();
+  return names;
+}
+
+void set_constraint_option(ConstraintOptions& options, std::string_view name, std::string_view text) {
+  for (const ConstraintOptionSlot& s : kConstraintOptions) {
+    if (s.name != name) continue;
+    const std::string flag = "--" + std::string(name);
+    if (s.number)
+      options.*s.number = parse_real_in(text, flag, 0.0, s.max);
+    else
+      options.*s.flag = parse_flag_bool(text, name);
+    return;
+  }
+  throw InputError("--" + std::string(name) + ": not a constraint option");
+}
+
+void apply_synthetic_options(SyntheticConfig& c, const ParamOverrides& options) {
+  const auto find = [&](std::string_view name) -> const std::string* {
+    const std::string* found = nullptr;
+    for (const auto& [n, v] : options)
+      if (n == name) found = &v;
+    return found;
+  };
+  static constexpr std::array<std::string_view, 8> kNames{"map-size", "time-steps", "obstacles", "seed",
+                                                          "style",    "gap",        "window",    "exact-time-goal"};
+  for (const auto& [n, v] : options)
+    if (std::find(kNames.begin(), kNames.end(), n) == kNames.end())
+      throw InputError("--" + n + ": not an option of generate (its options: --" + join(kNames, ", --") + ")");
+  if (const std::string* v = find("map-size")) c.map_size = parse_real_in(*v, "--map-size", 1e-9, 1e6);
+  if (const std::string* v = find("time-steps"))
+    c.time_steps = static_cast<int>(parse_integer_in(*v, "--time-steps", 1, 100000));
+  if (const std::string* v = find("obstacles"))
+    c.obstacles = static_cast<int>(parse_integer_in(*v, "--obstacles", 0, 100000));
+  if (const std::string* v = find("seed"))
+    c.seed = static_cast<std::uint64_t>(parse_integer_in(*v, "--seed", 0, std::numeric_limits<long long>::max()));
+  if (const std::string* v = find("style")) c.style = parse_choice(kSyntheticStyleChoices, *v, "--style");
+  const std::string* gap = find("gap");
+  const std::string* window = find("window");
+  if (gap && c.style != SyntheticStyle::Gate && c.style != SyntheticStyle::Corridor)
+    throw InputError("--gap: only with --style gate or corridor");
+  if (window && c.style != SyntheticStyle::Gate) throw InputError("--window: only with --style gate");
+  if (gap) c.gap = parse_real_in(*gap, "--gap", 1e-9, 1e6);
+  if (window) c.window = static_cast<int>(parse_integer_in(*window, "--window", 1, 100000));
+  if (const std::string* v = find("exact-time-goal")) c.exact_time_goal = parse_flag_bool(*v, "exact-time-goal");
+}
 
 Constraints default_constraints(const Scenario& scenario) {
   Constraints c;

@@ -56,5 +56,7 @@ struct ResultFile {
 /// Throws InputError "FILE: ..." (one line) on unreadable or malformed JSON, a top level that is not an
 /// object, a bad "path" (see read_result_path), or a "constraints"/"planning_problem" of the wrong type.
 ResultFile read_result_file(const std::filesystem::path& file);
+/// The same for a document in memory (e.g. run_to_json's); `name` stands for the file in messages.
+ResultFile read_result_json(const nlohmann::json& doc, const std::filesystem::path& name);
 
 }  // namespace mortonplan

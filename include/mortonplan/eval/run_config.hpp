@@ -10,6 +10,7 @@
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
+#include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan {
@@ -42,8 +43,26 @@ Constraints default_constraints(const Scenario& scenario);
 /// "--lane-angle: ..." outside [0, 180].
 Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options);
 
-/// Parameter flags the user gave, in the order given: (name without "--", value text).
+/// Options given by name, in the order given: (flag name without "--", value text).
 using ParamOverrides = std::vector<std::pair<std::string, std::string>>;
+
+/// Whether `name` (without "--") is one of the constraint flags: radius, clearance, max-speed,
+/// lane-angle (numbers) or off-road, ignore-lane-direction, opposite-lanes, ignore-speed-limits,
+/// ignore-traffic-lights, stop-at-yellow, ignore-goal-velocity, ignore-goal-orientation,
+/// ignore-traffic-rules (booleans).
+bool is_constraint_option(std::string_view name);
+/// The constraint flag names, in the order above.
+const std::vector<std::string>& constraint_option_names();
+/// Sets the constraint option `name` from text, with the CLI's ranges and messages: "--radius: TEXT is
+/// out of range [0, 1e+300]", "--off-road: expected true or false, got 'x'" (booleans take true/false,
+/// 1/0, on/off). Throws InputError "--name: not a constraint option" for another name.
+void set_constraint_option(ConstraintOptions& options, std::string_view name, std::string_view text);
+
+/// Applies `generate`'s options by flag name (map-size, time-steps, obstacles, seed, style, gap,
+/// window, exact-time-goal) to `config`, with the CLI's ranges, checks ("--gap: only with --style
+/// gate or corridor") and messages. Throws InputError "--name: not an option of generate (...)" for
+/// another name.
+void apply_synthetic_options(SyntheticConfig& config, const ParamOverrides& options);
 
 /// default_params(info) with every override set. Throws InputError "--name: not a parameter of planner
 /// 'x' (its parameters: ...)" for a name the planner lacks, or ParamSet::set's error for a bad value.

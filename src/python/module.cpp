@@ -1,0 +1,490 @@
+// The Python module `mortonplan` (pybind11; docs/python.md): scenarios, planners, planning,
+// validation and the synthetic generator, with the CLI's names, defaults and one-line error
+// messages. Planning releases the GIL, so threads plan in parallel; a Scenario is immutable
+// from Python and may be planned on from several threads at once.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mortonplan/collision/motion_validator.hpp"
+#include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/error.hpp"
+#include "mortonplan/core/params.hpp"
+#include "mortonplan/core/text.hpp"
+#include "mortonplan/eval/result_json.hpp"
+#include "mortonplan/eval/run_config.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/commonroad_solution.hpp"
+#include "mortonplan/io/commonroad_writer.hpp"
+#include "mortonplan/io/synthetic.hpp"
+#include "mortonplan/planner/planner.hpp"
+#include "mortonplan/version.hpp"
+#ifdef MORTONPLAN_HAVE_OMPL
+#include "mortonplan/peers/ompl_rrt.hpp"
+#endif
+
+namespace py = pybind11;
+
+namespace mortonplan::python {
+namespace {
+
+/// nlohmann JSON -> Python (dict, list, int, float, str, bool, None).
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = to_python(v);
+      return d;
+    }
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& v : j) l.append(to_python(v));
+      return l;
+    }
+    case nlohmann::json::value_t::string:
+      return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    default:
+      return py::none();
+  }
+}
+
+/// A keyword argument's value as the text a CLI flag would carry: bool -> "true"/"false", int ->
+/// decimal, float -> Python's repr (shortest round trip), str as is. `flag` is "--name" for messages.
+std::string option_text(const py::handle& value, const std::string& flag) {
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
+  if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  throw InputError(flag + ": expected a number, a bool or a string, got " +
+                   py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+}
+
+/// A keyword name as a flag name: max_iterations -> max-iterations.
+std::string flag_name(std::string name) {
+  for (char& c : name)
+    if (c == '_') c = '-';
+  return name;
+}
+
+/// A path argument: str or os.PathLike.
+std::optional<std::string> as_path(const py::handle& h) {
+  if (py::isinstance<py::str>(h)) return h.cast<std::string>();
+  if (py::hasattr(h, "__fspath__")) return py::str(h.attr("__fspath__")()).cast<std::string>();
+  return std::nullopt;
+}
+
+Scenario load_scenario_file(const std::string& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
+  Scenario s = read_commonroad(file);
+  if (s.source_file.empty()) s.source_file = file;
+  return s;
+}
+
+/// load_scenario(path_or_xml): text whose first non-blank character is '<' is XML, anything else a file.
+Scenario load_scenario(const py::handle& source) {
+  const std::optional<std::string> text = as_path(source);
+  if (!text) throw InputError("load_scenario: expected a file name, a path or an XML string");
+  if (!py::isinstance<py::str>(source)) return load_scenario_file(*text);
+  const std::size_t first = text->find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && (*text)[first] == '<') {
+    std::string xml = *text;
+    py::gil_scoped_release release;
+    return read_commonroad_string(xml, "<xml string>");
+  }
+  return load_scenario_file(*text);
+}
+
+std::size_t choose_problem(const Scenario& scenario, const std::optional<std::int64_t>& id) {
+  const std::string name = scenario.source_file.empty() ? scenario.info.benchmark_id : scenario.source_file;
+  if (scenario.problems.empty()) throw InputError(name + ": scenario has no planning problem");
+  return id ? scenario.problem_index(*id) : 0;
+}
+
+/// The result of plan(): the run's JSON record (what `plan --json` writes) and the path.
+struct Result {
+  nlohmann::json doc;
+  Path path;
+  std::size_t problem_index = 0;
+
+  bool solved() const { return doc.at("status") == "solved"; }
+};
+
+py::array_t<double> path_array(const Path& path) {
+  py::array_t<double> a({static_cast<py::ssize_t>(path.size()), static_cast<py::ssize_t>(3)});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    m(i, 0) = path[i].x;
+    m(i, 1) = path[i].y;
+    m(i, 2) = path[i].t;
+  }
+  return a;
+}
+
+/// An N x 3 array-like of finite numbers -> Path. Throws InputError "path: ...".
+Path path_from_array(const py::handle& h) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
+  } catch (const py::error_already_set&) {
+    throw InputError("path: expected an N x 3 array of (x, y, t)");
+  }
+  if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InputError("path: expected an N x 3 array of (x, y, t)");
+  Path p;
+  auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    const StateXYT s{r(i, 0), r(i, 1), r(i, 2)};
+    if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.t))
+      throw InputError("path: waypoint " + std::to_string(i) + " is not three finite numbers");
+    p.push_back(s);
+  }
+  if (p.empty()) throw InputError("path: expected at least one waypoint");
+  return p;
+}
+
+/// Splits keyword arguments into constraint options and planner parameter overrides (by flag name).
+void split_options(const py::kwargs& kwargs, ConstraintOptions& constraints, ParamOverrides* params) {
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = flag_name(key.cast<std::string>());
+    const std::string text = option_text(value, "--" + name);
+    if (is_constraint_option(name))
+      set_constraint_option(constraints, name, text);
+    else if (params)
+      params->emplace_back(name, text);
+    else
+      throw InputError("--" + name + ": not a constraint option (the options: --" +
+                       join(constraint_option_names(), ", --") + ")");
+  }
+}
+
+Result plan(const Scenario& scenario, const std::string& planner, const py::object& seed_arg,
+            const std::optional<std::int64_t>& planning_problem, const py::object& solution, const py::kwargs& kwargs) {
+  const std::uint64_t seed = static_cast<std::uint64_t>(
+      parse_integer_in(option_text(seed_arg, "--seed"), "--seed", 0, std::numeric_limits<long long>::max()));
+  const PlannerInfo& info = find_planner(planner, "--planner");
+  ConstraintOptions copt;
+  ParamOverrides overrides;
+  split_options(kwargs, copt, &overrides);
+  const ParamSet params = planner_params(info, overrides);
+  std::optional<std::string> solution_file;
+  if (!solution.is_none()) {
+    solution_file = as_path(solution);
+    if (!solution_file) throw InputError("--solution: expected a file name or a path");
+  }
+  const std::size_t pi = choose_problem(scenario, planning_problem);
+  PlanRequest req;
+  req.scenario = &scenario;
+  req.problem_index = pi;
+  req.constraints = apply_constraint_options(default_constraints(scenario), scenario, copt);
+  req.seed = seed;
+  req.params = params;
+  Result out;
+  out.problem_index = pi;
+  {
+    py::gil_scoped_release release;
+    PlanResult result = run_planner(info, req);
+    RunRecord rec;
+    rec.scenario = scenario.source_file.empty() ? scenario.info.benchmark_id : scenario.source_file;
+    rec.benchmark_id = scenario.info.benchmark_id;
+    rec.planner = info.name;
+    rec.seed = seed;
+    rec.planning_problem = scenario.problems[pi].id;
+    rec.dt = scenario.dt;
+    rec.constraints = req.constraints;
+    rec.params = params;
+    out.doc = run_to_json(result, rec);
+    out.path = std::move(result.path);
+    if (solution_file && out.solved()) write_solution(scenario, pi, out.path, *solution_file);
+  }
+  return out;
+}
+
+struct Validation {
+  bool valid = false;
+  std::string reason;
+  std::optional<std::size_t> goal_index;
+  std::int64_t planning_problem = 0;
+};
+
+/// What validate() checks: the path and the constraints and problem recorded with it, if any.
+struct Checked {
+  Path path;
+  std::optional<Constraints> constraints;
+  std::optional<std::int64_t> planning_problem;
+  std::string benchmark_id;
+  std::string what;  ///< for messages: the file, or "path"
+};
+
+/// The first bytes of a file (how a solution file is told from a result JSON).
+std::string file_head(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head;
+}
+
+Checked checked_input(const py::handle& what, const std::optional<std::int64_t>& problem) {
+  Checked c;
+  if (py::isinstance<Result>(what)) {
+    const Result& r = what.cast<const Result&>();
+    c.path = r.path;
+    const ResultFile rf = read_result_json(r.doc, "result");
+    c.constraints = rf.constraints;
+    c.planning_problem = rf.planning_problem;
+    c.benchmark_id = rf.benchmark_id;
+    c.what = "result";
+    if (c.path.empty()) throw InputError("result: the run found no path (status " + rf.status + ")");
+    return c;
+  }
+  if (const std::optional<std::string> file = as_path(what)) {
+    c.what = *file;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(*file, ec)) throw InputError(*file + ": no such file");
+    if (looks_like_xml(file_head(*file))) {
+      const SolutionFile sf = read_solution(*file);
+      const SolutionTrajectory* tr = problem ? sf.find(*problem) : &sf.trajectories.front();
+      if (!tr) throw InputError(*file + ": no trajectory for planning problem " + std::to_string(*problem));
+      c.path = tr->path;
+      c.planning_problem = tr->planning_problem;
+      c.benchmark_id = sf.benchmark_id;
+    } else {
+      const ResultFile rf = read_result_file(*file);
+      c.path = rf.path;
+      c.constraints = rf.constraints;
+      c.planning_problem = rf.planning_problem;
+      c.benchmark_id = rf.benchmark_id;
+    }
+    return c;
+  }
+  c.path = path_from_array(what);
+  c.what = "path";
+  return c;
+}
+
+Validation validate(const Scenario& scenario, const py::handle& what, const std::optional<std::int64_t>& problem,
+                    const py::kwargs& kwargs) {
+  ConstraintOptions copt;
+  split_options(kwargs, copt, nullptr);
+  const Checked in = checked_input(what, problem);
+  if (!in.benchmark_id.empty() && in.benchmark_id != scenario.info.benchmark_id)
+    throw InputError(in.what + ": a result for scenario '" + in.benchmark_id + "', not for " +
+                     (scenario.source_file.empty() ? "this scenario" : scenario.source_file) + " (benchmark id '" +
+                     scenario.info.benchmark_id + "')");
+  const std::size_t pi = choose_problem(scenario, problem ? problem : in.planning_problem);
+  const Constraints c =
+      apply_constraint_options(in.constraints ? *in.constraints : default_constraints(scenario), scenario, copt);
+  Validation v;
+  v.planning_problem = scenario.problems[pi].id;
+  py::gil_scoped_release release;
+  const MotionValidator validator(scenario, c);
+  const ValidationReport rep = validate_path(validator, scenario.problems[pi], in.path);
+  v.valid = rep.valid;
+  v.reason = rep.reason;
+  v.goal_index = rep.goal_index;
+  return v;
+}
+
+py::list planners() {
+  py::list out;
+  for (const PlannerInfo& info : planner_table()) {
+    py::list params;
+    const ParamSet defaults = default_params(info);
+    for (const ParamSpec& s : defaults.specs()) {
+      py::dict d;
+      d["name"] = s.name;
+      d["description"] = s.description;
+      static constexpr const char* kKinds[] = {"real", "integer", "bool", "choice"};
+      d["kind"] = kKinds[static_cast<int>(s.kind)];
+      d["default"] = s.default_value;
+      if (s.kind == ParamKind::Real || s.kind == ParamKind::Integer) {
+        d["min"] = s.min;
+        d["max"] = s.max;
+      }
+      if (s.kind == ParamKind::Choice) d["choices"] = s.choices;
+      params.append(std::move(d));
+    }
+    py::dict p;
+    p["name"] = info.name;
+    p["description"] = info.description;
+    p["params"] = std::move(params);
+    out.append(std::move(p));
+  }
+  return out;
+}
+
+Scenario generate(const py::kwargs& kwargs) {
+  ParamOverrides options;
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = flag_name(key.cast<std::string>());
+    options.emplace_back(name, option_text(value, "--" + name));
+  }
+  SyntheticConfig c;
+  apply_synthetic_options(c, options);
+  py::gil_scoped_release release;
+  return generate_synthetic(c);
+}
+
+std::string scenario_repr(const Scenario& s) {
+  std::ostringstream o;
+  o << "<mortonplan.Scenario '" << s.info.benchmark_id << "': " << s.obstacles.size() << " obstacles, "
+    << s.lanelets.size() << " lanelets, " << s.problems.size() << " planning problem"
+    << (s.problems.size() == 1 ? "" : "s") << ", dt " << format_shortest(s.dt) << " s>";
+  return o.str();
+}
+
+}  // namespace
+}  // namespace mortonplan::python
+
+PYBIND11_MODULE(mortonplan, m) {
+  using namespace mortonplan;
+  using namespace mortonplan::python;
+  m.doc() = "Space-time path planning among moving obstacles on CommonRoad scenarios (docs/python.md).";
+  m.attr("__version__") = std::string(kVersion);
+#ifdef MORTONPLAN_HAVE_OMPL
+  register_ompl_planners();
+#endif
+
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  input_error.doc() =
+      "Bad input: a file, an argument or a value that is wrong. The message is the CLI's one-line message.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(std::string(trim_right(one_line(e.what()), " ")).c_str());
+    }
+  });
+
+  py::class_<Scenario>(m, "Scenario", "A CommonRoad scenario (immutable from Python).")
+      .def_property_readonly("benchmark_id", [](const Scenario& s) { return s.info.benchmark_id; })
+      .def_property_readonly("version", [](const Scenario& s) { return s.info.version; })
+      .def_property_readonly(
+          "dt", [](const Scenario& s) { return s.dt; }, "time step [s]")
+      .def_property_readonly("source", [](const Scenario& s) { return s.source_file; })
+      .def_property_readonly("obstacles", [](const Scenario& s) { return s.obstacles.size(); })
+      .def_property_readonly("lanelets", [](const Scenario& s) { return s.lanelets.size(); })
+      .def_property_readonly("planning_problems",
+                             [](const Scenario& s) {
+                               std::vector<std::int64_t> ids;
+                               for (const PlanningProblem& p : s.problems) ids.push_back(p.id);
+                               return ids;
+                             })
+      .def_property_readonly("synthetic", [](const Scenario& s) { return is_synthetic(s); })
+      .def(
+          "to_xml", [](const Scenario& s) { return write_commonroad_string(s); },
+          "the scenario as CommonRoad 2020a XML")
+      .def(
+          "write",
+          [](const Scenario& s, const py::object& file) {
+            const std::optional<std::string> f = as_path(file);
+            if (!f) throw InputError("write: expected a file name or a path");
+            write_commonroad(s, *f);
+          },
+          py::arg("file"), "writes the scenario as a CommonRoad 2020a file")
+      .def("__repr__", &scenario_repr);
+
+  py::class_<Result>(m, "Result", "What plan() returns: the run as `mortonplan plan --json` records it.")
+      .def_property_readonly("status", [](const Result& r) { return r.doc.at("status").get<std::string>(); })
+      .def_property_readonly("solved", &Result::solved)
+      .def_property_readonly(
+          "path", [](const Result& r) { return path_array(r.path); }, "N x 3 array of waypoints (x, y, t)")
+      .def_property_readonly(
+          "length", [](const Result& r) { return r.doc.at("length_xy").get<double>(); }, "planar length [map units]")
+      .def_property_readonly("length_xyt", [](const Result& r) { return r.doc.at("length_xyt").get<double>(); })
+      .def_property_readonly(
+          "time_ms", [](const Result& r) { return r.doc.at("time_ms").get<double>(); },
+          "in-process planning time, as `plan --json` reports it [ms]")
+      .def_property_readonly("iterations", [](const Result& r) { return r.doc.at("iterations").get<std::size_t>(); })
+      .def_property_readonly("tree_nodes", [](const Result& r) { return r.doc.at("tree_nodes").get<std::size_t>(); })
+      .def_property_readonly("stats", [](const Result& r) { return to_python(r.doc.at("stats")); })
+      .def_property_readonly("message", [](const Result& r) { return r.doc.at("message").get<std::string>(); })
+      .def_property_readonly("planner", [](const Result& r) { return r.doc.at("planner").get<std::string>(); })
+      .def_property_readonly("seed", [](const Result& r) { return r.doc.at("seed").get<std::uint64_t>(); })
+      .def_property_readonly("planning_problem",
+                             [](const Result& r) { return r.doc.at("planning_problem").get<std::int64_t>(); })
+      .def_property_readonly("constraints", [](const Result& r) { return to_python(r.doc.at("constraints")); })
+      .def_property_readonly("params", [](const Result& r) { return to_python(r.doc.at("params")); })
+      .def(
+          "to_dict", [](const Result& r) { return to_python(r.doc); }, "the whole record as a dict")
+      .def(
+          "to_json", [](const Result& r) { return r.doc.dump(); }, "the record as `plan --json` writes it")
+      .def(
+          "write_solution",
+          [](const Result& r, const Scenario& s, const py::object& file) {
+            const std::optional<std::string> f = as_path(file);
+            if (!f) throw InputError("--solution: expected a file name or a path");
+            if (!r.solved()) throw InputError("--solution: the run found no path, there is no solution to write");
+            write_solution(s, r.problem_index, r.path, *f);
+          },
+          py::arg("scenario"), py::arg("file"), "writes the path as a CommonRoad solution file (docs/commonroad.md)")
+      .def("__repr__", [](const Result& r) {
+        std::ostringstream o;
+        o << "<mortonplan.Result " << r.doc.at("planner").get<std::string>() << " seed "
+          << r.doc.at("seed").get<std::uint64_t>() << ": " << r.doc.at("status").get<std::string>();
+        if (r.solved())
+          o << ", " << r.path.size() << " waypoints, length " << format_shortest(r.doc.at("length_xy").get<double>());
+        o << ", " << format_shortest(r.doc.at("time_ms").get<double>()) << " ms>";
+        return o.str();
+      });
+
+  py::class_<Validation>(m, "Validation", "What validate() returns; true when the path is valid.")
+      .def_readonly("valid", &Validation::valid)
+      .def_readonly("reason", &Validation::reason, "why the path is invalid; empty when valid")
+      .def_readonly("goal_index", &Validation::goal_index, "the goal state reached, when valid")
+      .def_readonly("planning_problem", &Validation::planning_problem)
+      .def("__bool__", [](const Validation& v) { return v.valid; })
+      .def("__repr__", [](const Validation& v) {
+        return v.valid ? std::string("<mortonplan.Validation valid>")
+                       : "<mortonplan.Validation invalid: " + v.reason + ">";
+      });
+
+  m.def("load_scenario", &load_scenario, py::arg("source"),
+        "Reads a CommonRoad scenario (2020a or 2018b) from a file name, a path, or an XML string (text "
+        "starting with '<').");
+  m.def("planners", &planners, "The planners, each {name, description, params: [{name, kind, default, ...}]}.");
+  m.def("plan", &plan, py::arg("scenario"), py::arg("planner") = "rrt", py::arg("seed") = 1,
+        py::arg("planning_problem") = py::none(), py::arg("solution") = py::none(),
+        "Plans a path. Keyword arguments are the CLI's planner parameters and constraint options with '_' for "
+        "'-' (max_iterations=1000, time_limit=2.5, ignore_traffic_rules=True, radius=0.5); `solution` writes "
+        "a CommonRoad solution file when solved. Releases the GIL while planning.");
+  m.def("validate", &validate, py::arg("scenario"), py::arg("path"), py::arg("planning_problem") = py::none(),
+        "Checks a path (a Result, an N x 3 array, or a file: `plan --json` output or a CommonRoad solution) "
+        "against the scenario (docs/semantics.md). Constraint options as in plan().");
+  m.def("generate", &generate,
+        "A synthetic scenario of the paper's benchmark; keyword arguments as `mortonplan generate`'s options "
+        "(map_size, time_steps, obstacles, seed, style, gap, window, exact_time_goal).");
+  m.def(
+      "paper_suite_configs",
+      []() {
+        py::list out;
+        for (const SyntheticConfig& c : paper_suite_configs()) {
+          py::dict d;
+          d["map_size"] = c.map_size;
+          d["time_steps"] = c.time_steps;
+          d["obstacles"] = c.obstacles;
+          out.append(std::move(d));
+        }
+        return out;
+      },
+      "The paper's 12 configurations as keyword dicts for generate().");
+}
