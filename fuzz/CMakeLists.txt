@@ -8,7 +8,7 @@
 # and any crash inputs in <build>/fuzz/ctest/<name>/ (run.sh). A finding fails the test.
 set(MORTONPLAN_FUZZ_SECONDS 40 CACHE STRING "seconds each fuzz target runs as a CTest test (label fuzz)")
 
-set(fuzz_targets commonroad result_json params plan)
+set(fuzz_targets commonroad result_json params plan solution)
 foreach(name ${fuzz_targets})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE mortonplan_eval)
@@ -18,7 +18,7 @@ foreach(name ${fuzz_targets})
   target_compile_options(fuzz_${name} PRIVATE ${MORTONPLAN_WARNINGS} -fsanitize=fuzzer)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
-add_custom_target(fuzz_all DEPENDS fuzz_commonroad fuzz_result_json fuzz_params fuzz_plan mortonplan_cli)
+add_custom_target(fuzz_all DEPENDS fuzz_commonroad fuzz_result_json fuzz_params fuzz_plan fuzz_solution mortonplan_cli)
 
 # The dictionary of each target (run.sh's DICT): CommonRoad's element and attribute names for the
 # XML readers, the result file's keys for the JSON reader; the parameter seeds carry the names.
@@ -26,6 +26,7 @@ set(dict_commonroad ${CMAKE_CURRENT_SOURCE_DIR}/commonroad.dict)
 set(dict_plan ${CMAKE_CURRENT_SOURCE_DIR}/commonroad.dict)
 set(dict_result_json ${CMAKE_CURRENT_SOURCE_DIR}/result_json.dict)
 set(dict_params "")
+set(dict_solution ${CMAKE_CURRENT_SOURCE_DIR}/solution.dict)
 
 if(MORTONPLAN_BUILD_TESTS)
   set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)

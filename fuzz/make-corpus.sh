@@ -4,11 +4,11 @@
 # the planners' parameter tables (docs/reliability.md, "Fuzzing").
 #   make-corpus.sh CLI FUZZ_PARAMS SOURCE_DIR OUT_DIR
 #     CLI          the mortonplan binary;  FUZZ_PARAMS  the fuzz_params binary (writes the parameter seeds)
-#     OUT_DIR      replaced: OUT_DIR/{commonroad,plan,result_json,params}/
+#     OUT_DIR      replaced: OUT_DIR/{commonroad,plan,result_json,params,solution}/
 set -euo pipefail
 cli="$1"; fuzz_params="$2"; src="$3"; out="$4"
 rm -rf "$out"
-mkdir -p "$out"/{commonroad,plan,result_json,params}
+mkdir -p "$out"/{commonroad,plan,result_json,params,solution}
 scratch="$out/scratch"
 mkdir -p "$scratch"
 
@@ -53,11 +53,20 @@ for f in "${scen[@]:0:4}"; do
   i=$((i + 1))
 done
 
+# solution: the solution files of solved runs (`plan --solution`).
+i=0
+for f in "${scen[@]}"; do
+  for p in rrt st-connect; do
+    "$cli" plan "$f" --planner "$p" --solution "$out/solution/$p-$i.xml" >/dev/null 2>&1 || true
+  done
+  i=$((i + 1))
+done
+
 # params: each parameter of each planner at its default, its bounds and every choice.
 MORTONPLAN_FUZZ_WRITE_SEEDS="$out/params" "$fuzz_params"
 
 rm -rf "$scratch"
-for d in commonroad plan result_json params; do
+for d in commonroad plan result_json params solution; do
   n=$(find "$out/$d" -type f | wc -l)
   [ "$n" -gt 0 ] || { echo "make-corpus.sh: no seeds for $d" >&2; exit 1; }
   echo "make-corpus.sh: $d: $n seeds"
