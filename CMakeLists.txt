@@ -16,6 +16,7 @@ set_property(CACHE MORTONPLAN_MORTON_IMPL PROPERTY STRINGS auto bmi2 portable)
 option(MORTONPLAN_FUZZ "Build the libFuzzer targets of fuzz/ and their CTest runs (label fuzz); clang only, the asan and fuzz presets turn it on" OFF)
 option(MORTONPLAN_PCH "Precompile the heavy third-party headers (CLI11, nlohmann-json, GoogleTest) in the targets that use them in most of their files" ON)
 option(MORTONPLAN_PYTHON "Build the Python module `mortonplan` (pybind11, docs/python.md) when pybind11 and the Python headers are found" ON)
+option(MORTONPLAN_HW "Build the RTL testbenches of hw/ (Verilator >= 5) and their tests when Verilator is found" ON)
 option(MORTONPLAN_WITH_OMPL "Build the OMPL peer planners (ompl-rrt; ompl-strrt with OMPL >= 1.6) when OMPL is found" ON)
 
 include(GNUInstallDirs)
@@ -279,6 +280,20 @@ if(MORTONPLAN_BUILD_TESTS)
 endif()
 if(MORTONPLAN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+# ---- the Morton store as RTL (hw/, docs/hardware.md "RTL") -----------------------------------
+set(MORTONPLAN_HAVE_HW OFF)
+if(MORTONPLAN_HW)
+  find_package(verilator 5 QUIET HINTS $ENV{VERILATOR_ROOT})
+  find_program(MORTONPLAN_VERILATOR verilator)
+  if(verilator_FOUND AND MORTONPLAN_VERILATOR)
+    set(MORTONPLAN_HAVE_HW ON)
+    add_subdirectory(hw)
+    message(STATUS "mortonplan: RTL testbenches with Verilator ${verilator_VERSION}")
+  else()
+    message(STATUS "mortonplan: no RTL testbenches (needs verilator >= 5: scripts/setup.sh installs it)")
+  endif()
 endif()
 
 # ---- fuzzing (docs/reliability.md) ------------------------------------------------------------

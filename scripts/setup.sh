@@ -22,7 +22,7 @@ case "$mode" in demo|test) ;; *) echo "setup.sh: unknown mode '$mode' (expected 
 packages=(build-essential cmake pkg-config libnanoflann-dev libkdtree++-dev libpugixml-dev nlohmann-json3-dev
   libcli11-dev libfcl-dev libgtest-dev libgmock-dev libbenchmark-dev valgrind libompl-dev python3 python3-matplotlib
   libxml2-utils clang-format clang-15 libfuzzer-15-dev python3-dev pybind11-dev python3-pybind11 python3-numpy
-  python3-pytest dpkg-dev)
+  python3-pytest dpkg-dev verilator yosys)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,8 @@
 // `mortonplan plan` and `mortonplan validate`.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +15,7 @@
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/io/commonroad_solution.hpp"
+#include "mortonplan/memo/store_trace.hpp"
 #include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan::cli {
@@ -28,6 +31,23 @@ void check_output_path(const std::string& file, const std::string& flag) {
   const fs::path parent = fs::path(file).parent_path();
   if (!parent.empty() && !fs::is_directory(parent, ec))
     throw InputError(flag + ": cannot write " + file + " (no directory " + parent.string() + ")");
+}
+
+/// check_output_path, then that `file` can be opened for writing (a file this creates is removed).
+void check_writable(const std::string& file, const std::string& flag) {
+  namespace fs = std::filesystem;
+  check_output_path(file, flag);
+  std::error_code ec;
+  const bool existed = fs::exists(file, ec);
+  bool ok = false;
+  int err = 0;
+  {
+    std::ofstream probe(file, std::ios::binary | std::ios::app);
+    ok = static_cast<bool>(probe);
+    err = errno;
+  }
+  if (!existed) fs::remove(file, ec);
+  if (!ok) throw InputError(flag + ": cannot write " + file + " (" + std::strerror(err) + ")");
 }
 
 /// "N states at steps a..b" of a solution trajectory.
@@ -50,6 +70,9 @@ class PlanCommand : public Command {
     solution_opt_ = sub->add_option("--solution", solution_,
                                     "when solved, write the path as a CommonRoad solution file (pmTrajectory at the "
                                     "integer time steps, docs/commonroad.md) and check that trajectory");
+    trace_opt_ = sub->add_option("--trace-store", trace_,
+                                 "write the Morton instructions the CAM executed, with their answers, to FILE (a store "
+                                 "trace, docs/hardware.md; --planner rrt-morton --store cam only), solved or not");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
     params_.add_to(*sub);
@@ -61,6 +84,8 @@ class PlanCommand : public Command {
     ParamSet params = planner_params(info, params_.given());
     const ConstraintOptions copt = constraints_.options();
     if (solution_opt_->count()) check_output_path(solution_, "--solution");
+    const bool tracing = trace_opt_->count() > 0;
+    if (tracing) check_writable(trace_, "--trace-store");
     const Scenario scenario = load_scenario(scenario_);
     const std::size_t pi = choose_problem(scenario, problem_.id(), scenario_);
     PlanRequest req;
@@ -69,6 +94,8 @@ class PlanCommand : public Command {
     req.constraints = apply_constraint_options(default_constraints(scenario), scenario, copt);
     req.seed = seed;
     req.params = params;
+    StoreTrace trace;
+    if (tracing) req.store_trace = &trace;
     const PlanResult result = run_planner(info, req);
 
     RunRecord rec;
@@ -83,6 +110,13 @@ class PlanCommand : public Command {
     const nlohmann::json doc = run_to_json(result, rec);
     if (json_ != "-") std::cout << summary_text(doc) << std::flush;
     if (!json_.empty()) write_json(doc, json_, "--json");
+    if (tracing) {
+      try {
+        trace.write(trace_);
+      } catch (const InputError& e) {
+        throw InputError("--trace-store: " + std::string(e.what()));
+      }
+    }
     const bool solved = result.status == PlanStatus::Solved;
     if (solution_opt_->count()) {
       if (solved) {
@@ -117,9 +151,10 @@ class PlanCommand : public Command {
        << std::flush;
   }
 
-  std::string scenario_, planner_ = "rrt", seed_, json_, solution_;
+  std::string scenario_, planner_ = "rrt", seed_, json_, solution_, trace_;
   CLI::Option* seed_opt_ = nullptr;
   CLI::Option* solution_opt_ = nullptr;
+  CLI::Option* trace_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;
   ParamFlags params_;

@@ -6,6 +6,7 @@
 
 #include "detail_config.hpp"
 #include "mortonplan/core/splitmix64.hpp"
+#include "mortonplan/memo/store_trace.hpp"
 #include "mortonplan/morton/morton_code.hpp"
 
 namespace mortonplan {
@@ -275,10 +276,19 @@ inline void CamStore::do_invalidate(std::uint64_t cell) {
 
 // ---- instructions ----------------------------------------------------------------------------------
 // Each charges one instruction and calls only the private helpers (never another entry point), so a
-// profiler that toggles collection on entry to CamStore::morton_* sees no nesting.
+// profiler that toggles collection on entry to CamStore::morton_* sees no nesting. With a trace set,
+// each appends its record (StoreTrace::append_*, not a CamStore entry point).
+
+void CamStore::set_trace(StoreTrace* trace) {
+  trace_ = trace;
+  if (trace_ != nullptr) trace_->set_config(config_);
+}
 
 void CamStore::morton_update(std::uint64_t xy, std::uint64_t t, std::uint64_t word) {
   ++counts_.update;
+  if (trace_ != nullptr) [[unlikely]] {
+    trace_->append_update(xy, t, word);
+  }
   const std::uint64_t w = entry_word(entry_node(word), entry_state(word));
   const std::uint64_t code = code_of(xy, t);
   do_update((w & kNoAddress) == kNoAddress ? col_cell_of(code) : node_cell_of(code), w);
@@ -286,21 +296,36 @@ void CamStore::morton_update(std::uint64_t xy, std::uint64_t t, std::uint64_t wo
 
 std::uint64_t CamStore::morton_col(std::uint64_t xy, std::uint64_t t) {
   ++counts_.col;
-  return std::uint64_t(do_collision(col_cell_of(code_of(xy, t))));
+  const std::uint64_t r = std::uint64_t(do_collision(col_cell_of(code_of(xy, t))));
+  if (trace_ != nullptr) [[unlikely]] {
+    trace_->append_col(xy, t, r);
+  }
+  return r;
 }
 
 std::uint64_t CamStore::morton_nn(std::uint64_t xy, std::uint64_t t) {
   ++counts_.nn;
-  return do_nearest(node_cell_of(code_of(xy, t)));
+  const std::uint64_t a = do_nearest(node_cell_of(code_of(xy, t)));
+  if (trace_ != nullptr) [[unlikely]] {
+    trace_->append_nn(xy, t, a);
+  }
+  return a;
 }
 
 std::size_t CamStore::morton_line(std::uint64_t xy, std::uint64_t t, std::span<std::uint32_t> out) {
   ++counts_.line;
-  return do_nodes(node_cell_of(code_of(xy, t)), out);
+  const std::size_t n = do_nodes(node_cell_of(code_of(xy, t)), out);
+  if (trace_ != nullptr) [[unlikely]] {
+    trace_->append_line(xy, t, out.first(n));
+  }
+  return n;
 }
 
 void CamStore::morton_inval(std::uint64_t xy, std::uint64_t t) {
   ++counts_.inval;
+  if (trace_ != nullptr) [[unlikely]] {
+    trace_->append_inval(xy, t);
+  }
   do_invalidate(col_cell_of(code_of(xy, t)));
 }
 

@@ -101,6 +101,10 @@ PlanResult& name_the_rules(PlanResult& r, const Constraints& c) {
 }  // namespace
 
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
+  if (request.store_trace != nullptr) {
+    const bool cam = info.name == "rrt-morton" && request.params.has("store") && request.params.text("store") == "cam";
+    if (!cam) throw InputError("--trace-store: only --planner rrt-morton with --store cam records a store trace");
+  }
   // The run's deadline: the planner starts its own clock a moment later, so this one is never late.
   const Deadline deadline = Deadline::from_now(CommonParams::from(request.params).time_limit_s);
   PlanResult result;

@@ -617,6 +617,44 @@ TEST_F(Cli, UnsolvedPlanWritesNoSolution) {
   EXPECT_FALSE(fs::exists(dir / "unsolved.xml"));
 }
 
+// ---- store traces (plan --trace-store) ----------------------------------------------------------
+
+TEST_F(Cli, PlanTraceStoreWritesTheCamsInstructions) {
+  for (const char* iterations : {"20000", "1"}) {  // solved or not, the trace is written
+    const std::string trace = p(std::string("store-") + iterations + ".trace");
+    const std::string json = p(std::string("store-") + iterations + ".json");
+    const CliRun r = run("plan " + p("a.xml") + " --planner rrt-morton --store cam --seed 3 --max-iterations " +
+                         iterations + " --json " + json + " --trace-store " + trace);
+    EXPECT_EQ(r.rc, std::string(iterations) == "1" ? 1 : 0) << r.out << r.err;
+    EXPECT_EQ(r.err, "");
+    ASSERT_TRUE(fs::exists(trace)) << iterations;
+    const auto l = lines(slurp(trace));
+    ASSERT_GE(l.size(), 2u);
+    EXPECT_EQ(l[0],
+              "# mortonplan store trace v1 lines=512 entries=8 mask_bits=18 col_mask_bits=6 latency=2 "
+              "replacement=lru");  // rrt-morton's defaults
+    EXPECT_EQ(l[1], "# seed=3");
+    const nlohmann::json doc = nlohmann::json::parse(slurp(json));
+    const std::uint64_t instructions = doc["stats"]["cam_instructions"].get<std::uint64_t>();
+    EXPECT_GT(instructions, 0u);
+    EXPECT_EQ(l.size(), 2 + instructions);
+    std::uint64_t updates = 0;
+    for (std::size_t i = 2; i < l.size(); ++i) updates += l[i].rfind("U ", 0) == 0;
+    EXPECT_EQ(updates, doc["stats"]["cam_update"].get<std::uint64_t>());
+  }
+}
+
+TEST_F(Cli, TraceStoreOtherThanRrtMortonCamIsAUsageError) {
+  const std::string message = "--trace-store: only --planner rrt-morton with --store cam records a store trace";
+  expect_bad("plan " + p("a.xml") + " --planner rrt --trace-store " + p("rrt.trace"), message);
+  expect_bad("plan " + p("a.xml") + " --planner rrt-morton --store hashed --trace-store " + p("rrt.trace"), message);
+  EXPECT_FALSE(fs::exists(dir / "rrt.trace"));  // checked before planning; the probe leaves no file
+  expect_bad("plan " + p("a.xml") + " --planner rrt-morton --store cam --trace-store " + p("no-such-dir/t.trace"),
+             "--trace-store: cannot write " + p("no-such-dir/t.trace") + " (no directory " + p("no-such-dir") + ")");
+  expect_bad("plan " + p("a.xml") + " --planner rrt-morton --store cam --trace-store " + dir.string(),
+             "--trace-store: cannot write " + dir.string() + " (it is a directory)");
+}
+
 }  // namespace
 
 namespace {

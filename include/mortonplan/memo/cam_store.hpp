@@ -47,6 +47,11 @@
 // Latency model: every operation, through either interface, costs exactly latency_cycles (paper: 2
 // cycles per instruction), hit or miss, read or write; cycles() == counts().total() * latency_cycles.
 // clear(), stats(), counts(), cycles(), config(), node_cell() and col_cell() are free.
+//
+// Store traces (store_trace.hpp): with set_trace(&trace), each morton_* instruction appends its record
+// (operands as given and the answer it returns) to the trace; the cell-interface calls take no x|y, t
+// operands and are not recorded. Off (nullptr) by default: then each instruction costs one
+// predictable branch more.
 // Thread safety: none; one store per planning run.
 
 #include <cstddef>
@@ -60,6 +65,8 @@
 #include "mortonplan/memo/memo_store.hpp"
 
 namespace mortonplan {
+
+class StoreTrace;
 
 struct CamConfig {
   /// The store's organisation, shared with the software store: capacity_bytes (paper: 32 KB; at least
@@ -151,6 +158,15 @@ class CamStore {
   void clear();
   MemoStats stats() const { return stats_; }
 
+  // ---- store traces ------------------------------------------------------------------------------
+  /// From now on every morton_* instruction appends its record to `trace` (nullptr: recording off, the
+  /// default); copies of the store record into the same trace. Also sets trace->config() to config().
+  /// The store does not own the trace, which must outlive the recording. A trace replays from a fresh
+  /// store only when recording started on a fresh (or just cleared) one and clear() was not called
+  /// during it (clear() is not recorded).
+  void set_trace(StoreTrace* trace);
+  StoreTrace* trace() const { return trace_; }
+
   // ---- timing ------------------------------------------------------------------------------------
   /// Cycles spent so far: counts().total() * latency_cycles.
   std::uint64_t cycles() const { return counts_.total() * config_.latency_cycles; }
@@ -209,6 +225,7 @@ class CamStore {
   int table_shift_ = 63;              // home = hash >> table_shift_ (table size = 2^(64 - shift))
   MemoStats stats_;
   CamCounts counts_;
+  StoreTrace* trace_ = nullptr;  // not owned; nullptr = not recording
 };
 
 static_assert(MemoStore<CamStore>);

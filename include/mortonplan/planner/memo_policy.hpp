@@ -203,13 +203,17 @@ class CamMemo {
  public:
   static constexpr bool enabled = true;
 
-  CamMemo(const CamConfig& config, const Quantizer& q, const MortonParams& mp, double time_weight)
+  /// `trace`: when not nullptr, the CAM records every instruction into it (CamStore::set_trace).
+  CamMemo(const CamConfig& config, const Quantizer& q, const MortonParams& mp, double time_weight,
+          StoreTrace* trace = nullptr)
       : opt_(mp),
         cam_(config),
         q_(q),
         faces_(q, mp.mask_bits, time_weight),
         separate_col_(config.col_mask_bits >= 0),
-        buf_(config.entries_per_line()) {}
+        buf_(config.entries_per_line()) {
+    cam_.set_trace(trace);
+  }
 
   /// As MortonMemo::nearest (the guard included: the comparison runs in software after the CAM's
   /// read, so it is charged no instruction).
@@ -299,8 +303,9 @@ inline void set_memo_geometry(PlannerStats& st, const MortonParams& mp) {
 /// instantiated once per store configuration and encoder, so the planner's loop is compiled for each
 /// (the store's layout a compile-time constant of each copy: passing it at run time through one
 /// copy changed GCC's inlining of the loop and cost about 0.3 % of the instructions on every store).
+/// `trace`: the store trace the CAM records into (store=cam only; ignored by the other stores).
 template <class Run>
-auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_weight, Run&& run) {
+auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_weight, StoreTrace* trace, Run&& run) {
   auto software = [&]<SetLayout L>() {
     auto make = [&]<class E>() {
       return [&, seed, time_weight](const PlanningSpace& space) {
@@ -323,9 +328,15 @@ auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_we
     case StoreKind::Cam:
       break;
   }
-  return run([&, seed, time_weight](const PlanningSpace& space) {
-    return memo_policy::CamMemo(mp.cam_config(seed), morton_quantizer(space, mp, time_weight), mp, time_weight);
+  return run([&, seed, time_weight, trace](const PlanningSpace& space) {
+    return memo_policy::CamMemo(mp.cam_config(seed), morton_quantizer(space, mp, time_weight), mp, time_weight, trace);
   });
+}
+
+/// with_memo_policy without a store trace.
+template <class Run>
+auto with_memo_policy(const MortonParams& mp, std::uint64_t seed, double time_weight, Run&& run) {
+  return with_memo_policy(mp, seed, time_weight, nullptr, std::forward<Run>(run));
 }
 
 }  // namespace detail

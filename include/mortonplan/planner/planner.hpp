@@ -18,6 +18,8 @@
 
 namespace mortonplan {
 
+class StoreTrace;  // mortonplan/memo/store_trace.hpp
+
 struct PlanRequest {
   const Scenario* scenario = nullptr;  ///< must outlive solve()
   std::size_t problem_index = 0;
@@ -25,6 +27,11 @@ struct PlanRequest {
   std::uint64_t seed = 1;
   /// Planner parameters (step, goal-bias, max-iterations, time-limit, ...), see planner_table().
   ParamSet params;
+  /// An observer: when set, the run's CAM appends every Morton instruction it executes, with its
+  /// answer, to this trace (CamStore::set_trace; the trace's config becomes the CAM's). Only rrt-morton
+  /// with store=cam records; run_planner rejects a trace for any other planner or store. Records are
+  /// appended: an empty trace gives one that replays from a fresh CamStore. Must outlive solve().
+  StoreTrace* store_trace = nullptr;
 };
 
 enum class PlanStatus { Solved, Failed };
@@ -100,7 +107,9 @@ const std::vector<ParamSpec>& common_planner_params();
 /// and the refinement. Every caller (CLI, bench) plans through this. The time limit covers the planner's
 /// set-up and the refinement too: a TimeLimitReached from set-up becomes a Failed result "time limit
 /// reached" (a planner's solve() called directly lets it through), and refinement stops with the
-/// path it has once the limit passed (docs/planners.md, "Time limits").
+/// path it has once the limit passed (docs/planners.md, "Time limits"). With request.store_trace set,
+/// throws InputError "--trace-store: only --planner rrt-morton with --store cam records a store trace"
+/// before planning unless info is rrt-morton and params.store is cam.
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request);
 /// run_planner's demangled name as a callgrind pattern: `mortonplan profile` counts only the
 /// instructions inside it (keep in step with the declaration above; a test checks the binary).

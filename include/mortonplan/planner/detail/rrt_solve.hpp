@@ -26,7 +26,7 @@ PlanResult solve_rrt(const PlanRequest& request, const RrtParams& params) {
 /// geometry.
 template <class NN>
 PlanResult solve_rrt_morton(const PlanRequest& request, const RrtParams& rrt, const MortonParams& mp) {
-  PlanResult r = with_memo_policy(mp, request.seed, rrt.time_weight,
+  PlanResult r = with_memo_policy(mp, request.seed, rrt.time_weight, request.store_trace,
                                   [&](auto make_policy) { return run_rrt<NN>(request, rrt, make_policy); });
   set_memo_geometry(r.stats, mp);
   return r;
