@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Checks, without changing anything, that C++ files are formatted as .clang-format says
 # (clang-format --dry-run --Werror); names every file that is not and exits 1.
-#   scripts/check-format.sh            every C++ file under include/ src/ tests/ bench/ fuzz/
+#   scripts/check-format.sh            every C++ file under include/ src/ tests/ bench/ fuzz/ hw/
 #   scripts/check-format.sh FILE...    just these files
 # Environment: CLANG_FORMAT (default clang-format; Debian 12's is version 14).
 # To fix a file: clang-format -i FILE (the style is found from the file's folder upwards).
@@ -15,7 +15,7 @@ fi
 if (($#)); then
   files=("$@")
 else
-  mapfile -t files < <(find include src tests bench fuzz -type f \
+  mapfile -t files < <(find include src tests bench fuzz hw -type f \
     \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.cc' -o -name '*.hh' \) | LC_ALL=C sort)
 fi
 if ((${#files[@]} == 0)); then

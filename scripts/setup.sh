@@ -8,7 +8,7 @@
 #        with the libFuzzer targets of fuzz/, build/asan), then `ctest --preset asan`: every test
 #        but the labels valgrind, long, layering and format (docs/testing.md says why), including
 #        a bounded run of each fuzz target (label fuzz, docs/reliability.md)
-#     3. scripts/check-format.sh (clang-format over include/ src/ tests/ bench/ fuzz/), last so that it
+#     3. scripts/check-format.sh (clang-format over include/ src/ tests/ bench/ fuzz/ hw/), last so that it
 #        never hides a test result
 #     A failed step does not stop the later ones (a failed build skips its own tests); the summary
 #     names what failed and the exit status is 1.

@@ -57,7 +57,7 @@ struct Instr {
   std::uint64_t xy, t, word;
 };
 struct Answer {
-  std::uint64_t value = 0;  // col: the state; nn: the address
+  std::uint64_t value = 0;          // col: the state; nn: the address
   std::vector<std::uint64_t> line;  // line: the addresses, newest first
 };
 
@@ -159,12 +159,12 @@ struct Stream {
 Stream from_trace(const std::string& file) {
   const mortonplan::StoreTrace trace = mortonplan::StoreTrace::read(file);
   const mortonplan::CamConfig& c = trace.config();
-  if (c.lines() != std::size_t(kLines) || c.entries_per_line() != std::size_t(kEntries) ||
-      c.mask_bits != kMaskBits || c.col_mask_bits != kColMaskBits || c.latency_cycles != std::uint32_t(kLatency) ||
+  if (c.lines() != std::size_t(kLines) || c.entries_per_line() != std::size_t(kEntries) || c.mask_bits != kMaskBits ||
+      c.col_mask_bits != kColMaskBits || c.latency_cycles != std::uint32_t(kLatency) ||
       c.memo.replacement != mortonplan::Replacement::Lru)
-    usage(file + ": recorded with lines=" + std::to_string(c.lines()) + " entries=" +
-          std::to_string(c.entries_per_line()) + " mask_bits=" + std::to_string(c.mask_bits) + " col_mask_bits=" +
-          std::to_string(c.col_mask_bits) + " latency=" + std::to_string(c.latency_cycles) +
+    usage(file + ": recorded with lines=" + std::to_string(c.lines()) +
+          " entries=" + std::to_string(c.entries_per_line()) + " mask_bits=" + std::to_string(c.mask_bits) +
+          " col_mask_bits=" + std::to_string(c.col_mask_bits) + " latency=" + std::to_string(c.latency_cycles) +
           ", this testbench is built for lines=" + std::to_string(kLines) + " entries=" + std::to_string(kEntries) +
           " mask_bits=" + std::to_string(kMaskBits) + " col_mask_bits=" + std::to_string(kColMaskBits) +
           " latency=" + std::to_string(kLatency) + " (LRU)");
@@ -192,7 +192,8 @@ Stream random_stream(const Options& o) {
     std::uint32_t x, y, t;
   };
   std::vector<Base> cells(std::size_t(o.cells));
-  for (Base& b : cells) b = {std::uint32_t(rng()) & 0x1fffff, std::uint32_t(rng()) & 0x1fffff, std::uint32_t(rng()) & 0x1fffff};
+  for (Base& b : cells)
+    b = {std::uint32_t(rng()) & 0x1fffff, std::uint32_t(rng()) & 0x1fffff, std::uint32_t(rng()) & 0x1fffff};
   // Offsets stay below the finer of the two masks, so that they address the same node and collision cells.
   constexpr int kMinMask = (kColMaskBits >= 0 && kColMaskBits < kMaskBits) ? kColMaskBits : kMaskBits;
   const int low = kMinMask / 3;
@@ -205,7 +206,8 @@ Stream random_stream(const Options& o) {
     const std::uint32_t y = (b.y & ~low_mask) | (std::uint32_t(rng()) & low_mask);
     const std::uint32_t t = (b.t & ~low_mask) | (std::uint32_t(rng()) & low_mask);
     // Bits above 21 per axis must be ignored.
-    const std::uint64_t xy = CamStore::pack_xy(x | (std::uint32_t(rng() % 4) << 21), y | (std::uint32_t(rng() % 4) << 21));
+    const std::uint64_t xy =
+        CamStore::pack_xy(x | (std::uint32_t(rng() % 4) << 21), y | (std::uint32_t(rng() % 4) << 21));
     const std::uint64_t tt = std::uint64_t(t) | ((rng() % 4) << 40);
     const unsigned pick = unsigned(rng() % 100);
     Instr in{};
@@ -323,13 +325,13 @@ int run(const Options& o, const Stream& s, VerilatedContext* ctx) {
   const std::uint64_t limit = start + std::uint64_t(s.instrs.size() + 10) * (kLatency + 1) * (o.stall > 0 ? 20 : 1);
   while (done < s.instrs.size()) {
     if (dut.cycle() > limit) {
-      std::fprintf(stderr, "tb_morton_store: no progress: %zu of %zu responses by cycle %llu\n", done,
-                   s.instrs.size(), (unsigned long long)dut.cycle());
+      std::fprintf(stderr, "tb_morton_store: no progress: %zu of %zu responses by cycle %llu\n", done, s.instrs.size(),
+                   (unsigned long long)dut.cycle());
       return 1;
     }
     Vmorton_store& m = dut.m();
-    const bool offer = next < s.instrs.size() && (!o.serial || pending.empty() ||
-                                                  (pending.size() == 1 && m.resp_valid));
+    const bool offer =
+        next < s.instrs.size() && (!o.serial || pending.empty() || (pending.size() == 1 && m.resp_valid));
     m.req_valid = offer;
     if (offer) {
       const Instr& in = s.instrs[next];
