@@ -4,15 +4,16 @@
 # found (Debian's verilator; scripts/setup.sh installs it) and MORTONPLAN_HW is on.
 #
 # Configurations (name: lines, entries per line, mask bits, collision mask bits, latency):
-#   small   4 lines x 4 entries, k = 18, shared collision cells, latency 2 (evictions and full lines
-#           on every few instructions)
+#   small   4 lines x 5 entries (a ring that is not a power of two), k = 18, shared collision cells,
+#           latency 2 (evictions and full lines
+#           every few instructions)
 #   sep     8 x 8, k = 12, separate collision cells (k = 9), latency 3
 #   l16     16 x 8 (a 1-KB store), k = 18, collision cells k = 6 (rrt-morton's default), latency 2
 #   paper   512 x 8 (32 KB), k = 18, shared collision cells, latency 2: the paper's store and rules
 #   ours    512 x 8 (32 KB), k = 18, collision cells k = 6, latency 2: the paper's store, our rules
 # paper and ours are not built by default (a long compile); hw/scripts/nightly.sh builds and runs them.
 set(MORTONPLAN_HW_CONFIGS
-  "small 4 4 18 -1 2"
+  "small 4 5 18 -1 2"
   "sep 8 8 12 9 3"
   "l16 16 8 18 6 2"
   "paper 512 8 18 -1 2"
@@ -67,7 +68,7 @@ if(MORTONPLAN_BUILD_TESTS)
   # Each spec: "TB|rrt-morton flags that give the testbench's configuration".
   add_test(NAME hw_planner_traces COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/replay-traces.sh
     $<TARGET_FILE:mortonplan_cli> ${CMAKE_CURRENT_BINARY_DIR}/traces 3
-    "$<TARGET_FILE:tb_morton_store_small>|--store-capacity 128 --store-entries 4 --mask-bits 18 --col-mask-bits -1 --cam-latency 2"
+    "$<TARGET_FILE:tb_morton_store_small>|--store-capacity 160 --store-entries 5 --mask-bits 18 --col-mask-bits -1 --cam-latency 2"
     "$<TARGET_FILE:tb_morton_store_sep>|--store-capacity 512 --store-entries 8 --mask-bits 12 --col-mask-bits 9 --cam-latency 3"
     "$<TARGET_FILE:tb_morton_store_l16>|--store-capacity 1024 --store-entries 8 --mask-bits 18 --col-mask-bits 6 --cam-latency 2")
   set_tests_properties(hw_planner_traces PROPERTIES LABELS hw TIMEOUT 600)

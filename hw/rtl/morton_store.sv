@@ -255,10 +255,13 @@ module morton_store #(
   assign cnt = s2_fresh ? '0 : count[s2_slot];
   assign st = s2_fresh ? '0 : start[s2_slot];
 
+  // (base + k) mod ENTRIES for 0 <= k < ENTRIES, in EW + 1 bits (a narrow adder, not a 32-bit one).
+  /* verilator lint_off UNUSEDSIGNAL */  // k < ENTRIES: its high bits are zero
   function automatic logic [EW-1:0] ring(input logic [EW-1:0] base, input integer k);
-    integer i;
-    i = 32'(base) + k;
-    if (i >= ENTRIES) i = i - ENTRIES;
+    /* verilator lint_on UNUSEDSIGNAL */
+    logic [EW:0] i;
+    i = {1'b0, base} + (EW + 1)'(k);
+    if (i >= (EW + 1)'(ENTRIES)) i = i - (EW + 1)'(ENTRIES);
     ring = i[EW-1:0];
   endfunction
 
@@ -268,7 +271,8 @@ module morton_store #(
   logic [ENTRIES-1:0] present, is_node, is_col, is_free;
   always_comb begin
     for (int k = 0; k < ENTRIES; k++) begin
-      aged[k] = line_rd[64*ring(st, k)+:64];
+      aged[k] = '0;  // an ENTRIES-way AND-OR select, not a shifter over the whole line
+      for (int j = 0; j < ENTRIES; j++) if (ring(st, k) == EW'(j)) aged[k] = aged[k] | line_rd[64*j+:64];
       present[k] = s2_hit && 32'(cnt) > k;
       is_node[k] = present[k] && aged[k][55:0] != NO_ADDRESS;
       is_col[k] = present[k] && aged[k][63:56] == 8'd1;

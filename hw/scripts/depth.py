@@ -15,6 +15,8 @@ Prints, per group, the depth of its longest path, and the stages:
           and the stage-1/stage-2 pipeline registers s2_*;
   match:  the depth at which the hit signal is ready (the tag compare and the OR of the match lines);
   stage 2 (line access): the response registers d_* and the data array's write port.
+The read ports of the data array take their address at the end of stage 1 (yosys merges the s2_slot
+register into them: a synchronous read, as an SRAM macro's); they count to stage 1.
 """
 import argparse
 import json
@@ -30,6 +32,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("netlist")
     ap.add_argument("--json")
+    ap.add_argument("--path", help="print the named nets on the longest path into this endpoint group")
     args = ap.parse_args()
     doc = json.load(open(args.netlist))
     mod = doc["modules"]["morton_store"]
@@ -71,8 +74,12 @@ def main():
             for p, bits in conns.items():
                 if dirs.get(p) == "output":
                     sources.update(b for b in bits if isinstance(b, int))
+                elif p.startswith("RD_") and not p.endswith("CLK"):
+                    # a read port: its address (registered into the port: a synchronous read) is where
+                    # stage 1 ends
+                    sinks["memrd:" + memid].update(b for b in bits if isinstance(b, int))
                 elif not p.endswith("CLK"):
-                    sinks["mem:" + memid].update(b for b in bits if isinstance(b, int))
+                    sinks["memwr:" + memid].update(b for b in bits if isinstance(b, int))
         else:
             sys.exit(f"depth.py: unexpected cell type {t} (map to gates first)")
     for pname, p in mod["ports"].items():
@@ -102,8 +109,8 @@ def main():
     groups = {g: max((d(b) for b in bits), default=0) for g, bits in sinks.items()}
     hit_bits = [b for b, n in name_of.items() if n == "hit"]
     match_depth = max((d(b) for b in hit_bits), default=None)
-    stage1_groups = [g for g in groups if re.match(r"^(tags|valid|rank|used|s2_)", g)]
-    stage2_groups = [g for g in groups if re.match(r"^(d_|out_valid|mem:data|mem:count|mem:start)", g)]
+    stage1_groups = [g for g in groups if re.match(r"^(tags|valid|rank|used|s2_|memrd:)", g)]
+    stage2_groups = [g for g in groups if re.match(r"^(d_|out_valid|memwr:)", g)]
     result = {
         "gates": len(gates),
         "match_depth": match_depth,
@@ -114,6 +121,17 @@ def main():
     for g, v in list(result["groups"].items())[:12]:
         print(f"  {g:24s} {v:4d} gate levels")
     print(f"match (hit ready): {match_depth}; stage 1: {result['stage1_depth']}; stage 2: {result['stage2_depth']}")
+    if args.path:
+        bit = max(sinks[args.path], key=d)
+        trail = []
+        while True:
+            trail.append(name_of.get(bit, "?"))
+            g = driver.get(bit)
+            if g is None:
+                break
+            bit = max(gates[g][0], key=d)
+        names = [n for i, n in enumerate(reversed(trail)) if not n.startswith("$") or i == 0]
+        print(" <- ".join(reversed(names)))
     if args.json:
         json.dump(result, open(args.json, "w"), indent=1)
 

@@ -63,5 +63,5 @@ print(f"synth.sh: {kb} KB ({lines} lines): {gates} gates, {ffs} flip-flops, {mem
       f"{row['match_depth']}, stage 1 {row['stage1_depth']}, stage 2 {row['stage2_depth']} gate levels; "
       f"{secs} s, {rss // 1024} MB")
 PY
-  rm -f "$out/${kb}kb.json"  # the netlist is large (hundreds of MB at 128 KB)
+  [ -n "${KEEP_NETLIST:-}" ] || rm -f "$out/${kb}kb.json"  # the netlist is large (hundreds of MB at 128 KB)
 done
