@@ -67,9 +67,10 @@ std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateX
     const double dxy = norm(target - from.xy());
     // Earliest admissible arrival: after `from`, inside the goal window, within the speed limits
     // and, under the goal's velocity interval, at a speed in it.
-    double dt_min = 1e-6, dt_max = kInf;
     const double vmax = p.max_speed > 0.0 || p.lanes ? speed_limit_of(p, from.xy(), target - from.xy()) : kInf;
-    if (vmax < kInf) dt_min = std::max(dt_min, dxy / vmax * (1.0 + 1e-12));
+    // dt_limit: the earliest arrival the speed limits alone allow; the goal's band may push it later.
+    const double dt_limit = vmax < kInf ? std::max(1e-6, dxy / vmax * (1.0 + 1e-12)) : 1e-6;
+    double dt_min = dt_limit, dt_max = kInf;
     if (c.goal_velocity && goal.velocity) {
       const double dt_s = space.scenario().dt;  // [s per step]
       if (goal.velocity->hi * dt_s > 0.0) dt_min = std::max(dt_min, dxy / (goal.velocity->hi * dt_s) * (1.0 + 1e-12));
@@ -80,9 +81,7 @@ std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateX
     const bool stop = c.goal_velocity && goal.velocity && goal.velocity->contains(0.0);
     double t = std::max(goal.time.lo, from.t + dt_min);
     if (stop && (t > goal.time.hi || t - from.t > dt_max)) {
-      dt_min = 1e-6;
-      if (vmax < kInf) dt_min = std::max(dt_min, dxy / vmax * (1.0 + 1e-12));
-      t = from.t + dt_min;
+      t = from.t + dt_limit;
       dt_max = kInf;
       if (!(t < std::min(goal.time.hi, space.t_max()))) return;  // no time left to wait
     }
