@@ -135,25 +135,29 @@ module morton_store #(
   logic [LINES-1:0] match;
   always_comb for (int i = 0; i < LINES; i++) match[i] = valid[i] && tags[i] == cell_tag;
 
-  // Line selection in one-hot form, so that synthesis gets trees, not priority chains: the matching
-  // line (at most one per tag: an invariant), the lowest free line, the least recently used line.
+  // Line selection in one-hot form, with reductions written as reduction operators (|v), which
+  // synthesis builds as balanced trees, and a log-depth prefix OR: no priority chain grows with LINES.
+  // The matching line (at most one per tag: an invariant), the lowest free line, the least recently
+  // used line.
   logic hit;
   logic [LINES-1:0] free_1h, lru_1h;
   always_comb begin
-    logic below;  // a free line below i
-    below = 1'b0;
+    logic [LINES-1:0] p;  // p[i]: a free line at or below i (Kogge-Stone prefix OR, log2(LINES) rounds)
     hit = |match;
-    for (int i = 0; i < LINES; i++) begin
-      free_1h[i] = !valid[i] && !below;
-      below = below | !valid[i];
-      lru_1h[i] = valid[i] && rank[(i)*SW+:SW] == '0;
-    end
+    p = ~valid;
+    for (int d = 1; d < LINES; d = d * 2) p = p | (p << d);
+    free_1h = ~valid & ~(p << 1);
+    for (int i = 0; i < LINES; i++) lru_1h[i] = valid[i] && rank[(i)*SW+:SW] == '0;
   end
 
+  // The index of a one-hot vector's set bit: bit b is the OR over the lines whose index has bit b set.
   function automatic logic [SW-1:0] encode(input logic [LINES-1:0] onehot);
     logic [SW-1:0] e;
-    e = '0;
-    for (int i = 0; i < LINES; i++) if (onehot[i]) e = e | SW'(i);
+    logic [LINES-1:0] m;
+    for (int b = 0; b < SW; b++) begin
+      for (int i = 0; i < LINES; i++) m[i] = onehot[i] && ((i >> b) & 1) != 0;
+      e[b] = |m;
+    end
     encode = e;
   endfunction
 
@@ -193,9 +197,12 @@ module morton_store #(
 
   logic [SW-1:0] s1_slot, slot_rank;
   always_comb begin
+    logic [LINES-1:0] m;
     s1_slot = encode(sel_1h);
-    slot_rank = '0;
-    for (int i = 0; i < LINES; i++) if (sel_1h[i]) slot_rank = slot_rank | rank[(i)*SW+:SW];
+    for (int b = 0; b < SW; b++) begin  // the selected line's rank: an AND-OR tree per bit
+      for (int i = 0; i < LINES; i++) m[i] = sel_1h[i] && rank[i*SW+b];
+      slot_rank[b] = |m;
+    end
   end
 
   // LRU: a reference, an eviction (the victim is rank 0) and an invalidation all close the gap above
