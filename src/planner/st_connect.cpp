@@ -84,6 +84,18 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     }
     return std::nullopt;
   };
+  // Ends a path in its goal: as it is when it arrives as the goal asks, else with the wait where
+  // the goal asks for a stop (when that motion is valid); false when neither works.
+  auto end_in_goal = [&](Path& path) {
+    if (path.size() < 2) return false;
+    const auto e = space.goal_ending(path[path.size() - 2], path.back());
+    if (!e) return false;
+    if (e->wait) {
+      if (setup.validator.motion_fault(path.back(), *e->wait)) return false;
+      path.push_back(*e->wait);
+    }
+    return true;
+  };
   auto join = [&](std::uint32_t forward_leaf, std::uint32_t backward_leaf) {
     Path path;
     forward.append_branch(forward_leaf, path);
@@ -93,12 +105,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     path.insert(path.end(), tail.begin() + 1, tail.end());
     // The backward tree's roots are goal states; the goal may also ask how the path arrives there,
     // or to stop there: then a wait is appended (when valid).
-    if (path.size() < 2) return false;
-    if (!space.arrives(path[path.size() - 2], path.back())) {
-      const auto w = space.stop_in_goal(path[path.size() - 2], path.back());
-      if (!w || setup.validator.motion_fault(path.back(), *w)) return false;
-      path.push_back(*w);
-    }
+    if (!end_in_goal(path)) return false;
     if (!forward.verify_branch(forward_leaf) || !backward.verify_branch(backward_leaf)) return false;
     result.path = std::move(path);
     return true;
@@ -117,16 +124,11 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     if (!near || !a.ready_to_extend(*near)) continue;
     const auto added = a.extend(*near, sample, steer(a.state(*near), sample, setup.steer, a.backward()));
     if (!added) continue;
-    if (grow_forward &&
-        (space.arrives(a.real(*near), a.real(*added)) || space.stop_in_goal(a.real(*near), a.real(*added)))) {
+    if (grow_forward && space.goal_ending(a.real(*near), a.real(*added))) {
       if (forward.verify_branch(*added)) {
         Path path;
         forward.append_branch(*added, path);
-        if (!space.arrives(path[path.size() - 2], path.back())) {  // stops in the goal: the wait
-          const auto w = space.stop_in_goal(path[path.size() - 2], path.back());
-          if (setup.validator.motion_fault(path.back(), *w)) continue;
-          path.push_back(*w);
-        }
+        if (!end_in_goal(path)) continue;
         result.path = std::move(path);
         return finish(PlanStatus::Solved, "");
       }

@@ -82,15 +82,15 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   // otherwise (nullopt: no wait needed, or none possible).
   auto stop_of = [&](const Join& j) -> std::optional<StateXYT> {
     const auto m = last_motion(j);
-    if (!m || space.arrives(m->first, m->second)) return std::nullopt;
-    const auto w = space.stop_in_goal(m->first, m->second);
-    if (!w || setup.validator.motion_fault(m->second, *w)) return std::nullopt;
-    return w;
+    const auto e = m ? space.goal_ending(m->first, m->second) : std::nullopt;
+    if (!e || !e->wait || setup.validator.motion_fault(m->second, *e->wait)) return std::nullopt;
+    return e->wait;
   };
-  // Whether a join's path arrives as its goal asks (directly, or by stopping).
+  // Whether a join's path arrives as its goal asks (directly, or by stopping with a valid wait).
   auto arrives = [&](const Join& j) {
     const auto m = last_motion(j);
-    return m && (space.arrives(m->first, m->second) || stop_of(j));
+    const auto e = m ? space.goal_ending(m->first, m->second) : std::nullopt;
+    return e && (!e->wait || !setup.validator.motion_fault(m->second, *e->wait));
   };
   auto path_of = [&](const Join& j) {
     Path p;

@@ -63,6 +63,17 @@ class PlanningSpace {
   /// (capped at the window's end); a path ...prev, last, wait then arrives at speed 0. nullopt
   /// otherwise. The caller checks the waiting motion.
   std::optional<StateXYT> stop_in_goal(const StateXYT& prev, const StateXYT& last) const;
+  /// How a path whose last motion is prev -> last can end in a goal: nullopt when it neither
+  /// arrives (arrives()) nor can stop there (stop_in_goal()); else `wait` is empty when it arrives
+  /// as it is, or holds the waiting state to append (the caller checks that motion).
+  struct GoalEnding {
+    std::optional<StateXYT> wait;
+  };
+  std::optional<GoalEnding> goal_ending(const StateXYT& prev, const StateXYT& last) const {
+    if (arrives(prev, last)) return GoalEnding{};
+    if (auto w = stop_in_goal(prev, last)) return GoalEnding{w};
+    return std::nullopt;
+  }
   /// The same for a path that is only the initial state (its heading: the initial orientation).
   bool start_arrives() const;
   /// Whether goal g accepts an arrival (speed [map units per time step], heading) under the goal rules.

@@ -90,8 +90,7 @@ class RewiringTree {
   /// Checks the motion from node `from` to the real state `to` (later in the frame) exactly; into a
   /// backward root (a goal state), also the arrival the goal asks for (PlanningSpace::arrives).
   bool motion_ok(std::uint32_t from, const StateXYT& to) const {
-    if (backward_ && nodes_[from].parent == TreeNode::kNoParent && !space_.arrives(to, nodes_[from].real) &&
-        !space_.stop_in_goal(to, nodes_[from].real)) {
+    if (backward_ && nodes_[from].parent == TreeNode::kNoParent && !space_.goal_ending(to, nodes_[from].real)) {
       ++search_.kinematic_rejects;
       return false;
     }

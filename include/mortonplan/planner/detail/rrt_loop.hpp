@@ -201,22 +201,20 @@ PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo
     const std::uint32_t added = add_node(near, target, checked);
     memo.record_node(sample, target, added);
     std::optional<std::uint32_t> leaf;
-    // A waiting motion that ends the path where the goal asks for a stop: added when valid.
-    auto stop_after = [&](std::uint32_t n, const StateXYT& prev) -> std::optional<std::uint32_t> {
-      const auto w = space.stop_in_goal(prev, nodes[n].state);
-      if (!w || !exact(n, *w)) return std::nullopt;
-      return add_node(n, *w, true);
+    // The goal leaf after node n (reached from prev): n itself when it arrives as the goal asks, a
+    // waiting node added after it where the goal asks for a stop (when that motion is valid), else none.
+    auto leaf_after = [&](std::uint32_t n, const StateXYT& prev) -> std::optional<std::uint32_t> {
+      const auto e = space.goal_ending(prev, nodes[n].state);
+      if (!e) return std::nullopt;
+      if (!e->wait) return n;
+      if (!exact(n, *e->wait)) return std::nullopt;
+      return add_node(n, *e->wait, true);
     };
-    if (space.arrives(nodes[near].state, target)) {
-      leaf = added;
-    } else if (auto w = stop_after(added, nodes[near].state)) {
-      leaf = w;
+    if (auto l = leaf_after(added, nodes[near].state)) {
+      leaf = l;
     } else if (auto g = goal_connection(space, target, steer_params)) {
       ++goal_attempts;
-      if (exact(added, *g)) {
-        const std::uint32_t reached = add_node(added, *g, true);
-        leaf = space.arrives(target, *g) ? std::optional(reached) : stop_after(reached, target);
-      }
+      if (exact(added, *g)) leaf = leaf_after(add_node(added, *g, true), target);
     }
     if (leaf && verify_branch(*leaf)) goal_leaf = leaf;
   }

@@ -104,8 +104,7 @@ class SearchTree {
     const StateXYT& b = backward_ ? real_[from] : real_target;
     // Into a backward root (a goal state): the path's last motion, which the goal may constrain (or
     // the one before a stop there, which a join appends).
-    if (backward_ && nodes_[from].parent == TreeNode::kNoParent && !space_.arrives(a, b) &&
-        !space_.stop_in_goal(a, b)) {
+    if (backward_ && nodes_[from].parent == TreeNode::kNoParent && !space_.goal_ending(a, b)) {
       ++c_.kinematic_rejects;
       return std::nullopt;
     }
