@@ -161,14 +161,7 @@ std::optional<std::int64_t> ProblemFlag::id() const {
   return parse_integer(text_, "--planning-problem");
 }
 
-Scenario load_scenario(const std::string& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
-  Scenario s = read_commonroad(file);
-  if (s.source_file.empty()) s.source_file = file;
-  return s;
-}
+Scenario load_scenario(const std::string& file) { return load_scenario_file(file); }
 
 std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t> id, const std::string& file) {
   if (scenario.problems.empty()) throw InputError(file + ": scenario has no planning problem");

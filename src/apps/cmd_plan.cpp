@@ -98,16 +98,7 @@ class PlanCommand : public Command {
     if (tracing) req.store_trace = &trace;
     const PlanResult result = run_planner(info, req);
 
-    RunRecord rec;
-    rec.scenario = scenario_;
-    rec.benchmark_id = scenario.info.benchmark_id;
-    rec.planner = info.name;
-    rec.seed = seed;
-    rec.planning_problem = scenario.problems[pi].id;
-    rec.dt = scenario.dt;
-    rec.constraints = req.constraints;
-    rec.params = params;
-    const nlohmann::json doc = run_to_json(result, rec);
+    const nlohmann::json doc = run_to_json(result, run_record(req, info.name, scenario_));
     if (json_ != "-") std::cout << summary_text(doc) << std::flush;
     if (!json_.empty()) write_json(doc, json_, "--json");
     if (tracing) {

@@ -85,9 +85,7 @@ class DemoCommand : public Command {
     req.seed = seed;
     req.params = default_params(info);
     const PlanResult result = run_planner(info, req);
-    RunRecord rec{xml.string(), s.info.benchmark_id, info.name, seed, s.problems[req.problem_index].id,
-                  s.dt,         req.constraints,     req.params};
-    const nlohmann::json doc = run_to_json(result, rec);
+    const nlohmann::json doc = run_to_json(result, run_record(req, info.name, xml.string()));
     write_json(doc, json.string(), "--out");
     std::cout << summary_text(doc);
     std::string plotted = ", " + png.string();

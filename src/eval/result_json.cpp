@@ -129,6 +129,20 @@ nlohmann::json params_to_json(const ParamSet& params) {
   return j;
 }
 
+RunRecord run_record(const PlanRequest& request, std::string_view planner, std::string scenario_name) {
+  const Scenario& s = *request.scenario;
+  RunRecord rec;
+  rec.scenario = std::move(scenario_name);
+  rec.benchmark_id = s.info.benchmark_id;
+  rec.planner = std::string(planner);
+  rec.seed = request.seed;
+  rec.planning_problem = s.problems[request.problem_index].id;
+  rec.dt = s.dt;
+  rec.constraints = request.constraints;
+  rec.params = request.params;
+  return rec;
+}
+
 nlohmann::json run_to_json(const PlanResult& result, const RunRecord& record) {
   nlohmann::json j =
       result_to_json(result, record.scenario, record.planner, record.seed, time_weight_of(record.params));

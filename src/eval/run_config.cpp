@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <regex>
 
 #include "mortonplan/collision/lane_rules.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/io/synthetic.hpp"
 
 namespace mortonplan {
@@ -105,6 +107,15 @@ void apply_synthetic_options(SyntheticConfig& c, const ParamOverrides& options) 
   if (gap) c.gap = parse_real_in(*gap, "--gap", 1e-9, 1e6);
   if (window) c.window = static_cast<int>(parse_integer_in(*window, "--window", 1, 100000));
   if (const std::string* v = find("exact-time-goal")) c.exact_time_goal = parse_flag_bool(*v, "exact-time-goal");
+}
+
+Scenario load_scenario_file(const std::string& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
+  Scenario s = read_commonroad(file);
+  if (s.source_file.empty()) s.source_file = file;
+  return s;
 }
 
 Constraints default_constraints(const Scenario& scenario) {

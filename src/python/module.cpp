@@ -91,15 +91,6 @@ std::optional<std::string> as_path(const py::handle& h) {
   return std::nullopt;
 }
 
-Scenario load_scenario_file(const std::string& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
-  Scenario s = read_commonroad(file);
-  if (s.source_file.empty()) s.source_file = file;
-  return s;
-}
-
 /// load_scenario(path_or_xml): text whose first non-blank character is '<' is XML, anything else a file.
 Scenario load_scenario(const py::handle& source) {
   const std::optional<std::string> text = as_path(source);
@@ -202,16 +193,9 @@ Result plan(const Scenario& scenario, const std::string& planner, const py::obje
   {
     py::gil_scoped_release release;
     PlanResult result = run_planner(info, req);
-    RunRecord rec;
-    rec.scenario = scenario.source_file.empty() ? scenario.info.benchmark_id : scenario.source_file;
-    rec.benchmark_id = scenario.info.benchmark_id;
-    rec.planner = info.name;
-    rec.seed = seed;
-    rec.planning_problem = scenario.problems[pi].id;
-    rec.dt = scenario.dt;
-    rec.constraints = req.constraints;
-    rec.params = params;
-    out.doc = run_to_json(result, rec);
+    out.doc = run_to_json(
+        result,
+        run_record(req, info.name, scenario.source_file.empty() ? scenario.info.benchmark_id : scenario.source_file));
     out.path = std::move(result.path);
     if (solution_file && out.solved()) write_solution(scenario, pi, out.path, *solution_file);
   }

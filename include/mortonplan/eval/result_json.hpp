@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/params.hpp"
@@ -15,6 +16,7 @@
 namespace mortonplan {
 
 struct PlanResult;
+struct PlanRequest;
 
 /// The core fields: scenario, planner, seed, status ("solved" | "failed"), path [[x, y, t], ...],
 /// length_xy, length_xyt (metric weight time_weight), time_ms, iterations, tree_nodes, stats, message.
@@ -41,6 +43,10 @@ struct RunRecord {
   Constraints constraints;
   ParamSet params;
 };
+
+/// The record of a run of `planner` for `request` (its scenario, problem, seed, constraints and
+/// params); `scenario_name` is the file as given (or the benchmark id for a scenario from memory).
+RunRecord run_record(const PlanRequest& request, std::string_view planner, std::string scenario_name);
 
 /// result_to_json plus "benchmark_id", "planning_problem", "constraints", "params".
 nlohmann::json run_to_json(const PlanResult& result, const RunRecord& record);

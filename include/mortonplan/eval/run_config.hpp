@@ -32,6 +32,10 @@ struct ConstraintOptions {
   bool ignore_traffic_rules = false;     ///< every traffic rule off: the paper's setting
 };
 
+/// Reads a scenario file (read_commonroad), first refusing what is not a file: InputError "FILE: no
+/// such file" / "FILE: is a directory, expected a scenario file". Scenario::source_file is `file`.
+Scenario load_scenario_file(const std::string& file);
+
 /// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in
 /// bounds; the traffic rules it carries on (docs/semantics.md "Traffic rules"): the lane direction
 /// when it has lanelets and is not synthetic (io/synthetic.hpp is_synthetic: its bounds lanelet is a
