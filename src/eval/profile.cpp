@@ -46,7 +46,8 @@ std::string plan_error(const std::filesystem::path& stderr_file) {
   return std::string(trim(text, kBlank));
 }
 
-ProfileRecord run_job(const ProfileRequest& rq, const ProfileJob& job, std::size_t index) {
+/// Runs one job's two passes. `digest` is the binary's file_digest when the profile started.
+ProfileRecord run_job(const ProfileRequest& rq, const ProfileJob& job, std::size_t index, const std::string& digest) {
   const ProfileVariant& v = rq.variants[job.variant];
   ProfileRecord r;
   r.scenario = rq.scenarios[job.scenario].string();
@@ -102,6 +103,13 @@ ProfileRecord run_job(const ProfileRequest& rq, const ProfileJob& job, std::size
     r.stats = j.value("stats", nlohmann::json::object());
     const auto l3 = pass(rq.machine.l3, "l3");
     if (!l3) return r;
+    // A binary rebuilt under a running profile would otherwise show as two passes that disagree.
+    if (file_digest(rq.mortonplan) != digest) {
+      r.error = true;
+      r.message = "the binary " + rq.mortonplan.string() +
+                  " changed while the profile ran (rebuilt?): its runs are not all of one build";
+      return r;
+    }
     record_passes(r, *l2, *l3, rq.machine);
   } catch (const std::exception& e) {
     r.error = true;
@@ -166,6 +174,7 @@ ProfileOutcome run_profile(const ProfileRequest& rq) {
   if (!std::filesystem::exists(rq.mortonplan))
     throw InputError("profile: the mortonplan binary " + rq.mortonplan.string() + " does not exist");
 
+  const std::string digest = file_digest(rq.mortonplan);
   std::vector<ProfileJob> jobs;
   for (std::size_t s = 0; s < rq.scenarios.size(); ++s)
     for (std::uint64_t seed = 1; seed <= rq.seeds; ++seed)
@@ -176,7 +185,7 @@ ProfileOutcome run_profile(const ProfileRequest& rq) {
   out.records = detail::map_jobs(
       jobs.size(), rq.jobs,
       [&](std::size_t i) {
-        ProfileRecord r = run_job(rq, jobs[i], i);
+        ProfileRecord r = run_job(rq, jobs[i], i, digest);
         if (rq.on_record) {
           const std::lock_guard lock(record_mutex);
           rq.on_record(r);

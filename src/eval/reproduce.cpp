@@ -12,6 +12,7 @@
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/bench_runner.hpp"
 #include "mortonplan/eval/detail/reproduce_files.hpp"
+#include "mortonplan/eval/process.hpp"
 #include "mortonplan/eval/profile.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/io/commonroad_writer.hpp"
@@ -93,22 +94,6 @@ nlohmann::json tagged(nlohmann::json row, const std::string& part, const Reprodu
   row["rules"] = v.rules;
   row["variant"] = v.label;
   return row;
-}
-
-/// "fnv1a64:<16 hex digits>" of a file's bytes: which build of mortonplan made a run's cycle-level
-/// records (their counts are deterministic for one binary, not across builds). "" when unreadable.
-std::string file_digest(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return "";
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 0x100000001b3ull;
-    if (!in) break;
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return std::string("fnv1a64:") + hex;
 }
 
 /// What identifies one job's record in runs.jsonl: part, baseline, rules, variant, scenario file name,

@@ -297,6 +297,47 @@ TEST(ProfileRun, FailedRunsUnderValgrindCountAsErrors) {
   EXPECT_THAT(format_profile_summary(out.summary, rq.machine), testing::HasSubstr("1 runs failed with an error"));
 }
 
+// A binary rebuilt while a profile runs is named as such, not reported as a nondeterministic run.
+// A fake valgrind writes each pass's callgrind file and the plan's JSON; in its fourth call (the
+// second job's second pass) it first changes the bytes of the binary it was given to run.
+TEST(ProfileRun, BinaryChangedWhileTheProfileRunsIsAnError) {
+  const auto dir = scratch("rebuilt");
+  const auto fake = dir / "valgrind";
+  const auto binary = dir / "mortonplan";
+  std::filesystem::create_directories(dir);
+  std::ofstream(binary) << "build 1\n";
+  std::ofstream(fake)
+      << "#!/bin/sh\n"
+         "[ \"$1\" = --version ] && { echo valgrind-fake; exit 0; }\n"
+         "n=$(($(cat \"$0.calls\" 2>/dev/null || echo 0) + 1)); echo $n > \"$0.calls\"\n"
+         "out=; json=; bin=; prev=\n"
+         "for a in \"$@\"; do\n"
+         "  case \"$a\" in --callgrind-out-file=*) out=${a#*=};; --*) ;; *) [ -z \"$bin\" ] && bin=$a;; esac\n"
+         "  [ \"$prev\" = --json ] && json=$a; prev=$a\n"
+         "done\n"
+         "[ $n = 4 ] && echo 'build 2' > \"$bin\"\n"
+         "printf 'events: Ir Dr Dw I1mr D1mr D1mw ILmr DLmr DLmw\\nfn=main\\n1 1000 9 9 1 1 1 1 1 1\\n"
+         "totals: 1000 9 9 1 1 1 1 1 1\\n' > \"$out\"\n"
+         "printf '{\"status\":\"solved\",\"iterations\":10,\"length_xy\":5.0,\"stats\":{}}' > \"$json\"\n";
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  ProfileRequest rq;
+  rq.scenarios = {dir / "ZAM_Synthetic-l30_T20_N3_s1.xml"};
+  rq.variants = {parse_variant("rrt")};
+  rq.seeds = 2;
+  rq.jobs = 1;
+  rq.valgrind = fake.string();
+  rq.mortonplan = binary;
+  rq.work_dir = dir / "work";
+  const ProfileOutcome out = run_profile(rq);
+  ASSERT_EQ(out.records.size(), 2u);
+  EXPECT_FALSE(out.records[0].error) << out.records[0].message;
+  EXPECT_EQ(out.records[0].l2_pass.ir, 1000u);
+  EXPECT_TRUE(out.records[1].error);
+  EXPECT_EQ(out.records[1].message, "the binary " + binary.string() +
+                                        " changed while the profile ran (rebuilt?): its runs are not all of one build");
+  EXPECT_EQ(out.summary.errors, 1u);
+}
+
 TEST(ProfileRun, BadRequestsFailBeforeRunning) {
   ProfileRequest rq;
   rq.scenarios = {scratch("none.xml")};

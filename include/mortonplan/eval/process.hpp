@@ -38,4 +38,9 @@ ProcessStatus run_process(std::span<const std::string> argv, const std::filesyst
 /// not trimmed); "" when there is none or the file cannot be read. For a child's error message.
 std::string last_nonblank_line(const std::filesystem::path& file, std::string_view blank);
 
+/// "fnv1a64:<16 hex digits>" (FNV-1a, 64 bits) of a file's bytes; "" when it cannot be read. Tells
+/// one build of a program from another: `reproduce` keys its records by the digest of the mortonplan
+/// binary, and `profile` checks that the binary it runs does not change while it runs.
+std::string file_digest(const std::filesystem::path& file);
+
 }  // namespace mortonplan

@@ -83,7 +83,9 @@ struct ProfileRequest {
   std::uint64_t seeds = 1;               ///< seeds 1..seeds
   unsigned jobs = 1;                     ///< concurrent valgrind processes
   std::string valgrind = "valgrind";
-  std::filesystem::path mortonplan;     ///< the binary to run (normally this one)
+  /// The binary to run (normally this one). A run that ends after its bytes changed (rebuilt while
+  /// the profile runs) is an error row: its passes, and the runs before it, may be of other builds.
+  std::filesystem::path mortonplan;
   ParamOverrides params;                ///< common parameters, set on every variant whose planner has them
   std::vector<std::string> extra_args;  ///< passed to every `plan` (constraint flags, --planning-problem)
   MachineModel machine;
