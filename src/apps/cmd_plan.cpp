@@ -1,12 +1,11 @@
 // `mortonplan plan` and `mortonplan validate`.
-#include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <utility>
 
 #include "cli_common.hpp"
 #include "mortonplan/collision/motion_validator.hpp"
@@ -88,12 +87,7 @@ class PlanCommand : public Command {
     if (tracing) check_writable(trace_, "--trace-store");
     const Scenario scenario = load_scenario(scenario_);
     const std::size_t pi = choose_problem(scenario, problem_.id(), scenario_);
-    PlanRequest req;
-    req.scenario = &scenario;
-    req.problem_index = pi;
-    req.constraints = apply_constraint_options(default_constraints(scenario), scenario, copt);
-    req.seed = seed;
-    req.params = params;
+    PlanRequest req = plan_request(scenario, pi, copt, seed, std::move(params));
     StoreTrace trace;
     if (tracing) req.store_trace = &trace;
     const PlanResult result = run_planner(info, req);
@@ -167,7 +161,7 @@ class ValidateCommand : public Command {
     const ConstraintOptions copt = constraints_.options();
     const std::optional<std::int64_t> flag_problem = problem_.id();
     const Scenario scenario = load_scenario(scenario_);
-    if (is_xml_file(result_)) {
+    if (file_looks_like_xml(result_)) {
       // A CommonRoad solution file: its trajectory for the flag's problem (else its first), judged
       // under the scenario's default constraints and the flags.
       const SolutionFile sol = read_solution(result_);
@@ -191,18 +185,6 @@ class ValidateCommand : public Command {
   }
 
  private:
-  /// Whether the file's text starts as XML (a solution file); false when it cannot be read, so that
-  /// the result reader names the problem.
-  static bool is_xml_file(const std::string& file) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) return false;
-    std::ifstream in(file, std::ios::binary);
-    std::string head(4096, '\0');
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
-    return looks_like_xml(head);
-  }
-
   static int report(const Scenario& scenario, std::size_t pi, const Constraints& c, const Path& path,
                     const char* what) {
     const MotionValidator validator(scenario, c);

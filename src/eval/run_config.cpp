@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <regex>
+#include <utility>
 
 #include "mortonplan/collision/lane_rules.hpp"
 #include "mortonplan/core/error.hpp"
@@ -168,6 +169,17 @@ Constraints apply_constraint_options(Constraints base, const Scenario& scenario,
   }
   if (options.opposite_lanes) base.opposite_lanes = true;
   return base;
+}
+
+PlanRequest plan_request(const Scenario& scenario, std::size_t problem_index, const ConstraintOptions& options,
+                         std::uint64_t seed, ParamSet params) {
+  PlanRequest req;
+  req.scenario = &scenario;
+  req.problem_index = problem_index;
+  req.constraints = apply_constraint_options(default_constraints(scenario), scenario, options);
+  req.seed = seed;
+  req.params = std::move(params);
+  return req;
 }
 
 ParamSet planner_params(const PlannerInfo& info, const ParamOverrides& overrides) {

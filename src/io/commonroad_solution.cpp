@@ -2,6 +2,7 @@
 
 #include "mortonplan/io/commonroad_solution.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -272,6 +273,18 @@ bool looks_like_xml(std::string_view text) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   text = trim(text, kXmlWhitespace);
   return !text.empty() && text.front() == '<';
+}
+
+bool file_looks_like_xml(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return false;
+  std::ifstream in(file, std::ios::binary);
+  std::string head(3, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  if (head == "\xEF\xBB\xBF") head.clear();
+  for (char c; head.find_first_not_of(kXmlWhitespace) == std::string::npos && in.get(c);) head.push_back(c);
+  return looks_like_xml(head);
 }
 
 }  // namespace mortonplan

@@ -182,12 +182,7 @@ Result plan(const Scenario& scenario, const std::string& planner, const py::obje
     if (!solution_file) throw InputError("--solution: expected a file name or a path");
   }
   const std::size_t pi = choose_problem(scenario, planning_problem);
-  PlanRequest req;
-  req.scenario = &scenario;
-  req.problem_index = pi;
-  req.constraints = apply_constraint_options(default_constraints(scenario), scenario, copt);
-  req.seed = seed;
-  req.params = params;
+  const PlanRequest req = plan_request(scenario, pi, copt, seed, params);
   Result out;
   out.problem_index = pi;
   {
@@ -218,15 +213,6 @@ struct Checked {
   std::string what;  ///< for messages: the file, or "path"
 };
 
-/// The first bytes of a file (how a solution file is told from a result JSON).
-std::string file_head(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string head(4096, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  return head;
-}
-
 Checked checked_input(const py::handle& what, const std::optional<std::int64_t>& problem) {
   Checked c;
   if (py::isinstance<Result>(what)) {
@@ -244,7 +230,7 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
     c.what = *file;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(*file, ec)) throw InputError(*file + ": no such file");
-    if (looks_like_xml(file_head(*file))) {
+    if (file_looks_like_xml(*file)) {
       const SolutionFile sf = read_solution(*file);
       const SolutionTrajectory* tr = problem ? sf.find(*problem) : &sf.trajectories.front();
       if (!tr) throw InputError(*file + ": no trajectory for planning problem " + std::to_string(*problem));

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <regex>
 #include <string>
@@ -244,6 +245,26 @@ TEST(Solution, LooksLikeXml) {
   EXPECT_TRUE(looks_like_xml("\xEF\xBB\xBF \n <CommonRoadSolution/>"));
   EXPECT_FALSE(looks_like_xml(" {\"path\": []}"));
   EXPECT_FALSE(looks_like_xml(""));
+}
+
+// A file is judged by its first character after a byte-order mark and white space, however much
+// white space comes first; what is not a readable regular file is not XML.
+TEST(Solution, FileLooksLikeXml) {
+  const auto file = test::temp_file("looks_like_xml");
+  const auto write = [&](const std::string& text) { std::ofstream(file, std::ios::binary) << text; };
+  write("<a/>");
+  EXPECT_TRUE(file_looks_like_xml(file));
+  write("\xEF\xBB\xBF" + std::string(10000, ' ') + "\n\t<CommonRoadSolution/>");
+  EXPECT_TRUE(file_looks_like_xml(file));
+  write(std::string(10000, '\n') + "{\"path\": []}");
+  EXPECT_FALSE(file_looks_like_xml(file));
+  write("\xEF\xBB");
+  EXPECT_FALSE(file_looks_like_xml(file));
+  write("");
+  EXPECT_FALSE(file_looks_like_xml(file));
+  std::filesystem::remove(file);
+  EXPECT_FALSE(file_looks_like_xml(file));
+  EXPECT_FALSE(file_looks_like_xml(std::filesystem::temp_directory_path()));
 }
 
 // ---- schema validity -------------------------------------------------------------------------

@@ -2,6 +2,8 @@
 // How the CLI's and the bench runner's flags turn into Constraints and planner ParamSets, so that
 // `plan`, `validate` and `bench` agree.
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -46,6 +48,12 @@ Constraints default_constraints(const Scenario& scenario);
 /// Throws InputError "--radius: ..." / "--clearance: ..." / "--max-speed: ..." on negative or non-finite values,
 /// "--lane-angle: ..." outside [0, 180].
 Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options);
+
+/// The request of one `plan` run (the CLI's and the Python module's): problem `problem_index` of
+/// `scenario`, which must outlive the request, under default_constraints with `options` applied,
+/// with the seed and the planner's parameters. Throws apply_constraint_options' InputErrors.
+PlanRequest plan_request(const Scenario& scenario, std::size_t problem_index, const ConstraintOptions& options,
+                         std::uint64_t seed, ParamSet params);
 
 /// Options given by name, in the order given: (flag name without "--", value text).
 using ParamOverrides = std::vector<std::pair<std::string, std::string>>;

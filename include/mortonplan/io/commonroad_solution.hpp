@@ -115,5 +115,9 @@ SolutionFile read_solution_string(std::string_view xml, std::string_view name);
 /// Whether `text` is XML (its first character other than a byte-order mark and white space is '<'):
 /// how `mortonplan validate` tells a solution file from a result JSON.
 bool looks_like_xml(std::string_view text);
+/// Whether a file's text is XML by looks_like_xml, reading only up to its first character other than
+/// a byte-order mark and white space; false when it is not a regular file or cannot be read (so that
+/// the reader of the other kind names the problem).
+bool file_looks_like_xml(const std::filesystem::path& file);
 
 }  // namespace mortonplan
