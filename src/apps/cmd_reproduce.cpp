@@ -168,7 +168,8 @@ class ReproduceCommand : public Command {
     rq.machine = describe_machine();
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     std::string last_part;
-    int last_decile = -1;
+    int last_percent = -1;
+    double last_line_s = 0.0;
     rq.progress = [&](const ReproduceProgress& p) {
       const int width = 30, filled = int(p.fraction * width + 0.5);
       const std::string eta = p.eta_s < 0 ? "?" : format_fixed(p.eta_s / 60.0, 1) + " min";
@@ -177,12 +178,15 @@ class ReproduceCommand : public Command {
                      std::string(width - filled, '.').c_str(), 100.0 * p.fraction, eta.c_str(), p.part.c_str(),
                      p.part_done, p.part_total);
         if (p.fraction >= 1.0) std::fputc('\n', stderr);
-      } else if (p.part != last_part || int(p.fraction * 10) != last_decile) {
+      } else if (p.part != last_part || int(p.fraction * 100) != last_percent || p.elapsed_s - last_line_s >= 300.0) {
+        // A log line per part, per whole percent, and at least every 5 minutes while jobs finish: a
+        // full run takes many hours and its log should show that it moves.
         std::fprintf(stderr, "mortonplan reproduce: %3.0f%% at %.1f min, ETA %s  %s %zu/%zu\n", 100.0 * p.fraction,
                      p.elapsed_s / 60.0, eta.c_str(), p.part.c_str(), p.part_done, p.part_total);
+        last_line_s = p.elapsed_s;
       }
       last_part = p.part;
-      last_decile = int(p.fraction * 10);
+      last_percent = int(p.fraction * 100);
       std::fflush(stderr);
     };
     run_reproduce(rq);
