@@ -36,6 +36,7 @@ MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& co
                                  const Deadline& deadline)
     : scenario_(&scenario),
       constraints_(constraints),
+      backend_(collision),
       world_(scenario, constraints.radius + constraints.clearance, collision, deadline),
       area_(scenario.lanelets, DrivableArea::Pieces::Use, deadline) {
   if (constraints.lane_direction || constraints.speed_limits) {

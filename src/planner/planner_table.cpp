@@ -6,6 +6,7 @@
 #include "mortonplan/nn/kd_tree_index.hpp"
 #include "mortonplan/nn/linear_index.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/planning_space.hpp"
 #include "mortonplan/planner/refine.hpp"
 #include "mortonplan/planner/rrt.hpp"
 #include "mortonplan/planner/rrt_morton.hpp"
@@ -131,9 +132,13 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   options.keep_arrival = request.constraints.goal_velocity || request.constraints.goal_orientation;
   RefineStats rs;
   try {
-    const MotionValidator validator(*request.scenario, request.constraints, CommonParams::collision_of(request.params),
-                                    deadline);
-    result.path = refine_path(validator, result.path, options, &rs);
+    if (request.validator) {
+      result.path = refine_path(lent_validator(request), result.path, options, &rs);
+    } else {
+      const MotionValidator validator(*request.scenario, request.constraints,
+                                      CommonParams::collision_of(request.params), deadline);
+      result.path = refine_path(validator, result.path, options, &rs);
+    }
   } catch (const TimeLimitReached&) {
     // The refinement's validator was not built in time: the planner's path (it passed validate_path).
     rs.stopped_at_deadline = true;

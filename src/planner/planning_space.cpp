@@ -6,10 +6,37 @@
 #include <optional>
 #include <string>
 
+#include "mortonplan/core/choice.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/text.hpp"
 #include "mortonplan/planner/steering.hpp"
 
 namespace mortonplan {
+
+namespace {
+std::string rules_or_none(const Constraints& c) {
+  const std::string rules = traffic_rules_text(c);
+  return rules.empty() ? "none" : rules;
+}
+}  // namespace
+
+const MotionValidator& lent_validator(const PlanRequest& request) {
+  const MotionValidator& v = *request.validator;
+  const std::string what = "plan request: the validator it lends was built for ";
+  if (&v.scenario() != request.scenario) throw InputError(what + "another scenario object");
+  if (!(v.constraints() == request.constraints))
+    throw InputError(what + "other constraints than the request's (traffic rules: " + rules_or_none(v.constraints()) +
+                     ", the request's: " + rules_or_none(request.constraints) + "; radius " +
+                     format_shortest(v.constraints().radius) + ", the request's " +
+                     format_shortest(request.constraints.radius) + ")");
+  const CollisionBackend asked = CommonParams::collision_of(request.params);
+  if (v.backend() != asked)
+    throw InputError(what + "collision backend " +
+                     std::string(choice_name<CollisionBackend>(kCollisionBackendChoices, v.backend())) +
+                     ", the request's collision parameter is " +
+                     std::string(choice_name<CollisionBackend>(kCollisionBackendChoices, asked)));
+  return v;
+}
 
 PlanningSpace::PlanningSpace(const PlanRequest& request, const Deadline& deadline)
     : scenario_(request.scenario),
@@ -25,12 +52,16 @@ PlanningSpace::PlanningSpace(const PlanRequest& request, const Deadline& deadlin
         return &p;
       }()),
       deadline_(deadline),
-      validator_(*request.scenario, request.constraints, CommonParams::collision_of(request.params), deadline) {
+      own_(request.validator
+               ? nullptr
+               : std::make_unique<const MotionValidator>(*request.scenario, request.constraints,
+                                                         CommonParams::collision_of(request.params), deadline)),
+      validator_(own_ ? own_.get() : &lent_validator(request)) {
   const Scenario& s = *scenario_;
   if (s.bounds && request.constraints.keep_in_bounds) {
     box_ = *s.bounds;
-  } else if (request.constraints.road_keeping && !validator_.drivable_area().empty()) {
-    box_ = validator_.drivable_area().bounds();
+  } else if (request.constraints.road_keeping && !validator_->drivable_area().empty()) {
+    box_ = validator_->drivable_area().bounds();
   } else {
     box_.expand(problem_->initial.xy());
     for (const GoalState& g : problem_->goals)

@@ -6,18 +6,22 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "mortonplan/collision/collision_backend.hpp"
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/choice.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/text.hpp"
@@ -153,28 +157,79 @@ Path path_from_array(const py::handle& h) {
 }
 
 /// Splits keyword arguments into constraint options and planner parameter overrides (by flag name).
-void split_options(const py::kwargs& kwargs, ConstraintOptions& constraints, ParamOverrides* params) {
+/// Returns the flag names of the constraint options given.
+std::vector<std::string> split_options(const py::kwargs& kwargs, ConstraintOptions& constraints,
+                                       ParamOverrides* params) {
+  std::vector<std::string> given;
   for (const auto& [key, value] : kwargs) {
     const std::string name = flag_name(key.cast<std::string>());
     const std::string text = option_text(value, "--" + name);
     if (is_constraint_option(name))
-      set_constraint_option(constraints, name, text);
+      set_constraint_option(constraints, name, text), given.push_back(name);
     else if (params)
       params->emplace_back(name, text);
     else
       throw InputError("--" + name + ": not a constraint option (the options: --" +
                        join(constraint_option_names(), ", --") + ")");
   }
+  return given;
 }
 
-Result plan(const Scenario& scenario, const std::string& planner, const py::object& seed_arg,
-            const std::optional<std::int64_t>& planning_problem, const py::object& solution, const py::kwargs& kwargs) {
+/// What prepare() returns: a scenario's validator (its collision world, drivable area, lane rules
+/// and stop lines) built once under its constraints, for many plan() calls (PlanRequest::validator).
+struct Prepared {
+  py::object scenario_ref;  ///< the Python Scenario, kept alive while the validator refers to it
+  const Scenario* scenario = nullptr;
+  std::unique_ptr<const MotionValidator> validator;
+};
+
+Prepared prepare(const py::object& scenario_obj, const py::kwargs& kwargs) {
+  const Scenario& scenario = scenario_obj.cast<const Scenario&>();
+  ConstraintOptions copt;
+  CollisionBackend backend = CommonParams{}.collision;
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = flag_name(key.cast<std::string>());
+    const std::string text = option_text(value, "--" + name);
+    if (name == "collision")
+      backend = parse_choice<CollisionBackend>(kCollisionBackendChoices, text, "--collision");
+    else if (is_constraint_option(name))
+      set_constraint_option(copt, name, text);
+    else
+      throw InputError("--" + name + ": not an option of prepare (the constraint options --" +
+                       join(constraint_option_names(), ", --") + ", and --collision)");
+  }
+  const Constraints c = apply_constraint_options(default_constraints(scenario), scenario, copt);
+  Prepared p;
+  p.scenario_ref = scenario_obj;
+  p.scenario = &scenario;
+  {
+    py::gil_scoped_release release;
+    p.validator = std::make_unique<const MotionValidator>(scenario, c, backend);
+  }
+  return p;
+}
+
+/// plan() on a scenario, or on a Prepared one (`prepared` not null: its scenario, its constraints,
+/// which the keyword arguments may not change, and its validator).
+Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::string& planner,
+                const py::object& seed_arg, const std::optional<std::int64_t>& planning_problem,
+                const py::object& solution, const py::kwargs& kwargs) {
   const std::uint64_t seed = static_cast<std::uint64_t>(
       parse_integer_in(option_text(seed_arg, "--seed"), "--seed", 0, std::numeric_limits<long long>::max()));
   const PlannerInfo& info = find_planner(planner, "--planner");
   ConstraintOptions copt;
   ParamOverrides overrides;
-  split_options(kwargs, copt, &overrides);
+  const std::vector<std::string> constraint_options = split_options(kwargs, copt, &overrides);
+  if (prepared) {
+    if (!constraint_options.empty())
+      throw InputError("--" + constraint_options.front() +
+                       ": a Prepared scenario plans under the constraints given to prepare()");
+    const bool collision_given =
+        std::any_of(overrides.begin(), overrides.end(), [](const auto& o) { return o.first == "collision"; });
+    if (!collision_given)
+      overrides.emplace_back("collision", std::string(choice_name<CollisionBackend>(kCollisionBackendChoices,
+                                                                                    prepared->validator->backend())));
+  }
   const ParamSet params = planner_params(info, overrides);
   std::optional<std::string> solution_file;
   if (!solution.is_none()) {
@@ -182,7 +237,11 @@ Result plan(const Scenario& scenario, const std::string& planner, const py::obje
     if (!solution_file) throw InputError("--solution: expected a file name or a path");
   }
   const std::size_t pi = choose_problem(scenario, planning_problem);
-  const PlanRequest req = plan_request(scenario, pi, copt, seed, params);
+  PlanRequest req = plan_request(scenario, pi, copt, seed, params);
+  if (prepared) {
+    req.constraints = prepared->validator->constraints();
+    req.validator = prepared->validator.get();
+  }
   Result out;
   out.problem_index = pi;
   {
@@ -195,6 +254,17 @@ Result plan(const Scenario& scenario, const std::string& planner, const py::obje
     if (solution_file && out.solved()) write_solution(scenario, pi, out.path, *solution_file);
   }
   return out;
+}
+
+Result plan(const Scenario& scenario, const std::string& planner, const py::object& seed_arg,
+            const std::optional<std::int64_t>& planning_problem, const py::object& solution, const py::kwargs& kwargs) {
+  return plan_run(scenario, nullptr, planner, seed_arg, planning_problem, solution, kwargs);
+}
+
+Result plan_prepared(const Prepared& prepared, const std::string& planner, const py::object& seed_arg,
+                     const std::optional<std::int64_t>& planning_problem, const py::object& solution,
+                     const py::kwargs& kwargs) {
+  return plan_run(*prepared.scenario, &prepared, planner, seed_arg, planning_problem, solution, kwargs);
 }
 
 struct Validation {
@@ -417,6 +487,25 @@ PYBIND11_MODULE(mortonplan, m) {
         return o.str();
       });
 
+  py::class_<Prepared>(m, "Prepared",
+                       "What prepare() returns: a scenario with its collision world, drivable area and lane rules "
+                       "built once under its constraints; plan(prepared, ...) reuses them.")
+      .def_property_readonly("scenario", [](const Prepared& p) { return p.scenario_ref; })
+      .def_property_readonly(
+          "constraints",
+          [](const Prepared& p) { return to_python(constraints_to_json(p.validator->constraints(), p.scenario->dt)); })
+      .def_property_readonly(
+          "collision",
+          [](const Prepared& p) {
+            return std::string(choice_name<CollisionBackend>(kCollisionBackendChoices, p.validator->backend()));
+          })
+      .def("__repr__", [](const Prepared& p) {
+        const std::string rules = traffic_rules_text(p.validator->constraints());
+        return "<mortonplan.Prepared " + p.scenario->info.benchmark_id + ", collision " +
+               std::string(choice_name<CollisionBackend>(kCollisionBackendChoices, p.validator->backend())) +
+               ", traffic rules: " + (rules.empty() ? std::string("none") : rules) + ">";
+      });
+
   py::class_<Validation>(m, "Validation", "What validate() returns; true when the path is valid.")
       .def_readonly("valid", &Validation::valid)
       .def_readonly("reason", &Validation::reason, "why the path is invalid; empty when valid")
@@ -437,6 +526,14 @@ PYBIND11_MODULE(mortonplan, m) {
         "Plans a path. Keyword arguments are the CLI's planner parameters and constraint options with '_' for "
         "'-' (max_iterations=1000, time_limit=2.5, ignore_traffic_rules=True, radius=0.5); `solution` writes "
         "a CommonRoad solution file when solved. Releases the GIL while planning.");
+  m.def("plan", &plan_prepared, py::arg("scenario"), py::arg("planner") = "rrt", py::arg("seed") = 1,
+        py::arg("planning_problem") = py::none(), py::arg("solution") = py::none(),
+        "Plans on a Prepared scenario (prepare()): its constraints and validator, so the run skips their set-up. "
+        "Keyword arguments are planner parameters only; `collision`, when given, must be the Prepared's.");
+  m.def("prepare", &prepare, py::arg("scenario"),
+        "Builds a scenario's collision world, drivable area and lane rules once, for many plan() calls (a "
+        "driving stack's replanning). Keyword arguments: the constraint options of plan() and `collision` "
+        "(bvh, fcl or brute). Releases the GIL while building.");
   m.def("validate", &validate, py::arg("scenario"), py::arg("path"), py::arg("planning_problem") = py::none(),
         "Checks a path (a Result, an N x 3 array, or a file: `plan --json` output or a CommonRoad solution) "
         "against the scenario (docs/semantics.md). Constraint options as in plan().");

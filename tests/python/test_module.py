@@ -225,6 +225,48 @@ def test_planning_releases_the_gil():
     assert ticks >= 10, f"this thread ran only {ticks} times during a {result['r'].time_ms:.0f} ms run"
 
 
+def test_a_prepared_scenario_plans_as_the_scenario_does():
+    s = mortonplan.generate(map_size=100, time_steps=100, obstacles=10, seed=3)
+    p = mortonplan.prepare(s, radius=0.5, max_speed=30)
+    assert p.scenario is s
+    assert p.collision == "bvh"
+    assert p.constraints["radius"] == 0.5
+    assert repr(p) == "<mortonplan.Prepared " + s.benchmark_id + ", collision bvh, traffic rules: none>"
+    solved = 0
+    for planner in ("rrt", "rrt-morton", "st-connect", "st-rrt-star"):
+        for seed in (1, 2):
+            plain = mortonplan.plan(s, planner=planner, seed=seed, radius=0.5, max_speed=30, **BOUNDED)
+            lent = mortonplan.plan(p, planner=planner, seed=seed, **BOUNDED)
+            assert lent.path.tolist() == plain.path.tolist(), (planner, seed)
+            assert lent.constraints == plain.constraints
+            assert lent.iterations == plain.iterations
+            solved += plain.solved
+    assert solved >= 7
+    # Threads share one Prepared.
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        parallel = list(pool.map(lambda seed: mortonplan.plan(p, "st-connect", seed=seed, **BOUNDED).path.tolist(),
+                                 range(1, 9)))
+    assert parallel == [mortonplan.plan(p, "st-connect", seed=seed, **BOUNDED).path.tolist() for seed in range(1, 9)]
+    fcl = mortonplan.prepare(s, collision="fcl")
+    assert mortonplan.plan(fcl, "rrt", seed=1, **BOUNDED).params["collision"] == "fcl"
+
+
+def test_prepared_scenario_errors_are_one_line(small):
+    p = mortonplan.prepare(small)
+    with pytest.raises(mortonplan.InputError, match=r"^--radius: a Prepared scenario plans under the constraints "
+                                                    r"given to prepare\(\)$"):
+        mortonplan.plan(p, radius=1.0)
+    with pytest.raises(mortonplan.InputError, match=r"^plan request: the validator it lends was built for collision "
+                                                    r"backend bvh, the request's collision parameter is fcl$"):
+        mortonplan.plan(p, collision="fcl")
+    with pytest.raises(mortonplan.InputError, match=r"^--step: not an option of prepare \(the constraint options "):
+        mortonplan.prepare(small, step=2)
+    with pytest.raises(mortonplan.InputError, match=r"^--collision: expected one of bvh\|fcl\|brute, got 'x'$"):
+        mortonplan.prepare(small, collision="x")
+    with pytest.raises(mortonplan.InputError, match=r"^--radius: "):
+        mortonplan.prepare(small, radius=-1)
+
+
 def test_a_shared_scenario_plans_and_validates():
     f = shared_scenario("USA_US101-20_1_T-1.xml")
     s = mortonplan.load_scenario(f)

@@ -72,10 +72,13 @@ class MotionValidator {
   const StopLines& stop_lines() const { return lights_; }
   const Constraints& constraints() const { return constraints_; }
   const Scenario& scenario() const { return *scenario_; }
+  /// The collision world's broad phase (the constructor's `collision`).
+  CollisionBackend backend() const { return backend_; }
 
  private:
   const Scenario* scenario_;
   Constraints constraints_;
+  CollisionBackend backend_;
   CollisionWorld world_;
   DrivableArea area_;
   LaneRules lanes_;

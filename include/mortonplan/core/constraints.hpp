@@ -40,6 +40,8 @@ struct Constraints {
   /// A path arrives at a goal with an orientation interval at a heading in it: the direction of its
   /// last motion that moves in the plane (the initial orientation when none does).
   bool goal_orientation = false;
+
+  bool operator==(const Constraints&) const = default;
 };
 
 /// The traffic rules that are on, in the order of docs/semantics.md ("lane direction, speed limits,

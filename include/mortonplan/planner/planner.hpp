@@ -18,7 +18,8 @@
 
 namespace mortonplan {
 
-class StoreTrace;  // mortonplan/memo/store_trace.hpp
+class StoreTrace;       // mortonplan/memo/store_trace.hpp
+class MotionValidator;  // mortonplan/collision/motion_validator.hpp
 
 struct PlanRequest {
   const Scenario* scenario = nullptr;  ///< must outlive solve()
@@ -32,6 +33,13 @@ struct PlanRequest {
   /// with store=cam records; run_planner rejects a trace for any other planner or store. Records are
   /// appended: an empty trace gives one that replays from a fresh CamStore. Must outlive solve().
   StoreTrace* store_trace = nullptr;
+  /// A validator to reuse, built for *scenario with these constraints and the backend of the
+  /// `collision` parameter (bvh when absent): runs on one scenario then skip its set-up (the collision
+  /// world, the drivable area, the lane rules and stop lines), which is not in their time_ms. A
+  /// validator for another Scenario object, other constraints or another backend is refused
+  /// (InputError). nullptr: the run builds its own. Its checks are const: concurrent runs may share
+  /// one. Must outlive solve().
+  const MotionValidator* validator = nullptr;
 };
 
 enum class PlanStatus { Solved, Failed };

@@ -7,6 +7,7 @@
 // keeping is on; else the box around start, goals, lanelets and obstacles. Time: [t0, t_max],
 // t0 the initial time, t_max the latest goal time.
 
+#include <memory>
 #include <optional>
 #include <random>
 #include <span>
@@ -18,17 +19,23 @@
 
 namespace mortonplan {
 
+/// *request.validator (not null), after checking that it was built for request.scenario (the same
+/// object), request.constraints and the backend of the request's `collision` parameter. Throws
+/// InputError "plan request: the validator it lends was built for ..." otherwise.
+const MotionValidator& lent_validator(const PlanRequest& request);
+
 class PlanningSpace {
  public:
-  /// Throws InputError when the problem index is out of range or the problem has no goal, and
-  /// TimeLimitReached when `deadline` passes while the validator's collision world and drivable
-  /// area are built.
+  /// Throws InputError when the problem index is out of range, the problem has no goal, or the
+  /// request lends a validator (PlanRequest::validator) built for another scenario, other
+  /// constraints or another collision backend; TimeLimitReached when `deadline` passes while its own
+  /// validator's collision world and drivable area are built.
   explicit PlanningSpace(const PlanRequest& request, const Deadline& deadline = Deadline());
 
   const Scenario& scenario() const { return *scenario_; }
   const PlanningProblem& problem() const { return *problem_; }
-  const MotionValidator& validator() const { return validator_; }
-  const Constraints& constraints() const { return validator_.constraints(); }
+  const MotionValidator& validator() const { return *validator_; }
+  const Constraints& constraints() const { return validator_->constraints(); }
   const Aabb2& sampling_box() const { return box_; }
   /// The run's deadline (given at construction): what the search's own set-up steps check.
   const Deadline& deadline() const { return deadline_; }
@@ -83,7 +90,9 @@ class PlanningSpace {
   const Scenario* scenario_;
   const PlanningProblem* problem_;
   Deadline deadline_;
-  MotionValidator validator_;
+  std::unique_ptr<const MotionValidator> own_;  ///< built here unless the request lends one
+  const MotionValidator* validator_;            ///< own_, or the request's
+
   Aabb2 box_;
   double t_max_;
 };
