@@ -92,7 +92,6 @@ class PlanningSpace {
   Deadline deadline_;
   std::unique_ptr<const MotionValidator> own_;  ///< built here unless the request lends one
   const MotionValidator* validator_;            ///< own_, or the request's
-
   Aabb2 box_;
   double t_max_;
 };
