@@ -94,6 +94,10 @@ class BenchCommand : public Command {
     plot_opt_ = sub->add_option("--anytime-plot", anytime_plot_,
                                 "draw each planner's best length_xy over time (median, quartiles, fraction solved) "
                                 "into FILE (.png, .svg, .pdf); anytime planners give curves, the others a step");
+    sub->add_flag("--reuse-setup", reuse_setup_,
+                  "build each scenario's validator (collision world, drivable area, lane rules) once and lend it "
+                  "to every run, so time_ms leaves that set-up out (replanning on one map); default: each run "
+                  "builds its own");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
     params_.add_to(*sub);
@@ -101,6 +105,7 @@ class BenchCommand : public Command {
 
   int run() override {
     BenchRequest req;
+    req.reuse_setup = reuse_setup_;
     req.planners = planner_names(planners_);
     req.seeds = seeds_opt_->count() ? static_cast<std::uint64_t>(parse_integer_in(seeds_, "--seeds", 1, 1000000)) : 1;
     req.threads = threads_opt_->count() ? static_cast<unsigned>(parse_integer_in(threads_, "--threads", 1, 1024)) : 0;
@@ -138,6 +143,7 @@ class BenchCommand : public Command {
  private:
   std::vector<std::string> inputs_;
   std::string planners_ = "rrt", seeds_, threads_, json_, ompl_log_, anytime_plot_;
+  bool reuse_setup_ = false;
   CLI::Option *seeds_opt_ = nullptr, *threads_opt_ = nullptr, *plot_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;

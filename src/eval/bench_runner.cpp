@@ -1,6 +1,7 @@
 #include "mortonplan/eval/bench_runner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -31,7 +32,11 @@ struct ScenarioJob {
   std::string config;
   std::size_t problem_index = 0;
   Constraints constraints;
-  std::unique_ptr<MotionValidator> validator;
+  std::unique_ptr<MotionValidator> validator;  ///< bvh: validates every solved path
+  /// With BenchRequest::reuse_setup: the validators lent to the runs, by backend (the bvh one is
+  /// `validator`); built before the runs for the backends the planners ask for.
+  std::array<const MotionValidator*, kCollisionBackendChoices.size()> lent{};
+  std::vector<std::unique_ptr<MotionValidator>> others;
 };
 
 /// The summary's number text: "-" unless finite, else printf "%.<decimals>f".
@@ -196,6 +201,19 @@ BenchOutcome run_bench(const BenchRequest& request) {
     sj.constraints = apply_constraint_options(default_constraints(sc), sc, request.constraints);
     sj.config = config_key(sc.info.benchmark_id, stem_of(sj.label));
     sj.validator = std::make_unique<MotionValidator>(sc, sj.constraints);
+    if (request.reuse_setup) {
+      for (const ParamSet& ps : params) {
+        const CollisionBackend b = CommonParams::collision_of(ps);
+        const auto k = static_cast<std::size_t>(b);
+        if (sj.lent[k]) continue;
+        if (b == CollisionBackend::Bvh) {
+          sj.lent[k] = sj.validator.get();
+        } else {
+          sj.others.push_back(std::make_unique<MotionValidator>(sc, sj.constraints, b));
+          sj.lent[k] = sj.others.back().get();
+        }
+      }
+    }
   }
 
   const std::size_t np = infos.size();
@@ -224,6 +242,9 @@ BenchOutcome run_bench(const BenchRequest& request) {
       req.constraints = sj.constraints;
       req.seed = seed;
       req.params = params[p];
+      if (request.reuse_setup)
+        req.validator = sj.lent[static_cast<std::size_t>(CommonParams::collision_of(req.params))];
+      row.setup_reused = request.reuse_setup;
       row.result = run_planner(*infos[p], req);
       if (row.result.status == PlanStatus::Solved) {
         const ValidationReport rep =
@@ -254,6 +275,7 @@ nlohmann::json bench_row_to_json(const BenchRow& row) {
   j["valid"] = row.valid;
   j["validation"] = row.validation;
   j["error"] = row.error;
+  j["setup_reused"] = row.setup_reused;
   return j;
 }
 

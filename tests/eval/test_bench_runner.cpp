@@ -277,5 +277,49 @@ TEST(BenchRunner, RrtResultsIndependentOfThreadCount) {
   EXPECT_EQ(a.summary.invalid, 0u);
 }
 
+// --reuse-setup lends each scenario's validator (one per backend asked for) to every run: the rows
+// are those of runs that each build their own, but for time_ms and setup_reused.
+TEST(BenchRunner, ReusedSetupGivesTheSameRows) {
+  std::vector<Scenario> sc;
+  for (std::uint64_t seed : {1, 2}) sc.push_back(generate_synthetic({100.0, 100, 10, seed}));
+  for (Scenario& s : sc) s.source_file = s.info.benchmark_id;
+  BenchRequest req;
+  req.scenarios = sc;
+  req.planners = {"rrt", "st-connect", "rrt-star"};
+  req.seeds = 2;
+  req.threads = 2;
+  req.constraints.radius = 0.5;
+  req.params = {{"max-iterations", "30000"}, {"time-limit", "1000"}, {"refine", "true"}};
+  for (const char* backend : {"bvh", "fcl"}) {
+    SCOPED_TRACE(backend);
+    req.params.emplace_back("collision", backend);
+    req.reuse_setup = false;
+    const BenchOutcome own = run_bench(req);
+    req.reuse_setup = true;
+    const BenchOutcome lent = run_bench(req);
+    req.params.pop_back();
+    ASSERT_EQ(own.rows.size(), lent.rows.size());
+    std::size_t solved = 0;
+    for (std::size_t i = 0; i < own.rows.size(); ++i) {
+      nlohmann::json a = bench_row_to_json(own.rows[i]), b = bench_row_to_json(lent.rows[i]);
+      EXPECT_EQ(a["setup_reused"], false);
+      EXPECT_EQ(b["setup_reused"], true);
+      for (nlohmann::json* j : {&a, &b}) {
+        j->erase("time_ms");
+        j->erase("setup_reused");
+        (*j)["stats"].erase("refine_ms");
+        (*j)["stats"].erase("first_solution_ms");
+        if (j->contains("progress"))
+          for (nlohmann::json& point : (*j)["progress"]) point[0] = 0;  // its time [ms]
+      }
+      EXPECT_EQ(a, b) << i;
+      solved += own.rows[i].result.status == PlanStatus::Solved;
+    }
+    EXPECT_GE(solved, own.rows.size() - 2);
+    EXPECT_EQ(lent.summary.invalid, 0u);
+    EXPECT_EQ(lent.summary.errors, 0u);
+  }
+}
+
 }  // namespace
 }  // namespace mortonplan

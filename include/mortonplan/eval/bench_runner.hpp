@@ -34,6 +34,11 @@ struct BenchRequest {
   ConstraintOptions constraints;
   /// Planning problem id used in every scenario; nullopt = each scenario's first problem.
   std::optional<std::int64_t> planning_problem;
+  /// Build each scenario's validator once (one per collision backend the planners ask for) and lend
+  /// it to every run (PlanRequest::validator): time_ms then leaves out the set-up of the collision
+  /// world, drivable area, lane rules and stop lines, as a driving stack that replans on one map
+  /// pays it once. false: every run builds its own (the default; what `plan` measures).
+  bool reuse_setup = false;
   /// Called after each finished job with (done, total); calls are serialized, from worker threads.
   std::function<void(std::size_t, std::size_t)> progress;
 };
@@ -45,7 +50,8 @@ struct BenchRow {
   bool error = false;  ///< the planner threw; result.message holds what()
   /// For solved results: validate_path() accepted the path. False for failed/error rows.
   bool valid = false;
-  std::string validation;  ///< ValidationReport::reason for solved rows, "" otherwise
+  std::string validation;     ///< ValidationReport::reason for solved rows, "" otherwise
+  bool setup_reused = false;  ///< the run planned with a lent validator (BenchRequest::reuse_setup)
 };
 
 /// One configuration x planner cell of the summary.
