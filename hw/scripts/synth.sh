@@ -8,7 +8,10 @@
 # (ABC's built-in gate library "cmos2": 2-input NAND and NOR, and NOT: every gate one inverting CMOS
 # stage); stat; write_json. Then depth.py counts gate levels per stage on the mapped netlist.
 # Writes OUT_DIR/<KB>kb.{log,json,depth.json} and OUT_DIR/synth.json (all sizes). Needs yosys (Debian's
-# 0.23) and python3. A 128-KB run takes about an hour and several GB on a 2-core VM.
+# 0.23) and python3. A 128-KB run takes well over an hour and several GB on a 2-core VM: most of it
+# is ABC's default script (&fraig -x; scorr; dc2; dretime; &dch -f; &nf).
+# SYNTH_ABC_FAST=1 runs `abc -fast -g cmos2` instead (ABC's script strash; dretime; map: faster, a
+# worse mapping); synth.json's rows name the abc command they ran. Compare sizes within one flow.
 set -euo pipefail
 out="$1"; shift
 sizes=("$@"); [ ${#sizes[@]} -gt 0 ] || sizes=(8 32 128)
@@ -17,6 +20,7 @@ rtl="$here/../rtl/morton_store.sv"
 mkdir -p "$out"
 for kb in "${sizes[@]}"; do
   lines=$((kb * 1024 / 64))
+  abc_cmd="abc -g cmos2"; [ -n "${SYNTH_ABC_FAST:-}" ] && abc_cmd="abc -fast -g cmos2"
   cat >"$out/${kb}kb.ys" <<YS
 read_verilog -sv $rtl
 chparam -set LINES $lines morton_store
@@ -28,7 +32,7 @@ memory -nomap
 opt -full
 techmap
 opt -fast
-abc -g cmos2
+$abc_cmd
 opt_clean
 tee -o $out/${kb}kb.stat stat
 write_json $out/${kb}kb.json
@@ -38,9 +42,10 @@ YS
   secs=$((SECONDS - start))
   rss=$(awk '/Maximum resident/{print $6}' "$out/${kb}kb.time")
   python3 "$here/depth.py" "$out/${kb}kb.json" --json "$out/${kb}kb.depth.json" >"$out/${kb}kb.depth.txt"
-  python3 - "$out" "$kb" "$lines" "$secs" "$rss" <<'PY'
+  python3 - "$out" "$kb" "$lines" "$secs" "$rss" "$abc_cmd" <<'PY'
 import json, re, sys
 out, kb, lines, secs, rss = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+abc_cmd = sys.argv[6]
 stat = open(f"{out}/{kb}kb.stat").read()
 cells = {m.group(1): int(m.group(2)) for m in re.finditer(r"^\s+(\$\S+)\s+(\d+)$", stat, re.M)}
 total = int(re.search(r"Number of cells:\s+(\d+)", stat).group(1))
@@ -51,7 +56,7 @@ depth = json.load(open(f"{out}/{kb}kb.depth.json"))
 row = {"kb": kb, "lines": lines, "cells": total, "gates": gates, "flip_flops": ffs, "memories": mems,
        "memory_bits": lines * (8 * 64 + 4 + 3), "nand": cells.get("$_NAND_", 0), "nor": cells.get("$_NOR_", 0),
        "not": cells.get("$_NOT_", 0), "match_depth": depth["match_depth"], "stage1_depth": depth["stage1_depth"],
-       "stage2_depth": depth["stage2_depth"], "seconds": secs, "max_rss_kb": rss}
+       "stage2_depth": depth["stage2_depth"], "seconds": secs, "max_rss_kb": rss, "abc": abc_cmd}
 path = f"{out}/synth.json"
 try:
     rows = json.load(open(path))
