@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The long RTL checks (docs/hardware.md, "RTL"): the paper's 32-KB store (512 lines x 8 entries) in
 # both memo rule sets, against the model, on real planner traces and random streams; then, with
-# --synth, the synthesis of 8, 32 and 128 KB. Too slow for CI (the 512-line model takes minutes to
-# compile, the 128-KB synthesis about an hour); CI runs the small configurations (ctest -L hw).
+# --synth, the synthesis of 8, 32 and 128 KB (SYNTH_ABC_FAST=1 in the environment: ABC's fast script,
+# see synth.sh). Too slow for CI (the 512-line model takes minutes to compile, the 128-KB synthesis
+# hours with ABC's default script, 11 minutes with the fast one); CI runs the small configurations
+# (ctest -L hw).
 #   nightly.sh BUILD_DIR OUT_DIR [--seeds N] [--synth]
 # BUILD_DIR: a configured Release build (its mortonplan CLI and testbenches are built here).
 # Fails unless every response equals the model's and the real traces total at least 1 million
