@@ -164,13 +164,15 @@ std::vector<std::string> split_options(const py::kwargs& kwargs, ConstraintOptio
   for (const auto& [key, value] : kwargs) {
     const std::string name = flag_name(key.cast<std::string>());
     const std::string text = option_text(value, "--" + name);
-    if (is_constraint_option(name))
-      set_constraint_option(constraints, name, text), given.push_back(name);
-    else if (params)
+    if (is_constraint_option(name)) {
+      set_constraint_option(constraints, name, text);
+      given.push_back(name);
+    } else if (params) {
       params->emplace_back(name, text);
-    else
+    } else {
       throw InputError("--" + name + ": not a constraint option (the options: --" +
                        join(constraint_option_names(), ", --") + ")");
+    }
   }
   return given;
 }
@@ -186,17 +188,14 @@ struct Prepared {
 Prepared prepare(const py::object& scenario_obj, const py::kwargs& kwargs) {
   const Scenario& scenario = scenario_obj.cast<const Scenario&>();
   ConstraintOptions copt;
+  ParamOverrides others;
+  split_options(kwargs, copt, &others);
   CollisionBackend backend = CommonParams{}.collision;
-  for (const auto& [key, value] : kwargs) {
-    const std::string name = flag_name(key.cast<std::string>());
-    const std::string text = option_text(value, "--" + name);
-    if (name == "collision")
-      backend = parse_choice<CollisionBackend>(kCollisionBackendChoices, text, "--collision");
-    else if (is_constraint_option(name))
-      set_constraint_option(copt, name, text);
-    else
+  for (const auto& [name, text] : others) {
+    if (name != "collision")
       throw InputError("--" + name + ": not an option of prepare (the constraint options --" +
                        join(constraint_option_names(), ", --") + ", and --collision)");
+    backend = parse_choice<CollisionBackend>(kCollisionBackendChoices, text, "--collision");
   }
   const Constraints c = apply_constraint_options(default_constraints(scenario), scenario, copt);
   Prepared p;
