@@ -1,7 +1,7 @@
 #pragma once
 // What every planner derives from a request: the sampling box in (x, y, t), the goal sampler, the
-// time metric, and the shared MotionValidator (its collision backend: the request's `collision`
-// parameter, bvh when the request has none).
+// time metric, and the shared MotionValidator: the one the request lends (PlanRequest::validator),
+// else its own, built with the request's `collision` parameter as backend (bvh when it has none).
 //
 // Sampling box: Scenario::bounds when set; else the drivable area's bounding box when road
 // keeping is on; else the box around start, goals, lanelets and obstacles. Time: [t0, t_max],
