@@ -30,7 +30,7 @@ constexpr const char* kStateKinds[] = {"pmState", "ksState", "stState", "mbState
 
 [[noreturn]] void refuse(const std::string& what) { throw InputError("solution: " + what); }
 
-std::string shown(double v) { return std::isfinite(v) ? detail::format_decimal(v) : std::string("a non-finite value"); }
+std::string shown(double v) { return detail::shown_decimal(v); }
 
 /// "2024-05-01T12:00:00" (xs:dateTime, UTC).
 std::string utc_now() {
@@ -194,6 +194,12 @@ std::vector<SolutionState> solution_states(const Path& path, double dt) {
       }
       std::tie(s.vx, s.vy) = velocity(i);
     }
+    // Finite waypoints can still give a velocity (or an interpolated position) beyond a double's range,
+    // e.g. x from -1e308 to 1e308 in one step.
+    if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.vx) || !std::isfinite(s.vy))
+      refuse("the state at step " + std::to_string(k) + " (between waypoints " + std::to_string(i) + " and " +
+             std::to_string(std::min(i + 1, path.size() - 1)) +
+             ") has a position or velocity beyond the range of a double");
     out.push_back(s);
   }
   return out;

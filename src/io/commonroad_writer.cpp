@@ -136,7 +136,7 @@ class Writer {
   static long long whole_step(double t, std::string_view what) {
     if (!std::isfinite(t) || t != std::floor(t) || std::abs(t) > 9e15)
       throw InputError("write_commonroad: " + std::string(what) + ": expected a whole time step, found " +
-                       (std::isfinite(t) ? detail::format_decimal(t) : std::string("a non-finite value")));
+                       detail::shown_decimal(t));
     return static_cast<long long>(t);
   }
 

@@ -25,6 +25,8 @@ std::string format_decimal(double v) {
   return s;
 }
 
+std::string shown_decimal(double v) { return std::isfinite(v) ? format_decimal(v) : std::string("a non-finite value"); }
+
 ParsedNumber<double> parse_decimal(std::string_view text) {
   text = trim(text, kXmlWhitespace);
   if (text.empty()) return {0.0, NumberFault::Syntax};

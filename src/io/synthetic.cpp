@@ -182,7 +182,7 @@ Scenario generate_synthetic(const SyntheticConfig& c) {
   if (c.window != 0 && c.style != SyntheticStyle::Gate) throw InputError("synthetic: window: only for the gate style");
   const double gap = c.gap != 0.0 ? c.gap : (c.style == SyntheticStyle::Gate ? l / 20.0 : l / 50.0);
   if (walled && !(std::isfinite(gap) && gap > 0.0 && gap < l / 2.0))
-    throw InputError("synthetic: gap: expected a width in (0, l/2) [map units], got " + detail::format_decimal(gap));
+    throw InputError("synthetic: gap: expected a width in (0, l/2) [map units], got " + detail::shown_decimal(gap));
   const int window = c.window != 0 ? c.window : std::max(1, T / 10);
   if (c.style == SyntheticStyle::Gate && (T < 3 || window < 1 || window > T - 2))
     throw InputError("synthetic: window: the gate style needs T >= 3 and a window of 1..T-2 steps, got " +

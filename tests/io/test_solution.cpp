@@ -217,6 +217,20 @@ TEST(Solution, WriterRefusesWhatItCannotWrite) {
   s.info.benchmark_id = "A:B";
   EXPECT_THROWS_MESSAGE(write_solution_string(s, 0, sample_path(s)), InputError,
                         StrEq("write_solution: benchmark id 'A:B' holds ':', which separates the solution's fields"));
+  s.info.benchmark_id = "ZAM_X-1";
+  s.dt = 1.0;  // [s]
+  // Finite waypoints whose velocity, or interpolated position, a double cannot hold.
+  EXPECT_THROWS_MESSAGE(write_solution_string(s, 0, {{-1e308, 0.0, 0.0}, {1e308, 0.0, 1.0}}), InputError,
+                        StrEq("solution: the state at step 0 (between waypoints 0 and 1) has a position or velocity "
+                              "beyond the range of a double"));
+  EXPECT_THROWS_MESSAGE(write_solution_string(s, 0, {{0.0, 0.0, 0.0}, {0.0, 1e308, 0.5}, {0.0, -1e308, 1.0}}),
+                        InputError,
+                        StrEq("solution: the state at step 0 (between waypoints 0 and 1) has a position or velocity "
+                              "beyond the range of a double"));
+  EXPECT_THROWS_MESSAGE(write_solution_string(s, 0, {{0.0, 0.0, 0.0}, {-1e308, 0.0, 1.0}, {1e308, 0.0, 2.0}}),
+                        InputError,
+                        StrEq("solution: the state at step 1 (between waypoints 1 and 2) has a position or velocity "
+                              "beyond the range of a double"));
 }
 
 TEST(Solution, ReadsTheOtherTrajectoryKindsAndTheOneFieldBenchmarkId) {

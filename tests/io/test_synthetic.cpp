@@ -288,6 +288,10 @@ TEST(SyntheticStyles, RejectOptionsThatDoNotFit) {
       "synthetic: window: the gate style needs T >= 3 and a window of 1..T-2 steps, got 9 for T = 10");
   EXPECT_THROW(generate_synthetic(cfg(SyntheticStyle::Gate, 0.0, 0, 2)), InputError);
   EXPECT_THROW(generate_synthetic(cfg(SyntheticStyle::Corridor, -1.0, 0)), InputError);
+  EXPECT_THROWS_MESSAGE(generate_synthetic(cfg(SyntheticStyle::Corridor, std::nan(""), 0)), InputError,
+                        "synthetic: gap: expected a width in (0, l/2) [map units], got a non-finite value");
+  EXPECT_THROWS_MESSAGE(generate_synthetic(cfg(SyntheticStyle::Gate, HUGE_VAL, 0)), InputError,
+                        "synthetic: gap: expected a width in (0, l/2) [map units], got a non-finite value");
 }
 
 }  // namespace

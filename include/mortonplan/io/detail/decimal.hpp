@@ -15,6 +15,8 @@ namespace mortonplan::detail {
 std::string format_decimal(double v);
 /// Appends format_decimal(v) to out.
 void append_decimal(std::string& out, double v);
+/// For error messages: format_decimal(v), or "a non-finite value" for an infinity or a NaN.
+std::string shown_decimal(double v);
 
 /// Parses a whole string (surrounding XML whitespace and one leading '+' allowed) as a finite
 /// double (core's parse_double); "inf", "nan" and anything not starting like a decimal are Syntax.
