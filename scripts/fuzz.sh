@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets (docs/reliability.md, "Fuzzing").
-#   scripts/fuzz.sh TARGET SECONDS   TARGET: commonroad, result_json, params or plan
+#   scripts/fuzz.sh TARGET SECONDS   TARGET: commonroad, result_json, params, plan or solution
 #   scripts/fuzz.sh all SECONDS      each target in turn, SECONDS each
 # Builds what is missing first: the asan preset (clang-15, ASan + UBSan, the fuzz targets; CI's
 # sanitizer build) in build/asan, or BUILD_DIR (a build configured with MORTONPLAN_FUZZ=ON). Writes the seed corpus
@@ -13,7 +13,7 @@
 # default 1), FUZZ_ARGS (more libFuzzer flags), ASAN_OPTIONS/UBSAN_OPTIONS (defaults below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-targets=(commonroad result_json params plan)
+targets=(commonroad result_json params plan solution)
 usage() { echo "usage: scripts/fuzz.sh {${targets[*]// /|}|all} SECONDS" >&2; exit 2; }
 [ $# -eq 2 ] || usage
 target="$1"; seconds="$2"
@@ -51,6 +51,7 @@ dict() {
   case "$1" in
     commonroad | plan) echo "$PWD/fuzz/commonroad.dict" ;;
     result_json) echo "$PWD/fuzz/result_json.dict" ;;
+    solution) echo "$PWD/fuzz/solution.dict" ;;
     *) echo "" ;;
   esac
 }

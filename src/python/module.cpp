@@ -320,27 +320,48 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
   return c;
 }
 
-Validation validate(const Scenario& scenario, const py::handle& what, const std::optional<std::int64_t>& problem,
-                    const py::kwargs& kwargs) {
+/// validate() on a scenario, or on a Prepared one (`prepared` not null: its constraints, which the keyword
+/// arguments may not change and a recorded result must equal, and its validator).
+Validation validate_run(const Scenario& scenario, const Prepared* prepared, const py::handle& what,
+                        const std::optional<std::int64_t>& problem, const py::kwargs& kwargs) {
   ConstraintOptions copt;
-  split_options(kwargs, copt, nullptr);
+  const std::vector<std::string> given = split_options(kwargs, copt, nullptr);
+  if (prepared && !given.empty())
+    throw InputError("--" + given.front() + ": a Prepared scenario validates under the constraints given to prepare()");
   const Checked in = checked_input(what, problem);
   if (!in.benchmark_id.empty() && in.benchmark_id != scenario.info.benchmark_id)
     throw InputError(in.what + ": a result for scenario '" + in.benchmark_id + "', not for " +
                      (scenario.source_file.empty() ? "this scenario" : scenario.source_file) + " (benchmark id '" +
                      scenario.info.benchmark_id + "')");
   const std::size_t pi = choose_problem(scenario, problem ? problem : in.planning_problem);
-  const Constraints c =
-      apply_constraint_options(in.constraints ? *in.constraints : default_constraints(scenario), scenario, copt);
+  if (prepared && in.constraints && !(*in.constraints == prepared->validator->constraints()))
+    throw InputError(in.what + ": planned under other constraints (" +
+                     constraints_to_json(*in.constraints, scenario.dt).dump() + ") than the Prepared's (" +
+                     constraints_to_json(prepared->validator->constraints(), scenario.dt).dump() +
+                     "); validate it on the scenario instead");
   Validation v;
   v.planning_problem = scenario.problems[pi].id;
   py::gil_scoped_release release;
-  const MotionValidator validator(scenario, c);
+  std::optional<MotionValidator> own;
+  if (!prepared)
+    own.emplace(scenario, apply_constraint_options(in.constraints ? *in.constraints : default_constraints(scenario),
+                                                   scenario, copt));
+  const MotionValidator& validator = prepared ? *prepared->validator : *own;
   const ValidationReport rep = validate_path(validator, scenario.problems[pi], in.path);
   v.valid = rep.valid;
   v.reason = rep.reason;
   v.goal_index = rep.goal_index;
   return v;
+}
+
+Validation validate(const Scenario& scenario, const py::handle& what, const std::optional<std::int64_t>& problem,
+                    const py::kwargs& kwargs) {
+  return validate_run(scenario, nullptr, what, problem, kwargs);
+}
+
+Validation validate_prepared(const Prepared& prepared, const py::handle& what,
+                             const std::optional<std::int64_t>& problem, const py::kwargs& kwargs) {
+  return validate_run(*prepared.scenario, &prepared, what, problem, kwargs);
 }
 
 py::list planners() {
@@ -536,6 +557,9 @@ PYBIND11_MODULE(mortonplan, m) {
   m.def("validate", &validate, py::arg("scenario"), py::arg("path"), py::arg("planning_problem") = py::none(),
         "Checks a path (a Result, an N x 3 array, or a file: `plan --json` output or a CommonRoad solution) "
         "against the scenario (docs/semantics.md). Constraint options as in plan().");
+  m.def("validate", &validate_prepared, py::arg("scenario"), py::arg("path"), py::arg("planning_problem") = py::none(),
+        "Checks a path on a Prepared scenario (prepare()), under its constraints and with its validator. A result "
+        "that records other constraints is an InputError; constraint options are not taken.");
   m.def("generate", &generate,
         "A synthetic scenario of the paper's benchmark; keyword arguments as `mortonplan generate`'s options "
         "(map_size, time_steps, obstacles, seed, style, gap, window, exact_time_goal).");

@@ -251,6 +251,41 @@ def test_a_prepared_scenario_plans_as_the_scenario_does():
     assert mortonplan.plan(fcl, "rrt", seed=1, **BOUNDED).params["collision"] == "fcl"
 
 
+def test_a_prepared_scenario_validates_as_the_scenario_does(tmp_path):
+    s = mortonplan.generate(map_size=100, time_steps=100, obstacles=10, seed=3)
+    p = mortonplan.prepare(s, radius=0.5, max_speed=30)
+    checked = 0
+    for seed in range(1, 6):
+        r = mortonplan.plan(p, "st-connect", seed=seed, **BOUNDED)
+        if not r.solved:
+            continue
+        out = tmp_path / f"run{seed}.json"
+        out.write_text(r.to_json())
+        for what in (r, r.path, out):
+            assert mortonplan.validate(p, what).valid == mortonplan.validate(s, what, radius=0.5, max_speed=30).valid
+        assert mortonplan.validate(p, r)
+        # A jump of 10 map units in a thousandth of a step: too fast, with the same reason either way.
+        bad = r.path.copy()
+        bad[1, 0] = bad[0, 0] + 10
+        bad[1, 2] = bad[0, 2] + 1e-3
+        v = mortonplan.validate(p, bad)
+        assert not v and v.reason == mortonplan.validate(s, bad, radius=0.5, max_speed=30).reason
+        checked += 1
+    assert checked >= 3
+
+
+def test_a_prepared_scenario_refuses_other_constraints(small):
+    p = mortonplan.prepare(small, radius=0.5)
+    r = mortonplan.plan(small, "rrt", seed=1, **BOUNDED)
+    assert r.solved
+    with pytest.raises(mortonplan.InputError, match=r"^--radius: a Prepared scenario validates under the constraints "
+                                                    r"given to prepare\(\)$"):
+        mortonplan.validate(p, r.path, radius=1.0)
+    with pytest.raises(mortonplan.InputError, match=r"^result: planned under other constraints \(.*\) than the "
+                                                    r"Prepared's \(.*\); validate it on the scenario instead$"):
+        mortonplan.validate(p, r)
+
+
 def test_prepared_scenario_errors_are_one_line(small):
     p = mortonplan.prepare(small)
     with pytest.raises(mortonplan.InputError, match=r"^--radius: a Prepared scenario plans under the constraints "
