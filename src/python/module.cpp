@@ -95,6 +95,38 @@ std::optional<std::string> as_path(const py::handle& h) {
   return std::nullopt;
 }
 
+/// The Python type name of an argument, for messages.
+std::string type_name(const py::handle& h) { return py::str(py::type::of(h).attr("__name__")).cast<std::string>(); }
+
+/// Arguments of the wrong Python type raise a one-line TypeError naming the function and the argument
+/// (pybind11's own overload error lists every signature over several lines).
+[[noreturn]] void wrong_type(const std::string& function, const std::string& argument, const std::string& expected,
+                             const py::handle& got) {
+  throw py::type_error(function + "(): " + argument + ": expected " + expected + ", got " + type_name(got));
+}
+
+const Scenario& scenario_arg(const py::handle& h, const std::string& function) {
+  if (!py::isinstance<Scenario>(h)) wrong_type(function, "scenario", "a mortonplan.Scenario", h);
+  return h.cast<const Scenario&>();
+}
+
+std::string string_arg(const py::handle& h, const std::string& function, const std::string& argument) {
+  if (!py::isinstance<py::str>(h)) wrong_type(function, argument, "a str", h);
+  return h.cast<std::string>();
+}
+
+/// planning_problem: None or an int (a planning problem's id).
+std::optional<std::int64_t> problem_arg(const py::handle& h, const std::string& function) {
+  if (h.is_none()) return std::nullopt;
+  if (!py::isinstance<py::int_>(h) || py::isinstance<py::bool_>(h))
+    wrong_type(function, "planning_problem", "None or an int (a planning problem's id)", h);
+  try {
+    return h.cast<std::int64_t>();
+  } catch (const py::cast_error&) {
+    throw InputError("planning_problem: " + py::str(h).cast<std::string>() + " is not a planning problem id");
+  }
+}
+
 /// load_scenario(path_or_xml): text whose first non-blank character is '<' is XML, anything else a file.
 Scenario load_scenario(const py::handle& source) {
   const std::optional<std::string> text = as_path(source);
@@ -186,7 +218,7 @@ struct Prepared {
 };
 
 Prepared prepare(const py::object& scenario_obj, const py::kwargs& kwargs) {
-  const Scenario& scenario = scenario_obj.cast<const Scenario&>();
+  const Scenario& scenario = scenario_arg(scenario_obj, "prepare");
   ConstraintOptions copt;
   ParamOverrides others;
   split_options(kwargs, copt, &others);
@@ -255,15 +287,18 @@ Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::s
   return out;
 }
 
-Result plan(const Scenario& scenario, const std::string& planner, const py::object& seed_arg,
-            const std::optional<std::int64_t>& planning_problem, const py::object& solution, const py::kwargs& kwargs) {
-  return plan_run(scenario, nullptr, planner, seed_arg, planning_problem, solution, kwargs);
-}
-
-Result plan_prepared(const Prepared& prepared, const std::string& planner, const py::object& seed_arg,
-                     const std::optional<std::int64_t>& planning_problem, const py::object& solution,
-                     const py::kwargs& kwargs) {
-  return plan_run(*prepared.scenario, &prepared, planner, seed_arg, planning_problem, solution, kwargs);
+/// plan(scenario or prepared, ...): the arguments' types checked here, for one-line TypeErrors.
+Result plan(const py::object& scenario, const py::object& planner, const py::object& seed_arg,
+            const py::object& planning_problem, const py::object& solution, const py::kwargs& kwargs) {
+  const std::string name = string_arg(planner, "plan", "planner");
+  const std::optional<std::int64_t> problem = problem_arg(planning_problem, "plan");
+  if (py::isinstance<Prepared>(scenario)) {
+    const Prepared& prepared = scenario.cast<const Prepared&>();
+    return plan_run(*prepared.scenario, &prepared, name, seed_arg, problem, solution, kwargs);
+  }
+  if (!py::isinstance<Scenario>(scenario))
+    wrong_type("plan", "scenario", "a mortonplan.Scenario or a mortonplan.Prepared", scenario);
+  return plan_run(scenario.cast<const Scenario&>(), nullptr, name, seed_arg, problem, solution, kwargs);
 }
 
 struct Validation {
@@ -354,14 +389,16 @@ Validation validate_run(const Scenario& scenario, const Prepared* prepared, cons
   return v;
 }
 
-Validation validate(const Scenario& scenario, const py::handle& what, const std::optional<std::int64_t>& problem,
+Validation validate(const py::object& scenario, const py::handle& what, const py::object& planning_problem,
                     const py::kwargs& kwargs) {
-  return validate_run(scenario, nullptr, what, problem, kwargs);
-}
-
-Validation validate_prepared(const Prepared& prepared, const py::handle& what,
-                             const std::optional<std::int64_t>& problem, const py::kwargs& kwargs) {
-  return validate_run(*prepared.scenario, &prepared, what, problem, kwargs);
+  const std::optional<std::int64_t> problem = problem_arg(planning_problem, "validate");
+  if (py::isinstance<Prepared>(scenario)) {
+    const Prepared& prepared = scenario.cast<const Prepared&>();
+    return validate_run(*prepared.scenario, &prepared, what, problem, kwargs);
+  }
+  if (!py::isinstance<Scenario>(scenario))
+    wrong_type("validate", "scenario", "a mortonplan.Scenario or a mortonplan.Prepared", scenario);
+  return validate_run(scenario.cast<const Scenario&>(), nullptr, what, problem, kwargs);
 }
 
 py::list planners() {
@@ -490,7 +527,8 @@ PYBIND11_MODULE(mortonplan, m) {
           "to_json", [](const Result& r) { return r.doc.dump(); }, "the record as `plan --json` writes it")
       .def(
           "write_solution",
-          [](const Result& r, const Scenario& s, const py::object& file) {
+          [](const Result& r, const py::object& scenario, const py::object& file) {
+            const Scenario& s = scenario_arg(scenario, "write_solution");
             const std::optional<std::string> f = as_path(file);
             if (!f) throw InputError("--solution: expected a file name or a path");
             if (!r.solved()) throw InputError("--solution: the run found no path, there is no solution to write");
@@ -543,23 +581,20 @@ PYBIND11_MODULE(mortonplan, m) {
   m.def("planners", &planners, "The planners, each {name, description, params: [{name, kind, default, ...}]}.");
   m.def("plan", &plan, py::arg("scenario"), py::arg("planner") = "rrt", py::arg("seed") = 1,
         py::arg("planning_problem") = py::none(), py::arg("solution") = py::none(),
-        "Plans a path. Keyword arguments are the CLI's planner parameters and constraint options with '_' for "
-        "'-' (max_iterations=1000, time_limit=2.5, ignore_traffic_rules=True, radius=0.5); `solution` writes "
-        "a CommonRoad solution file when solved. Releases the GIL while planning.");
-  m.def("plan", &plan_prepared, py::arg("scenario"), py::arg("planner") = "rrt", py::arg("seed") = 1,
-        py::arg("planning_problem") = py::none(), py::arg("solution") = py::none(),
-        "Plans on a Prepared scenario (prepare()): its constraints and validator, so the run skips their set-up. "
-        "Keyword arguments are planner parameters only; `collision`, when given, must be the Prepared's.");
+        "Plans a path on a Scenario, or on a Prepared one (prepare()). Keyword arguments are the CLI's planner "
+        "parameters and constraint options with '_' for '-' (max_iterations=1000, time_limit=2.5, "
+        "ignore_traffic_rules=True, radius=0.5); on a Prepared scenario, planner parameters only (its constraints "
+        "and validator are used; `collision`, when given, must be the Prepared's). `solution` writes a CommonRoad "
+        "solution file when solved. Releases the GIL while planning.");
   m.def("prepare", &prepare, py::arg("scenario"),
         "Builds a scenario's collision world, drivable area and lane rules once, for many plan() calls (a "
         "driving stack's replanning). Keyword arguments: the constraint options of plan() and `collision` "
         "(bvh, fcl or brute). Releases the GIL while building.");
   m.def("validate", &validate, py::arg("scenario"), py::arg("path"), py::arg("planning_problem") = py::none(),
         "Checks a path (a Result, an N x 3 array, or a file: `plan --json` output or a CommonRoad solution) "
-        "against the scenario (docs/semantics.md). Constraint options as in plan().");
-  m.def("validate", &validate_prepared, py::arg("scenario"), py::arg("path"), py::arg("planning_problem") = py::none(),
-        "Checks a path on a Prepared scenario (prepare()), under its constraints and with its validator. A result "
-        "that records other constraints is an InputError; constraint options are not taken.");
+        "against a Scenario (docs/semantics.md), with constraint options as in plan(); or on a Prepared scenario "
+        "(prepare()), under its constraints and with its validator, where a result that records other "
+        "constraints is an InputError and constraint options are not taken.");
   m.def("generate", &generate,
         "A synthetic scenario of the paper's benchmark; keyword arguments as `mortonplan generate`'s options "
         "(map_size, time_steps, obstacles, seed, style, gap, window, exact_time_goal).");

@@ -356,3 +356,27 @@ def test_the_docs_example_runs(tmp_path):
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "path.png").stat().st_size > 1000
     assert p.stdout.count("solved") == 3, p.stdout
+
+
+def test_arguments_of_the_wrong_type_are_one_line_type_errors(small, tmp_path):
+    r = mortonplan.plan(small, "rrt", seed=1, **BOUNDED)
+    cases = [
+        (lambda: mortonplan.plan(5), r"^plan\(\): scenario: expected a mortonplan\.Scenario or a mortonplan\.Prepared, "
+                                     r"got int$"),
+        (lambda: mortonplan.plan(small, 3), r"^plan\(\): planner: expected a str, got int$"),
+        (lambda: mortonplan.plan(small, planning_problem="1"),
+         r"^plan\(\): planning_problem: expected None or an int \(a planning problem's id\), got str$"),
+        (lambda: mortonplan.plan(small, planning_problem=True), r"^plan\(\): planning_problem: .*, got bool$"),
+        (lambda: mortonplan.validate("x.xml", r), r"^validate\(\): scenario: expected a mortonplan\.Scenario or a "
+                                                 r"mortonplan\.Prepared, got str$"),
+        (lambda: mortonplan.validate(small, r, planning_problem=1.0), r"^validate\(\): planning_problem: .*, got float$"),
+        (lambda: mortonplan.prepare(None), r"^prepare\(\): scenario: expected a mortonplan\.Scenario, got NoneType$"),
+        (lambda: r.write_solution(r, tmp_path / "s.xml"),
+         r"^write_solution\(\): scenario: expected a mortonplan\.Scenario, got Result$"),
+    ]
+    for call, message in cases:
+        with pytest.raises(TypeError, match=message):
+            call()
+    with pytest.raises(mortonplan.InputError, match=r"^planning_problem: 18446744073709551616 is not a planning "
+                                                    r"problem id$"):
+        mortonplan.plan(small, planning_problem=2**64)
