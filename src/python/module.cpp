@@ -70,6 +70,9 @@ py::object to_python(const nlohmann::json& j) {
   }
 }
 
+/// The Python type name of an argument, for messages.
+std::string type_name(const py::handle& h) { return py::str(py::type::of(h).attr("__name__")).cast<std::string>(); }
+
 /// A keyword argument's value as the text a CLI flag would carry: bool -> "true"/"false", int ->
 /// decimal, float -> Python's repr (shortest round trip), str as is. `flag` is "--name" for messages.
 std::string option_text(const py::handle& value, const std::string& flag) {
@@ -77,8 +80,7 @@ std::string option_text(const py::handle& value, const std::string& flag) {
   if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
   if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  throw InputError(flag + ": expected a number, a bool or a string, got " +
-                   py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+  throw InputError(flag + ": expected a number, a bool or a string, got " + type_name(value));
 }
 
 /// A keyword name as a flag name: max_iterations -> max-iterations.
@@ -94,9 +96,6 @@ std::optional<std::string> as_path(const py::handle& h) {
   if (py::hasattr(h, "__fspath__")) return py::str(h.attr("__fspath__")()).cast<std::string>();
   return std::nullopt;
 }
-
-/// The Python type name of an argument, for messages.
-std::string type_name(const py::handle& h) { return py::str(py::type::of(h).attr("__name__")).cast<std::string>(); }
 
 /// Arguments of the wrong Python type raise a one-line TypeError naming the function and the argument
 /// (pybind11's own overload error lists every signature over several lines).
@@ -287,18 +286,29 @@ Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::s
   return out;
 }
 
+/// The `scenario` argument of plan() and validate(): a Scenario, or a Prepared one (then `prepared` is set).
+struct Target {
+  const Scenario& scenario;
+  const Prepared* prepared;
+};
+
+Target target_arg(const py::handle& h, const std::string& function) {
+  if (py::isinstance<Prepared>(h)) {
+    const Prepared& prepared = h.cast<const Prepared&>();
+    return {*prepared.scenario, &prepared};
+  }
+  if (!py::isinstance<Scenario>(h))
+    wrong_type(function, "scenario", "a mortonplan.Scenario or a mortonplan.Prepared", h);
+  return {h.cast<const Scenario&>(), nullptr};
+}
+
 /// plan(scenario or prepared, ...): the arguments' types checked here, for one-line TypeErrors.
 Result plan(const py::object& scenario, const py::object& planner, const py::object& seed_arg,
             const py::object& planning_problem, const py::object& solution, const py::kwargs& kwargs) {
   const std::string name = string_arg(planner, "plan", "planner");
   const std::optional<std::int64_t> problem = problem_arg(planning_problem, "plan");
-  if (py::isinstance<Prepared>(scenario)) {
-    const Prepared& prepared = scenario.cast<const Prepared&>();
-    return plan_run(*prepared.scenario, &prepared, name, seed_arg, problem, solution, kwargs);
-  }
-  if (!py::isinstance<Scenario>(scenario))
-    wrong_type("plan", "scenario", "a mortonplan.Scenario or a mortonplan.Prepared", scenario);
-  return plan_run(scenario.cast<const Scenario&>(), nullptr, name, seed_arg, problem, solution, kwargs);
+  const Target target = target_arg(scenario, "plan");
+  return plan_run(target.scenario, target.prepared, name, seed_arg, problem, solution, kwargs);
 }
 
 struct Validation {
@@ -392,13 +402,8 @@ Validation validate_run(const Scenario& scenario, const Prepared* prepared, cons
 Validation validate(const py::object& scenario, const py::handle& what, const py::object& planning_problem,
                     const py::kwargs& kwargs) {
   const std::optional<std::int64_t> problem = problem_arg(planning_problem, "validate");
-  if (py::isinstance<Prepared>(scenario)) {
-    const Prepared& prepared = scenario.cast<const Prepared&>();
-    return validate_run(*prepared.scenario, &prepared, what, problem, kwargs);
-  }
-  if (!py::isinstance<Scenario>(scenario))
-    wrong_type("validate", "scenario", "a mortonplan.Scenario or a mortonplan.Prepared", scenario);
-  return validate_run(scenario.cast<const Scenario&>(), nullptr, what, problem, kwargs);
+  const Target target = target_arg(scenario, "validate");
+  return validate_run(target.scenario, target.prepared, what, problem, kwargs);
 }
 
 py::list planners() {
