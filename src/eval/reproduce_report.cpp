@@ -217,6 +217,17 @@ class Records {
       if (!r->error && r->instructions > 0) s.push_back(r->store / r->instructions);
     return geomean_or_nan(s);
   }
+  /// Cycle-level runs of a rule set's stores: the median over runs of a field of the run over the
+  /// baseline's on the same scenario and seed (both solved; the suite and US101 alike).
+  double paired_median(const std::string& b, const std::string& rules, double Rec::*field) const {
+    std::vector<double> v;
+    for (const Rec& r : recs_) {
+      if (r.part != "cycles" || r.baseline != b || r.rules != rules || r.error || !r.solved) continue;
+      const Rec* base = baseline_of(r);
+      if (base && !base->error && base->solved && base->*field > 0) v.push_back(r.*field / base->*field);
+    }
+    return v.empty() ? kNaN : median(v);
+  }
   /// The baseline's instructions per iteration (geometric mean over runs).
   double instructions_per_iteration(const std::string& b, const std::string& config) const {
     std::vector<double> s;
@@ -230,9 +241,10 @@ class Records {
   std::map<std::tuple<std::string, std::string, std::string, std::string>, std::size_t> by_run_;
 };
 
-/// Over configurations: geometric mean, and the best.
+/// Over configurations: geometric mean, and the best (and where).
 struct Over {
   double mean = kNaN, best = kNaN;
+  std::string best_config;
 };
 template <class F>
 Over over_configs(const std::vector<std::string>& configs, F&& per_config) {
@@ -241,7 +253,7 @@ Over over_configs(const std::vector<std::string>& configs, F&& per_config) {
   for (const std::string& c : configs) {
     const double x = per_config(c);
     v.push_back(x);
-    if (std::isfinite(x) && !(o.best >= x)) o.best = x;
+    if (std::isfinite(x) && !(o.best >= x)) o.best = x, o.best_config = c;
   }
   o.mean = geomean_or_nan(v);
   return o;
@@ -377,6 +389,8 @@ ReproduceReport build_report(const fs::path& dir) {
       B["invalid_paths"] = invalid;
       (r.key == "paper" ? S["paper_rules"] : S["baselines"])[b.key] = B;
       extra[b.key][r.key]["sw_linear_speedup_best"] = num(lin.best);
+      extra[b.key][r.key]["sw_linear_speedup_best_config"] = lin.best_config;
+      extra[b.key][r.key]["hw_speedup_best_config"] = hw.best_config;
       extra[b.key][r.key]["sw_hashed_speedup_best"] = num(hashed.best);
       extra[b.key][r.key]["native_sw_hashed_speedup"] = num(over_configs(configs, [&](const std::string& c) {
                                                               return R.native_speedup(b.key, vk("sw-hashed"), c);
@@ -463,7 +477,8 @@ ReproduceReport build_report(const fs::path& dir) {
     md << " |\n";
   }
 
-  // One or two sentences per difference, from the numbers themselves.
+  // One or two sentences per difference, from the numbers themselves. What several claims share (the
+  // perfect-memo bound; why the paper's rules lose) is said once, before them.
   md << "\n### What the differences say\n\n";
   const double bound_paper = get(S["baselines"]["paper"], "perfect_memo_bound");
   const double bound_ours = get(S["baselines"]["ours"], "perfect_memo_bound");
@@ -471,16 +486,43 @@ ReproduceReport build_report(const fs::path& dir) {
       over_configs(configs, [&](const std::string& c) { return R.instructions_per_iteration("paper", c); }).mean;
   const double ipi_ours =
       over_configs(configs, [&](const std::string& c) { return R.instructions_per_iteration("ours", c); }).mean;
+  if (std::isfinite(bound_paper) || std::isfinite(bound_ours)) {
+    md << "- **The perfect-memo bound** (every nearest-neighbour query and insertion and every exact motion check "
+          "free): "
+       << fmt_x(bound_paper) << " on the paper-style baseline, " << fmt_x(bound_ours)
+       << " on ours (geometric means over the suite). No memo that keeps RRT's tree beats it; the gap between a "
+          "store and the bound is what the store does not answer (samples far from the tree, cells not known free) "
+          "and the iterations its answers add.";
+    md << "\n";
+  }
+  {
+    const double it_paper = R.paired_median("paper", "paper", &Rec::iterations),
+                 it_ours = R.paired_median("ours", "paper", &Rec::iterations);
+    const double in_paper = R.paired_median("paper", "paper", &Rec::instructions),
+                 in_ours = R.paired_median("ours", "paper", &Rec::instructions);
+    const double hw_pp = get(S["paper_rules"]["paper"], "hw_speedup"),
+                 hw_po = get(S["paper_rules"]["ours"], "hw_speedup");
+    if (std::isfinite(it_paper) || std::isfinite(it_ours))
+      md << "- **The paper's rules** (a cell's newest node for the nearest, shared cells, the final check only) cost "
+            "iterations: their runs take a median "
+         << fmt_x(it_paper) << " (paper-style baseline) and " << fmt_x(it_ours)
+         << " (ours) the baseline's iterations on the same scenario and seed, since a failed final check removes "
+            "its branch and the search goes on, and "
+         << fmt_x(in_paper) << " and " << fmt_x(in_ours)
+         << " its instructions, so each of their iterations costs more too. With them the hardware store's "
+            "modelled speedup is "
+         << fmt_x(hw_pp) << " and " << fmt_x(hw_po) << ".\n";
+  }
   for (const Claim& c : claims()) {
     if (!std::isfinite(c.paper)) continue;
     double lo = kNaN, hi = kNaN;
-    std::string hi_where;
+    std::string hi_where, hi_b, hi_r;
     for (const ReproduceSetting& b : baselines)
       for (const ReproduceSetting& r : rules) {
         const double v = value(b.key, r.key, c.key);
         if (!std::isfinite(v)) continue;
         if (!(lo <= v)) lo = v;
-        if (!(hi >= v)) hi = v, hi_where = setting_name(b.key, r.key);
+        if (!(hi >= v)) hi = v, hi_where = setting_name(b.key, r.key), hi_b = b.key, hi_r = r.key;
       }
     md << "- **" << c.what << "** (paper " << c.paper_text << "): ";
     if (!std::isfinite(hi)) {
@@ -488,8 +530,13 @@ ReproduceReport build_report(const fs::path& dir) {
       continue;
     }
     auto show = [&](double v) { return c.percent ? fmt_pct(v) : fmt_x(v); };
-    md << "here " << show(lo) << " to " << show(hi) << " (highest: " << hi_where << "). ";
     const std::string key = c.key;
+    md << "here " << show(lo) << " to " << show(hi) << " (highest: " << hi_where;
+    if (key.size() > 5 && key.compare(key.size() - 5, 5, "_best") == 0) {
+      const json& where = extra[hi_b][hi_r][key + "_config"];
+      if (where.is_string() && !where.get<std::string>().empty()) md << ", on " << where.get<std::string>();
+    }
+    md << "). ";
     if (key == "fig2_share") {
       // With our rules, per baseline: the share falls as the rest of an iteration gets dearer.
       const double sp = get(S["baselines"]["paper"], "fig2_share"), so = get(S["baselines"]["ours"], "fig2_share");
@@ -515,19 +562,20 @@ ReproduceReport build_report(const fs::path& dir) {
                    "close to the baseline's.");
     } else if (hi >= c.paper) {
       md << "The paper's value is reached under the setting named.";
+    } else if (key.rfind("us101", 0) == 0) {
+      md << "Below the paper's value under every setting. One real scenario over its seeds; the perfect memo runs "
+            "on the suite only, so set it beside the suite's figure for the same store.";
     } else {
-      md << "Below the paper's value under every setting. A memo that keeps RRT's tree cannot beat the perfect-memo "
-            "bound (every nearest-neighbour query and insertion and every exact motion check free): "
-         << fmt_x(bound_paper) << " on the paper-style baseline, " << fmt_x(bound_ours)
-         << " on ours (geometric means over the suite)";
+      md << "Below the paper's value under every setting" << (hi > 1 ? "" : ", and no faster than the baseline");
       // Only an average over the suite compares with the bound's average.
       const bool average = key == "sw_linear_speedup" || key == "hw_speedup" || key == "native_sw_speedup";
-      if (average && std::isfinite(bound_paper) && bound_paper < c.paper)
-        md << ", itself below the paper's figure: what holds the rest is the part of an iteration no memo removes "
-              "(sampling, steering, the static checks, the tree's bookkeeping).";
+      const double bound_hi =
+          std::max(std::isfinite(bound_paper) ? bound_paper : 0.0, std::isfinite(bound_ours) ? bound_ours : 0.0);
+      if (average && bound_hi > 0 && bound_hi < c.paper)
+        md << "; even the perfect-memo bound is below the paper's figure: what holds the rest is the part of an "
+              "iteration no memo removes (sampling, steering, the static checks, the tree's bookkeeping).";
       else
-        md << "; the gap to the bound is what the real memo does not answer (samples far from the tree, cells not "
-              "known free) and the iterations its answers add.";
+        md << "; the perfect-memo bound above is its ceiling.";
     }
     md << "\n";
   }

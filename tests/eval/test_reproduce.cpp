@@ -170,6 +170,8 @@ TEST(ReproduceReport, AggregatesAreGeometricMeansOverConfigurations) {
   f.native("ours", "ours", "sw-linear", "l200_T100_N20", 1, 1, 10, 250);
   // One invalid path under the paper's rules.
   f.native("ours", "paper", "sw-linear", "l200_T100_N20", 1, 1, 10, 250, true, false);
+  // The paper's rules cycle-level: 3x the baseline's iterations, 3x its instructions, 4x its cycles.
+  f.cycles("ours", "paper", "hw-cam", "l100_T10_N5", 1, 1, 4000, 2400, 100, 300);
   // US101: 3x and 6x on two seeds -> sqrt(18).
   for (int seed : {1, 2}) f.cycles("ours", "-", "rrt", "USA_US101-20_1_T-1", 0, seed, 600, 600, 0, 100);
   f.cycles("ours", "ours", "sw-linear", "USA_US101-20_1_T-1", 0, 1, 200, 200, 20, 100);
@@ -198,7 +200,8 @@ TEST(ReproduceReport, AggregatesAreGeometricMeansOverConfigurations) {
   EXPECT_EQ(r.summary["paper_rules"]["ours"]["invalid_paths"].get<int>(), 1);
   // The baseline's own runs count under both rule sets.
   EXPECT_EQ(b["runs"].get<int>(), 23);
-  EXPECT_EQ(r.summary["paper_rules"]["ours"]["runs"].get<int>(), 12);
+  EXPECT_EQ(r.summary["paper_rules"]["ours"]["runs"].get<int>(), 13);
+  EXPECT_NEAR(r.summary["paper_rules"]["ours"]["hw_speedup"].get<double>(), 0.25, 1e-12);
   EXPECT_TRUE(r.summary["baselines"]["paper"]["hw_speedup"].is_null());
   EXPECT_EQ(r.summary["quick"], false);
   EXPECT_EQ(r.summary["machine"], "machine 1");
@@ -206,6 +209,20 @@ TEST(ReproduceReport, AggregatesAreGeometricMeansOverConfigurations) {
   EXPECT_NE(r.markdown.find("| hardware store, simulated speedup (average) | 8× |"), std::string::npos);
   EXPECT_NE(r.markdown.find("4.76×"), std::string::npos);
   EXPECT_NE(r.markdown.find("![Fig. 2"), std::string::npos);
+  // What the differences say: the bound is said once, the paper's rules' cost from the paired runs,
+  // and a best configuration by name.
+  const auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = r.markdown.find(what); at != std::string::npos; at = r.markdown.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("**The perfect-memo bound**"), 1u);
+  EXPECT_EQ(count("— on the paper-style baseline, 9.00× on ours"), 1u);
+  EXPECT_NE(r.markdown.find("a median — (paper-style baseline) and 3.00× (ours) the baseline's iterations"),
+            std::string::npos);
+  EXPECT_NE(r.markdown.find("— and 3.00× its instructions"), std::string::npos);
+  EXPECT_NE(r.markdown.find("speedup is — and 0.25×."), std::string::npos);
+  EXPECT_NE(r.markdown.find("(highest: our baseline, our rules, on l200_T100_N20)"), std::string::npos);
   // The figures' data: the sensitivity points carry the baseline's instructions per iteration.
   bool found = false;
   for (const json& pt : r.figures["sensitivity"])
