@@ -492,9 +492,11 @@ ReproduceReport build_report(const fs::path& dir) {
        << fmt_x(bound_paper) << " on the paper-style baseline, " << fmt_x(bound_ours)
        << " on ours (geometric means over the suite). No memo that keeps RRT's tree beats it; the gap between a "
           "store and the bound is what the store does not answer (samples far from the tree, cells not known free) "
-          "and the iterations its answers add.";
-    md << "\n";
+          "and the iterations its answers add.\n";
   }
+  // The better baseline's bound, for the averages the paper's figures are set against.
+  const double bound_hi =
+      std::max(std::isfinite(bound_paper) ? bound_paper : 0.0, std::isfinite(bound_ours) ? bound_ours : 0.0);
   {
     const double it_paper = R.paired_median("paper", "paper", &Rec::iterations),
                  it_ours = R.paired_median("ours", "paper", &Rec::iterations);
@@ -532,7 +534,7 @@ ReproduceReport build_report(const fs::path& dir) {
     auto show = [&](double v) { return c.percent ? fmt_pct(v) : fmt_x(v); };
     const std::string key = c.key;
     md << "here " << show(lo) << " to " << show(hi) << " (highest: " << hi_where;
-    if (key.size() > 5 && key.compare(key.size() - 5, 5, "_best") == 0) {
+    if (key.ends_with("_best")) {
       const json& where = extra[hi_b][hi_r][key + "_config"];
       if (where.is_string() && !where.get<std::string>().empty()) md << ", on " << where.get<std::string>();
     }
@@ -562,15 +564,13 @@ ReproduceReport build_report(const fs::path& dir) {
                    "close to the baseline's.");
     } else if (hi >= c.paper) {
       md << "The paper's value is reached under the setting named.";
-    } else if (key.rfind("us101", 0) == 0) {
+    } else if (key.starts_with("us101")) {
       md << "Below the paper's value under every setting. One real scenario over its seeds; the perfect memo runs "
             "on the suite only, so set it beside the suite's figure for the same store.";
     } else {
       md << "Below the paper's value under every setting" << (hi > 1 ? "" : ", and no faster than the baseline");
       // Only an average over the suite compares with the bound's average.
       const bool average = key == "sw_linear_speedup" || key == "hw_speedup" || key == "native_sw_speedup";
-      const double bound_hi =
-          std::max(std::isfinite(bound_paper) ? bound_paper : 0.0, std::isfinite(bound_ours) ? bound_ours : 0.0);
       if (average && bound_hi > 0 && bound_hi < c.paper)
         md << "; even the perfect-memo bound is below the paper's figure: what holds the rest is the part of an "
               "iteration no memo removes (sampling, steering, the static checks, the tree's bookkeeping).";
