@@ -450,7 +450,14 @@ void run_reproduce(const ReproduceRequest& rq) {
   for (const auto& [key, line] : earlier.lines)  // the records this run keeps, then its own
     if (done.count(key)) runs << line << '\n';
   if (!runs.flush()) throw InputError("--out: cannot write " + runs_file.string());
-  detail::write_meta(meta, rq.out);
+  // meta.json's elapsed time counts this attempt up to its last record, so that an attempt killed
+  // before its end (a session of a multi-session run) still adds its time.
+  auto checkpoint = [&] {
+    meta.elapsed_s =
+        earlier_elapsed_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    detail::write_meta(meta, rq.out);
+  };
+  checkpoint();
 
   Progress progress(rq.progress);
   for (std::size_t i = 0; i < native_parts.size(); ++i)
@@ -476,6 +483,7 @@ void run_reproduce(const ReproduceRequest& rq) {
       j.erase("path");  // validated here (valid, validation); the paths would make the file 100x larger
       write_row(j);
     }
+    checkpoint();
   }
 
   const fs::path work = rq.out / "work";
@@ -516,15 +524,14 @@ void run_reproduce(const ReproduceRequest& rq) {
       row.erase("speedup");
       row.erase("length_ratio");
       write_row(row);
+      checkpoint();
     };
     const ProfileOutcome out = run_profile(pr);
     if (out.summary.errors == 0) fs::remove_all(work, ec);
   }
   runs.close();
   meta.complete = true;
-  meta.elapsed_s =
-      earlier_elapsed_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  detail::write_meta(meta, rq.out);
+  checkpoint();
 }
 
 void merge_shards(std::span<const fs::path> dirs, const fs::path& out) {

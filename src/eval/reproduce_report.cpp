@@ -53,9 +53,16 @@ void write_meta(const ReproduceMeta& m, const std::filesystem::path& dir) {
                             {"binary", m.binary},
                             {"complete", m.complete},
                             {"elapsed_s", m.elapsed_s}};
-  const auto file = dir / kMetaFile;
-  std::ofstream f(file, std::ios::binary | std::ios::trunc);
-  if (!f || !(f << j.dump(2) << '\n') || !f.flush()) throw InputError("--out: cannot write " + file.string());
+  // Written beside and renamed over meta.json, so that a run killed while writing it leaves the
+  // last whole one (--resume reads it).
+  const auto file = dir / kMetaFile, part = dir / (std::string(kMetaFile) + ".part");
+  {
+    std::ofstream f(part, std::ios::binary | std::ios::trunc);
+    if (!f || !(f << j.dump(2) << '\n') || !f.flush()) throw InputError("--out: cannot write " + part.string());
+  }
+  std::error_code ec;
+  std::filesystem::rename(part, file, ec);
+  if (ec) throw InputError("--out: cannot write " + file.string() + ": " + ec.message());
 }
 
 ReproduceMeta read_meta(const std::filesystem::path& dir) {

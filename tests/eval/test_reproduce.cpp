@@ -460,5 +460,35 @@ TEST(ReproduceRun, BadInputsGiveExitTwoAndOneLine) {
   }
 }
 
+// A run killed part-way (a session of a multi-session run ending) keeps, in meta.json, the time it
+// ran up to its last record, and the resumed run adds its own: meta.json is brought up to date as
+// records are written, by a rename, so the kill leaves a whole file.
+TEST(ReproduceRun, AKilledAttemptKeepsItsTime) {
+  const fs::path root = scratch("killed"), dir = root / "run";
+  const std::string args = std::string(MORTONPLAN_CLI) +
+                           " reproduce --quick --configs l100_T10_N5,l100_T10_N10 --us101 none --jobs 1 --parts native";
+  // Killed once the first native part's records are in runs.jsonl (the other parts take seconds).
+  const std::string script = args + " --out '" + dir.string() + "' & p=$!; until grep -q '\"native\"' '" +
+                             (dir / detail::kRunsFile).string() + "' 2>/dev/null; do sleep 0.02; done; kill -KILL $p";
+  const std::vector<std::string> sh{"sh", "-c", script};
+  ASSERT_TRUE(run_process(sh, root / "kill.out", root / "kill.err").exited_with(0))
+      << "the run ended before it could be killed: " << last_nonblank_line(root / "kill.err", " \t");
+  const json killed = read_json(dir / detail::kMetaFile);
+  EXPECT_EQ(killed["complete"], false);
+  EXPECT_GT(killed["elapsed_s"].get<double>(), 0.0);
+  EXPECT_FALSE(fs::exists(dir / (std::string(detail::kMetaFile) + ".part")));
+
+  const std::vector<std::string> argv{
+      MORTONPLAN_CLI, "reproduce", "--quick",    "--configs", "l100_T10_N5,l100_T10_N10",
+      "--us101",      "none",      "--jobs",     "1",         "--parts",
+      "native",       "--out",     dir.string(), "--resume"};
+  ASSERT_TRUE(run_process(argv, root / "resume.out", root / "resume.err").exited_with(0))
+      << last_nonblank_line(root / "resume.err", " \t");
+  const json done = read_json(dir / detail::kMetaFile);
+  EXPECT_EQ(done["complete"], true);
+  EXPECT_GT(done["elapsed_s"].get<double>(), killed["elapsed_s"].get<double>());
+  EXPECT_FALSE(fs::exists(dir / (std::string(detail::kMetaFile) + ".part")));
+}
+
 }  // namespace
 }  // namespace mortonplan
