@@ -465,29 +465,33 @@ TEST(ReproduceRun, BadInputsGiveExitTwoAndOneLine) {
 // records are written, by a rename, so the kill leaves a whole file.
 TEST(ReproduceRun, AKilledAttemptKeepsItsTime) {
   const fs::path root = scratch("killed"), dir = root / "run";
-  const std::string args = std::string(MORTONPLAN_CLI) +
-                           " reproduce --quick --configs l100_T10_N5,l100_T10_N10 --us101 none --jobs 1 --parts native";
-  // Killed once the first native part's records are in runs.jsonl (the other parts take seconds).
-  const std::string script = args + " --out '" + dir.string() + "' & p=$!; until grep -q '\"native\"' '" +
-                             (dir / detail::kRunsFile).string() + "' 2>/dev/null; do sleep 0.02; done; kill -KILL $p";
-  const std::vector<std::string> sh{"sh", "-c", script};
+  const fs::path meta = dir / detail::kMetaFile, part = dir / (std::string(detail::kMetaFile) + ".part");
+  std::vector<std::string> argv{MORTONPLAN_CLI, "reproduce", "--quick",   "--configs", "l100_T10_N5,l100_T10_N10",
+                                "--us101",      "none",      "--jobs",    "1",         "--parts",
+                                "native",       "--out",     dir.string()};
+  // Killed once the first native part's records are in runs.jsonl (the other parts take seconds);
+  // the shell gives up after 30 s without them. A run that ended before the kill fails the
+  // `complete` expectation below.
+  std::string command;
+  for (const std::string& a : argv) command += "'" + a + "' ";
+  const std::vector<std::string> sh{
+      "sh", "-c",
+      command + "& p=$!; i=0; until grep -q '\"native\"' '" + (dir / detail::kRunsFile).string() +
+          "' 2>/dev/null; do i=$((i+1)); [ $i -lt 1500 ] || exit 3; sleep 0.02; done; kill -KILL $p"};
   ASSERT_TRUE(run_process(sh, root / "kill.out", root / "kill.err").exited_with(0))
-      << "the run ended before it could be killed: " << last_nonblank_line(root / "kill.err", " \t");
-  const json killed = read_json(dir / detail::kMetaFile);
+      << "no native record within 30 s: " << last_nonblank_line(root / "kill.err", " \t");
+  const json killed = read_json(meta);
   EXPECT_EQ(killed["complete"], false);
   EXPECT_GT(killed["elapsed_s"].get<double>(), 0.0);
-  EXPECT_FALSE(fs::exists(dir / (std::string(detail::kMetaFile) + ".part")));
+  EXPECT_FALSE(fs::exists(part));
 
-  const std::vector<std::string> argv{
-      MORTONPLAN_CLI, "reproduce", "--quick",    "--configs", "l100_T10_N5,l100_T10_N10",
-      "--us101",      "none",      "--jobs",     "1",         "--parts",
-      "native",       "--out",     dir.string(), "--resume"};
+  argv.push_back("--resume");
   ASSERT_TRUE(run_process(argv, root / "resume.out", root / "resume.err").exited_with(0))
       << last_nonblank_line(root / "resume.err", " \t");
-  const json done = read_json(dir / detail::kMetaFile);
+  const json done = read_json(meta);
   EXPECT_EQ(done["complete"], true);
   EXPECT_GT(done["elapsed_s"].get<double>(), killed["elapsed_s"].get<double>());
-  EXPECT_FALSE(fs::exists(dir / (std::string(detail::kMetaFile) + ".part")));
+  EXPECT_FALSE(fs::exists(part));
 }
 
 }  // namespace
