@@ -55,7 +55,7 @@ void write_meta(const ReproduceMeta& m, const std::filesystem::path& dir) {
                             {"elapsed_s", m.elapsed_s}};
   // Written beside and renamed over meta.json, so that a run killed while writing it leaves the
   // last whole one (--resume reads it).
-  const auto file = dir / kMetaFile, part = dir / (std::string(kMetaFile) + ".part");
+  const auto file = dir / kMetaFile, part = dir / kMetaPartFile;
   {
     std::ofstream f(part, std::ios::binary | std::ios::trunc);
     if (!f || !(f << j.dump(2) << '\n') || !f.flush()) throw InputError("--out: cannot write " + part.string());
@@ -184,13 +184,19 @@ class Records {
     return it == by_run_.end() ? nullptr : &recs_[it->second];
   }
 
+  /// The baseline's run of r's scenario and seed when both ran without error and solved; else null.
+  const Rec* solved_pair(const Rec& r) const {
+    const Rec* base = baseline_of(r);
+    return base && !r.error && !base->error && r.solved && base->solved ? base : nullptr;
+  }
+
   /// Per-run ratios against the baseline's run of the same scenario and seed (both solved).
   std::vector<double> ratios(const std::string& part, const std::string& b, const std::string& vkey,
                              const std::string& config, bool speed) const {
     std::vector<double> out;
     for (const Rec* r : select(part, b, vkey, config)) {
-      const Rec* base = baseline_of(*r);
-      if (!base || r->error || base->error || !r->solved || !base->solved) continue;
+      const Rec* base = solved_pair(*r);
+      if (!base) continue;
       if (speed)
         out.push_back(r->cycles > 0 ? base->cycles / r->cycles : kNaN);
       else
@@ -229,9 +235,9 @@ class Records {
   double paired_median(const std::string& b, const std::string& rules, double Rec::*field) const {
     std::vector<double> v;
     for (const Rec& r : recs_) {
-      if (r.part != "cycles" || r.baseline != b || r.rules != rules || r.error || !r.solved) continue;
-      const Rec* base = baseline_of(r);
-      if (base && !base->error && base->solved && base->*field > 0) v.push_back(r.*field / base->*field);
+      if (r.part != "cycles" || r.baseline != b || r.rules != rules) continue;
+      const Rec* base = solved_pair(r);
+      if (base && base->*field > 0) v.push_back(r.*field / base->*field);
     }
     return v.empty() ? kNaN : median(v);
   }
@@ -525,13 +531,13 @@ ReproduceReport build_report(const fs::path& dir) {
   for (const Claim& c : claims()) {
     if (!std::isfinite(c.paper)) continue;
     double lo = kNaN, hi = kNaN;
-    std::string hi_where, hi_b, hi_r;
+    std::string hi_b, hi_r;
     for (const ReproduceSetting& b : baselines)
       for (const ReproduceSetting& r : rules) {
         const double v = value(b.key, r.key, c.key);
         if (!std::isfinite(v)) continue;
         if (!(lo <= v)) lo = v;
-        if (!(hi >= v)) hi = v, hi_where = setting_name(b.key, r.key), hi_b = b.key, hi_r = r.key;
+        if (!(hi >= v)) hi = v, hi_b = b.key, hi_r = r.key;
       }
     md << "- **" << c.what << "** (paper " << c.paper_text << "): ";
     if (!std::isfinite(hi)) {
@@ -540,7 +546,7 @@ ReproduceReport build_report(const fs::path& dir) {
     }
     auto show = [&](double v) { return c.percent ? fmt_pct(v) : fmt_x(v); };
     const std::string key = c.key;
-    md << "here " << show(lo) << " to " << show(hi) << " (highest: " << hi_where;
+    md << "here " << show(lo) << " to " << show(hi) << " (highest: " << setting_name(hi_b, hi_r);
     if (key.ends_with("_best")) {
       const json& where = extra[hi_b][hi_r][key + "_config"];
       if (where.is_string() && !where.get<std::string>().empty()) md << ", on " << where.get<std::string>();

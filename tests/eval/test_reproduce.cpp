@@ -465,7 +465,7 @@ TEST(ReproduceRun, BadInputsGiveExitTwoAndOneLine) {
 // records are written, by a rename, so the kill leaves a whole file.
 TEST(ReproduceRun, AKilledAttemptKeepsItsTime) {
   const fs::path root = scratch("killed"), dir = root / "run";
-  const fs::path meta = dir / detail::kMetaFile, part = dir / (std::string(detail::kMetaFile) + ".part");
+  const fs::path meta = dir / detail::kMetaFile, part = dir / detail::kMetaPartFile;
   std::vector<std::string> argv{MORTONPLAN_CLI, "reproduce", "--quick",   "--configs", "l100_T10_N5,l100_T10_N10",
                                 "--us101",      "none",      "--jobs",    "1",         "--parts",
                                 "native",       "--out",     dir.string()};

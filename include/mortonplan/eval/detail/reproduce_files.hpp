@@ -12,6 +12,8 @@ namespace mortonplan::detail {
 
 inline constexpr const char* kRunsFile = "runs.jsonl";
 inline constexpr const char* kMetaFile = "meta.json";
+/// Where meta.json is written before it is renamed over the old one.
+inline constexpr const char* kMetaPartFile = "meta.json.part";
 
 /// One column of the evaluation under one baseline.
 struct ReproduceVariant {
