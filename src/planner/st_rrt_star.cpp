@@ -69,7 +69,10 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   // The last motion of a join's path: into the backward root at the end of j.b's branch (or, without
   // j.b, into the forward leaf), from the node before it, which rewiring may change.
   auto last_motion = [&](const Join& j) -> std::optional<std::pair<StateXYT, StateXYT>> {
-    if (!j.b) return std::pair{forward.real(forward.parent(j.f)), forward.real(j.f)};
+    if (!j.b) {  // the forward root itself when the start already lies in a goal: no motion at all
+      if (forward.parent(j.f) == TreeNode::kNoParent) return std::nullopt;
+      return std::pair{forward.real(forward.parent(j.f)), forward.real(j.f)};
+    }
     std::uint32_t n = *j.b;
     if (backward.parent(n) == TreeNode::kNoParent) {  // the joined state is the root itself
       if (forward.parent(j.f) == TreeNode::kNoParent) return std::nullopt;

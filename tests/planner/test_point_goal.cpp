@@ -62,6 +62,26 @@ TEST(PointGoal, EveryPlannerEndsExactlyOnThePoint) {
   }
 }
 
+// The start already in a goal (its position, at a goal time from step 0 on): every planner returns
+// the one-waypoint path, with and without refinement. st-rrt-star read the start node's parent here,
+// which it does not have (a crash).
+TEST(StartInGoal, EveryPlannerReturnsTheOneWaypointPath) {
+  Scenario s = generate_synthetic(SyntheticConfig{100.0, 100, 10, 3});
+  const StateXYT start = s.problems[0].initial;
+  s.problems[0].goals[0].position = {Circle{2.0, start.xy()}};
+  s.problems[0].goals[0].time = {0.0, 100.0};
+  for (const PlannerInfo& info : planner_table()) {
+    for (bool refine : {false, true}) {
+      SCOPED_TRACE(info.name + (refine ? " refined" : ""));
+      const PlanResult r = test::plan(s, info.name, 1, Constraints{}, test::iterations_only(1000, refine));
+      ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+      ASSERT_EQ(r.path.size(), 1u);
+      EXPECT_EQ(r.path.front(), start);
+      EXPECT_TRUE(validate_path(MotionValidator(s, Constraints{}), s.problems[0], r.path).valid);
+    }
+  }
+}
+
 TEST(PointGoal, APathEndingBesideThePointIsNotInTheGoal) {
   const Vec2 goal{97.3, 98.1};
   const Scenario s = point_goal_scenario(0, 1, goal);
