@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <pugixml.hpp>
+#include <span>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -117,6 +118,7 @@ class Reader : detail::XmlInput {
     } else {
       fail(root, "commonRoadVersion=\"" + std::string(v) + "\": expected 2020a or 2018b");
     }
+    check_content_version(root);
     s.info.version = std::string(v);
     s.info.benchmark_id = required_attribute(root, "benchmarkID");
     s.info.author = root.attribute("author").value();
@@ -172,6 +174,37 @@ class Reader : detail::XmlInput {
   }
 
  private:
+  // ---- the version label against the content -----------------------------------------------------
+
+  /// The reader reads each version's own elements and skips the other's (an unknown element is
+  /// tolerated), so a label that disagrees with the content would read a scenario without its
+  /// obstacles and plan through them. The elements of one version only: 2018b's obstacles are
+  /// <obstacle> (with a <role>) and its speed limits a lanelet's <speedLimit>; 2020a has typed
+  /// obstacles, traffic signs and lights, intersections, a <location>, <scenarioTags> and lanelets'
+  /// stop lines and sign and light references. A file holding one of the other version's elements is
+  /// refused, naming the label and the element.
+  void check_content_version(pugi::xml_node root) const {
+    static constexpr std::string_view only_2018b[] = {"obstacle", "geoTransformation"};
+    static constexpr std::string_view only_2020a[] = {
+        "staticObstacle", "dynamicObstacle", "environmentObstacle", "phantomObstacle", "trafficSign",
+        "trafficLight",   "intersection",    "location",            "scenarioTags"};
+    static constexpr std::string_view lanelet_2018b[] = {"speedLimit"};
+    static constexpr std::string_view lanelet_2020a[] = {"stopLine", "trafficSignRef", "trafficLightRef",
+                                                          "laneletType", "userOneWay", "userBidirectional"};
+    const bool labelled_2020a = version_ == Version::V2020a;
+    const auto foreign = [&](pugi::xml_node n, std::span<const std::string_view> names) {
+      for (const pugi::xml_node c : n.children()) {
+        if (c.type() != pugi::node_element) continue;
+        if (std::find(names.begin(), names.end(), std::string_view(c.name())) != names.end())
+          fail(c, std::string("a CommonRoad ") + (labelled_2020a ? "2018b" : "2020a") + " element in a file labelled commonRoadVersion=\"" +
+                      (labelled_2020a ? "2020a" : "2018b") + "\": the label does not match the content (fix the label or the content)");
+      }
+    };
+    foreign(root, labelled_2020a ? std::span<const std::string_view>(only_2018b) : std::span<const std::string_view>(only_2020a));
+    for (const pugi::xml_node l : root.children("lanelet"))
+      foreign(l, labelled_2020a ? std::span<const std::string_view>(lanelet_2018b) : std::span<const std::string_view>(lanelet_2020a));
+  }
+
   // ---- primitive values ------------------------------------------------------------------------
 
   double positive_attribute(pugi::xml_node n, const char* name) const {

@@ -247,6 +247,25 @@ TEST(RealData, EveryScenarioLoads) {
   EXPECT_EQ(static_cast<std::size_t>(n2018), test::shared_scenarios("2018b").size());
 }
 
+// Every shared scenario with its version label swapped (2020a <-> 2018b) is refused: a 2018b file read
+// as 2020a once had no obstacles (39 -> 0 on US101) and validated paths through them.
+TEST(RealData, AScenarioWhoseLabelDisagreesWithItsContentIsRefused) {
+  const auto files = test::shared_scenarios("");
+  if (files.empty()) GTEST_SKIP() << "no shared CommonRoad data at " << MORTONPLAN_SHARED_DATA;
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.string());
+    std::string xml = slurp(f);
+    const bool is_2020a = xml.find("commonRoadVersion=\"2020a\"") != std::string::npos;
+    const std::string from = is_2020a ? "commonRoadVersion=\"2020a\"" : "commonRoadVersion=\"2018b\"";
+    const std::string to = is_2020a ? "commonRoadVersion=\"2018b\"" : "commonRoadVersion=\"2020a\"";
+    const std::size_t at = xml.find(from);
+    ASSERT_NE(at, std::string::npos);
+    xml.replace(at, from.size(), to);
+    EXPECT_THROWS_MESSAGE(read_commonroad_string(xml, "swapped.xml"), InputError,
+                          std::string("element in a file labelled ") + to + ": the label does not match the content");
+  }
+}
+
 TEST(RealData, KnownContents) {
   const auto dir = test::shared_commonroad() / "scenarios";
   if (!std::filesystem::exists(dir / "2020a" / "USA_US101-1_1_S-1.xml")) GTEST_SKIP() << "no shared data";
@@ -288,6 +307,7 @@ struct BadCase {
 };
 
 constexpr const char* kTraffic = "io_traffic_2020a.xml";
+constexpr const char* k2018b = "io_uncertain_2018b.xml";
 
 // Mutations of io_minimal_2020a.xml. docs/bad-inputs-io.md is generated from this table
 // (MORTONPLAN_BAD_INPUTS_MD=<file> ./test_io --gtest_filter=BadInputs.*).
@@ -308,6 +328,17 @@ const BadCase kBadCases[] = {
      "commonRoad: missing attribute commonRoadVersion (expected 2020a or 2018b)", "<commonRoad "},
     {"unknown commonRoadVersion", "commonRoadVersion=\"2020a\"", "commonRoadVersion=\"2017a\"",
      "commonRoadVersion=\"2017a\": expected 2020a or 2018b", "<commonRoad "},
+    // A label that disagrees with the content once read a scenario without its obstacles.
+    {"2020a content labelled 2018b", "commonRoadVersion=\"2020a\"", "commonRoadVersion=\"2018b\" tags=\"\"",
+     "location: a CommonRoad 2020a element in a file labelled commonRoadVersion=\"2018b\": the label does not match "
+     "the content",
+     "<location>"},
+    {"2018b content labelled 2020a", "commonRoadVersion=\"2018b\"", "commonRoadVersion=\"2020a\"",
+     "obstacle[id=2]: a CommonRoad 2018b element in a file labelled commonRoadVersion=\"2020a\"", "<obstacle id=\"2\">",
+     nullptr, nullptr, k2018b},
+    {"2018b speed limit in a 2020a lanelet", "<laneletType>highway</laneletType>",
+     "<laneletType>highway</laneletType><speedLimit>10</speedLimit>",
+     "lanelet[id=10]/speedLimit: a CommonRoad 2018b element in a file labelled commonRoadVersion=\"2020a\"", ""},
     {"missing benchmarkID", "benchmarkID=\"ZAM_Test-1_1_T-1\" ", "", "missing attribute benchmarkID", ""},
     {"missing timeStepSize", " timeStepSize=\"0.1\"", "", "missing attribute timeStepSize", ""},
     {"non-numeric timeStepSize", "timeStepSize=\"0.1\"", "timeStepSize=\"fast\"",
