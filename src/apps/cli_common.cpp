@@ -161,7 +161,20 @@ std::optional<std::int64_t> ProblemFlag::id() const {
   return parse_integer(text_, "--planning-problem");
 }
 
-Scenario load_scenario(const std::string& file) { return load_scenario_file(file); }
+void InputLimitFlag::add_to(CLI::App& app) {
+  opt_ = app.add_option("--max-input-bytes", text_,
+                        "refuse an input file larger than this [bytes], 1..2^40 (default " +
+                            std::to_string(kDefaultMaxInputBytes) + " = 64 MiB)")
+             ->group("Input");
+}
+
+std::uint64_t InputLimitFlag::bytes() const {
+  if (!opt_->count()) return kDefaultMaxInputBytes;
+  return static_cast<std::uint64_t>(
+      parse_integer_in(text_, "--max-input-bytes", 1, static_cast<long long>(kMaxInputBytesLimit)));
+}
+
+Scenario load_scenario(const std::string& file, std::uint64_t max_bytes) { return load_scenario_file(file, max_bytes); }
 
 std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t> id, const std::string& file) {
   if (scenario.problems.empty()) throw InputError(file + ": scenario has no planning problem");
@@ -169,35 +182,27 @@ std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t>
   return scenario.problem_index(*id);
 }
 
-void write_json(const nlohmann::json& doc, const std::string& file, const std::string& flag) {
-  const std::string text = doc.dump() + "\n";
-  if (file == "-") {
-    std::cout << text << std::flush;
-    return;
-  }
-  std::ofstream out(file, std::ios::binary);
-  if (!out) throw InputError(flag + ": cannot write " + file);
-  out << text;
-  if (!out.flush()) throw InputError(flag + ": cannot write " + file);
+std::optional<std::string> given_value(const CLI::Option* opt, const std::string& value) {
+  if (opt->count() == 0) return std::nullopt;
+  return value;
 }
 
-JsonlOutput::JsonlOutput(std::string file) : file_(std::move(file)) {
-  if (file_.empty()) return;
-  if (to_stdout()) {
-    os_ = &std::cout;
-    return;
-  }
-  out_.open(file_, std::ios::binary);
-  if (!out_) throw InputError("--json: cannot write " + file_);
-  os_ = &out_;
+void write_json(const nlohmann::json& doc, const std::string& file, const std::string& flag) {
+  write_output_file(file, json_text(doc) + "\n", flag);
+}
+
+JsonlOutput::JsonlOutput(const std::optional<std::string>& file) {
+  if (!file) return;
+  check_output_path(*file, "--json", {}, true);
+  out_ = std::make_unique<OutputFile>(*file, "--json");
 }
 
 void JsonlOutput::write(const nlohmann::json& row) {
-  if (os_) *os_ << row.dump() << "\n";
+  if (out_) out_->write(json_text(row) + "\n");
 }
 
 void JsonlOutput::finish() {
-  if (os_ && !os_->flush()) throw InputError("--json: cannot write " + file_);
+  if (out_) out_->commit();
 }
 
 void check_plot_output(const std::string& out, const std::string& flag) {
@@ -249,10 +254,14 @@ void draw_with_tool(const std::string& script_name, const nlohmann::json& data, 
   const TempFile temp("plot", ".json");
   {
     std::ofstream f(temp.path, std::ios::binary);
-    if (!f || !(f << data.dump()) || !f.flush())
+    if (!f || !(f << json_text(data)) || !f.flush())
       throw InputError(what + ": cannot write temporary file " + temp.path.string());
   }
-  run_python_tool(script_name, {temp.path.string(), out.string()}, what);
+  // The tool writes a temporary file beside `out` (with its extension), renamed over it when the
+  // tool succeeded: a failed drawing leaves an existing image as it was.
+  OutputFile image(out, what);
+  run_python_tool(script_name, {temp.path.string(), image.written_path().string()}, what);
+  image.commit();
 }
 
 void render_plot(const nlohmann::json& plot_data, const std::filesystem::path& out) {

@@ -4,13 +4,14 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <memory>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
 #include "mortonplan/eval/run_config.hpp"
@@ -61,27 +62,42 @@ class ProblemFlag {
   CLI::Option* opt_ = nullptr;
 };
 
-Scenario load_scenario(const std::string& file);
+/// --max-input-bytes N: the size limit of every input file a command reads (core/files.hpp).
+class InputLimitFlag {
+ public:
+  void add_to(CLI::App& app);
+  /// The flag's value, else kDefaultMaxInputBytes. Throws InputError "--max-input-bytes: ...".
+  std::uint64_t bytes() const;
+
+ private:
+  std::string text_;
+  CLI::Option* opt_ = nullptr;
+};
+
+Scenario load_scenario(const std::string& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
 /// Problem index: the flag, else `recorded`, else the first problem. Throws when the scenario has none.
 std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t> id, const std::string& file);
 
-/// Writes `doc` to a file ("-" = stdout), one JSON document plus a newline. Throws InputError naming the file.
+/// The value of an option the user gave (also ""), nullopt when not given.
+std::optional<std::string> given_value(const CLI::Option* opt, const std::string& value);
+
+/// Writes `doc` to a file ("-" = stdout), one JSON document plus a newline, whole or not at all
+/// (OutputFile, core/files.hpp). Throws InputError "FLAG: cannot write FILE (<reason>)".
 void write_json(const nlohmann::json& doc, const std::string& file, const std::string& flag);
 
-/// A `--json FILE` JSONL output ("" = none, "-" = stdout): the file is opened at construction, so a
-/// bad path fails before any work; write() adds one object per line; finish() flushes. Both throw
-/// InputError "--json: cannot write FILE".
+/// A `--json FILE` JSONL output (nullopt = none, "-" = stdout): checked and begun at construction,
+/// so a bad destination fails before any work (an empty name too); write() adds one object per
+/// line; finish() completes the file (until then the rows are in a temporary file beside it, and an
+/// existing FILE is untouched). Throw InputError "--json: ...".
 class JsonlOutput {
  public:
-  explicit JsonlOutput(std::string file);
-  bool to_stdout() const { return file_ == "-"; }
+  explicit JsonlOutput(const std::optional<std::string>& file);
+  bool to_stdout() const { return out_ && out_->file() == "-"; }
   void write(const nlohmann::json& row);
   void finish();
 
  private:
-  std::string file_;
-  std::ofstream out_;
-  std::ostream* os_ = nullptr;
+  std::unique_ptr<OutputFile> out_;
 };
 
 /// Runs tools/SCRIPT with python3 (MORTONPLAN_PYTHON, else python3, then /usr/bin/python3 when the

@@ -25,29 +25,29 @@ std::vector<std::string> planner_names(const std::string& s) {
   return out;
 }
 
-/// --ompl-log FILE: the per-scenario log files, created before any job runs so that an unwritable
-/// path is bad input rather than a lost bench, and written (reopened one at a time, so that large
-/// scenario sets do not hold a descriptor each) after it.
+/// --ompl-log FILE: the per-scenario log files, checked before any job runs so that an unwritable
+/// path is bad input rather than a lost bench, and written after it, each whole or not at all.
 class OmplLogOutput {
  public:
-  OmplLogOutput(const std::string& file, const std::vector<Scenario>& scenarios) {
-    if (file.empty()) return;
-    if (file == "-") throw InputError("--ompl-log: expected a file name ('-' is not supported: one log per scenario)");
+  OmplLogOutput(const std::optional<std::string>& file, const std::vector<Scenario>& scenarios,
+                std::vector<UsedFile> used) {
+    if (!file) return;
+    if (*file == "-") throw InputError("--ompl-log: expected a file name ('-' is not supported: one log per scenario)");
     std::vector<std::string> labels;
     for (const Scenario& s : scenarios) labels.push_back(bench_label(s));
-    const std::vector<std::filesystem::path> files = ompl_log_files(file, labels);
+    const std::vector<std::filesystem::path> files = ompl_log_files(*file, labels);
     for (std::size_t i = 0; i < labels.size(); ++i) {
       if (!files_.emplace(labels[i], files[i]).second) continue;
-      if (!std::ofstream(files[i], std::ios::binary)) throw InputError("--ompl-log: cannot write " + files[i].string());
+      check_output_path(files[i].string(), "--ompl-log", used);
+      used.push_back({files[i], "another scenario's log"});
     }
   }
 
   void write(const std::vector<BenchRow>& rows, const OmplLogHeader& header) {
     for (const std::span<const BenchRow> group : rows_by_scenario(rows)) {
-      const std::filesystem::path& f = files_.at(group.front().record.scenario);
-      std::ofstream out(f, std::ios::binary);
-      write_ompl_log(out, group, header);
-      if (!out.flush()) throw InputError("--ompl-log: cannot write " + f.string());
+      OutputFile out(files_.at(group.front().record.scenario), "--ompl-log");
+      write_ompl_log(out.stream(), group, header);
+      out.commit();
     }
   }
 
@@ -86,9 +86,9 @@ class BenchCommand : public Command {
                     "comma-separated planner names (" + names + "); the first is the baseline (default rrt)");
     seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and planner, 1..1000000 (default 1)");
     threads_opt_ = sub->add_option("--threads", threads_, "worker threads, 1..1024 (default: all cores)");
-    sub->add_option("--json", json_,
+    json_opt_ = sub->add_option("--json", json_,
                     "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");
-    sub->add_option("--ompl-log", ompl_log_,
+    ompl_opt_ = sub->add_option("--ompl-log", ompl_log_,
                     "write OMPL benchmark logs, one per scenario: FILE with the scenario's stem before its "
                     "extension (runs.log -> runs.<stem>.log), for ompl_benchmark_statistics.py / Planner Arena");
     plot_opt_ = sub->add_option("--anytime-plot", anytime_plot_,
@@ -100,6 +100,7 @@ class BenchCommand : public Command {
                   "builds its own");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
+    limit_.add_to(*sub);
     params_.add_to(*sub);
   }
 
@@ -113,12 +114,19 @@ class BenchCommand : public Command {
     req.constraints = constraints_.options();
     req.planning_problem = problem_.id();
     for (const std::string& p : req.planners) find_planner(p, "--planners");  // before reading any file
-    if (plot_opt_->count()) check_plot_output(anytime_plot_, "--anytime-plot");
+    const std::vector<std::filesystem::path> files = collect_scenario_files(inputs_);
+    std::vector<UsedFile> inputs;
+    for (const auto& f : files) inputs.push_back({f, "an input scenario"});
+    if (plot_opt_->count()) {
+      check_plot_output(anytime_plot_, "--anytime-plot");
+      check_output_path(anytime_plot_, "--anytime-plot", inputs);
+    }
+    if (json_opt_->count()) check_output_path(json_, "--json", inputs, true);
+    JsonlOutput jsonl(given_value(json_opt_, json_));
     std::vector<Scenario> scenarios;
-    for (const auto& f : collect_scenario_files(inputs_)) scenarios.push_back(load_scenario(f.string()));
+    for (const auto& f : files) scenarios.push_back(load_scenario(f.string(), limit_.bytes()));
     req.scenarios = scenarios;
-    JsonlOutput jsonl(json_);
-    OmplLogOutput ompl_logs(ompl_log_, scenarios);
+    OmplLogOutput ompl_logs(given_value(ompl_opt_, ompl_log_), scenarios, inputs);
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     if (tty) {
       req.progress = [](std::size_t done, std::size_t total) {
@@ -144,9 +152,12 @@ class BenchCommand : public Command {
   std::vector<std::string> inputs_;
   std::string planners_ = "rrt", seeds_, threads_, json_, ompl_log_, anytime_plot_;
   bool reuse_setup_ = false;
+  CLI::Option* json_opt_ = nullptr;
+  CLI::Option* ompl_opt_ = nullptr;
   CLI::Option *seeds_opt_ = nullptr, *threads_opt_ = nullptr, *plot_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;
+  InputLimitFlag limit_;
   ParamFlags params_;
 };
 

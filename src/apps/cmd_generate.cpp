@@ -3,6 +3,7 @@
 
 #include "cli_common.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/synthetic.hpp"
 
@@ -70,7 +71,13 @@ class GenerateCommand : public Command {
     if (!out_opt_->count()) throw InputError("generate: expected -o FILE.xml or --suite DIR");
     SyntheticConfig c;
     apply_synthetic_options(c, given(true));
-    write_commonroad(generate_synthetic(c), out_);
+    check_output_path(out_, "-o");
+    const Scenario scenario = generate_synthetic(c);
+    try {
+      write_commonroad(scenario, out_);
+    } catch (const InputError& e) {
+      throw InputError("-o: " + std::string(e.what()));
+    }
     std::cout << "wrote " << synthetic_name(c) << " to " << out_ << "\n";
     return 0;
   }

@@ -52,10 +52,11 @@ class InfoCommand : public Command {
   void add_to(CLI::App& app) override {
     sub = app.add_subcommand("info", "describe a CommonRoad scenario");
     sub->add_option("scenario", scenario_, "CommonRoad XML file")->required();
+    limit_.add_to(*sub);
   }
 
   int run() override {
-    const Scenario s = load_scenario(scenario_);
+    const Scenario s = load_scenario(scenario_, limit_.bytes());
     std::ostringstream os;
     os << "file           " << scenario_ << "\n";
     os << "benchmark id   " << s.info.benchmark_id << "\n";
@@ -141,6 +142,7 @@ class InfoCommand : public Command {
 
  private:
   std::string scenario_;
+  InputLimitFlag limit_;
 };
 
 }  // namespace

@@ -20,35 +20,6 @@
 namespace mortonplan::cli {
 namespace {
 
-/// Fails before any work when `file` cannot be a file to write: a directory, or in a directory
-/// that does not exist. (Whether it can really be written shows when it is written.)
-void check_output_path(const std::string& file, const std::string& flag) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (file.empty()) throw InputError(flag + ": expected a file name, found \"\"");
-  if (fs::is_directory(file, ec)) throw InputError(flag + ": cannot write " + file + " (it is a directory)");
-  const fs::path parent = fs::path(file).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError(flag + ": cannot write " + file + " (no directory " + parent.string() + ")");
-}
-
-/// check_output_path, then that `file` can be opened for writing (a file this creates is removed).
-void check_writable(const std::string& file, const std::string& flag) {
-  namespace fs = std::filesystem;
-  check_output_path(file, flag);
-  std::error_code ec;
-  const bool existed = fs::exists(file, ec);
-  bool ok = false;
-  int err = 0;
-  {
-    std::ofstream probe(file, std::ios::binary | std::ios::app);
-    ok = static_cast<bool>(probe);
-    err = errno;
-  }
-  if (!existed) fs::remove(file, ec);
-  if (!ok) throw InputError(flag + ": cannot write " + file + " (" + std::strerror(err) + ")");
-}
-
 /// "N states at steps a..b" of a solution trajectory.
 std::string states_text(const Path& path) {
   std::ostringstream os;
@@ -65,7 +36,7 @@ class PlanCommand : public Command {
     const std::string names = join(planner_table(), ", ", &PlannerInfo::name);
     sub->add_option("--planner", planner_, "planner name: " + names + " (default rrt)");
     seed_opt_ = sub->add_option("--seed", seed_, "random seed, integer >= 0 (default 1)");
-    sub->add_option("--json", json_, "write the result as one JSON object to FILE ('-' = stdout, no summary)");
+    json_opt_ = sub->add_option("--json", json_, "write the result as one JSON object to FILE ('-' = stdout, no summary)");
     solution_opt_ = sub->add_option("--solution", solution_,
                                     "when solved, write the path as a CommonRoad solution file (pmTrajectory at the "
                                     "integer time steps, docs/commonroad.md) and check that trajectory");
@@ -74,6 +45,7 @@ class PlanCommand : public Command {
                                  "trace, docs/hardware.md; --planner rrt-morton --store cam only), solved or not");
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
+    limit_.add_to(*sub);
     params_.add_to(*sub);
   }
 
@@ -82,10 +54,19 @@ class PlanCommand : public Command {
     const PlannerInfo& info = find_planner(planner_, "--planner");
     ParamSet params = planner_params(info, params_.given());
     const ConstraintOptions copt = constraints_.options();
-    if (solution_opt_->count()) check_output_path(solution_, "--solution");
+    // Every destination before any work (nothing is planned after a usage error), none of them the
+    // scenario, and no two of them one file.
+    std::vector<UsedFile> taken{{scenario_, "the scenario"}};
+    const auto check = [&](const CLI::Option* opt, const std::string& file, const std::string& flag, bool stdout_ok) {
+      if (!opt->count()) return;
+      check_output_path(file, flag, taken, stdout_ok);
+      if (file != "-") taken.push_back({file, "the " + flag + " output"});
+    };
+    check(json_opt_, json_, "--json", true);
+    check(solution_opt_, solution_, "--solution", false);
+    check(trace_opt_, trace_, "--trace-store", false);
     const bool tracing = trace_opt_->count() > 0;
-    if (tracing) check_writable(trace_, "--trace-store");
-    const Scenario scenario = load_scenario(scenario_);
+    const Scenario scenario = load_scenario(scenario_, limit_.bytes());
     const std::size_t pi = choose_problem(scenario, problem_.id(), scenario_);
     PlanRequest req = plan_request(scenario, pi, copt, seed, std::move(params));
     StoreTrace trace;
@@ -94,7 +75,7 @@ class PlanCommand : public Command {
 
     const nlohmann::json doc = run_to_json(result, run_record(req, info.name, scenario_));
     if (json_ != "-") std::cout << summary_text(doc) << std::flush;
-    if (!json_.empty()) write_json(doc, json_, "--json");
+    if (json_opt_->count()) write_json(doc, json_, "--json");
     if (tracing) {
       try {
         trace.write(trace_);
@@ -128,7 +109,7 @@ class PlanCommand : public Command {
     const Path& states = back.trajectories.front().path;
     const MotionValidator validator(scenario, constraints);
     const ValidationReport rep = validate_path(validator, scenario.problems[pi], states);
-    std::ostream& os = json_ == "-" ? std::cerr : std::cout;
+    std::ostream& os = json_opt_->count() && json_ == "-" ? std::cerr : std::cout;
     os << "solution: " << solution_ << " (" << states_text(states) << "; "
        << (rep.valid ? std::string("valid as written")
                      : "the integer-step trajectory breaks the semantics: " + rep.reason)
@@ -138,10 +119,12 @@ class PlanCommand : public Command {
 
   std::string scenario_, planner_ = "rrt", seed_, json_, solution_, trace_;
   CLI::Option* seed_opt_ = nullptr;
+  CLI::Option* json_opt_ = nullptr;
   CLI::Option* solution_opt_ = nullptr;
   CLI::Option* trace_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;
+  InputLimitFlag limit_;
   ParamFlags params_;
 };
 
@@ -155,16 +138,17 @@ class ValidateCommand : public Command {
         ->required();
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
+    limit_.add_to(*sub);
   }
 
   int run() override {
     const ConstraintOptions copt = constraints_.options();
     const std::optional<std::int64_t> flag_problem = problem_.id();
-    const Scenario scenario = load_scenario(scenario_);
+    const Scenario scenario = load_scenario(scenario_, limit_.bytes());
     if (file_looks_like_xml(result_)) {
       // A CommonRoad solution file: its trajectory for the flag's problem (else its first), judged
       // under the scenario's default constraints and the flags.
-      const SolutionFile sol = read_solution(result_);
+      const SolutionFile sol = read_solution(result_, limit_.bytes());
       if (sol.benchmark_id != scenario.info.benchmark_id)
         throw InputError(result_ + ": a solution for scenario '" + sol.benchmark_id + "', not for " + scenario_ +
                          " (benchmark id '" + scenario.info.benchmark_id + "')");
@@ -174,7 +158,7 @@ class ValidateCommand : public Command {
       const Constraints c = apply_constraint_options(default_constraints(scenario), scenario, copt);
       return report(scenario, pi, c, t->path, "states");
     }
-    const ResultFile rf = read_result_file(result_);
+    const ResultFile rf = read_result_file(result_, limit_.bytes());
     if (!rf.benchmark_id.empty() && rf.benchmark_id != scenario.info.benchmark_id)
       throw InputError(result_ + ": a result for scenario '" + rf.benchmark_id + "', not for " + scenario_ +
                        " (benchmark id '" + scenario.info.benchmark_id + "')");
@@ -202,6 +186,7 @@ class ValidateCommand : public Command {
   std::string scenario_, result_;
   ProblemFlag problem_;
   ConstraintFlags constraints_;
+  InputLimitFlag limit_;
 };
 
 }  // namespace

@@ -21,6 +21,7 @@ class PlotCommand : public Command {
     sub->add_option("result", result_, "result JSON whose path to draw (optional)");
     sub->add_option("-o,--output", out_, "output image: .png, .svg or .pdf")->required();
     problem_.add_to(*sub);
+    limit_.add_to(*sub);
     radius_opt_ = sub->add_option("--radius", radius_,
                                   "vehicle radius drawn along the path [map units] (default: "
                                   "the result's, else 0)");
@@ -28,12 +29,15 @@ class PlotCommand : public Command {
 
   int run() override {
     check_plot_output(out_, "-o");
+    std::vector<UsedFile> inputs{{scenario_, "the scenario"}};
+    if (!result_.empty()) inputs.push_back({result_, "the result"});
+    check_output_path(out_, "-o", inputs);
     std::optional<double> radius;
     if (radius_opt_->count()) radius = parse_real_in(radius_, "--radius", 0.0, 1e300);
     const std::optional<std::int64_t> flag_problem = problem_.id();
-    const Scenario s = load_scenario(scenario_);
+    const Scenario s = load_scenario(scenario_, limit_.bytes());
     ResultFile rf;
-    if (!result_.empty()) rf = read_result_file(result_);
+    if (!result_.empty()) rf = read_result_file(result_, limit_.bytes());
     std::optional<std::size_t> pi;
     if (!s.problems.empty() || flag_problem || rf.planning_problem)
       pi = choose_problem(s, flag_problem ? flag_problem : rf.planning_problem, scenario_);
@@ -49,6 +53,7 @@ class PlotCommand : public Command {
   std::string scenario_, result_, out_, radius_;
   CLI::Option* radius_opt_ = nullptr;
   ProblemFlag problem_;
+  InputLimitFlag limit_;
 };
 
 class DemoCommand : public Command {

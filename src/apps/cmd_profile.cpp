@@ -32,7 +32,7 @@ class ProfileCommand : public Command {
                     "of functions matching PATTERN (callgrind wildcards on demangled names), as if they were free");
     seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and variant, 1..1000 (default 1)");
     jobs_opt_ = sub->add_option("--jobs", jobs_, "valgrind processes at once, 1..256 (default: all cores)");
-    sub->add_option("--json", json_, "write one JSON object per run to FILE (JSONL, '-' = stdout; table on stderr)");
+    json_opt_ = sub->add_option("--json", json_, "write one JSON object per run to FILE (JSONL, '-' = stdout; table on stderr)");
     sub->add_option("--valgrind", valgrind_, "the valgrind binary (default valgrind)");
     sub->add_option("--work-dir", work_dir_, "scratch directory (default: a fresh one under the system temp dir)");
     sub->add_flag("--keep-files", keep_, "keep each run's callgrind outputs in the work directory");
@@ -128,7 +128,7 @@ class ProfileCommand : public Command {
       rq.work_dir = work_dir_;
     }
     rq.keep_files = keep_;
-    JsonlOutput jsonl(json_);
+    JsonlOutput jsonl(given_value(json_opt_, json_));
     if (::isatty(STDERR_FILENO) == 1) {
       rq.progress = [](std::size_t done, std::size_t total) {
         std::fprintf(stderr, "\r%zu/%zu valgrind runs", done, total);
@@ -153,6 +153,7 @@ class ProfileCommand : public Command {
   std::string seeds_, jobs_, json_, valgrind_ = "valgrind", work_dir_;
   std::string clock_, l1i_, l1d_, l2_, l3_, l2_lat_, l3_lat_, mem_lat_;
   bool keep_ = false;
+  CLI::Option* json_opt_ = nullptr;
   CLI::Option *seeds_opt_ = nullptr, *jobs_opt_ = nullptr;
   ProblemFlag problem_;
   ConstraintFlags constraints_;

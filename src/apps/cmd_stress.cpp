@@ -47,11 +47,11 @@ class StressCommand : public Command {
         sub->add_option("--tiny-fraction", tiny_fraction_, "share of runs with the tiny limit, 0..1 (default 0.1)");
     iter_opt_ = sub->add_option("--max-iterations", max_iterations_,
                                 "max-iterations of every run, 1..1000000000 (default 5000)");
-    sub->add_option("--json", json_,
+    json_opt_ = sub->add_option("--json", json_,
                     "write one JSON line per invalid, rejected or failed-with-error run, with what reproduces it "
                     "(FILE, '-' = stdout; the table then on stderr)");
-    sub->add_option("--summary", summary_, "write the table's figures as one JSON object to FILE");
-    sub->add_option("--out", out_, "keep the scenario XML of every invalid, rejected or error run in DIR");
+    summary_opt_ = sub->add_option("--summary", summary_, "write the table's figures as one JSON object to FILE");
+    out_opt_ = sub->add_option("--out", out_, "keep the scenario XML of every invalid, rejected or error run in DIR");
   }
 
   int run() override {
@@ -70,13 +70,14 @@ class StressCommand : public Command {
     if (fraction_opt_->count()) o.tiny_fraction = parse_real_in(tiny_fraction_, "--tiny-fraction", 0.0, 1.0);
     if (iter_opt_->count()) o.max_iterations = parse_integer_in(max_iterations_, "--max-iterations", 1, 1000000000);
     check_stress_options(o);
-    if (!out_.empty()) {
+    if (out_opt_->count()) {
+      if (out_.empty()) throw InputError("--out: expected a directory name, found \"\"");
       std::error_code ec;
       std::filesystem::create_directories(out_, ec);
       if (ec || !std::filesystem::is_directory(out_, ec)) throw InputError("--out: cannot create directory " + out_);
     }
-    JsonlOutput jsonl(json_);
-    if (!summary_.empty() && summary_ != "-") write_json(nlohmann::json::object(), summary_, "--summary");
+    if (summary_opt_->count()) check_output_path(summary_, "--summary", {}, true);
+    JsonlOutput jsonl(given_value(json_opt_, json_));
     if (::isatty(STDERR_FILENO) == 1) {
       o.progress = [](std::size_t done, std::size_t total) {
         if (done % 100 != 0 && done != total) return;
@@ -96,7 +97,7 @@ class StressCommand : public Command {
       }
     }
     jsonl.finish();
-    if (!summary_.empty()) write_json(stress_report_to_json(rep), summary_, "--summary");
+    if (summary_opt_->count()) write_json(stress_report_to_json(rep), summary_, "--summary");
     (jsonl.to_stdout() || summary_ == "-" ? std::cerr : std::cout) << format_stress_report(rep) << std::flush;
     const StressTally& t = rep.total;
     return t.invalid == 0 && t.rejected == 0 && t.errors == 0 ? 0 : 1;
@@ -105,6 +106,9 @@ class StressCommand : public Command {
  private:
   std::string runs_, first_, seed_, threads_, planners_, stores_, time_limit_, tiny_limit_, tiny_fraction_,
       max_iterations_, json_, summary_, out_;
+  CLI::Option* json_opt_ = nullptr;
+  CLI::Option* summary_opt_ = nullptr;
+  CLI::Option* out_opt_ = nullptr;
   CLI::Option *runs_opt_ = nullptr, *first_opt_ = nullptr, *seed_opt_ = nullptr, *threads_opt_ = nullptr,
               *limit_opt_ = nullptr, *tiny_opt_ = nullptr, *fraction_opt_ = nullptr, *iter_opt_ = nullptr;
 };

@@ -1,4 +1,6 @@
 // mortonplan: command-line tool (docs/cli.md). Exit codes: 0 success, 1 not solved / invalid, 2 bad input or usage.
+#include <cerrno>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -58,11 +60,19 @@ int run(int argc, char** argv) {
       "expected a subcommand (plan, validate, info, generate, plot, demo, bench, profile, reproduce, stress)");
 }
 
+/// What a command printed must have reached standard output: a full disk (`> /dev/full`) or a
+/// closed stdout is an error (exit 2), not a success whose output was lost.
+int checked_stdout(int code) {
+  errno = 0;
+  if (std::cout.flush()) return code;
+  return usage_error(std::string("cannot write standard output") + (errno ? std::string(" (") + std::strerror(errno) + ")" : ""));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    return run(argc, argv);
+    return checked_stdout(run(argc, argv));
   } catch (const mortonplan::InputError& e) {
     return usage_error(e.what());
   } catch (const std::exception& e) {

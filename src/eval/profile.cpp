@@ -101,6 +101,11 @@ ProfileRecord run_job(const ProfileRequest& rq, const ProfileJob& job, std::size
     r.length_xy = r.solved ? j.value("length_xy", 0.0) : 0.0;
     r.native_ms = j.value("time_ms", 0.0);
     r.stats = j.value("stats", nlohmann::json::object());
+    // The second pass starts as the first did, without plan.json: `plan` checks its --json
+    // destination before planning, and an existing file takes another path there, which leaves the
+    // heap in another state for the counted run (a few instructions apart).
+    in.close();
+    std::filesystem::remove(json);
     const auto l3 = pass(rq.machine.l3, "l3");
     if (!l3) return r;
     // A binary rebuilt under a running profile would otherwise show as two passes that disagree.

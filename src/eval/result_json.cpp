@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/planner/planner.hpp"
@@ -16,15 +17,18 @@ namespace {
   throw InputError(file.string() + ": " + one_line(what));
 }
 
-nlohmann::json read_json_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) fail(file, "is a directory, expected a result JSON file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail(file, "cannot open result file");
-  std::ostringstream text;
-  text << in.rdbuf();
+}  // namespace
+
+std::string json_text(const nlohmann::json& doc) {
+  return doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+namespace {
+
+nlohmann::json read_json_file(const std::filesystem::path& file, std::uint64_t max_bytes) {
+  const std::string text = read_input_file(file, "a result JSON file", shown_path(file) + ": ", max_bytes);
   try {
-    return nlohmann::json::parse(text.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     fail(file, std::string("malformed JSON: ") + e.what());
   }
@@ -89,7 +93,9 @@ nlohmann::json result_to_json(const PlanResult& result, const std::string& scena
   return j;
 }
 
-Path read_result_path(const std::filesystem::path& file) { return parse_path(read_json_file(file), file); }
+Path read_result_path(const std::filesystem::path& file, std::uint64_t max_bytes) {
+  return parse_path(read_json_file(file, max_bytes), file);
+}
 
 nlohmann::json constraints_to_json(const Constraints& c, double dt) {
   return {{"radius", c.radius},
@@ -153,7 +159,9 @@ nlohmann::json run_to_json(const PlanResult& result, const RunRecord& record) {
   return j;
 }
 
-ResultFile read_result_file(const std::filesystem::path& file) { return read_result_json(read_json_file(file), file); }
+ResultFile read_result_file(const std::filesystem::path& file, std::uint64_t max_bytes) {
+  return read_result_json(read_json_file(file, max_bytes), file);
+}
 
 ResultFile read_result_json(const nlohmann::json& doc, const std::filesystem::path& file) {
   if (!doc.is_object()) fail(file, "expected a JSON object");

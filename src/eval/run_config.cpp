@@ -110,11 +110,11 @@ void apply_synthetic_options(SyntheticConfig& c, const ParamOverrides& options) 
   if (const std::string* v = find("exact-time-goal")) c.exact_time_goal = parse_flag_bool(*v, "exact-time-goal");
 }
 
-Scenario load_scenario_file(const std::string& file) {
+Scenario load_scenario_file(const std::string& file, std::uint64_t max_bytes) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
   if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
-  Scenario s = read_commonroad(file);
+  Scenario s = read_commonroad(file, max_bytes);
   if (s.source_file.empty()) s.source_file = file;
   return s;
 }

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <iterator>
 #include <limits>
 #include <optional>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 #include "mortonplan/io/detail/xml_input.hpp"
@@ -725,37 +725,17 @@ class Reader : detail::XmlInput {
 
 Scenario read_commonroad_string(std::string_view xml, std::string_view name) { return Reader(xml, name).read(); }
 
-Scenario read_commonroad(const std::filesystem::path& file) {
-  const std::string text = detail::read_text_file(file, "a CommonRoad XML file");
-  return read_commonroad_string(text, file.string());
+Scenario read_commonroad(const std::filesystem::path& file, std::uint64_t max_bytes) {
+  const std::string text = detail::read_text_file(file, "a CommonRoad XML file", max_bytes);
+  return read_commonroad_string(text, shown_path(file));
 }
 
 // ---- detail::XmlInput: shared with the solution reader (io/detail/xml_input.hpp) -----------------
 
 namespace detail {
 
-std::string read_text_file(const std::filesystem::path& file, std::string_view expected) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw InputError(file.string() + ":0: file: is a directory, expected " + std::string(expected));
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ":0: file: cannot be opened for reading");
-  // One read of the whole file (an istreambuf_iterator copy costs about 15 instructions per byte,
-  // as much as parsing it).
-  std::string text;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (size > 0) {
-    text.resize(static_cast<std::size_t>(size));
-    in.read(text.data(), size);
-    text.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
-  } else {  // a pipe or a device: no size to ask for
-    in.clear();
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  if (in.bad()) throw InputError(file.string() + ":0: file: read error");
-  return text;
+std::string read_text_file(const std::filesystem::path& file, std::string_view expected, std::uint64_t max_bytes) {
+  return read_input_file(file, expected, shown_path(file) + ":0: file: ", max_bytes);
 }
 
 pugi::xml_node XmlInput::load(const char* root_name) {

@@ -252,12 +252,7 @@ std::string write_solution_string(const Scenario& scenario, std::size_t problem_
 
 void write_solution(const Scenario& scenario, std::size_t problem_index, const Path& path,
                     const std::filesystem::path& file) {
-  const std::string text = write_solution_string(scenario, problem_index, path);
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(file.string() + ": cannot be opened for writing");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) throw InputError(file.string() + ": write failed");
+  write_output_file(file, write_solution_string(scenario, problem_index, path), "");
 }
 
 const SolutionTrajectory* SolutionFile::find(std::int64_t id) const {
@@ -270,9 +265,9 @@ SolutionFile read_solution_string(std::string_view xml, std::string_view name) {
   return SolutionReader(xml, name).read();
 }
 
-SolutionFile read_solution(const std::filesystem::path& file) {
-  const std::string text = detail::read_text_file(file, "a CommonRoad solution file");
-  return read_solution_string(text, file.string());
+SolutionFile read_solution(const std::filesystem::path& file, std::uint64_t max_bytes) {
+  const std::string text = detail::read_text_file(file, "a CommonRoad solution file", max_bytes);
+  return read_solution_string(text, shown_path(file));
 }
 
 bool looks_like_xml(std::string_view text) {

@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
@@ -486,12 +487,7 @@ class Writer {
 std::string write_commonroad_string(const Scenario& scenario) { return Writer(scenario).write(); }
 
 void write_commonroad(const Scenario& scenario, const std::filesystem::path& file) {
-  const std::string text = write_commonroad_string(scenario);
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(file.string() + ": cannot be opened for writing");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) throw InputError(file.string() + ": write failed");
+  write_output_file(file, write_commonroad_string(scenario), "");
 }
 
 }  // namespace mortonplan

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <utility>
 
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/memo/config_error.hpp"
 
@@ -360,9 +361,7 @@ std::string StoreTrace::to_text() const {
 }
 
 void StoreTrace::write(const std::filesystem::path& file) const {
-  std::ofstream f(file, std::ios::binary | std::ios::trunc);
-  const auto fail = [&] { throw InputError(file.string() + ": cannot write (" + std::strerror(errno) + ")"); };
-  if (!f) fail();
+  OutputFile f(file, "");  // whole or not at all
   constexpr std::size_t kChunk = std::size_t{1} << 20;
   std::string buf;
   buf.reserve(kChunk + 512);
@@ -370,11 +369,12 @@ void StoreTrace::write(const std::filesystem::path& file) const {
   for (const TraceRecord& r : records_) {
     put_record(buf, *this, r);
     if (buf.size() >= kChunk) {
-      if (!f.write(buf.data(), std::streamsize(buf.size()))) fail();
+      f.write(buf);
       buf.clear();
     }
   }
-  if (!f.write(buf.data(), std::streamsize(buf.size())) || !f.flush()) fail();
+  f.write(buf);
+  f.commit();
 }
 
 StoreTrace StoreTrace::parse(std::string_view text, std::string_view name) {

@@ -269,6 +269,106 @@ TEST_F(Cli, BadInputsGiveExitTwoAndOneLine) {
   EXPECT_TRUE(fs::is_empty(dir / "tmp"));
 }
 
+// Outputs are written whole or not at all: a write that fails (here a file-size limit, which fails
+// a write as a full disk does) leaves an existing file as it was and no temporary beside it; every
+// destination is checked before any work; an output is never one of the inputs.
+TEST_F(Cli, OutputsAreWholeOrNotAtAll) {
+  const std::string a = p("a.xml");
+  fs::create_directories(dir / "full");
+  const auto good = [&](const std::string& name) {
+    write("full/" + name, "good\n");
+    return p("full/" + name);
+  };
+  const auto untouched = [&](const std::string& name) {
+    EXPECT_EQ(slurp(dir / "full" / name), "good\n") << name;
+  };
+  // bash's `ulimit -f` counts 1024-byte blocks; SIGXFSZ ignored, so the write fails with EFBIG.
+  const std::string limited = "bash -c \"trap '' XFSZ; ulimit -f 1; exec '" MORTONPLAN_CLI "' ";
+  const auto run_limited = [&](const std::string& args) {
+    const int st = std::system((limited + args + "\" >/dev/null 2>" + p("full-err.txt")).c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  EXPECT_EQ(run_limited("generate --map-size 100 --time-steps 30 --obstacles 20 -o " + good("g.xml")), 2);
+  untouched("g.xml");
+  EXPECT_NE(slurp(p("full-err.txt")).find("-o: cannot write " + p("full/g.xml") + " (File too large)"),
+            std::string::npos)
+      << slurp(p("full-err.txt"));
+  write("big.xml", slurp(dir / "a.xml"));
+  EXPECT_EQ(run_limited("plan " + a + " --planner st-connect --json " + good("r.json") + " --solution " +
+                        good("s.xml")),
+            2);
+  untouched("r.json");
+  untouched("s.xml");
+  EXPECT_EQ(run_limited("bench " + a + " --seeds 3 --json " + good("b.jsonl")), 2);
+  untouched("b.jsonl");
+  EXPECT_EQ(run_limited("stress --runs 50 --threads 1 --summary " + good("sum.json")), 2);
+  untouched("sum.json");
+  EXPECT_EQ(run_limited("generate --suite " + p("full/suite")), 2);
+  for (const auto& e : fs::recursive_directory_iterator(dir / "full"))
+    EXPECT_EQ(e.path().filename().string().rfind(".tmp-", 0), std::string::npos) << "left behind: " << e.path();
+
+  // Checked before planning: nothing is printed but the one line, nothing is written.
+  expect_bad("plan " + a + " --json " + p("nodir/r.json"), "--json: cannot write " + p("nodir/r.json"));
+  expect_bad("plan " + a + " --json ''", "--json: expected a file name, found \"\"");
+  expect_bad("plan " + a + " --json " + dir.string(), "(it is a directory)");
+  expect_bad("plan " + a + " --json " + a, "--json: " + a + " is the scenario too: refusing to overwrite it");
+  expect_bad("plan " + a + " --solution " + a, "--solution: " + a + " is the scenario too");
+  fs::create_symlink(dir / "a.xml", dir / "link.xml");
+  expect_bad("plan " + a + " --json " + p("link.xml"), "is the scenario too");
+  expect_bad("plan " + a + " --json " + p("x.json") + " --solution " + p("x.json"),
+             "--solution: " + p("x.json") + " is the --json output too");
+  EXPECT_FALSE(fs::exists(dir / "x.json"));
+  expect_bad("bench " + a + " --json " + a, "is an input scenario too");
+  expect_bad("bench " + a + " --json ''", "--json: expected a file name");
+  expect_bad("stress --runs 1 --summary " + p("nodir/s.json"), "--summary: cannot write");
+  expect_bad("generate -o " + p("nodir/g.xml"), "-o: cannot write " + p("nodir/g.xml") + " (no directory");
+  expect_bad("plot " + a + " -o " + p("nodir/x.png"), "-o: cannot write");
+
+  // A failed write to standard output is exit 2, not a success whose output was lost.
+  for (const std::string& args : {"plan " + a + " --json -", "info " + a, "generate -o " + p("g2.xml")}) {
+    for (const std::string& redirect : {std::string(">/dev/full"), std::string(">&-")}) {
+      const std::string cmd = "'" MORTONPLAN_CLI "' " + args + " " + redirect + " 2>" + p("so-err.txt");
+      const int st = std::system(cmd.c_str());
+      EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2) << cmd;
+      EXPECT_NE(slurp(p("so-err.txt")).find("cannot write standard output"), std::string::npos) << cmd;
+    }
+  }
+  // A symbolic link as the destination is written through (the link stays), /dev/null directly.
+  write("target.json", "old\n");
+  fs::create_symlink(dir / "target.json", dir / "out-link.json");
+  ASSERT_EQ(run("plan " + a + " --json " + p("out-link.json")).rc, 0);
+  EXPECT_TRUE(fs::is_symlink(dir / "out-link.json"));
+  EXPECT_EQ(slurp(dir / "target.json").front(), '{');
+  EXPECT_EQ(run("plan " + a + " --json /dev/null").rc, 0);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
+// Endless or huge inputs are refused at once, with the file and the limit named.
+TEST_F(Cli, InputsAreBounded) {
+  const std::string a = p("a.xml");
+  expect_bad("plan /dev/zero", "/dev/zero:0: file: a NUL byte at offset 0: not a CommonRoad XML file");
+  expect_bad("validate " + a + " /dev/zero", "/dev/zero: a NUL byte at offset 0: not a result JSON file");
+  expect_bad("info /dev/zero", "/dev/zero:0: file: a NUL byte at offset 0");
+  {
+    std::ofstream(dir / "sparse.xml");
+    fs::resize_file(dir / "sparse.xml", std::uintmax_t{2} << 30);  // 2 GiB, sparse: no disk used
+  }
+  expect_bad("plan " + p("sparse.xml"),
+             "sparse.xml:0: file: 2147483648 bytes, over the input limit of 67108864 bytes (--max-input-bytes)");
+  fs::remove(dir / "sparse.xml");
+  expect_bad("info " + a + " --max-input-bytes 100", "bytes, over the input limit of 100 bytes (--max-input-bytes)");
+  expect_bad("info " + a + " --max-input-bytes 0", "--max-input-bytes: 0 is out of range");
+  expect_bad("validate " + a + " " + a + " --max-input-bytes 10", "over the input limit of 10 bytes");
+  // A stream without a size (a pipe) is cut at the limit.
+  const std::string cmd = "yes '<commonRoad>' | '" MORTONPLAN_CLI "' info /dev/stdin --max-input-bytes 100000 2>" +
+                          p("pipe-err.txt") + " >/dev/null";
+  const int st = std::system(cmd.c_str());
+  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2);
+  EXPECT_NE(slurp(p("pipe-err.txt")).find("more than 100000 bytes, over the input limit"), std::string::npos)
+      << slurp(p("pipe-err.txt"));
+  EXPECT_EQ(run("info " + a + " --max-input-bytes " + std::to_string(fs::file_size(dir / "a.xml"))).rc, 0);
+}
+
 TEST_F(Cli, StressBadInputsGiveExitTwoAndOneLine) {
   expect_bad("stress --runs 0", "--runs: 0 is out of range");
   expect_bad("stress --runs x", "--runs");

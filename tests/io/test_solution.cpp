@@ -197,12 +197,12 @@ TEST(Solution, WriteAndReadFiles) {
   EXPECT_EQ(read_solution(file).trajectories.at(0).path.size(), 5u);  // steps 0..4 (the end at 3.35)
   std::filesystem::remove(file);
   EXPECT_THROWS_MESSAGE(read_solution(file), InputError,
-                        StrEq(file.string() + ":0: file: cannot be opened for reading"));
+                        StrEq(file.string() + ":0: file: cannot be opened for reading (No such file or directory)"));
   const auto dir = std::filesystem::temp_directory_path();
   EXPECT_THROWS_MESSAGE(read_solution(dir), InputError,
                         StrEq(dir.string() + ":0: file: is a directory, expected a CommonRoad solution file"));
   EXPECT_THROWS_MESSAGE(write_solution(s, 0, sample_path(s), dir), InputError,
-                        StrEq(dir.string() + ": cannot be opened for writing"));
+                        StrEq("cannot write " + dir.string() + " (it is a directory)"));
 }
 
 TEST(Solution, WriterRefusesWhatItCannotWrite) {

@@ -459,7 +459,7 @@ TEST_F(StoreTraceFile, ReadNamesTheFile) {
   EXPECT_THROWS_MESSAGE(StoreTrace::read(file("bad.trace")), InputError,
                         ::testing::StrEq(file("bad.trace").string() + ":3: unknown op 'Q' (expected U, C, N, L or I)"));
   EXPECT_THROWS_MESSAGE(StoreTrace(cam_config(4, 2, Replacement::Lru)).write(file("no-such-dir/t.trace")), InputError,
-                        file("no-such-dir/t.trace").string() + ": cannot write (");
+                        "cannot write " + file("no-such-dir/t.trace").string() + " (");
 }
 
 }  // namespace

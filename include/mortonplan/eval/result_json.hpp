@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/state.hpp"
@@ -18,13 +19,18 @@ namespace mortonplan {
 struct PlanResult;
 struct PlanRequest;
 
+/// `doc` as compact JSON text, for every JSON output. A string that is not UTF-8 (a file name as
+/// the command line gave it) has each invalid byte replaced by U+FFFD, where nlohmann's dump() would
+/// throw after all the work.
+std::string json_text(const nlohmann::json& doc);
+
 /// The core fields: scenario, planner, seed, status ("solved" | "failed"), path [[x, y, t], ...],
 /// length_xy, length_xyt (metric weight time_weight), time_ms, iterations, tree_nodes, stats, message.
 nlohmann::json result_to_json(const PlanResult& result, const std::string& scenario, const std::string& planner,
                               std::uint64_t seed, double time_weight);
 /// Reads the "path" of a result file. Throws InputError naming the file on malformed JSON, a missing
 /// or non-array "path", a waypoint that is not three finite numbers.
-Path read_result_path(const std::filesystem::path& file);
+Path read_result_path(const std::filesystem::path& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
 
 /// {"radius", "max_speed" [map units per time step], "max_speed_mps" (= max_speed / dt),
 ///  "road_keeping", "keep_in_bounds"}.
@@ -61,7 +67,7 @@ struct ResultFile {
 };
 /// Throws InputError "FILE: ..." (one line) on unreadable or malformed JSON, a top level that is not an
 /// object, a bad "path" (see read_result_path), or a "constraints"/"planning_problem" of the wrong type.
-ResultFile read_result_file(const std::filesystem::path& file);
+ResultFile read_result_file(const std::filesystem::path& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
 /// The same for a document in memory (e.g. run_to_json's); `name` stands for the file in messages.
 ResultFile read_result_json(const nlohmann::json& doc, const std::filesystem::path& name);
 

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
@@ -36,7 +37,7 @@ struct ConstraintOptions {
 
 /// Reads a scenario file (read_commonroad), first refusing what is not a file: InputError "FILE: no
 /// such file" / "FILE: is a directory, expected a scenario file". Scenario::source_file is `file`.
-Scenario load_scenario_file(const std::string& file);
+Scenario load_scenario_file(const std::string& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
 
 /// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in
 /// bounds; the traffic rules it carries on (docs/semantics.md "Traffic rules"): the lane direction

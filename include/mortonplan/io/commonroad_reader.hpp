@@ -6,17 +6,20 @@
 //   "s.xml:120: dynamicObstacle[id=438]/trajectory/state[3]/time: expected time 4 (one step after the previous state)"
 // Thread safety: the functions are reentrant (no shared state).
 
+#include <cstdint>
 #include <filesystem>
 #include <string_view>
 
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/scenario.hpp"
 
 namespace mortonplan {
 
 /// Reads a CommonRoad file. Throws InputError on an unreadable/malformed file, unknown
 /// commonRoadVersion, a missing required field, a non-numeric/NaN/infinite value, or time steps
-/// that do not increase by one. Scenario::source_file is set to `file`.
-Scenario read_commonroad(const std::filesystem::path& file);
+/// that do not increase by one; a file over `max_bytes` or holding a NUL byte is refused before it
+/// is parsed (core/files.hpp). Scenario::source_file is set to `file`.
+Scenario read_commonroad(const std::filesystem::path& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
 /// Same, from text in memory; `name` is used in error messages in place of the file name and
 /// stored in Scenario::source_file.
 Scenario read_commonroad_string(std::string_view xml, std::string_view name);

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/scenario.hpp"
 #include "mortonplan/core/state.hpp"
 
@@ -68,8 +69,8 @@ Path solution_path(const std::vector<SolutionState>& states);
 /// a problem index out of range, a scenario without a benchmark id (or one holding ':'), and as
 /// solution_states.
 std::string write_solution_string(const Scenario& scenario, std::size_t problem_index, const Path& path);
-/// The same, written to `file`; also throws InputError "FILE: cannot be opened for writing" /
-/// "FILE: write failed".
+/// The same, written to `file` whole or not at all (OutputFile, core/files.hpp); also throws
+/// InputError "cannot write FILE (<reason>)".
 void write_solution(const Scenario& scenario, std::size_t problem_index, const Path& path,
                     const std::filesystem::path& file);
 
@@ -107,8 +108,9 @@ struct SolutionFile {
 /// trajectory without states, two trajectories for one planning problem, a non-integer
 /// planningProblem, non-numeric, NaN or infinite numbers, times that are not integers in xs:int's
 /// [0, 2147483647] or that do not increase by one from state to state, and a missing or repeated
-/// state field. Other elements under the root are ignored.
-SolutionFile read_solution(const std::filesystem::path& file);
+/// state field. Other elements under the root are ignored. A file over `max_bytes` or holding a NUL
+/// byte is refused before it is parsed (core/files.hpp).
+SolutionFile read_solution(const std::filesystem::path& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
 /// Same, from text in memory; `name` stands for the file in messages.
 SolutionFile read_solution_string(std::string_view xml, std::string_view name);
 

@@ -16,7 +16,8 @@ namespace mortonplan {
 /// Throws InputError when a value cannot be written (NaN/inf, a goal or initial time that is not
 /// a whole time step).
 std::string write_commonroad_string(const Scenario& scenario);
-/// Throws InputError when the file cannot be written (or as above).
+/// Written whole or not at all (OutputFile, core/files.hpp: an existing file survives a failed
+/// write). Throws InputError "cannot write FILE (<reason>)" when it cannot be written (or as above).
 void write_commonroad(const Scenario& scenario, const std::filesystem::path& file);
 
 }  // namespace mortonplan

@@ -92,7 +92,8 @@ class StoreTrace {
   // ---- the file ----------------------------------------------------------------------------------
   /// The file's text: the header, "# seed=S", then one line per record.
   std::string to_text() const;
-  /// Writes to_text() to `file`. Throws InputError "FILE: cannot write (...)".
+  /// Writes to_text() to `file`, whole or not at all (OutputFile, core/files.hpp). Throws InputError
+  /// "cannot write FILE (...)".
   void write(const std::filesystem::path& file) const;
   /// Parses a trace's text; `name` names it in errors. Throws InputError "NAME:LINE: what" (one line)
   /// on any departure from the format: a bad header, an unknown op, a bad or out-of-range number, a

@@ -6,6 +6,7 @@
 // src/io/commonroad_reader.cpp. Not thread-safe per object; distinct objects are independent.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <pugixml.hpp>
 #include <string>
@@ -15,10 +16,9 @@
 
 namespace mortonplan::detail {
 
-/// The whole file as bytes. Throws InputError "FILE:0: file: is a directory, expected <expected>",
-/// "FILE:0: file: cannot be opened for reading" or "FILE:0: file: read error". `expected` names the
-/// kind of file ("a CommonRoad XML file").
-std::string read_text_file(const std::filesystem::path& file, std::string_view expected);
+/// The whole file as bytes (read_input_file, core/files.hpp), its errors as "FILE:0: file: <reason>".
+/// `expected` names the kind of file ("a CommonRoad XML file").
+std::string read_text_file(const std::filesystem::path& file, std::string_view expected, std::uint64_t max_bytes);
 
 /// A document being read from `xml` (which must outlive the object), named `name` in messages.
 class XmlInput {
