@@ -21,6 +21,7 @@
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 #include "mortonplan/io/detail/xml_input.hpp"
+#include "mortonplan/io/detail/xml_text.hpp"
 
 namespace mortonplan {
 namespace {
@@ -739,6 +740,8 @@ std::string read_text_file(const std::filesystem::path& file, std::string_view e
 }
 
 pugi::xml_node XmlInput::load(const char* root_name) {
+  // What XML forbids and pugixml reads anyway (invalid UTF-8, entities, a late declaration).
+  if (const auto fault = xml_text_fault(xml_)) fail_at(static_cast<std::ptrdiff_t>(fault->offset), "document", "malformed XML: " + fault->what);
   const unsigned options = pugi::parse_default & ~pugi::parse_eol;  // keep offsets exact
   const pugi::xml_parse_result res = doc_.load_buffer(xml_.data(), xml_.size(), options, pugi::encoding_utf8);
   if (!res) fail_at(res.offset, "document", std::string("malformed XML: ") + res.description());

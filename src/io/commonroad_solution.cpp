@@ -16,6 +16,7 @@
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 #include "mortonplan/io/detail/xml_input.hpp"
+#include "mortonplan/io/detail/xml_text.hpp"
 
 namespace mortonplan {
 namespace {
@@ -220,8 +221,12 @@ std::string write_solution_string(const Scenario& scenario, std::size_t problem_
   if (id.empty()) throw InputError("write_solution: the scenario has no benchmark id");
   if (id.find(':') != std::string::npos)
     throw InputError("write_solution: benchmark id '" + id + "' holds ':', which separates the solution's fields");
+  if (const auto fault = detail::xml_string_fault(id))
+    throw InputError("write_solution: the benchmark id holds " + *fault + ": XML cannot hold it");
   const std::vector<SolutionState> states = solution_states(path, scenario.dt);
   const std::string version = scenario.info.version.empty() ? std::string("2020a") : scenario.info.version;
+  if (const auto fault = detail::xml_string_fault(version))
+    throw InputError("write_solution: the scenario's version holds " + *fault + ": XML cannot hold it");
 
   pugi::xml_document doc;
   pugi::xml_node decl = doc.append_child(pugi::node_declaration);

@@ -18,6 +18,7 @@
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
+#include "mortonplan/io/detail/xml_text.hpp"
 
 namespace mortonplan {
 namespace {
@@ -484,7 +485,16 @@ class Writer {
 
 }  // namespace
 
-std::string write_commonroad_string(const Scenario& scenario) { return Writer(scenario).write(); }
+std::string write_commonroad_string(const Scenario& scenario) {
+  std::string text = Writer(scenario).write();
+  // A text of the scenario's (an id, a name, a tag) that XML cannot hold would make a document no
+  // reader accepts: refused here instead.
+  if (const auto fault = detail::xml_text_fault(text))
+    throw InputError("write_commonroad: line " +
+                     std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(fault->offset), '\n')) +
+                     " of the document: " + fault->what + ": a text of the scenario (a name, id or tag) that XML cannot hold");
+  return text;
+}
 
 void write_commonroad(const Scenario& scenario, const std::filesystem::path& file) {
   write_output_file(file, write_commonroad_string(scenario), "");

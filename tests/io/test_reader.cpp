@@ -339,6 +339,24 @@ const BadCase kBadCases[] = {
     {"2018b speed limit in a 2020a lanelet", "<laneletType>highway</laneletType>",
      "<laneletType>highway</laneletType><speedLimit>10</speedLimit>",
      "lanelet[id=10]/speedLimit: a CommonRoad 2018b element in a file labelled commonRoadVersion=\"2020a\"", ""},
+    // What XML forbids and pugixml reads anyway.
+    {"invalid UTF-8", "author=\"mortonplan tests\"", "author=\"mortonplan \xFF tests\"",
+     "document: malformed XML: invalid UTF-8 (byte 0xff)", "author="},
+    {"overlong UTF-8", "author=\"mortonplan tests\"", "author=\"\xC0\xAF\"", "invalid UTF-8 (byte 0xc0)", ""},
+    {"control character", "<width>2</width>", "<width>2\x01</width>", "character U+0001, which XML 1.0 does not allow",
+     "<width>2\x01"},
+    {"undefined entity", "<type>car</type>", "<type>&car;</type>", "entity &car; (only &lt; &gt; &amp; &apos; &quot;",
+     "<type>&car;"},
+    {"external entity", "<commonRoad commonRoadVersion",
+     "<!DOCTYPE commonRoad [<!ENTITY e SYSTEM \"file:///etc/passwd\">]>\n<commonRoad commonRoadVersion",
+     "entity &e; (only", "", "author=\"mortonplan tests\"", "author=\"&e;\""},
+    {"bad character reference", "<type>car</type>", "<type>&#xZZ;</type>", "character reference &#xZZ; to no XML character",
+     "<type>&#xZZ;"},
+    {"character reference to NUL", "<type>car</type>", "<type>&#0;</type>", "character reference &#0; to no XML character",
+     ""},
+    {"bare ampersand", "<type>car</type>", "<type>car & truck</type>", "'&' that begins no reference", ""},
+    {"misplaced XML declaration", "<commonRoad commonRoadVersion", "<!-- x -->\n<?xml version=\"1.0\"?>\n<commonRoad commonRoadVersion",
+     "malformed XML: an XML declaration (<?xml ...?>) that is not at the very start of the document", "<?xml version=\"1.0\"?>\n<commonRoad"},
     {"missing benchmarkID", "benchmarkID=\"ZAM_Test-1_1_T-1\" ", "", "missing attribute benchmarkID", ""},
     {"missing timeStepSize", " timeStepSize=\"0.1\"", "", "missing attribute timeStepSize", ""},
     {"non-numeric timeStepSize", "timeStepSize=\"0.1\"", "timeStepSize=\"fast\"",
@@ -570,7 +588,11 @@ std::string escape_md(std::string s) {
       out += "\\|";
     else if (c == '\n')
       out += "\\n";
-    else
+    else if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x80) {
+      char b[8];  // a byte of a bad-input case as \xNN: the table stays UTF-8 text
+      std::snprintf(b, sizeof b, "\\x%02X", static_cast<unsigned char>(c));
+      out += b;
+    } else
       out += c;
   }
   return out;

@@ -8,6 +8,7 @@
 #include "io_test_util.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/commonroad_solution.hpp"
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 #include "mortonplan/io/synthetic.hpp"
@@ -226,6 +227,19 @@ TEST(Writer, RejectsUnwritableValues) {
   s.dt = std::numeric_limits<double>::infinity();
   EXPECT_THROW(write_commonroad_string(s), InputError);
   EXPECT_THROW(write_commonroad(all_shapes_scenario(), "/nonexistent/dir/out.xml"), InputError);
+  // Text XML cannot hold (not UTF-8, a control character) is refused, never written as a document no
+  // reader accepts.
+  s = all_shapes_scenario();
+  s.info.benchmark_id = "ZAM_\xFF-1_1_T-1";
+  EXPECT_THROWS_MESSAGE(write_commonroad_string(s), InputError,
+                        "invalid UTF-8 (byte 0xff): a text of the scenario (a name, id or tag) that XML cannot hold");
+  EXPECT_THROWS_MESSAGE(write_solution_string(s, 0, {s.problems[0].initial}), InputError,
+                        "write_solution: the benchmark id holds invalid UTF-8 (byte 0xff) at byte 4");
+  s = all_shapes_scenario();
+  s.info.author = "a\x01b";
+  EXPECT_THROWS_MESSAGE(write_commonroad_string(s), InputError, "write_commonroad: line 2 of the document:");
+  s.info.author = "Zo\xC3\xAB & <co>";  // UTF-8 and markup characters are written escaped and read back
+  EXPECT_EQ(read_commonroad_string(write_commonroad_string(s), "w.xml").info.author, s.info.author);
 }
 
 TEST(Writer, FixturesRoundTripAndValidate) {

@@ -26,7 +26,8 @@ class XmlInput {
   XmlInput(std::string_view xml, std::string_view name) : xml_(xml), name_(name) {}
 
   /// Parses the whole buffer (line ends kept, so offsets are exact byte offsets) and checks what
-  /// pugixml tolerates and XML forbids: more than one root element, text outside the root element.
+  /// pugixml tolerates and XML forbids: the text's characters, references and declaration
+  /// (xml_text_fault, detail/xml_text.hpp), more than one root element, text outside the root element.
   /// Then the root's name must be `root_name` ("expected the root element <root_name>"). Returns the
   /// root, which the element paths of messages leave out.
   pugi::xml_node load(const char* root_name);
