@@ -479,14 +479,38 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
   };
   // Room for every piece at once: growing the vector by doubling copies it into fresh memory in one
   // go, tens of milliseconds of page faults at 1e6 pieces, which no deadline check can interrupt.
-  std::size_t piece_total = 0;
-  for (const Obstacle& o : scenario.obstacles)
-    piece_total += o.motion == ObstacleMotion::Static       ? 1
-                   : o.motion == ObstacleMotion::Trajectory ? std::max<std::size_t>(o.poses.size(), 2) - 1
-                   : o.occupancies.empty()                  ? 0
-                                                            : std::max<std::size_t>(o.occupancies.size(), 2) - 1;
+  // The same for the primitives and their vertices. An occupancy set's runs of equal sets (below)
+  // are found here once: the steps where a new set begins, per obstacle.
+  std::size_t piece_total = 0, prim_total = 0, vert_total = 0, sets_seen = 0;
+  const auto count_set = [&](const ShapeSet& set) {
+    for (const Shape& sh : set) {
+      ++prim_total;
+      if (const auto* p = std::get_if<Polygon>(&sh)) vert_total += p->vertices.size();
+      if (std::holds_alternative<Rectangle>(sh)) vert_total += 4;
+    }
+  };
+  std::vector<std::vector<std::size_t>> run_starts(scenario.obstacles.size());
+  for (std::size_t k = 0; k < scenario.obstacles.size(); ++k) {
+    const Obstacle& o = scenario.obstacles[k];
+    if ((++sets_seen & 4095u) == 0) deadline.check("the collision world build");
+    if (o.motion != ObstacleMotion::OccupancySet) {
+      piece_total += o.motion == ObstacleMotion::Static ? 1 : std::max<std::size_t>(o.poses.size(), 2) - 1;
+      count_set(o.shape);
+      continue;
+    }
+    for (std::size_t i = 0; i < o.occupancies.size(); ++i) {
+      if ((++sets_seen & 4095u) == 0) deadline.check("the collision world build");
+      if (i > 0 && o.occupancies[i] == o.occupancies[i - 1]) continue;
+      run_starts[k].push_back(i);
+      count_set(o.occupancies[i]);
+    }
+    piece_total += 2 * run_starts[k].size();  // a run and a change of set per new set, at most
+  }
   m.pieces.reserve(piece_total);
-  for (const Obstacle& o : scenario.obstacles) {
+  m.prims.reserve(prim_total);
+  m.verts.reserve(vert_total);
+  for (std::size_t k = 0; k < scenario.obstacles.size(); ++k) {
+    const Obstacle& o = scenario.obstacles[k];
     Piece pc{};
     pc.id = o.id;
     switch (o.motion) {
@@ -524,17 +548,32 @@ CollisionWorld::CollisionWorld(const Scenario& scenario, double radius, Collisio
       case ObstacleMotion::OccupancySet: {
         const std::size_t n = o.occupancies.size();
         if (n == 0) break;
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
-        for (const ShapeSet& s : o.occupancies) ranges.push_back(m.add_set(s));
+        // Over [k, k+1] the obstacle occupies the union of its step-k and step-(k+1) sets. A run of
+        // equal sets i..j (an interval occupancy, which the reader expands into one copy per step:
+        // millions of them) is that one set over [i, j], exactly, so it is one piece; a change of set
+        // is a piece over [j, j+1] holding both.
         pc.th0 = 0.0;
-        for (std::size_t i = 0; i + 1 < std::max<std::size_t>(n, 2); ++i) {
-          pc.t0 = pc.tref = static_cast<double>(o.first_step) + static_cast<double>(i);
-          pc.t1 = n == 1 ? pc.t0 : pc.t0 + 1.0;
-          std::tie(pc.a0, pc.a1) = ranges[i];
-          std::tie(pc.b0, pc.b1) = n == 1 ? ranges[i] : ranges[i + 1];
-          if (n == 1) pc.b0 = pc.b1;
+        const double first = static_cast<double>(o.first_step);
+        auto put = [&](std::size_t from, std::size_t to, std::pair<std::uint32_t, std::uint32_t> a,
+                       std::pair<std::uint32_t, std::uint32_t> b) {
+          pc.t0 = pc.tref = first + static_cast<double>(from);
+          pc.t1 = first + static_cast<double>(to);
+          std::tie(pc.a0, pc.a1) = a;
+          std::tie(pc.b0, pc.b1) = b;
           m.finish_piece(pc);
           piece_done();
+        };
+        const std::vector<std::size_t>& starts = run_starts[k];
+        std::pair<std::uint32_t, std::uint32_t> current = m.add_set(o.occupancies[0]);
+        if (n == 1) put(0, 0, current, {current.second, current.second});
+        for (std::size_t r = 0; r < starts.size(); ++r) {
+          const std::size_t i = starts[r], j = r + 1 < starts.size() ? starts[r + 1] - 1 : n - 1;  // the run i..j
+          if (j > i) put(i, j, current, {current.second, current.second});
+          if (j + 1 < n) {
+            const auto next = m.add_set(o.occupancies[j + 1]);
+            put(j, j + 1, current, next);
+            current = next;
+          }
         }
         break;
       }

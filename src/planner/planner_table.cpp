@@ -106,11 +106,20 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
     const bool cam = info.name == "rrt-morton" && request.params.has("store") && request.params.text("store") == "cam";
     if (!cam) throw InputError("--trace-store: only --planner rrt-morton with --store cam records a store trace");
   }
-  // The run's deadline: the planner starts its own clock a moment later, so this one is never late.
-  const Deadline deadline = Deadline::from_now(CommonParams::from(request.params).time_limit_s);
+  // The run's deadline, started here and handed to the planner, so that `time-limit` bounds the whole
+  // call: the planner's set-up, search and final validation, the refinement, and the teardown.
+  const Deadline deadline = request.deadline ? *request.deadline
+                                             : Deadline::from_now(CommonParams::from(request.params).time_limit_s);
+  PlanRequest timed;
+  const PlanRequest* req = &request;
+  if (!request.deadline) {
+    timed = request;
+    timed.deadline = deadline;
+    req = &timed;
+  }
   PlanResult result;
   try {
-    result = info.make()->solve(request);
+    result = info.make()->solve(*req);
     // time_ms covers the whole call as its caller waits for it: the planner's teardown too (its
     // trees, stores and collision world are freed after it stopped its own clock). A planner that
     // reports more than that (a test's fake) keeps its figure.

@@ -67,13 +67,26 @@ PlanningSpace::PlanningSpace(const PlanRequest& request, const Deadline& deadlin
     for (const GoalState& g : problem_->goals)
       if (g.has_position()) box_.expand(bounds(g.position));
     box_.expand(s.lanelet_bounds());
+    // Every pose and occupancy of every obstacle: millions on a large scenario, so the deadline is
+    // checked every 4096 of them.
+    std::size_t seen = 0;
+    const auto tick = [&] {
+      if ((++seen & 4095u) == 0) deadline.check("the planning space's bounds");
+    };
     for (const Obstacle& o : s.obstacles) {
+      tick();
       if (o.motion == ObstacleMotion::Static) {
         box_.expand(bounds(transformed(o.shape, o.static_pose)));
       } else if (o.motion == ObstacleMotion::Trajectory) {
-        for (const Pose& p : o.poses) box_.expand(bounds(transformed(o.shape, p)));
+        for (const Pose& p : o.poses) {
+          tick();
+          box_.expand(bounds(transformed(o.shape, p)));
+        }
       } else {
-        for (const ShapeSet& occ : o.occupancies) box_.expand(bounds(occ));
+        for (const ShapeSet& occ : o.occupancies) {
+          tick();
+          box_.expand(bounds(occ));
+        }
       }
     }
   }

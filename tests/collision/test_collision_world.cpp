@@ -135,6 +135,34 @@ TEST(CollisionWorldOracle, TranslatingStaticAndOccupancyAreExact) {
   run_oracle_suite(opt, 11, 300, 10, /*check_earliest=*/true);
 }
 
+// Runs of equal occupancy sets are one piece each (with a piece over every change of set): exact
+// against the oracle, which reads the obstacle step by step.
+TEST(CollisionWorldOracle, OccupancyRunsAreExact) {
+  SceneOptions opt;
+  opt.rotating = false;
+  opt.occupancy_runs = true;
+  opt.horizon = 24;
+  opt.min_obstacles = 2;
+  run_oracle_suite(opt, 14, 300, 10, /*check_earliest=*/true);
+}
+
+TEST(CollisionWorldOccupancy, AnIntervalOfAMillionStepsIsOnePiece) {
+  Scenario sc;
+  Obstacle o;
+  o.id = 1;
+  o.motion = ObstacleMotion::OccupancySet;
+  o.first_step = 1;
+  o.occupancies.assign(1000000, ShapeSet{Circle{1.0, {5, 5}}});
+  o.occupancies.push_back({Circle{1.0, {9, 5}}});
+  sc.obstacles.push_back(o);
+  const CollisionWorld world(sc, 0.0, CollisionBackend::Bvh);
+  EXPECT_EQ(world.piece_count(), 2u);  // [1, 1000000] and the change [1000000, 1000001]
+  EXPECT_TRUE(world.check_state({5, 5, 500000.5}).has_value());
+  EXPECT_FALSE(world.check_state({9, 5, 500000.5}).has_value());
+  EXPECT_TRUE(world.check_state({9, 5, 1000000.5}).has_value());  // the union of both steps' sets
+  EXPECT_FALSE(world.check_state({5, 5, 0.5}).has_value());  // before it exists
+}
+
 TEST(CollisionWorldOracle, RotatingNeverFalseFree) {
   SceneOptions opt;
   opt.occupancy = false;

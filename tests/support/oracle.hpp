@@ -57,6 +57,9 @@ struct SceneOptions {
   int max_obstacles = 5;
   double extent = 20.0;  ///< obstacles and motions in [0, extent]^2
   int horizon = 10;      ///< steps
+  /// Occupancy sets hold runs of equal sets (as an interval occupancy reads): each step repeats the
+  /// step before with probability 3/4.
+  bool occupancy_runs = false;
 };
 
 inline double uni(std::mt19937_64& g, double lo, double hi) {
@@ -128,6 +131,10 @@ inline Obstacle random_obstacle(std::mt19937_64& g, std::int64_t id, const Scene
     o.motion = ObstacleMotion::OccupancySet;
     o.first_step = first;
     for (int i = 0; i < steps; ++i) {
+      if (opt.occupancy_runs && i > 0 && uni_int(g, 0, 3) != 0) {
+        o.occupancies.push_back(ShapeSet(o.occupancies.back()));
+        continue;
+      }
       o.occupancies.push_back(transformed(random_set(g, size), Pose{p, th}));
       p += v;
     }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mortonplan/collision/collision_backend.hpp"
+#include "mortonplan/core/deadline.hpp"
 #include "mortonplan/core/constraints.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
@@ -40,6 +41,10 @@ struct PlanRequest {
   /// (InputError). nullptr: the run builds its own. Its checks are const: concurrent runs may share
   /// one. Must outlive solve().
   const MotionValidator* validator = nullptr;
+  /// The run's deadline, started by the caller before the call: run_planner starts it from
+  /// `time-limit` at its entry, so that the limit bounds the whole call (set-up, search, final
+  /// validation, refinement). nullopt: solve() starts its own from `time-limit`.
+  std::optional<Deadline> deadline;
 };
 
 enum class PlanStatus { Solved, Failed };

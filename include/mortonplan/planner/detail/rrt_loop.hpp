@@ -33,7 +33,7 @@ namespace mortonplan::detail {
 template <class NN, class MakeMemo>
 PlanResult run_rrt(const PlanRequest& request, const RrtParams& params, MakeMemo&& make_memo) {
   const CommonParams limits = CommonParams::from(request.params);
-  const SolveClock clock(limits);  // started before the space is built: set-up counts toward time_ms
+  const SolveClock clock(limits, request.deadline);  // before the space is built: set-up counts toward time_ms
   const PlanningSpace space(request, clock.deadline());
   const MotionValidator& validator = space.validator();
   const PlanningProblem& problem = space.problem();

@@ -15,12 +15,13 @@
 
 namespace mortonplan::detail {
 
-/// The wall clock of one solve(): started at construction, the deadline from `time-limit`.
+/// The wall clock of one solve(): the request's deadline (run_planner's, started at its entry), else
+/// one started at construction from `time-limit`.
 class SolveClock {
  public:
   using Clock = Deadline::Clock;
-  explicit SolveClock(const CommonParams& limits)
-      : deadline_(Deadline::from_now(limits.time_limit_s)), poller_(deadline_) {}
+  SolveClock(const CommonParams& limits, const std::optional<Deadline>& given)
+      : deadline_(given ? *given : Deadline::from_now(limits.time_limit_s)), poller_(deadline_) {}
   /// Since the start [ms].
   double elapsed_ms() const { return deadline_.elapsed_ms(); }
   bool expired() const { return deadline_.expired(); }
@@ -45,7 +46,7 @@ class SolveClock {
 struct SolveSetup {
   SolveSetup(const PlanRequest& request, const RrtParams& params)
       : limits(CommonParams::from(request.params)),
-        clock(limits),
+        clock(limits, request.deadline),
         space(request, clock.deadline()),
         validator(space.validator()),
         problem(space.problem()),
