@@ -164,7 +164,7 @@ std::optional<std::int64_t> ProblemFlag::id() const {
 void InputLimitFlag::add_to(CLI::App& app) {
   opt_ = app.add_option("--max-input-bytes", text_,
                         "refuse an input file larger than this [bytes], 1..2^40 (default " +
-                            std::to_string(kDefaultMaxInputBytes) + " = 64 MiB)")
+                            std::to_string(kDefaultMaxInputBytes) + " = 256 MiB)")
              ->group("Input");
 }
 

@@ -139,6 +139,10 @@ class ValidateCommand : public Command {
     problem_.add_to(*sub);
     constraints_.add_to(*sub);
     limit_.add_to(*sub);
+    sub->add_flag("--trust-result-constraints", trust_,
+                  "judge a result under the constraints it records even where they ask less than the scenario's "
+                  "defaults (default: such a result is refused)")
+        ->group("Constraints");
   }
 
   int run() override {
@@ -155,34 +159,40 @@ class ValidateCommand : public Command {
       const SolutionTrajectory* t = flag_problem ? sol.find(*flag_problem) : nullptr;
       if (!t) t = &sol.trajectories.front();
       const std::size_t pi = choose_problem(scenario, flag_problem ? flag_problem : t->planning_problem, scenario_);
-      const Constraints c = apply_constraint_options(default_constraints(scenario), scenario, copt);
-      return report(scenario, pi, c, t->path, "states");
+      return report(scenario, pi, judged_constraints(scenario, std::nullopt, copt, trust_, result_), t->path, "states");
     }
     const ResultFile rf = read_result_file(result_, limit_.bytes());
-    if (!rf.benchmark_id.empty() && rf.benchmark_id != scenario.info.benchmark_id)
+    // A result names the scenario it was planned on (plan --json writes it): without the name, a path
+    // would be judged on any scenario it is given with.
+    if (rf.benchmark_id.empty())
+      throw InputError(result_ + ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json "
+                       "writes it; for " + scenario_ + " it is \"" + scenario.info.benchmark_id + "\")");
+    if (rf.benchmark_id != scenario.info.benchmark_id)
       throw InputError(result_ + ": a result for scenario '" + rf.benchmark_id + "', not for " + scenario_ +
                        " (benchmark id '" + scenario.info.benchmark_id + "')");
     const std::size_t pi = choose_problem(scenario, flag_problem ? flag_problem : rf.planning_problem, scenario_);
-    const Constraints c =
-        apply_constraint_options(rf.constraints ? *rf.constraints : default_constraints(scenario), scenario, copt);
-    return report(scenario, pi, c, rf.path, "waypoints");
+    return report(scenario, pi, judged_constraints(scenario, rf.constraints, copt, trust_, result_), rf.path,
+                  "waypoints");
   }
 
  private:
-  static int report(const Scenario& scenario, std::size_t pi, const Constraints& c, const Path& path,
+  /// "valid: ..." or "invalid: ...", then the line of what it was judged under.
+  static int report(const Scenario& scenario, std::size_t pi, const JudgedConstraints& judged, const Path& path,
                     const char* what) {
-    const MotionValidator validator(scenario, c);
+    const MotionValidator validator(scenario, judged.constraints);
     const ValidationReport rep = validate_path(validator, scenario.problems[pi], path);
     if (rep.valid) {
       std::cout << "valid: " << path.size() << " " << what << ", planning problem " << scenario.problems[pi].id;
       if (rep.goal_index) std::cout << ", goal " << *rep.goal_index << " reached";
       std::cout << " at t=" << path.back().t << " [steps]\n";
-      return 0;
+    } else {
+      std::cout << "invalid: " << rep.reason << "\n";
     }
-    std::cout << "invalid: " << rep.reason << "\n";
-    return 1;
+    std::cout << "judged under " << judged.source << ": " << constraints_text(judged.constraints) << "\n";
+    return rep.valid ? 0 : 1;
   }
 
+  bool trust_ = false;
   std::string scenario_, result_;
   ProblemFlag problem_;
   ConstraintFlags constraints_;

@@ -112,11 +112,26 @@ void apply_synthetic_options(SyntheticConfig& c, const ParamOverrides& options) 
 
 Scenario load_scenario_file(const std::string& file, std::uint64_t max_bytes) {
   std::error_code ec;
+  // A NUL byte ends the name the system sees: "/tmp/a\0b.xml" would be looked up, and named, as "/tmp/a".
+  if (file.find('\0') != std::string::npos) throw InputError(shown_path(file) + ": the file name holds a NUL byte");
   if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
   if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
   Scenario s = read_commonroad(file, max_bytes);
   if (s.source_file.empty()) s.source_file = file;
   return s;
+}
+
+JudgedConstraints judged_constraints(const Scenario& scenario, const std::optional<Constraints>& recorded,
+                                     const ConstraintOptions& options, bool trust_recorded, const std::string& what) {
+  const Constraints defaults = apply_constraint_options(default_constraints(scenario), scenario, options);
+  if (!recorded) return {defaults, "the scenario's defaults (the result records none)"};
+  const Constraints own = apply_constraint_options(*recorded, scenario, options);
+  const std::vector<std::string> weaker = weaker_than(own, defaults);
+  if (weaker.empty()) return {own, "the result's"};
+  if (!trust_recorded)
+    throw InputError(what + ": planned under weaker constraints than the scenario's defaults (" + join(weaker, ", ") +
+                     "): judge it under them (the flags relax them) or under its own with --trust-result-constraints");
+  return {own, "the result's, trusted (weaker than the scenario's defaults: " + join(weaker, ", ") + ")"};
 }
 
 Constraints default_constraints(const Scenario& scenario) {

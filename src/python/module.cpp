@@ -73,13 +73,25 @@ py::object to_python(const nlohmann::json& j) {
 /// The Python type name of an argument, for messages.
 std::string type_name(const py::handle& h) { return py::str(py::type::of(h).attr("__name__")).cast<std::string>(); }
 
+/// A Python str as UTF-8. A str that is not Unicode text (it holds a lone surrogate, which UTF-8
+/// cannot encode) is an InputError naming `what`, where pybind11's cast says only "Unable to cast".
+std::string utf8(const py::handle& s, const std::string& what) {
+  Py_ssize_t n = 0;
+  const char* p = PyUnicode_AsUTF8AndSize(s.ptr(), &n);
+  if (p == nullptr) {
+    PyErr_Clear();
+    throw InputError(what + ": the text holds a lone surrogate: not Unicode text");
+  }
+  return std::string(p, static_cast<std::size_t>(n));
+}
+
 /// A keyword argument's value as the text a CLI flag would carry: bool -> "true"/"false", int ->
 /// decimal, float -> Python's repr (shortest round trip), str as is. `flag` is "--name" for messages.
 std::string option_text(const py::handle& value, const std::string& flag) {
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
   if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
   if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::str>(value)) return utf8(value, flag);
   throw InputError(flag + ": expected a number, a bool or a string, got " + type_name(value));
 }
 
@@ -90,11 +102,16 @@ std::string flag_name(std::string name) {
   return name;
 }
 
-/// A path argument: str or os.PathLike.
-std::optional<std::string> as_path(const py::handle& h) {
-  if (py::isinstance<py::str>(h)) return h.cast<std::string>();
-  if (py::hasattr(h, "__fspath__")) return py::str(h.attr("__fspath__")()).cast<std::string>();
-  return std::nullopt;
+/// A path argument: str, bytes or os.PathLike, as the file system's bytes (os.fsencode: a str's
+/// undecodable bytes, held as surrogates, are those bytes again). nullopt for another type; a str that
+/// no file name can be (a lone surrogate fsencode cannot map) is an InputError naming `what`.
+std::optional<std::string> as_path(const py::handle& h, const std::string& what = "path") {
+  if (!py::isinstance<py::str>(h) && !py::isinstance<py::bytes>(h) && !py::hasattr(h, "__fspath__")) return std::nullopt;
+  try {
+    return py::module_::import("os").attr("fsencode")(h).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    throw InputError(what + ": not a file name (it holds a character the file system cannot encode)");
+  }
 }
 
 /// Arguments of the wrong Python type raise a one-line TypeError naming the function and the argument
@@ -111,7 +128,16 @@ const Scenario& scenario_arg(const py::handle& h, const std::string& function) {
 
 std::string string_arg(const py::handle& h, const std::string& function, const std::string& argument) {
   if (!py::isinstance<py::str>(h)) wrong_type(function, argument, "a str", h);
-  return h.cast<std::string>();
+  return utf8(h, function + "(): " + argument);
+}
+
+/// max_input_bytes: None (the default limit) or an int in [1, 2^40], as --max-input-bytes.
+std::uint64_t input_limit_arg(const py::handle& h, const std::string& function) {
+  if (h.is_none()) return kDefaultMaxInputBytes;
+  if (!py::isinstance<py::int_>(h) || py::isinstance<py::bool_>(h))
+    wrong_type(function, "max_input_bytes", "None or an int", h);
+  return static_cast<std::uint64_t>(parse_integer_in(py::str(h).cast<std::string>(), "--max-input-bytes", 1,
+                                                     static_cast<long long>(kMaxInputBytesLimit)));
 }
 
 /// planning_problem: None or an int (a planning problem's id).
@@ -126,18 +152,25 @@ std::optional<std::int64_t> problem_arg(const py::handle& h, const std::string& 
   }
 }
 
-/// load_scenario(path_or_xml): text whose first non-blank character is '<' is XML, anything else a file.
-Scenario load_scenario(const py::handle& source) {
-  const std::optional<std::string> text = as_path(source);
-  if (!text) throw InputError("load_scenario: expected a file name, a path or an XML string");
-  if (!py::isinstance<py::str>(source)) return load_scenario_file(*text);
-  const std::size_t first = text->find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && (*text)[first] == '<') {
-    std::string xml = *text;
-    py::gil_scoped_release release;
-    return read_commonroad_string(xml, "<xml string>");
+/// load_scenario(path_or_xml): a str whose first non-blank character is '<' is XML, anything else a file.
+Scenario load_scenario(const py::handle& source, const py::handle& max_input_bytes) {
+  const std::uint64_t limit = input_limit_arg(max_input_bytes, "load_scenario");
+  if (py::isinstance<py::str>(source)) {
+    // Decided in Python: a str that is not UTF-8-encodable still has a first character.
+    if (source.attr("lstrip")(" \t\r\n").attr("startswith")("<").cast<bool>()) {
+      // The blanks before the XML go (its declaration must begin the document).
+      std::string xml = utf8(source.attr("lstrip")(" \t\r\n"), "load_scenario");
+      if (xml.size() > limit)
+        throw InputError("<xml string>: " + std::to_string(xml.size()) + " bytes, over the input limit of " +
+                         std::to_string(limit) + " bytes (max_input_bytes)");
+      py::gil_scoped_release release;
+      return read_commonroad_string(xml, "<xml string>");
+    }
   }
-  return load_scenario_file(*text);
+  const std::optional<std::string> file = as_path(source, "load_scenario");
+  if (!file) throw InputError("load_scenario: expected a file name, a path or an XML string, got " + type_name(source));
+  py::gil_scoped_release release;
+  return load_scenario_file(*file, limit);
 }
 
 std::size_t choose_problem(const Scenario& scenario, const std::optional<std::int64_t>& id) {
@@ -193,7 +226,7 @@ std::vector<std::string> split_options(const py::kwargs& kwargs, ConstraintOptio
                                        ParamOverrides* params) {
   std::vector<std::string> given;
   for (const auto& [key, value] : kwargs) {
-    const std::string name = flag_name(key.cast<std::string>());
+    const std::string name = flag_name(utf8(key, "keyword argument"));
     const std::string text = option_text(value, "--" + name);
     if (is_constraint_option(name)) {
       set_constraint_option(constraints, name, text);
@@ -263,8 +296,12 @@ Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::s
   const ParamSet params = planner_params(info, overrides);
   std::optional<std::string> solution_file;
   if (!solution.is_none()) {
-    solution_file = as_path(solution);
-    if (!solution_file) throw InputError("--solution: expected a file name or a path");
+    solution_file = as_path(solution, "--solution");
+    if (!solution_file) throw InputError("--solution: expected a file name or a path, got " + type_name(solution));
+    // Before planning, as the CLI does: a bad destination is refused whether or not a path is found.
+    std::vector<UsedFile> used;
+    if (!scenario.source_file.empty()) used.push_back({scenario.source_file, "the scenario"});
+    check_output_path(*solution_file, "--solution", used);
   }
   const std::size_t pi = choose_problem(scenario, planning_problem);
   PlanRequest req = plan_request(scenario, pi, copt, seed, params);
@@ -316,6 +353,9 @@ struct Validation {
   std::string reason;
   std::optional<std::size_t> goal_index;
   std::int64_t planning_problem = 0;
+  Constraints constraints;  ///< what the path was judged under
+  double dt = 0.0;          ///< the scenario's, for constraints' units
+  std::string judged_under;  ///< "the result's: radius 0, ..." (validate's output line)
 };
 
 /// What validate() checks: the path and the constraints and problem recorded with it, if any.
@@ -327,7 +367,7 @@ struct Checked {
   std::string what;  ///< for messages: the file, or "path"
 };
 
-Checked checked_input(const py::handle& what, const std::optional<std::int64_t>& problem) {
+Checked checked_input(const py::handle& what, const std::optional<std::int64_t>& problem, std::uint64_t limit) {
   Checked c;
   if (py::isinstance<Result>(what)) {
     const Result& r = what.cast<const Result&>();
@@ -340,19 +380,25 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
     if (c.path.empty()) throw InputError("result: the run found no path (status " + rf.status + ")");
     return c;
   }
-  if (const std::optional<std::string> file = as_path(what)) {
-    c.what = *file;
+  if (const std::optional<std::string> file = as_path(what, "validate")) {
+    c.what = shown_path(*file);
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(*file, ec)) throw InputError(*file + ": no such file");
+    if (file->find('\0') != std::string::npos) throw InputError(c.what + ": the file name holds a NUL byte");
+    if (std::filesystem::is_directory(*file, ec))
+      throw InputError(c.what + ": is a directory, expected a result JSON file or a CommonRoad solution file");
+    if (!std::filesystem::exists(*file, ec)) throw InputError(c.what + ": no such file");
     if (file_looks_like_xml(*file)) {
-      const SolutionFile sf = read_solution(*file);
+      const SolutionFile sf = read_solution(*file, limit);
       const SolutionTrajectory* tr = problem ? sf.find(*problem) : &sf.trajectories.front();
       if (!tr) throw InputError(*file + ": no trajectory for planning problem " + std::to_string(*problem));
       c.path = tr->path;
       c.planning_problem = tr->planning_problem;
       c.benchmark_id = sf.benchmark_id;
     } else {
-      const ResultFile rf = read_result_file(*file);
+      const ResultFile rf = read_result_file(*file, limit);
+      if (rf.benchmark_id.empty())
+        throw InputError(c.what + ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json "
+                         "writes it)");
       c.path = rf.path;
       c.constraints = rf.constraints;
       c.planning_problem = rf.planning_problem;
@@ -368,12 +414,13 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
 /// validate() on a scenario, or on a Prepared one (`prepared` not null: its constraints, which the keyword
 /// arguments may not change and a recorded result must equal, and its validator).
 Validation validate_run(const Scenario& scenario, const Prepared* prepared, const py::handle& what,
-                        const std::optional<std::int64_t>& problem, const py::kwargs& kwargs) {
+                        const std::optional<std::int64_t>& problem, bool trust, std::uint64_t limit,
+                        const py::kwargs& kwargs) {
   ConstraintOptions copt;
   const std::vector<std::string> given = split_options(kwargs, copt, nullptr);
   if (prepared && !given.empty())
     throw InputError("--" + given.front() + ": a Prepared scenario validates under the constraints given to prepare()");
-  const Checked in = checked_input(what, problem);
+  const Checked in = checked_input(what, problem, limit);
   if (!in.benchmark_id.empty() && in.benchmark_id != scenario.info.benchmark_id)
     throw InputError(in.what + ": a result for scenario '" + in.benchmark_id + "', not for " +
                      (scenario.source_file.empty() ? "this scenario" : scenario.source_file) + " (benchmark id '" +
@@ -386,11 +433,16 @@ Validation validate_run(const Scenario& scenario, const Prepared* prepared, cons
                      "); validate it on the scenario instead");
   Validation v;
   v.planning_problem = scenario.problems[pi].id;
+  v.dt = scenario.dt;
+  // The constraints as the CLI's validate judges (judged_constraints): the result's own where they ask
+  // at least as much as the scenario's defaults, else refused unless trusted; a Prepared's.
+  JudgedConstraints judged{prepared ? prepared->validator->constraints() : Constraints{}, "the Prepared scenario's"};
+  if (!prepared) judged = judged_constraints(scenario, in.constraints, copt, trust, in.what);
+  v.constraints = judged.constraints;
+  v.judged_under = judged.source + ": " + constraints_text(judged.constraints);
   py::gil_scoped_release release;
   std::optional<MotionValidator> own;
-  if (!prepared)
-    own.emplace(scenario, apply_constraint_options(in.constraints ? *in.constraints : default_constraints(scenario),
-                                                   scenario, copt));
+  if (!prepared) own.emplace(scenario, judged.constraints);
   const MotionValidator& validator = prepared ? *prepared->validator : *own;
   const ValidationReport rep = validate_path(validator, scenario.problems[pi], in.path);
   v.valid = rep.valid;
@@ -400,10 +452,12 @@ Validation validate_run(const Scenario& scenario, const Prepared* prepared, cons
 }
 
 Validation validate(const py::object& scenario, const py::handle& what, const py::object& planning_problem,
-                    const py::kwargs& kwargs) {
+                    const py::object& trust, const py::object& max_input_bytes, const py::kwargs& kwargs) {
   const std::optional<std::int64_t> problem = problem_arg(planning_problem, "validate");
+  if (!py::isinstance<py::bool_>(trust)) wrong_type("validate", "trust_result_constraints", "a bool", trust);
+  const std::uint64_t limit = input_limit_arg(max_input_bytes, "validate");
   const Target target = target_arg(scenario, "validate");
-  return validate_run(target.scenario, target.prepared, what, problem, kwargs);
+  return validate_run(target.scenario, target.prepared, what, problem, trust.cast<bool>(), limit, kwargs);
 }
 
 py::list planners() {
@@ -434,10 +488,14 @@ py::list planners() {
   return out;
 }
 
-Scenario generate(const py::kwargs& kwargs) {
+Scenario generate(const py::args& args, const py::kwargs& kwargs) {
+  if (!args.empty())
+    throw py::type_error("generate(): takes keyword arguments only (map_size=, time_steps=, obstacles=, seed=, "
+                         "style=, gap=, window=, exact_time_goal=), got " + std::to_string(args.size()) +
+                         " positional argument" + (args.size() == 1 ? "" : "s"));
   ParamOverrides options;
   for (const auto& [key, value] : kwargs) {
-    const std::string name = flag_name(key.cast<std::string>());
+    const std::string name = flag_name(utf8(key, "generate"));
     options.emplace_back(name, option_text(value, "--" + name));
   }
   SyntheticConfig c;
@@ -529,7 +587,7 @@ PYBIND11_MODULE(mortonplan, m) {
       .def(
           "to_dict", [](const Result& r) { return to_python(r.doc); }, "the whole record as a dict")
       .def(
-          "to_json", [](const Result& r) { return r.doc.dump(); }, "the record as `plan --json` writes it")
+          "to_json", [](const Result& r) { return json_text(r.doc); }, "the record as `plan --json` writes it")
       .def(
           "write_solution",
           [](const Result& r, const py::object& scenario, const py::object& file) {
@@ -574,15 +632,20 @@ PYBIND11_MODULE(mortonplan, m) {
       .def_readonly("reason", &Validation::reason, "why the path is invalid; empty when valid")
       .def_readonly("goal_index", &Validation::goal_index, "the goal state reached, when valid")
       .def_readonly("planning_problem", &Validation::planning_problem)
+      .def_property_readonly(
+          "constraints", [](const Validation& v) { return to_python(constraints_to_json(v.constraints, v.dt)); },
+          "the constraints the path was judged under, as a result records them")
+      .def_readonly("judged_under", &Validation::judged_under,
+                    "what the path was judged under and why, as `mortonplan validate` prints it")
       .def("__bool__", [](const Validation& v) { return v.valid; })
       .def("__repr__", [](const Validation& v) {
         return v.valid ? std::string("<mortonplan.Validation valid>")
                        : "<mortonplan.Validation invalid: " + v.reason + ">";
       });
 
-  m.def("load_scenario", &load_scenario, py::arg("source"),
+  m.def("load_scenario", &load_scenario, py::arg("source"), py::arg("max_input_bytes") = py::none(),
         "Reads a CommonRoad scenario (2020a or 2018b) from a file name, a path, or an XML string (text "
-        "starting with '<').");
+        "starting with '<'). A file or string over max_input_bytes (default 256 MiB) is refused at once.");
   m.def("planners", &planners, "The planners, each {name, description, params: [{name, kind, default, ...}]}.");
   m.def("plan", &plan, py::arg("scenario"), py::arg("planner") = "rrt", py::arg("seed") = 1,
         py::arg("planning_problem") = py::none(), py::arg("solution") = py::none(),
@@ -596,10 +659,13 @@ PYBIND11_MODULE(mortonplan, m) {
         "driving stack's replanning). Keyword arguments: the constraint options of plan() and `collision` "
         "(bvh, fcl or brute). Releases the GIL while building.");
   m.def("validate", &validate, py::arg("scenario"), py::arg("path"), py::arg("planning_problem") = py::none(),
+        py::arg("trust_result_constraints") = false, py::arg("max_input_bytes") = py::none(),
         "Checks a path (a Result, an N x 3 array, or a file: `plan --json` output or a CommonRoad solution) "
         "against a Scenario (docs/semantics.md), with constraint options as in plan(); or on a Prepared scenario "
         "(prepare()), under its constraints and with its validator, where a result that records other "
-        "constraints is an InputError and constraint options are not taken.");
+        "constraints is an InputError and constraint options are not taken. A result is judged under the "
+        "constraints it records where they ask at least as much as the scenario's defaults; a result whose "
+        "constraints are weaker is an InputError unless trust_result_constraints=True.");
   m.def("generate", &generate,
         "A synthetic scenario of the paper's benchmark; keyword arguments as `mortonplan generate`'s options "
         "(map_size, time_steps, obstacles, seed, style, gap, window, exact_time_goal).");

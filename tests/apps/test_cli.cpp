@@ -148,7 +148,23 @@ TEST_F(Cli, MaxSpeedIsConvertedWithDt) {
       EXPECT_LE(std::hypot(dx, dy), 40 * dt * dtt * (1 + 1e-9) + 1e-9);
     }
     write("rs.json", r.out);
-    EXPECT_EQ(run("validate " + p("a.xml") + " " + p("rs.json")).rc, 0);  // recorded constraints are used
+    // The recorded constraints are used where they ask at least as much as the scenario's defaults:
+    // this result was planned off road, which validate refuses unless told so.
+    const CliRun strict = run("validate " + p("a.xml") + " " + p("rs.json"));
+    EXPECT_EQ(strict.rc, 2);
+    EXPECT_NE(strict.err.find("planned under weaker constraints than the scenario's defaults (road keeping off)"),
+              std::string::npos)
+        << strict.err;
+    const CliRun trusted = run("validate " + p("a.xml") + " " + p("rs.json") + " --trust-result-constraints");
+    EXPECT_EQ(trusted.rc, 0) << trusted.err;
+    EXPECT_NE(trusted.out.find("judged under the result's, trusted (weaker than the scenario's defaults: road "
+                               "keeping off): radius 0.5, clearance 0, max speed "),
+              std::string::npos)
+        << trusted.out;
+    const CliRun relaxed = run("validate " + p("a.xml") + " " + p("rs.json") + " --off-road");
+    EXPECT_EQ(relaxed.rc, 0) << relaxed.err;
+    EXPECT_NE(relaxed.out.find("judged under the result's: radius 0.5, clearance 0, max speed"), std::string::npos)
+        << relaxed.out;
   }
 }
 
@@ -354,7 +370,7 @@ TEST_F(Cli, InputsAreBounded) {
     fs::resize_file(dir / "sparse.xml", std::uintmax_t{2} << 30);  // 2 GiB, sparse: no disk used
   }
   expect_bad("plan " + p("sparse.xml"),
-             "sparse.xml:0: file: 2147483648 bytes, over the input limit of 67108864 bytes (--max-input-bytes)");
+             "sparse.xml:0: file: 2147483648 bytes, over the input limit of 268435456 bytes (--max-input-bytes)");
   fs::remove(dir / "sparse.xml");
   expect_bad("info " + a + " --max-input-bytes 100", "bytes, over the input limit of 100 bytes (--max-input-bytes)");
   expect_bad("info " + a + " --max-input-bytes 0", "--max-input-bytes: 0 is out of range");
@@ -451,14 +467,14 @@ TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
   EXPECT_EQ(constraints("--ignore-traffic-rules")["speed_limits"], false);
   // A result that drives west on lanelet 10 is refused by validate under the default rules, and
   // accepted with them off.
-  write("west.json", R"({"path": [[5, 2, 0], [60, 2, 60], [40, 2, 90]]})");
+  write("west.json", R"({"benchmark_id": "ZAM_Traffic-1_1_T-1", "path": [[5, 2, 0], [60, 2, 60], [40, 2, 90]]})");
   const CliRun v = run("validate " + f + " " + p("west.json"));
   EXPECT_EQ(v.rc, 1) << v.out << v.err;
   EXPECT_NE((v.out + v.err).find("drives against lanelet 10"), std::string::npos) << v.out << v.err;
   const CliRun off = run("validate " + f + " " + p("west.json") + " --ignore-traffic-rules");
   EXPECT_EQ(off.rc, 0) << off.out << off.err;
   // Faster than the posted limit: 55 units in 20 steps of 0.1 s is 27.5 m/s.
-  write("fast.json", R"({"path": [[5, 2, 0], [60, 2, 20], [70, 2, 60]]})");
+  write("fast.json", R"({"benchmark_id": "ZAM_Traffic-1_1_T-1", "path": [[5, 2, 0], [60, 2, 20], [70, 2, 60]]})");
   const CliRun fast = run("validate " + f + " " + p("fast.json"));
   EXPECT_EQ(fast.rc, 1) << fast.out << fast.err;
   EXPECT_NE((fast.out + fast.err).find("exceeds the speed limit of lanelet 10"), std::string::npos)
@@ -466,14 +482,14 @@ TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
   EXPECT_NE((fast.out + fast.err).find("27.5 > 13.8889 m/s"), std::string::npos) << fast.out << fast.err;
   // Across lanelet 10's stop line (x = 90) at t = 89, red (red on [32, 62], [87, 117], ...), and at
   // t = 85, yellow, which binds only with --stop-at-yellow.
-  write("red.json", R"({"path": [[5, 2, 0], [85, 2, 84], [95, 2, 94]]})");
+  write("red.json", R"({"benchmark_id": "ZAM_Traffic-1_1_T-1", "path": [[5, 2, 0], [85, 2, 84], [95, 2, 94]]})");
   const CliRun red = run("validate " + f + " " + p("red.json"));
   EXPECT_EQ(red.rc, 1) << red.out << red.err;
   EXPECT_NE((red.out + red.err).find("on the stop line of lanelet 10 while traffic light 31 shows red at t=89"),
             std::string::npos)
       << red.out << red.err;
   EXPECT_EQ(run("validate " + f + " " + p("red.json") + " --ignore-traffic-lights").rc, 0);
-  write("yellow.json", R"({"path": [[5, 2, 0], [85, 2, 80], [95, 2, 90]]})");
+  write("yellow.json", R"({"benchmark_id": "ZAM_Traffic-1_1_T-1", "path": [[5, 2, 0], [85, 2, 80], [95, 2, 90]]})");
   EXPECT_EQ(run("validate " + f + " " + p("yellow.json")).rc, 0);
   EXPECT_EQ(run("validate " + f + " " + p("yellow.json") + " --stop-at-yellow").rc, 1);
   EXPECT_EQ(j["constraints"]["traffic_lights"], true);

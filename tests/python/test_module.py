@@ -380,3 +380,77 @@ def test_arguments_of_the_wrong_type_are_one_line_type_errors(small, tmp_path):
     with pytest.raises(mortonplan.InputError, match=r"^planning_problem: 18446744073709551616 is not a planning "
                                                     r"problem id$"):
         mortonplan.plan(small, planning_problem=2**64)
+
+
+def test_odd_arguments_are_one_line_errors(small, tmp_path):
+    with pytest.raises(TypeError) as e:
+        mortonplan.generate(5)
+    assert str(e.value).startswith("generate(): takes keyword arguments only") and "\n" not in str(e.value)
+    # A str that is not Unicode text (a lone surrogate) names what it was, in one line.
+    for call, start in [(lambda: mortonplan.plan(small, "\ud800"), "plan(): planner: the text holds a lone surrogate"),
+                        (lambda: mortonplan.load_scenario("<\ud800/>"), "load_scenario: the text holds a lone surrogate"),
+                        (lambda: mortonplan.plan(small, store="\ud800"), "--store: the text holds a lone surrogate"),
+                        (lambda: mortonplan.load_scenario("/tmp/\ud800.xml"), "load_scenario: not a file name")]:
+        with pytest.raises(mortonplan.InputError) as e:
+            call()
+        assert str(e.value).startswith(start), str(e.value)
+    # A NUL byte in a file name is named as such, and the name is not cut at it.
+    with pytest.raises(mortonplan.InputError, match=r"^/tmp/a\\0b\.xml: the file name holds a NUL byte$"):
+        mortonplan.load_scenario("/tmp/a\x00b.xml")
+    # A directory is a directory, not a missing file.
+    with pytest.raises(mortonplan.InputError, match=r": is a directory, expected a result JSON file or a CommonRoad "
+                                                    r"solution file$"):
+        mortonplan.validate(small, str(tmp_path))
+    # An undecodable byte of a file name (os.fsencode's surrogate escape) is that byte again.
+    odd = tmp_path / os.fsdecode(b"odd\xff.xml")
+    small.write(odd)
+    assert mortonplan.load_scenario(odd).benchmark_id == small.benchmark_id
+
+
+def test_a_bad_solution_destination_is_refused_before_planning(small, small_file, tmp_path):
+    for solution, message in [(tmp_path / "nodir" / "s.xml", "--solution: cannot write"),
+                              (tmp_path, "(it is a directory)"),
+                              ("", "--solution: expected a file name")]:
+        for kwargs in (BOUNDED, dict(max_iterations=1, goal_bias=0)):  # solved, and not
+            with pytest.raises(mortonplan.InputError) as e:
+                mortonplan.plan(small, solution=solution, **kwargs)
+            assert message in str(e.value), str(e.value)
+    s = mortonplan.load_scenario(small_file)
+    with pytest.raises(mortonplan.InputError, match="is the scenario too: refusing to overwrite it"):
+        mortonplan.plan(s, solution=small_file, **BOUNDED)
+    assert mortonplan.load_scenario(small_file).to_xml() == s.to_xml()
+
+
+def test_inputs_are_bounded(small_file, tmp_path):
+    with pytest.raises(mortonplan.InputError, match=r"over the input limit of 100 bytes \(--max-input-bytes\)$"):
+        mortonplan.load_scenario(small_file, max_input_bytes=100)
+    with pytest.raises(mortonplan.InputError, match=r"^/dev/zero:0: file: a NUL byte at offset 0"):
+        mortonplan.load_scenario("/dev/zero")
+    with pytest.raises(mortonplan.InputError, match=r"over the input limit of 10 bytes \(max_input_bytes\)$"):
+        mortonplan.load_scenario(small_file.read_text(), max_input_bytes=10)
+    with pytest.raises(mortonplan.InputError, match=r"^--max-input-bytes: 0 is out of range"):
+        mortonplan.load_scenario(small_file, max_input_bytes=0)
+    s = mortonplan.load_scenario(small_file)
+    with pytest.raises(mortonplan.InputError, match=r"^/dev/zero: a NUL byte at offset 0: not a result JSON file$"):
+        mortonplan.validate(s, "/dev/zero")
+
+
+def test_validate_trusts_only_constraints_as_strict_as_the_scenarios(small, tmp_path):
+    off = mortonplan.plan(small, off_road=True, **BOUNDED)
+    with pytest.raises(mortonplan.InputError, match=r"^result: planned under weaker constraints than the scenario's "
+                                                    r"defaults \(road keeping off\)"):
+        mortonplan.validate(small, off)
+    v = mortonplan.validate(small, off, trust_result_constraints=True)
+    assert v.valid and v.constraints["road_keeping"] is False
+    assert v.judged_under.startswith("the result's, trusted (weaker than the scenario's defaults: road keeping off)")
+    assert mortonplan.validate(small, off, off_road=True).judged_under.startswith("the result's: radius 0")
+    disc = mortonplan.plan(small, radius=0.5, **BOUNDED)
+    v = mortonplan.validate(small, disc)
+    assert v.valid and v.constraints["radius"] == 0.5 and v.judged_under.startswith("the result's: radius 0.5")
+    # A result file names its scenario: without benchmark_id it is refused.
+    f = tmp_path / "r.json"
+    doc = json.loads(disc.to_json())
+    del doc["benchmark_id"]
+    f.write_text(json.dumps(doc))
+    with pytest.raises(mortonplan.InputError, match=r"r\.json: no \"benchmark_id\": a result names the scenario"):
+        mortonplan.validate(small, f)

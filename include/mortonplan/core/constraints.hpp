@@ -1,7 +1,9 @@
 #pragma once
 // The motion constraints a path must satisfy besides collision freedom (docs/semantics.md).
 
+#include <cstdio>
 #include <string>
+#include <vector>
 
 namespace mortonplan {
 
@@ -56,6 +58,66 @@ inline std::string traffic_rules_text(const Constraints& c) {
   add(c.traffic_lights, "traffic lights");
   add(c.goal_velocity, "goal velocity");
   add(c.goal_orientation, "goal orientation");
+  return out;
+}
+
+/// What a path is judged under, in one line: "radius 0.5, clearance 0, max speed 0.4 [map units per
+/// step], road keeping, traffic rules: lane direction, goal velocity" (what `validate` prints).
+inline std::string constraints_text(const Constraints& c) {
+  const auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return std::string(b);
+  };
+  std::string out = "radius " + num(c.radius) + ", clearance " + num(c.clearance) + ", max speed " +
+                    (c.max_speed > 0.0 ? num(c.max_speed) + " [map units per step]" : std::string("unlimited"));
+  out += c.road_keeping ? ", road keeping" : ", off road";
+  const std::string rules = traffic_rules_text(c);
+  out += ", traffic rules: " + (rules.empty() ? std::string("none") : rules);
+  if (c.lane_direction) {
+    out += " (lane angle " + num(c.lane_angle_deg) + " deg";
+    out += c.opposite_lanes ? ", opposite lanes allowed)" : ")";
+  }
+  if (c.traffic_lights && c.stop_at_yellow) out += " (stop at yellow)";
+  return out;
+}
+
+/// The ways `given` asks less of a path than `required` does, each as "radius 0 < 2.31" or "road
+/// keeping off"; empty when `given` is at least as strict in every respect (a larger radius or
+/// clearance, a lower speed limit, every rule on that `required` has on, a narrower lane angle, no
+/// opposite-lane driving that `required` forbids). How `validate` decides whether to trust the
+/// constraints a result records (docs/semantics.md, "Which constraints a result is judged under").
+inline std::vector<std::string> weaker_than(const Constraints& given, const Constraints& required) {
+  std::vector<std::string> out;
+  const auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return std::string(b);
+  };
+  const auto less = [&](double g, double r, const char* name, const char* unit) {
+    if (g < r) out.push_back(std::string(name) + " " + num(g) + " < " + num(r) + unit);
+  };
+  less(given.radius, required.radius, "radius", "");
+  less(given.clearance, required.clearance, "clearance", "");
+  if (required.max_speed > 0.0 && !(given.max_speed > 0.0 && given.max_speed <= required.max_speed))
+    out.push_back("max speed " + (given.max_speed > 0.0 ? num(given.max_speed) : std::string("unlimited")) + " > " +
+                  num(required.max_speed) + " [map units per step]");
+  const auto rule = [&](bool g, bool r, const char* name) {
+    if (r && !g) out.push_back(std::string(name) + " off");
+  };
+  rule(given.road_keeping, required.road_keeping, "road keeping");
+  rule(given.keep_in_bounds, required.keep_in_bounds, "keep in bounds");
+  rule(given.lane_direction, required.lane_direction, "lane direction");
+  if (required.lane_direction && given.lane_direction) {
+    if (given.lane_angle_deg > required.lane_angle_deg)
+      out.push_back("lane angle " + num(given.lane_angle_deg) + " > " + num(required.lane_angle_deg) + " [deg]");
+    if (given.opposite_lanes && !required.opposite_lanes) out.push_back("opposite lanes allowed");
+  }
+  rule(given.speed_limits, required.speed_limits, "speed limits");
+  rule(given.traffic_lights, required.traffic_lights, "traffic lights");
+  if (required.traffic_lights && given.traffic_lights) rule(given.stop_at_yellow, required.stop_at_yellow, "stop at yellow");
+  rule(given.goal_velocity, required.goal_velocity, "goal velocity");
+  rule(given.goal_orientation, required.goal_orientation, "goal orientation");
   return out;
 }
 

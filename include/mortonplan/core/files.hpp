@@ -21,9 +21,11 @@
 
 namespace mortonplan {
 
-/// The default input size limit [bytes] (64 MiB): about 40 times the largest real CommonRoad
-/// scenario here (USA_US101-13_5_T-1, 1.5 MB); a parsed document takes 2-4 times its text in memory.
-inline constexpr std::uint64_t kDefaultMaxInputBytes = std::uint64_t{64} << 20;
+/// The default input size limit [bytes] (256 MiB): about 170 times the largest real CommonRoad
+/// scenario here (USA_US101-13_5_T-1, 1.5 MB) and 4 times a synthetic map of 2000 boxes over 100
+/// steps (63 MB); a parsed document takes 2-4 times its text in memory, so a refused input never
+/// costs more than about a gigabyte.
+inline constexpr std::uint64_t kDefaultMaxInputBytes = std::uint64_t{256} << 20;
 /// The largest limit one can ask for [bytes] (1 TiB).
 inline constexpr std::uint64_t kMaxInputBytesLimit = std::uint64_t{1} << 40;
 

@@ -50,6 +50,21 @@ Constraints default_constraints(const Scenario& scenario);
 /// "--lane-angle: ..." outside [0, 180].
 Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options);
 
+/// The constraints `validate` judges a result under, and where they come from ("the result's", "the
+/// scenario's defaults"), for its output line.
+struct JudgedConstraints {
+  Constraints constraints;
+  std::string source;
+};
+/// What a result (`what` names it in messages: its file) is judged under: the constraints it records
+/// with `options` applied, when they ask at least as much as the scenario's defaults with `options`
+/// applied (weaker_than, core/constraints.hpp); those defaults when it records none. A result whose
+/// recorded constraints are weaker is refused (InputError "WHAT: planned under weaker constraints
+/// than the scenario's defaults (radius 0 < 2, road keeping off); ...") unless `trust_recorded`, when
+/// it is judged under its own.
+JudgedConstraints judged_constraints(const Scenario& scenario, const std::optional<Constraints>& recorded,
+                                     const ConstraintOptions& options, bool trust_recorded, const std::string& what);
+
 /// The request of one `plan` run (the CLI's and the Python module's): problem `problem_index` of
 /// `scenario`, which must outlive the request, under default_constraints with `options` applied,
 /// with the seed and the planner's parameters. Throws apply_constraint_options' InputErrors.
