@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets (docs/reliability.md, "Fuzzing").
-#   scripts/fuzz.sh TARGET SECONDS   TARGET: commonroad, result_json, params, plan or solution
+#   scripts/fuzz.sh TARGET SECONDS   TARGET: commonroad, result_json, params, plan, solution or solution_trip
 #   scripts/fuzz.sh all SECONDS      each target in turn, SECONDS each
 # Builds what is missing first: the asan preset (clang-15, ASan + UBSan, the fuzz targets; CI's
 # sanitizer build) in build/asan, or BUILD_DIR (a build configured with MORTONPLAN_FUZZ=ON). Writes the seed corpus
@@ -13,7 +13,7 @@
 # default 1), FUZZ_ARGS (more libFuzzer flags), ASAN_OPTIONS/UBSAN_OPTIONS (defaults below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-targets=(commonroad result_json params plan solution)
+targets=(commonroad result_json params plan solution solution_trip)
 usage() { echo "usage: scripts/fuzz.sh {${targets[*]// /|}|all} SECONDS" >&2; exit 2; }
 [ $# -eq 2 ] || usage
 target="$1"; seconds="$2"
@@ -44,12 +44,13 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:strict_strin
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 seeds="$build/fuzz/seeds"
 if [ ! -d "$seeds/params" ]; then
-  fuzz/make-corpus.sh "$build/mortonplan" "$build/fuzz/fuzz_params" "$PWD" "$seeds"
+  shared="$(sed -n 's/^MORTONPLAN_SHARED_DATA:PATH=//p' "$build/CMakeCache.txt")"
+  fuzz/make-corpus.sh "$build/mortonplan" "$build/fuzz/fuzz_params" "$PWD" "$seeds" "$shared"
 fi
 out="${FUZZ_OUT:-$build/fuzz/out}"
 dict() {
   case "$1" in
-    commonroad | plan) echo "$PWD/fuzz/commonroad.dict" ;;
+    commonroad | plan | solution_trip) echo "$PWD/fuzz/commonroad.dict" ;;
     result_json) echo "$PWD/fuzz/result_json.dict" ;;
     solution) echo "$PWD/fuzz/solution.dict" ;;
     *) echo "" ;;
