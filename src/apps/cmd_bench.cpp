@@ -87,10 +87,11 @@ class BenchCommand : public Command {
     seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and planner, 1..1000000 (default 1)");
     threads_opt_ = sub->add_option("--threads", threads_, "worker threads, 1..1024 (default: all cores)");
     json_opt_ = sub->add_option("--json", json_,
-                    "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");
-    ompl_opt_ = sub->add_option("--ompl-log", ompl_log_,
-                    "write OMPL benchmark logs, one per scenario: FILE with the scenario's stem before its "
-                    "extension (runs.log -> runs.<stem>.log), for ompl_benchmark_statistics.py / Planner Arena");
+                                "write one JSON object per run to FILE (JSONL, '-' = stdout; table then on stderr)");
+    ompl_opt_ =
+        sub->add_option("--ompl-log", ompl_log_,
+                        "write OMPL benchmark logs, one per scenario: FILE with the scenario's stem before its "
+                        "extension (runs.log -> runs.<stem>.log), for ompl_benchmark_statistics.py / Planner Arena");
     plot_opt_ = sub->add_option("--anytime-plot", anytime_plot_,
                                 "draw each planner's best length_xy over time (median, quartiles, fraction solved) "
                                 "into FILE (.png, .svg, .pdf); anytime planners give curves, the others a step");

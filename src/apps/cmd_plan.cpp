@@ -36,7 +36,8 @@ class PlanCommand : public Command {
     const std::string names = join(planner_table(), ", ", &PlannerInfo::name);
     sub->add_option("--planner", planner_, "planner name: " + names + " (default rrt)");
     seed_opt_ = sub->add_option("--seed", seed_, "random seed, integer >= 0 (default 1)");
-    json_opt_ = sub->add_option("--json", json_, "write the result as one JSON object to FILE ('-' = stdout, no summary)");
+    json_opt_ =
+        sub->add_option("--json", json_, "write the result as one JSON object to FILE ('-' = stdout, no summary)");
     solution_opt_ = sub->add_option("--solution", solution_,
                                     "when solved, write the path as a CommonRoad solution file (pmTrajectory at the "
                                     "integer time steps, docs/commonroad.md) and check that trajectory");
@@ -165,8 +166,10 @@ class ValidateCommand : public Command {
     // A result names the scenario it was planned on (plan --json writes it): without the name, a path
     // would be judged on any scenario it is given with.
     if (rf.benchmark_id.empty())
-      throw InputError(result_ + ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json "
-                       "writes it; for " + scenario_ + " it is \"" + scenario.info.benchmark_id + "\")");
+      throw InputError(result_ +
+                       ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json "
+                       "writes it; for " +
+                       scenario_ + " it is \"" + scenario.info.benchmark_id + "\")");
     if (rf.benchmark_id != scenario.info.benchmark_id)
       throw InputError(result_ + ": a result for scenario '" + rf.benchmark_id + "', not for " + scenario_ +
                        " (benchmark id '" + scenario.info.benchmark_id + "')");

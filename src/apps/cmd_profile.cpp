@@ -32,7 +32,8 @@ class ProfileCommand : public Command {
                     "of functions matching PATTERN (callgrind wildcards on demangled names), as if they were free");
     seeds_opt_ = sub->add_option("--seeds", seeds_, "seeds 1..R per scenario and variant, 1..1000 (default 1)");
     jobs_opt_ = sub->add_option("--jobs", jobs_, "valgrind processes at once, 1..256 (default: all cores)");
-    json_opt_ = sub->add_option("--json", json_, "write one JSON object per run to FILE (JSONL, '-' = stdout; table on stderr)");
+    json_opt_ = sub->add_option("--json", json_,
+                                "write one JSON object per run to FILE (JSONL, '-' = stdout; table on stderr)");
     sub->add_option("--valgrind", valgrind_, "the valgrind binary (default valgrind)");
     sub->add_option("--work-dir", work_dir_, "scratch directory (default: a fresh one under the system temp dir)");
     sub->add_flag("--keep-files", keep_, "keep each run's callgrind outputs in the work directory");

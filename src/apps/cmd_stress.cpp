@@ -47,9 +47,10 @@ class StressCommand : public Command {
         sub->add_option("--tiny-fraction", tiny_fraction_, "share of runs with the tiny limit, 0..1 (default 0.1)");
     iter_opt_ = sub->add_option("--max-iterations", max_iterations_,
                                 "max-iterations of every run, 1..1000000000 (default 5000)");
-    json_opt_ = sub->add_option("--json", json_,
-                    "write one JSON line per invalid, rejected or failed-with-error run, with what reproduces it "
-                    "(FILE, '-' = stdout; the table then on stderr)");
+    json_opt_ =
+        sub->add_option("--json", json_,
+                        "write one JSON line per invalid, rejected or failed-with-error run, with what reproduces it "
+                        "(FILE, '-' = stdout; the table then on stderr)");
     summary_opt_ = sub->add_option("--summary", summary_, "write the table's figures as one JSON object to FILE");
     out_opt_ = sub->add_option("--out", out_, "keep the scenario XML of every invalid, rejected or error run in DIR");
   }

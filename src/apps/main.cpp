@@ -65,7 +65,8 @@ int run(int argc, char** argv) {
 int checked_stdout(int code) {
   errno = 0;
   if (std::cout.flush()) return code;
-  return usage_error(std::string("cannot write standard output") + (errno ? std::string(" (") + std::strerror(errno) + ")" : ""));
+  return usage_error(std::string("cannot write standard output") +
+                     (errno ? std::string(" (") + std::strerror(errno) + ")" : ""));
 }
 
 }  // namespace

@@ -194,7 +194,8 @@ OutputFile::~OutputFile() {
 
 void OutputFile::fail(const std::string& reason) {
   const std::string shown = file_ == "-" ? std::string("standard output") : shown_path(file_);
-  throw InputError((flag_.empty() ? "" : flag_ + ": ") + "cannot write " + shown + (reason.empty() ? "" : " (" + reason + ")"));
+  throw InputError((flag_.empty() ? "" : flag_ + ": ") + "cannot write " + shown +
+                   (reason.empty() ? "" : " (" + reason + ")"));
 }
 
 void OutputFile::write(std::string_view text) {

@@ -186,24 +186,27 @@ class Reader : detail::XmlInput {
   /// refused, naming the label and the element.
   void check_content_version(pugi::xml_node root) const {
     static constexpr std::string_view only_2018b[] = {"obstacle", "geoTransformation"};
-    static constexpr std::string_view only_2020a[] = {
-        "staticObstacle", "dynamicObstacle", "environmentObstacle", "phantomObstacle", "trafficSign",
-        "trafficLight",   "intersection",    "location",            "scenarioTags"};
+    static constexpr std::string_view only_2020a[] = {"staticObstacle",  "dynamicObstacle", "environmentObstacle",
+                                                      "phantomObstacle", "trafficSign",     "trafficLight",
+                                                      "intersection",    "location",        "scenarioTags"};
     static constexpr std::string_view lanelet_2018b[] = {"speedLimit"};
-    static constexpr std::string_view lanelet_2020a[] = {"stopLine", "trafficSignRef", "trafficLightRef",
-                                                          "laneletType", "userOneWay", "userBidirectional"};
+    static constexpr std::string_view lanelet_2020a[] = {"stopLine",    "trafficSignRef", "trafficLightRef",
+                                                         "laneletType", "userOneWay",     "userBidirectional"};
     const bool labelled_2020a = version_ == Version::V2020a;
     const auto foreign = [&](pugi::xml_node n, std::span<const std::string_view> names) {
       for (const pugi::xml_node c : n.children()) {
         if (c.type() != pugi::node_element) continue;
         if (std::find(names.begin(), names.end(), std::string_view(c.name())) != names.end())
-          fail(c, std::string("a CommonRoad ") + (labelled_2020a ? "2018b" : "2020a") + " element in a file labelled commonRoadVersion=\"" +
-                      (labelled_2020a ? "2020a" : "2018b") + "\": the label does not match the content (fix the label or the content)");
+          fail(c, std::string("a CommonRoad ") + (labelled_2020a ? "2018b" : "2020a") +
+                      " element in a file labelled commonRoadVersion=\"" + (labelled_2020a ? "2020a" : "2018b") +
+                      "\": the label does not match the content (fix the label or the content)");
       }
     };
-    foreign(root, labelled_2020a ? std::span<const std::string_view>(only_2018b) : std::span<const std::string_view>(only_2020a));
+    foreign(root, labelled_2020a ? std::span<const std::string_view>(only_2018b)
+                                 : std::span<const std::string_view>(only_2020a));
     for (const pugi::xml_node l : root.children("lanelet"))
-      foreign(l, labelled_2020a ? std::span<const std::string_view>(lanelet_2018b) : std::span<const std::string_view>(lanelet_2020a));
+      foreign(l, labelled_2020a ? std::span<const std::string_view>(lanelet_2018b)
+                                : std::span<const std::string_view>(lanelet_2020a));
   }
 
   // ---- primitive values ------------------------------------------------------------------------
@@ -741,7 +744,8 @@ std::string read_text_file(const std::filesystem::path& file, std::string_view e
 
 pugi::xml_node XmlInput::load(const char* root_name) {
   // What XML forbids and pugixml reads anyway (invalid UTF-8, entities, a late declaration).
-  if (const auto fault = xml_text_fault(xml_)) fail_at(static_cast<std::ptrdiff_t>(fault->offset), "document", "malformed XML: " + fault->what);
+  if (const auto fault = xml_text_fault(xml_))
+    fail_at(static_cast<std::ptrdiff_t>(fault->offset), "document", "malformed XML: " + fault->what);
   const unsigned options = pugi::parse_default & ~pugi::parse_eol;  // keep offsets exact
   const pugi::xml_parse_result res = doc_.load_buffer(xml_.data(), xml_.size(), options, pugi::encoding_utf8);
   if (!res) fail_at(res.offset, "document", std::string("malformed XML: ") + res.description());

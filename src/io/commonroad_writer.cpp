@@ -14,8 +14,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/io/detail/decimal.hpp"
 #include "mortonplan/io/detail/xml_text.hpp"
@@ -490,9 +490,10 @@ std::string write_commonroad_string(const Scenario& scenario) {
   // A text of the scenario's (an id, a name, a tag) that XML cannot hold would make a document no
   // reader accepts: refused here instead.
   if (const auto fault = detail::xml_text_fault(text))
-    throw InputError("write_commonroad: line " +
-                     std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(fault->offset), '\n')) +
-                     " of the document: " + fault->what + ": a text of the scenario (a name, id or tag) that XML cannot hold");
+    throw InputError(
+        "write_commonroad: line " +
+        std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(fault->offset), '\n')) +
+        " of the document: " + fault->what + ": a text of the scenario (a name, id or tag) that XML cannot hold");
   return text;
 }
 

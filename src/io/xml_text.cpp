@@ -79,10 +79,10 @@ std::optional<std::string> reference_fault(std::string_view xml, std::size_t i, 
   bool ok = !digits.empty() && digits.size() <= 8;
   for (const char c : digits) {
     if (!ok) break;
-    const int d = c >= '0' && c <= '9'                 ? c - '0'
-                  : is_hex && c >= 'a' && c <= 'f'     ? c - 'a' + 10
-                  : is_hex && c >= 'A' && c <= 'F'     ? c - 'A' + 10
-                                                       : -1;
+    const int d = c >= '0' && c <= '9'             ? c - '0'
+                  : is_hex && c >= 'a' && c <= 'f' ? c - 'a' + 10
+                  : is_hex && c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                                   : -1;
     ok = d >= 0;
     v = v * (is_hex ? 16 : 10) + static_cast<std::uint64_t>(d < 0 ? 0 : d);
   }
@@ -127,9 +127,9 @@ std::optional<XmlTextFault> xml_text_fault(std::string_view xml) {
     } else if (rest.starts_with("<?")) {
       // The target "xml" (any case is reserved) followed by white space or "?>": a declaration.
       const std::string_view t = rest.substr(2, 4);
-      const bool xml_target = t.size() >= 3 && (t[0] | 0x20) == 'x' && (t[1] | 0x20) == 'm' && (t[2] | 0x20) == 'l' &&
-                              (t.size() == 3 || t[3] == ' ' || t[3] == '\t' || t[3] == '\r' || t[3] == '\n' ||
-                               t[3] == '?');
+      const bool xml_target =
+          t.size() >= 3 && (t[0] | 0x20) == 'x' && (t[1] | 0x20) == 'm' && (t[2] | 0x20) == 'l' &&
+          (t.size() == 3 || t[3] == ' ' || t[3] == '\t' || t[3] == '\r' || t[3] == '\n' || t[3] == '?');
       if (xml_target && i != start)
         return XmlTextFault{i, "an XML declaration (<?xml ...?>) that is not at the very start of the document"};
       i = skip_past(i + 2, "?>");

@@ -9,8 +9,8 @@
 #include <system_error>
 #include <utility>
 
-#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/memo/config_error.hpp"
 
 namespace mortonplan {

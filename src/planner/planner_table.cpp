@@ -108,8 +108,8 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   }
   // The run's deadline, started here and handed to the planner, so that `time-limit` bounds the whole
   // call: the planner's set-up, search and final validation, the refinement, and the teardown.
-  const Deadline deadline = request.deadline ? *request.deadline
-                                             : Deadline::from_now(CommonParams::from(request.params).time_limit_s);
+  const Deadline deadline =
+      request.deadline ? *request.deadline : Deadline::from_now(CommonParams::from(request.params).time_limit_s);
   PlanRequest timed;
   const PlanRequest* req = &request;
   if (!request.deadline) {

@@ -106,7 +106,8 @@ std::string flag_name(std::string name) {
 /// undecodable bytes, held as surrogates, are those bytes again). nullopt for another type; a str that
 /// no file name can be (a lone surrogate fsencode cannot map) is an InputError naming `what`.
 std::optional<std::string> as_path(const py::handle& h, const std::string& what = "path") {
-  if (!py::isinstance<py::str>(h) && !py::isinstance<py::bytes>(h) && !py::hasattr(h, "__fspath__")) return std::nullopt;
+  if (!py::isinstance<py::str>(h) && !py::isinstance<py::bytes>(h) && !py::hasattr(h, "__fspath__"))
+    return std::nullopt;
   try {
     return py::module_::import("os").attr("fsencode")(h).cast<std::string>();
   } catch (const py::error_already_set&) {
@@ -353,8 +354,8 @@ struct Validation {
   std::string reason;
   std::optional<std::size_t> goal_index;
   std::int64_t planning_problem = 0;
-  Constraints constraints;  ///< what the path was judged under
-  double dt = 0.0;          ///< the scenario's, for constraints' units
+  Constraints constraints;   ///< what the path was judged under
+  double dt = 0.0;           ///< the scenario's, for constraints' units
   std::string judged_under;  ///< "the result's: radius 0, ..." (validate's output line)
 };
 
@@ -397,7 +398,8 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
     } else {
       const ResultFile rf = read_result_file(*file, limit);
       if (rf.benchmark_id.empty())
-        throw InputError(c.what + ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json "
+        throw InputError(c.what +
+                         ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json "
                          "writes it)");
       c.path = rf.path;
       c.constraints = rf.constraints;
@@ -490,9 +492,10 @@ py::list planners() {
 
 Scenario generate(const py::args& args, const py::kwargs& kwargs) {
   if (!args.empty())
-    throw py::type_error("generate(): takes keyword arguments only (map_size=, time_steps=, obstacles=, seed=, "
-                         "style=, gap=, window=, exact_time_goal=), got " + std::to_string(args.size()) +
-                         " positional argument" + (args.size() == 1 ? "" : "s"));
+    throw py::type_error(
+        "generate(): takes keyword arguments only (map_size=, time_steps=, obstacles=, seed=, "
+        "style=, gap=, window=, exact_time_goal=), got " +
+        std::to_string(args.size()) + " positional argument" + (args.size() == 1 ? "" : "s"));
   ParamOverrides options;
   for (const auto& [key, value] : kwargs) {
     const std::string name = flag_name(utf8(key, "generate"));

@@ -295,9 +295,7 @@ TEST_F(Cli, OutputsAreWholeOrNotAtAll) {
     write("full/" + name, "good\n");
     return p("full/" + name);
   };
-  const auto untouched = [&](const std::string& name) {
-    EXPECT_EQ(slurp(dir / "full" / name), "good\n") << name;
-  };
+  const auto untouched = [&](const std::string& name) { EXPECT_EQ(slurp(dir / "full" / name), "good\n") << name; };
   // bash's `ulimit -f` counts 1024-byte blocks; SIGXFSZ ignored, so the write fails with EFBIG.
   const std::string limited = "bash -c \"trap '' XFSZ; ulimit -f 1; exec '" MORTONPLAN_CLI "' ";
   const auto run_limited = [&](const std::string& args) {
@@ -310,9 +308,8 @@ TEST_F(Cli, OutputsAreWholeOrNotAtAll) {
             std::string::npos)
       << slurp(p("full-err.txt"));
   write("big.xml", slurp(dir / "a.xml"));
-  EXPECT_EQ(run_limited("plan " + a + " --planner st-connect --json " + good("r.json") + " --solution " +
-                        good("s.xml")),
-            2);
+  EXPECT_EQ(
+      run_limited("plan " + a + " --planner st-connect --json " + good("r.json") + " --solution " + good("s.xml")), 2);
   untouched("r.json");
   untouched("s.xml");
   EXPECT_EQ(run_limited("bench " + a + " --seeds 3 --json " + good("b.jsonl")), 2);

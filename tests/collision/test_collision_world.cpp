@@ -160,7 +160,7 @@ TEST(CollisionWorldOccupancy, AnIntervalOfAMillionStepsIsOnePiece) {
   EXPECT_TRUE(world.check_state({5, 5, 500000.5}).has_value());
   EXPECT_FALSE(world.check_state({9, 5, 500000.5}).has_value());
   EXPECT_TRUE(world.check_state({9, 5, 1000000.5}).has_value());  // the union of both steps' sets
-  EXPECT_FALSE(world.check_state({5, 5, 0.5}).has_value());  // before it exists
+  EXPECT_FALSE(world.check_state({5, 5, 0.5}).has_value());       // before it exists
 }
 
 TEST(CollisionWorldOracle, RotatingNeverFalseFree) {

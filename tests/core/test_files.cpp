@@ -1,7 +1,5 @@
 // Files in and out (core/files.hpp): bounded reads, outputs written whole or not at all, and the
 // checks of a destination before any work.
-#include "mortonplan/core/files.hpp"
-
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
@@ -16,6 +14,7 @@
 #include <thread>
 
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/core/files.hpp"
 #include "support/expect_throw.hpp"
 
 namespace mortonplan {
@@ -176,9 +175,9 @@ TEST_F(Files, ADestinationIsCheckedBeforeAnyWork) {
   EXPECT_THROWS_MESSAGE(check_output_path(file("no/x.json").string(), "--json"), InputError,
                         testing::StrEq("--json: cannot write " + file("no/x.json").string() + " (no directory " +
                                        file("no").string() + ")"));
-  EXPECT_THROWS_MESSAGE(check_output_path(file("in.xml").string(), "--json", used), InputError,
-                        testing::StrEq("--json: " + file("in.xml").string() +
-                                       " is the scenario too: refusing to overwrite it"));
+  EXPECT_THROWS_MESSAGE(
+      check_output_path(file("in.xml").string(), "--json", used), InputError,
+      testing::StrEq("--json: " + file("in.xml").string() + " is the scenario too: refusing to overwrite it"));
   // The same file under another name: a relative path with "..", a hard link, a symbolic link.
   const std::string roundabout = (dir_ / ".." / dir_.filename() / "in.xml").string();
   EXPECT_THROWS_MESSAGE(check_output_path(roundabout, "--json", used), InputError, "is the scenario too");

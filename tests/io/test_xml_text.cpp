@@ -1,8 +1,6 @@
 // The XML text checks of the readers and writers (io/detail/xml_text.hpp) against an oracle: a
 // byte string is UTF-8 of XML characters exactly when it splits into the encodings of XML Chars,
 // which a reference encoder lists for every code point.
-#include "mortonplan/io/detail/xml_text.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,6 +8,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include "mortonplan/io/detail/xml_text.hpp"
 
 namespace mortonplan::detail {
 namespace {
@@ -74,9 +74,9 @@ TEST(XmlText, EveryCodePointIsJudgedAsTheCharProductionSays) {
 TEST(XmlText, RandomByteStringsAgreeWithTheOracle) {
   std::mt19937_64 rng(7);
   // Bytes drawn to hit the interesting ranges: ASCII, continuation bytes, every lead byte.
-  const std::vector<unsigned char> pool = {0x00, 0x01, 0x09, 0x0A, 0x0D, 0x1F, 0x20, 0x41, 0x7F, 0x80, 0x8F, 0x90,
-                                           0x9F, 0xA0, 0xBF, 0xC0, 0xC1, 0xC2, 0xDF, 0xE0, 0xED, 0xEF, 0xF0, 0xF4,
-                                           0xF5, 0xF8, 0xFF, 0xB7, 0xBE, 0xBD, 0x84, 0x8E};
+  const std::vector<unsigned char> pool = {0x00, 0x01, 0x09, 0x0A, 0x0D, 0x1F, 0x20, 0x41, 0x7F, 0x80, 0x8F,
+                                           0x90, 0x9F, 0xA0, 0xBF, 0xC0, 0xC1, 0xC2, 0xDF, 0xE0, 0xED, 0xEF,
+                                           0xF0, 0xF4, 0xF5, 0xF8, 0xFF, 0xB7, 0xBE, 0xBD, 0x84, 0x8E};
   std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1), len(1, 8);
   int valid = 0;
   for (int k = 0; k < 200000; ++k) {

@@ -115,7 +115,8 @@ inline std::vector<std::string> weaker_than(const Constraints& given, const Cons
   }
   rule(given.speed_limits, required.speed_limits, "speed limits");
   rule(given.traffic_lights, required.traffic_lights, "traffic lights");
-  if (required.traffic_lights && given.traffic_lights) rule(given.stop_at_yellow, required.stop_at_yellow, "stop at yellow");
+  if (required.traffic_lights && given.traffic_lights)
+    rule(given.stop_at_yellow, required.stop_at_yellow, "stop at yellow");
   rule(given.goal_velocity, required.goal_velocity, "goal velocity");
   rule(given.goal_orientation, required.goal_orientation, "goal orientation");
   return out;

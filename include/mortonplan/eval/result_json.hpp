@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/constraints.hpp"
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/state.hpp"
 

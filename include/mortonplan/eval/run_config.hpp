@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/constraints.hpp"
+#include "mortonplan/core/files.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
 #include "mortonplan/io/synthetic.hpp"

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "mortonplan/collision/collision_backend.hpp"
-#include "mortonplan/core/deadline.hpp"
 #include "mortonplan/core/constraints.hpp"
+#include "mortonplan/core/deadline.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
 #include "mortonplan/planner/planner_stats.hpp"
