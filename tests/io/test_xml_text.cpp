@@ -86,7 +86,9 @@ TEST(XmlText, RandomByteStringsAgreeWithTheOracle) {
     valid += ok;
     ASSERT_EQ(!xml_string_fault(s).has_value(), ok) << testing::PrintToString(s);
     // The document check agrees on text without markup.
-    if (s.find_first_of("<&") == std::string::npos) ASSERT_EQ(!xml_text_fault(s).has_value(), ok);
+    if (s.find_first_of("<&") == std::string::npos) {
+      ASSERT_EQ(!xml_text_fault(s).has_value(), ok);
+    }
   }
   EXPECT_GT(valid, 1000);  // the pool makes valid strings too, not only faults
 }
