@@ -25,7 +25,9 @@ fi
 # The inputs of past findings (fuzz/regressions/<target>/) are read with the seeds, so every run
 # replays them first.
 name="$(basename "$bin")"
-regressions="$(cd "$(dirname "$0")" && pwd)/regressions/${name#fuzz_}"
+kind="${name#fuzz_}"
+[ "$kind" = solution_trip ] && kind=plan  # the same input format: it replays plan's findings
+regressions="$(cd "$(dirname "$0")" && pwd)/regressions/$kind"
 dirs=("$work/corpus" "$seeds")
 [ -d "$regressions" ] && dirs+=("$regressions")
 echo "run.sh: $bin ${args[*]} ${dirs[*]}"
