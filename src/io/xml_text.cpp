@@ -1,10 +1,27 @@
 #include "mortonplan/io/detail/xml_text.hpp"
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 
 namespace mortonplan::detail {
 namespace {
+
+/// The bytes that are a whole XML character by themselves and need no further look: tab, line feed,
+/// carriage return and 0x20-0x7F (kPlainByte); of those, the ones that are text outside markup
+/// (kTextByte: not '<' or '&'). The scan goes byte by byte through these tables, so that the check
+/// costs a few instructions per byte (the reader's parse costs about 12).
+constexpr std::array<bool, 256> kPlainByte = [] {
+  std::array<bool, 256> t{};
+  for (int c = 0x20; c < 0x80; ++c) t[static_cast<std::size_t>(c)] = true;
+  t['\t'] = t['\n'] = t['\r'] = true;
+  return t;
+}();
+constexpr std::array<bool, 256> kTextByte = [] {
+  std::array<bool, 256> t = kPlainByte;
+  t['<'] = t['&'] = false;
+  return t;
+}();
 
 /// XML 1.0's Char production: #x9 | #xA | #xD | [#x20-#xD7FF] | [#xE000-#xFFFD] | [#x10000-#x10FFFF].
 bool is_xml_char(std::uint32_t c) {
@@ -93,52 +110,71 @@ std::optional<std::string> reference_fault(std::string_view xml, std::size_t i, 
 
 }  // namespace
 
-std::optional<XmlTextFault> xml_text_fault(std::string_view xml) {
-  const std::size_t start = xml.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
-  // Characters first, over the whole text (markup included), then the references outside the
-  // parts of markup where '&' is literal.
-  for (std::size_t i = start, n = 0; i < xml.size(); i += n) {
-    const unsigned char c = static_cast<unsigned char>(xml[i]);
-    if (c >= 0x20 && c < 0x80) {
+/// The first character of xml[from, to) that is not an XML Char (markup, where '&' is literal).
+std::optional<XmlTextFault> chars_fault(std::string_view xml, std::size_t from, std::size_t to) {
+  for (std::size_t i = from, n = 0; i < to; i += n) {
+    if (kPlainByte[static_cast<unsigned char>(xml[i])]) {
       n = 1;
       continue;
     }
     if (auto f = char_fault(xml, i, n)) return XmlTextFault{i, *f};
   }
-  const auto skip_past = [&](std::size_t from, std::string_view end) {
+  return std::nullopt;
+}
+
+std::optional<XmlTextFault> xml_text_fault(std::string_view xml) {
+  const std::size_t start = xml.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
+  const auto end_of = [&](std::size_t from, std::string_view end) {
     const std::size_t e = xml.find(end, from);
     return e == std::string_view::npos ? xml.size() : e + end.size();
   };
+  // One pass: text and tags byte by byte; a reference where '&' begins one; comments, CDATA
+  // sections, processing instructions and the DOCTYPE (where '&' is literal) for their characters
+  // only.
   for (std::size_t i = start; i < xml.size();) {
-    const std::size_t next = xml.find_first_of("<&", i);
-    if (next == std::string_view::npos) break;
-    i = next;
-    if (xml[i] == '&') {
+    const unsigned char c = static_cast<unsigned char>(xml[i]);
+    if (kTextByte[c]) {
+      ++i;
+      continue;
+    }
+    if (c == '&') {
       std::size_t n = 1;
       if (auto f = reference_fault(xml, i, n)) return XmlTextFault{i, *f};
       i += n;
       continue;
     }
-    const std::string_view rest = xml.substr(i);
-    if (rest.starts_with("<!--")) {
-      i = skip_past(i + 4, "-->");
-    } else if (rest.starts_with("<![CDATA[")) {
-      i = skip_past(i + 9, "]]>");
-    } else if (rest.starts_with("<?")) {
-      // The target "xml" (any case is reserved) followed by white space or "?>": a declaration.
-      const std::string_view t = rest.substr(2, 4);
-      const bool xml_target =
-          t.size() >= 3 && (t[0] | 0x20) == 'x' && (t[1] | 0x20) == 'm' && (t[2] | 0x20) == 'l' &&
-          (t.size() == 3 || t[3] == ' ' || t[3] == '\t' || t[3] == '\r' || t[3] == '\n' || t[3] == '?');
-      if (xml_target && i != start)
-        return XmlTextFault{i, "an XML declaration (<?xml ...?>) that is not at the very start of the document"};
-      i = skip_past(i + 2, "?>");
-    } else if (rest.starts_with("<!DOCTYPE")) {
-      const std::size_t gt = xml.find('>', i), lb = xml.find('[', i);
-      i = skip_past(i, lb != std::string_view::npos && lb < gt ? "]>" : ">");
-    } else {
-      ++i;  // a tag: its attribute values' references are checked as the scan reaches them
+    if (c == '<') {
+      const char d = i + 1 < xml.size() ? xml[i + 1] : '\0';
+      if (d != '!' && d != '?') {  // a tag: its attribute values are text to the scan
+        ++i;
+        continue;
+      }
+      const std::string_view rest = xml.substr(i);
+      std::size_t end = i + 1;  // "<!" of no known kind: as a tag
+      if (rest.starts_with("<!--")) {
+        end = end_of(i + 4, "-->");
+      } else if (rest.starts_with("<![CDATA[")) {
+        end = end_of(i + 9, "]]>");
+      } else if (rest.starts_with("<?")) {
+        // The target "xml" (any case is reserved) followed by white space or "?>": a declaration.
+        const std::string_view t = rest.substr(2, 4);
+        const bool xml_target =
+            t.size() >= 3 && (t[0] | 0x20) == 'x' && (t[1] | 0x20) == 'm' && (t[2] | 0x20) == 'l' &&
+            (t.size() == 3 || t[3] == ' ' || t[3] == '\t' || t[3] == '\r' || t[3] == '\n' || t[3] == '?');
+        if (xml_target && i != start)
+          return XmlTextFault{i, "an XML declaration (<?xml ...?>) that is not at the very start of the document"};
+        end = end_of(i + 2, "?>");
+      } else if (rest.starts_with("<!DOCTYPE")) {
+        const std::size_t gt = xml.find('>', i), lb = xml.find('[', i);
+        end = end_of(i, lb != std::string_view::npos && lb < gt ? "]>" : ">");
+      }
+      if (auto f = chars_fault(xml, i + 1, end)) return f;
+      i = end;
+      continue;
     }
+    std::size_t n = 1;
+    if (auto f = char_fault(xml, i, n)) return XmlTextFault{i, *f};
+    i += n;
   }
   return std::nullopt;
 }
