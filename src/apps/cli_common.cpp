@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -67,6 +68,28 @@ std::uint64_t parse_seed(const std::string& text, const std::string& flag) {
   return static_cast<std::uint64_t>(parse_integer_in(text, flag, 0, std::numeric_limits<long long>::max()));
 }
 
+namespace {
+
+/// "default X" when every planner that has the parameter defaults to X, else each default with the
+/// planners that have it: "default hashed (rrt-morton, st-connect), none (rrt-star, st-rrt-star)".
+std::string defaults_text(const std::string& name) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> by_default;  // in planner-table order
+  for (const PlannerInfo& info : planner_table()) {
+    const ParamSet params = default_params(info);
+    for (const ParamSpec& s : params.specs()) {
+      if (s.name != name) continue;
+      auto it =
+          std::find_if(by_default.begin(), by_default.end(), [&](const auto& d) { return d.first == s.default_value; });
+      if (it == by_default.end()) it = by_default.insert(by_default.end(), {s.default_value, {}});
+      it->second.push_back(info.name);
+    }
+  }
+  if (by_default.size() == 1) return "default " + by_default.front().first;
+  return "default " + join(by_default, ", ", [](const auto& d) { return d.first + " (" + join(d.second, ", ") + ")"; });
+}
+
+}  // namespace
+
 void ParamFlags::add_to(CLI::App& app) {
   std::vector<ParamSpec> all = common_planner_params();
   for (const PlannerInfo& info : planner_table()) all.insert(all.end(), info.params.begin(), info.params.end());
@@ -75,7 +98,7 @@ void ParamFlags::add_to(CLI::App& app) {
     if (!seen.insert(s.name).second) continue;
     if (app.get_option_no_throw("--" + s.name) != nullptr) continue;  // never shadow a built-in flag
     std::string& slot = values_[s.name];
-    std::string desc = s.description + " (planner parameter, default " + s.default_value + ")";
+    std::string desc = s.description + " (planner parameter, " + defaults_text(s.name) + ")";
     CLI::Option* o = app.add_option("--" + s.name, slot, desc)->group("Planner parameters");
     options_.emplace_back(s.name, o);
   }

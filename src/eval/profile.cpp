@@ -16,8 +16,6 @@
 #include "mortonplan/eval/detail/job_pool.hpp"
 #include "mortonplan/eval/detail/text_table.hpp"
 #include "mortonplan/eval/process.hpp"
-#include "mortonplan/memo/cam_store.hpp"
-#include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan {
@@ -30,7 +28,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// run without the hardware store never enters those functions, so it changes nothing there, and a
 /// run with it is handled whichever way `store=cam` reached it (the variant or the common flags).
 std::vector<std::string> counting_toggles(const ProfileVariant& v) {
-  std::vector<std::string> t{std::string(kRunPlannerSymbol), std::string(CamStore::kInstructionSymbols)};
+  std::vector<std::string> t{std::string(kRunPlannerSymbol), std::string(kCamInstructionSymbols)};
   t.insert(t.end(), v.free_functions.begin(), v.free_functions.end());
   return t;
 }

@@ -28,19 +28,27 @@ std::vector<PlannerInfo>& table() {
       {"rrt-morton",
        "RRT over a Morton store (Luo & Suh, Algorithm 1): software (linear, hashed) or the modelled hardware "
        "CAM; skipped checks verified exactly before a path is returned",
-       rrt_morton_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<RrtMortonPlanner>(); }},
+       rrt_morton_params(),
+       []() -> std::unique_ptr<Planner> { return std::make_unique<RrtMortonPlanner>(); },
+       {.store = true, .store_trace = true}},
       {"st-connect",
        "bidirectional space-time RRT-Connect: a forward tree from the start, a backward tree from sampled goal "
        "states, greedy connection; any nearest index and Morton store (store=none: no memo)",
-       st_connect_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<StConnectPlanner>(); }},
+       st_connect_params(),
+       []() -> std::unique_ptr<Planner> { return std::make_unique<StConnectPlanner>(); },
+       {.store = true}},
       {"rrt-star",
        "space-time RRT*: cheapest parent and rewiring within a shrinking radius; anytime (--anytime MS keeps "
        "improving the path)",
-       rrt_star_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<RrtStarPlanner>(); }},
+       rrt_star_params(),
+       []() -> std::unique_ptr<Planner> { return std::make_unique<RrtStarPlanner>(); },
+       {.store = true, .anytime = true}},
       {"st-rrt-star",
        "our ST-RRT*: st-connect's two trees with cheapest-parent insertion and rewiring in both, conditional "
        "sampling; anytime (--anytime MS)",
-       rrt_star_params(), []() -> std::unique_ptr<Planner> { return std::make_unique<StRrtStarPlanner>(); }},
+       rrt_star_params(),
+       []() -> std::unique_ptr<Planner> { return std::make_unique<StRrtStarPlanner>(); },
+       {.store = true, .anytime = true}},
   };
   return planners;
 }
@@ -103,7 +111,8 @@ PlanResult& name_the_rules(PlanResult& r, const Constraints& c) {
 
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   if (request.store_trace != nullptr) {
-    const bool cam = info.name == "rrt-morton" && request.params.has("store") && request.params.text("store") == "cam";
+    const bool cam =
+        info.capabilities.store_trace && request.params.has("store") && request.params.text("store") == "cam";
     if (!cam) throw InputError("--trace-store: only --planner rrt-morton with --store cam records a store trace");
   }
   // The run's deadline, started here and handed to the planner, so that `time-limit` bounds the whole

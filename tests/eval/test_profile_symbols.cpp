@@ -1,5 +1,5 @@
 // The callgrind patterns `mortonplan profile` depends on (kRunPlannerSymbol,
-// CamStore::kInstructionSymbols, kMemoPolicyScope) against the function names of the built CLI
+// kCamInstructionSymbols, kMemoPolicyScope) against the function names of the built CLI
 // binary (nm -C, demangled like valgrind does), so that renaming a function, a class or a namespace
 // without its pattern fails here instead of silently changing what the profile counts. Also: the
 // script and the page that spell the patterns out agree with them.
@@ -17,6 +17,7 @@
 #include "mortonplan/eval/callgrind.hpp"
 #include "mortonplan/eval/detail/reproduce_files.hpp"
 #include "mortonplan/eval/process.hpp"
+#include "mortonplan/eval/profile.hpp"
 #include "mortonplan/memo/cam_store.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/planner.hpp"
@@ -102,13 +103,13 @@ TEST_F(ProfileSymbols, RunPlannerPatternNamesRunPlanner) {
 
 // The CAM's emulation is left uncounted through this pattern: every instruction must match it.
 TEST_F(ProfileSymbols, CamPatternNamesEveryInstruction) {
-  const std::vector<std::string> m = matching(CamStore::kInstructionSymbols);
-  ASSERT_FALSE(m.empty()) << CamStore::kInstructionSymbols << " matches no function of " << MORTONPLAN_CLI;
+  const std::vector<std::string> m = matching(kCamInstructionSymbols);
+  ASSERT_FALSE(m.empty()) << kCamInstructionSymbols << " matches no function of " << MORTONPLAN_CLI;
   for (const char* instruction : {"morton_update(", "morton_col(", "morton_nn(", "morton_line(", "morton_inval("}) {
     bool found = false;
     for (const std::string& n : m)
       found = found || n.find("CamStore::" + std::string(instruction)) != std::string::npos;
-    EXPECT_TRUE(found) << "CamStore::" << instruction << "...) does not match " << CamStore::kInstructionSymbols;
+    EXPECT_TRUE(found) << "CamStore::" << instruction << "...) does not match " << kCamInstructionSymbols;
   }
 }
 
@@ -174,7 +175,7 @@ TEST(ProfileSymbolsText, ScriptAndDocsSpellThePatterns) {
   EXPECT_NE(script.find("--toggle-collect=" + std::string(kRunPlannerSymbol)), std::string::npos)
       << "tools/icount.sh does not toggle on " << kRunPlannerSymbol;
   const std::string doc = slurp(src / "docs/hardware.md");
-  for (const std::string_view pattern : {kRunPlannerSymbol, CamStore::kInstructionSymbols, kMemoPolicyScope})
+  for (const std::string_view pattern : {kRunPlannerSymbol, kCamInstructionSymbols, kMemoPolicyScope})
     EXPECT_NE(doc.find(pattern), std::string::npos) << "docs/hardware.md does not name " << pattern;
 }
 

@@ -8,7 +8,7 @@
 // level configured as the L2 (misses = L2 misses) and as the L3 (misses = L3 misses); both passes
 // see the same L1 miss stream. Only instructions inside run_planner (kRunPlannerSymbol) are counted
 // (not reading the scenario or writing JSON). For the hardware store, the functions that emulate the
-// CAM (CamStore::kInstructionSymbols) are switched off (callgrind --toggle-collect) and each of its
+// CAM (kCamInstructionSymbols) are switched off (callgrind --toggle-collect) and each of its
 // instructions is charged the CAM latency instead. Instructions inside the memo policy (functions
 // whose names start with kMemoPolicyScope, which includes the software store, the Morton encodings
 // and the scoring of a line's candidates) are reported as store_instructions. Deterministic: the
@@ -22,6 +22,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mortonplan/eval/callgrind.hpp"
@@ -30,6 +31,19 @@
 #include "mortonplan/eval/run_config.hpp"
 
 namespace mortonplan {
+
+// The callgrind patterns the profiler depends on, named here, in the profiler, and checked against
+// the built binary's function names by tests/eval/test_profile_symbols.cpp (renaming a function, a
+// class or a namespace without its pattern fails it).
+/// run_planner's demangled name (planner/planner.hpp): only the instructions inside it are counted.
+inline constexpr std::string_view kRunPlannerSymbol = "mortonplan::run_planner*";
+/// The CAM's instructions (memo/cam_store.hpp, CamStore::morton_*): their emulation is left
+/// uncounted and each is charged the CAM's latency instead.
+inline constexpr std::string_view kCamInstructionSymbols = "mortonplan::CamStore::morton_*";
+/// The prefix of the memo policies' names (planner/memo_policy.hpp, namespace memo_policy): the
+/// instructions inside them (the store, the Morton encoding, the scoring of a line's candidates)
+/// are reported as the store's share. The policies' operations are never inlined for this.
+inline constexpr std::string_view kMemoPolicyScope = "mortonplan::memo_policy::";
 
 struct ProfileRecord {
   std::string scenario;      ///< the file as given

@@ -129,9 +129,8 @@ class CamStore {
   }
 
   // ---- instructions (defined out of line; none calls another entry point) -------------------------
-  /// The instructions' demangled names as a callgrind pattern: `mortonplan profile` leaves their
-  /// emulation uncounted and charges the latency instead (a test checks the binary for them).
-  static constexpr std::string_view kInstructionSymbols = "mortonplan::CamStore::morton_*";
+  // `mortonplan profile` leaves these functions' instructions uncounted and charges the latency
+  // instead (eval/profile.hpp, kCamInstructionSymbols, names them).
   /// morton_update <x|y>, <t>, <word>: writes the entry into the node cell of (x, y, t), or into its
   /// collision cell when the word's address is not a node index. The word is stored canonically as
   /// entry_word(entry_node(word), entry_state(word)).

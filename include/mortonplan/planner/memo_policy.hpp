@@ -8,7 +8,7 @@
 //
 // The policies live in the namespace mortonplan::memo_policy and their operations are never inlined,
 // so that `mortonplan profile` can attribute instructions to them (callgrind, functions whose names
-// start with kMemoPolicyScope; docs/hardware.md).
+// start with the profiler's kMemoPolicyScope, eval/profile.hpp; docs/hardware.md).
 
 #include <algorithm>
 #include <cstdint>
@@ -29,11 +29,6 @@
 #include "mortonplan/planner/planning_space.hpp"
 
 namespace mortonplan {
-
-/// The prefix of the memo policies' demangled names: `mortonplan profile` reports the instructions
-/// executed inside functions whose names start with it (the store, the Morton encoding and the
-/// scoring of a line's candidates) as the store's share. A test checks the binary for it.
-inline constexpr std::string_view kMemoPolicyScope = "mortonplan::memo_policy::";
 
 namespace detail {
 

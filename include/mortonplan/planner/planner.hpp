@@ -94,11 +94,21 @@ struct CommonParams {
   static CollisionBackend collision_of(const ParamSet& params);
 };
 
+/// What a planner supports, declared with it in the planner table, so that callers (run_planner's
+/// checks, the CLI, bench, stress) ask for a capability instead of a name.
+struct PlannerCapabilities {
+  bool store = false;        ///< takes a Morton store: the `store` parameter (none, linear, hashed, cam)
+  bool store_trace = false;  ///< records a store trace (PlanRequest::store_trace) when its store is the CAM
+  bool anytime = false;      ///< keeps improving its path after the first solution: the `anytime` parameter [ms]
+  bool refine = true;        ///< run_planner shortcuts its solved paths with `refine` (every planner here)
+};
+
 struct PlannerInfo {
   std::string name;
   std::string description;
   std::vector<ParamSpec> params;
   std::unique_ptr<Planner> (*make)();
+  PlannerCapabilities capabilities{};
 };
 
 /// The explicit table of planners: the built-in ones (rrt, ...) followed by registered peers.
@@ -122,11 +132,9 @@ const std::vector<ParamSpec>& common_planner_params();
 /// reached" (a planner's solve() called directly lets it through), and refinement stops with the
 /// path it has once the limit passed (docs/planners.md, "Time limits"). With request.store_trace set,
 /// throws InputError "--trace-store: only --planner rrt-morton with --store cam records a store trace"
-/// before planning unless info is rrt-morton and params.store is cam.
+/// before planning unless the planner can record one (PlannerCapabilities::store_trace) and
+/// params.store is cam.
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request);
-/// run_planner's demangled name as a callgrind pattern: `mortonplan profile` counts only the
-/// instructions inside it (keep in step with the declaration above; a test checks the binary).
-inline constexpr std::string_view kRunPlannerSymbol = "mortonplan::run_planner*";
 /// A ParamSet with common params plus the planner's own, all at their defaults.
 ParamSet default_params(const PlannerInfo& info);
 
