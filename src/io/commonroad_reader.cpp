@@ -121,7 +121,9 @@ class Reader : detail::XmlInput {
     }
     check_content_version(root);
     s.info.version = std::string(v);
-    s.info.benchmark_id = required_attribute(root, "benchmarkID");
+    // Without surrounding white space, as the solution reader reads a solution's scenario id: a
+    // solution written for it then names it the same way.
+    s.info.benchmark_id = trim(required_attribute(root, "benchmarkID"), kXmlWhitespace);
     s.info.author = root.attribute("author").value();
     s.info.affiliation = root.attribute("affiliation").value();
     s.info.source = root.attribute("source").value();

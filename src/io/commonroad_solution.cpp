@@ -221,6 +221,8 @@ std::string write_solution_string(const Scenario& scenario, std::size_t problem_
   if (id.empty()) throw InputError("write_solution: the scenario has no benchmark id");
   if (id.find(':') != std::string::npos)
     throw InputError("write_solution: benchmark id '" + id + "' holds ':', which separates the solution's fields");
+  if (trim(id, kXmlWhitespace) != id)
+    throw InputError("write_solution: benchmark id '" + id + "' has surrounding white space, which a reader drops");
   if (const auto fault = detail::xml_string_fault(id))
     throw InputError("write_solution: the benchmark id holds " + *fault + ": XML cannot hold it");
   const std::vector<SolutionState> states = solution_states(path, scenario.dt);

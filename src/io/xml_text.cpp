@@ -110,6 +110,38 @@ std::optional<std::string> reference_fault(std::string_view xml, std::size_t i, 
 
 }  // namespace
 
+/// The tag that begins at xml[i] == '<', up to its '>' (i is left after it, or at the end): the
+/// characters of its name and attributes, and in a quoted attribute value no '<' (XML's AttValue,
+/// which pugixml reads anyway) and every '&' a reference.
+std::optional<XmlTextFault> tag_fault(std::string_view xml, std::size_t& i) {
+  char quote = '\0';
+  for (++i; i < xml.size();) {
+    const unsigned char c = static_cast<unsigned char>(xml[i]);
+    if (quote != '\0' && c == static_cast<unsigned char>(quote)) {
+      quote = '\0';
+    } else if (quote == '\0' && (c == '"' || c == '\'')) {
+      quote = static_cast<char>(c);
+    } else if (quote == '\0' && c == '>') {
+      ++i;
+      return std::nullopt;
+    } else if (quote != '\0' && c == '<') {
+      return XmlTextFault{i, "'<' in an attribute value (write &lt;)"};
+    } else if (c == '&') {
+      std::size_t n = 1;
+      if (auto f = reference_fault(xml, i, n)) return XmlTextFault{i, *f};
+      i += n;
+      continue;
+    } else if (!kPlainByte[c]) {
+      std::size_t n = 1;
+      if (auto f = char_fault(xml, i, n)) return XmlTextFault{i, *f};
+      i += n;
+      continue;
+    }
+    ++i;
+  }
+  return std::nullopt;
+}
+
 /// The first character of xml[from, to) that is not an XML Char (markup, where '&' is literal).
 std::optional<XmlTextFault> chars_fault(std::string_view xml, std::size_t from, std::size_t to) {
   for (std::size_t i = from, n = 0; i < to; i += n) {
@@ -145,8 +177,8 @@ std::optional<XmlTextFault> xml_text_fault(std::string_view xml) {
     }
     if (c == '<') {
       const char d = i + 1 < xml.size() ? xml[i + 1] : '\0';
-      if (d != '!' && d != '?') {  // a tag: its attribute values are text to the scan
-        ++i;
+      if (d != '!' && d != '?') {  // a tag, to its '>': its attribute values hold no '<'
+        if (auto f = tag_fault(xml, i)) return f;
         continue;
       }
       const std::string_view rest = xml.substr(i);

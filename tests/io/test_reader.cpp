@@ -9,6 +9,7 @@
 #include "io_test_util.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/io/commonroad_solution.hpp"
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "support/expect_throw.hpp"
 
@@ -162,6 +163,18 @@ TEST(Reader, AcceptsLenientNumbersAndWhitespace) {
   EXPECT_EQ(std::get<Rectangle>(by_id(s, 21).shape[0]).length, 4.5);
   EXPECT_EQ(std::get<Rectangle>(by_id(s, 21).shape[0]).width, 2.0);
   EXPECT_EQ(by_id(s, 20).static_pose.position.x, 30.0);
+}
+
+// A solution written for a scenario names it as the solution reader reads it back: the benchmark id
+// without surrounding white space (found by fuzz_solution_trip: an id ending in a line feed).
+TEST(Reader, TheBenchmarkIdIsReadWithoutSurroundingSpace) {
+  std::string xml = slurp(fixture("io_minimal_2020a.xml"));
+  const std::string id = "benchmarkID=\"ZAM_Test-1_1_T-1\"";
+  xml.replace(xml.find(id), id.size(), "benchmarkID=\" ZAM_Test-1_1_T-1\n \"");
+  const Scenario s = read_commonroad_string(xml, "spaced.xml");
+  EXPECT_EQ(s.info.benchmark_id, "ZAM_Test-1_1_T-1");
+  const SolutionFile back = read_solution_string(write_solution_string(s, 0, {s.problems[0].initial}), "sol.xml");
+  EXPECT_EQ(back.benchmark_id, s.info.benchmark_id);
 }
 
 TEST(Reader, ToleratesUnneededElements) {
@@ -355,6 +368,8 @@ const BadCase kBadCases[] = {
     {"character reference to NUL", "<type>car</type>", "<type>&#0;</type>",
      "character reference &#0; to no XML character", ""},
     {"bare ampersand", "<type>car</type>", "<type>car & truck</type>", "'&' that begins no reference", ""},
+    {"'<' in an attribute value", "author=\"mortonplan tests\"", "author=\"a<b\"",
+     "malformed XML: '<' in an attribute value (write &lt;)", "author="},
     {"misplaced XML declaration", "<commonRoad commonRoadVersion",
      "<!-- x -->\n<?xml version=\"1.0\"?>\n<commonRoad commonRoadVersion",
      "malformed XML: an XML declaration (<?xml ...?>) that is not at the very start of the document",

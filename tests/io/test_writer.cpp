@@ -235,6 +235,9 @@ TEST(Writer, RejectsUnwritableValues) {
                         "invalid UTF-8 (byte 0xff): a text of the scenario (a name, id or tag) that XML cannot hold");
   EXPECT_THROWS_MESSAGE(write_solution_string(s, 0, {s.problems[0].initial}), InputError,
                         "write_solution: the benchmark id holds invalid UTF-8 (byte 0xff) at byte 4");
+  s.info.benchmark_id = "ZAM_Test-1_1_T-1 ";
+  EXPECT_THROWS_MESSAGE(write_solution_string(s, 0, {s.problems[0].initial}), InputError,
+                        "has surrounding white space, which a reader drops");
   s = all_shapes_scenario();
   s.info.author = "a\x01b";
   EXPECT_THROWS_MESSAGE(write_commonroad_string(s), InputError, "write_commonroad: line 2 of the document:");

@@ -97,6 +97,7 @@ TEST(XmlText, ReferencesAndTheDeclaration) {
   EXPECT_FALSE(xml_text_fault("<?xml version=\"1.0\"?><a b=\"&lt;&gt;&amp;&apos;&quot;\">&#65;&#x10FFFF;&#9;</a>"));
   EXPECT_FALSE(xml_text_fault("\xEF\xBB\xBF<?xml version=\"1.0\"?><a/>"));
   EXPECT_FALSE(xml_text_fault("<a><!-- & --><![CDATA[ & ]]><?pi & ?></a>"));
+  EXPECT_FALSE(xml_text_fault("<a b=\"x>y\" c='\"' d=\"'\">t</a>"));  // '>' and the other quote are fine in values
   EXPECT_FALSE(xml_text_fault("<?xml-stylesheet href=\"s\"?><a/>"));
   EXPECT_FALSE(xml_text_fault("<!DOCTYPE a [<!ENTITY e \"x & y\">]><a/>"));
   struct Bad {
@@ -114,6 +115,9 @@ TEST(XmlText, ReferencesAndTheDeclaration) {
       {"<a>&#x110000;</a>", 3, "to no XML character"},
       {"<a>&#;</a>", 3, "to no XML character"},
       {"<a>A & B</a>", 5, "'&' that begins no reference"},
+      {"<a b=\"x<y\"/>", 7, "'<' in an attribute value (write &lt;)"},
+      {"<a b='x<y'/>", 7, "'<' in an attribute value"},
+      {"<a b='x\"<'/>", 8, "'<' in an attribute value"},
       {"<a>A &amp B</a>", 5, "'&' that begins no reference"},
       {"<a>\x01</a>", 3, "character U+0001, which XML 1.0 does not allow"},
       {"<a>\xEF\xBF\xBE</a>", 3, "character U+FFFE"},

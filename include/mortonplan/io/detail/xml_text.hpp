@@ -25,6 +25,7 @@ struct XmlTextFault {
 ///   '&' begins one of the five predefined entity references (&lt; &gt; &amp; &apos; &quot;) or a
 ///   character reference (&#N; or &#xH;) to an XML Char. Entities a DOCTYPE declares (internal or
 ///   external) are refused too: the readers never expand an entity;
+/// - no '<' in a quoted attribute value;
 /// - an XML declaration (<?xml ...?>) appears only at the very start (after a byte-order mark).
 std::optional<XmlTextFault> xml_text_fault(std::string_view xml);
 
