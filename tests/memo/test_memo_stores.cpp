@@ -481,14 +481,13 @@ TEST(SetAssociativeStore, SetIndexSpreadsMaskedCells) {
 }
 
 TEST(Replacement, ParseAndToString) {
-  for (Replacement r : kPolicies) EXPECT_EQ(parse_replacement(to_string(r), "--memo-replacement"), r);
+  for (Replacement r : kPolicies) EXPECT_EQ(parse_choice(kReplacementChoices, to_string(r), "--replacement"), r);
   EXPECT_EQ(to_string(Replacement::Lru), "lru");
   EXPECT_EQ(to_string(Replacement::Fifo), "fifo");
   EXPECT_EQ(to_string(Replacement::Random), "random");
-  EXPECT_THROWS_MESSAGE(
-      parse_replacement("LRU2", "--memo-replacement"), InputError,
-      ::testing::AllOf(::testing::StartsWith("--memo-replacement: "), ::testing::HasSubstr("'LRU2'")));
-  EXPECT_THROWS_MESSAGE(parse_replacement("", "x"), InputError, "x: unknown replacement policy ''");
+  EXPECT_THROWS_MESSAGE(parse_choice(kReplacementChoices, "LRU2", "--replacement"), InputError,
+                        ::testing::StrEq("--replacement: expected one of lru|fifo|random, got 'LRU2'"));
+  EXPECT_EQ(find_choice(kReplacementChoices, ""), std::nullopt);
 }
 
 }  // namespace

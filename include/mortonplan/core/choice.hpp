@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -42,11 +43,18 @@ std::vector<std::string> choice_names(std::span<const Choice<E>> table) {
   return out;
 }
 
+/// The value named `text`, or nullopt (for a reader that words its own error).
+template <class E>
+std::optional<E> find_choice(std::span<const Choice<E>> table, std::string_view text) {
+  for (const Choice<E>& c : table)
+    if (c.name == text) return c.value;
+  return std::nullopt;
+}
+
 /// The value named `text`. Throws InputError "<what>: expected one of a|b|c, got 'x'" otherwise.
 template <class E>
 E parse_choice(std::span<const Choice<E>> table, std::string_view text, std::string_view what) {
-  for (const Choice<E>& c : table)
-    if (c.name == text) return c.value;
+  if (const std::optional<E> v = find_choice(table, text)) return *v;
   throw InputError(std::string(what) + ": expected one of " + choice_list(table) + ", got '" + std::string(text) + "'");
 }
 
@@ -62,6 +70,10 @@ std::string_view choice_name(std::span<const Choice<E>> table, E value) {
 template <class E, std::size_t N>
 std::string choice_list(const std::array<Choice<E>, N>& table, std::string_view separator = "|") {
   return choice_list(std::span<const Choice<E>>(table), separator);
+}
+template <class E, std::size_t N>
+std::optional<E> find_choice(const std::array<Choice<E>, N>& table, std::string_view text) {
+  return find_choice(std::span<const Choice<E>>(table), text);
 }
 template <class E, std::size_t N>
 E parse_choice(const std::array<Choice<E>, N>& table, std::string_view text, std::string_view what) {

@@ -44,8 +44,6 @@ enum class Replacement : std::uint8_t { Lru, Fifo, Random };
 inline constexpr std::array<Choice<Replacement>, 3> kReplacementChoices{
     {{"lru", Replacement::Lru}, {"fifo", Replacement::Fifo}, {"random", Replacement::Random}}};
 
-/// Parses "lru" | "fifo" | "random"; throws InputError naming `flag`.
-Replacement parse_replacement(std::string_view text, std::string_view flag);
 std::string_view to_string(Replacement r);
 
 /// The line rule of collision(): Collision if any of the line's n entries says so, NoCollision if
