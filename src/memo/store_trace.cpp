@@ -167,9 +167,7 @@ class Parser {
     const auto latency = std::uint32_t(decimal(fields_[4], "latency", 0, 0xffff'ffffLL));
     const std::string_view rep = fields_[5].substr(std::string_view("replacement=").size());
     const std::optional<Replacement> r = find_choice(kReplacementChoices, rep);
-    if (!r)
-      fail("header: replacement " + quote(rep) + " is not a policy (expected " + choice_list(kReplacementChoices, ", ") +
-           ")");
+    if (!r) fail("header: replacement " + quote(rep) + " is not a policy (expected lru, fifo or random)");
     if (lines * entries > std::numeric_limits<std::size_t>::max() / 8)
       fail("header: lines=" + std::to_string(lines) + " x entries=" + std::to_string(entries) +
            " is too large a store");
