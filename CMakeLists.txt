@@ -98,7 +98,7 @@ endfunction()
 
 mortonplan_area(core)
 mortonplan_area(morton)
-mortonplan_area(io DEPS mortonplan_core pugixml::pugixml nlohmann_json::nlohmann_json)
+mortonplan_area(io DEPS mortonplan_core pugixml::pugixml)
 mortonplan_area(collision DEPS mortonplan_core)
 # Private: no FCL type in a public header (collision/detail/fcl_broad_phase.hpp is a pimpl). The
 # static library still needs libfcl at link time, so the package config finds fcl too.
