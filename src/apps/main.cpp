@@ -41,12 +41,14 @@ int run(int argc, char** argv) {
   commands.push_back(make_stress_command());
   for (auto& c : commands) c->add_to(app);
   app.set_version_flag("--version", std::string("mortonplan ") + mortonplan::kVersion);
+  // The subcommands' names as the messages list them: "plan, validate, ..., reproduce or stress".
+  std::string names;
+  for (std::size_t i = 0; i < commands.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == commands.size() ? " or " : ", ") + commands[i]->sub->get_name();
   bool known = false;
   for (auto& c : commands) known = known || (argc >= 2 && c->sub->get_name() == argv[1]);
   if (argc >= 2 && argv[1][0] != '-' && !known)
-    return usage_error(std::string(argv[1]) +
-                       ": unknown subcommand (expected plan, validate, info, generate, plot, "
-                       "demo, bench, profile, reproduce or stress; see mortonplan --help)");
+    return usage_error(std::string(argv[1]) + ": unknown subcommand (expected " + names + "; see mortonplan --help)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version
@@ -56,8 +58,7 @@ int run(int argc, char** argv) {
   }
   for (auto& c : commands)
     if (c->sub->parsed()) return c->run();
-  return usage_error(
-      "expected a subcommand (plan, validate, info, generate, plot, demo, bench, profile, reproduce, stress)");
+  return usage_error("expected a subcommand (" + names + ")");
 }
 
 /// What a command printed must have reached standard output: a full disk (`> /dev/full`) or a
