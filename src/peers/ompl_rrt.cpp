@@ -45,6 +45,7 @@
 #include "mortonplan/peers/detail/ompl_common.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/planner/search_params.hpp"
 
 namespace mortonplan {
 namespace {
@@ -112,20 +113,14 @@ class SeededRrt final : public og::RRT {
 // ---- the planner ------------------------------------------------------------------------------
 
 /// ompl-rrt's own parameters (the limits are the common ones, CommonParams).
-struct OmplRrtParams {
-  double step = 1.0;              ///< RRT range [map units]
-  double goal_bias = 0.05;        ///< probability of expanding towards a goal sample
-  double time_weight = 1.0;       ///< w [map units per time step]
+/// The search's (search_params.hpp: step is RRT's range) and OMPL's motion resolution.
+struct OmplRrtParams : SearchParams {
   double segment_fraction = 0.0;  ///< OMPL's longest valid segment fraction; 0 = auto
 
   static const ParamTable<OmplRrtParams>& table() {
     using P = OmplRrtParams;
     static const ParamTable<P> t =
-        ParamTable<P>()
-            .real("step", &P::step, 1e-6, 1e9, "RRT range: longest tree edge in the (x, y, w*t) metric [map units]")
-            .real("goal-bias", &P::goal_bias, 0.0, 1.0, "probability of expanding towards a goal sample")
-            .real("time-weight", &P::time_weight, 1e-6, 1e6,
-                  "w in the metric sqrt(dx^2 + dy^2 + (w*dt)^2) [map units per time step]")
+        with_search_params(ParamTable<P>())
             .real("segment-fraction", &P::segment_fraction, 0.0, 1.0,
                   "OMPL longest valid segment fraction (states checked every fraction * maximum extent); 0 = auto, "
                   "resolution = step / 20 (OMPL's default range-to-resolution ratio)");

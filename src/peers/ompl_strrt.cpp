@@ -39,6 +39,7 @@
 #include "mortonplan/peers/detail/ompl_common.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/planner/search_params.hpp"
 
 namespace mortonplan::ompl_detail {
 namespace {
@@ -118,15 +119,14 @@ inline constexpr std::array<Choice<TimeBounds>, 2> kTimeBoundsChoices{
     {{"goal", TimeBounds::Goal}, {"unbounded", TimeBounds::Unbounded}}};
 
 /// ompl-strrt's own parameters (the limits are the common ones, CommonParams).
-struct OmplStrrtParams {
+struct OmplStrrtParams : AnytimeParams {
   double range = 1.0;            ///< STRRTstar::setRange, in SpaceTimeStateSpace's distance
   double segment_length = 0.05;  ///< motion validator: states checked every this much (x, y, t) length
   TimeBounds time_bounds = TimeBounds::Goal;
-  double anytime_ms = 0.0;  ///< 0: stop at the first solution; > 0: keep improving for this long [ms]
 
   static const ParamTable<OmplStrrtParams>& table() {
     using P = OmplStrrtParams;
-    static const ParamTable<P> t =
+    static const ParamTable<P> t = with_anytime_param(
         ParamTable<P>()
             .real("range", &P::range, 1e-6, 1e9,
                   "ompl-strrt: longest tree edge in SpaceTimeStateSpace's distance 0.5*|dxy| + 0.5*|dt| [map units, "
@@ -136,10 +136,7 @@ struct OmplStrrtParams {
                   "(0.05 = ompl-rrt's default resolution)")
             .choice("time-bounds", &P::time_bounds, kTimeBoundsChoices,
                     "ompl-strrt: goal = time bounded by [initial time, latest goal time]; unbounded = ST-RRT* grows "
-                    "its own horizon")
-            .real("anytime", &P::anytime_ms, 0.0, 86400e3,
-                  "ompl-strrt: 0 = stop at the first solution; > 0 = keep improving the arrival time for this long "
-                  "[ms] (time-limit still caps it)");
+                    "its own horizon"));
     return t;
   }
 };

@@ -11,11 +11,7 @@ namespace mortonplan {
 
 const ParamTable<RrtParams>& RrtParams::table() {
   static const ParamTable<RrtParams> t =
-      ParamTable<RrtParams>()
-          .real("step", &RrtParams::step, 1e-6, 1e9, "steering step in the (x, y, w*t) metric [map units]")
-          .real("goal-bias", &RrtParams::goal_bias, 0.0, 1.0, "probability of sampling the goal region")
-          .real("time-weight", &RrtParams::time_weight, 1e-6, 1e6,
-                "w: weight of time in the metric [map units per time step]")
+      with_search_params(ParamTable<RrtParams>())
           .choice("nn", &RrtParams::nn, kNnChoices,
                   "nearest-neighbour index: kd (nanoflann's dynamic kd-tree) or classic (the paper's kind: an "
                   "unbalanced kd-tree in arrival order, libkdtree++); both exact, same paths; rrt-linear: kd only");

@@ -114,12 +114,9 @@ PlanResult run_rrt_star(const PlanRequest& request, const RrtParams& params, con
 }  // namespace detail
 
 const ParamTable<RrtStarParams>& RrtStarParams::table() {
-  static const ParamTable<RrtStarParams> t =
-      ParamTable<RrtStarParams>()
-          .real("rewire-factor", &RrtStarParams::rewire_factor, 0.01, 100.0,
-                "multiplies the rewiring radius bound of Karaman & Frazzoli (docs/planners.md)")
-          .real("anytime", &RrtStarParams::anytime_ms, 0.0, 86400000.0,
-                "keep improving the path until this long after the start [ms]; 0 = return the first solution");
+  static const ParamTable<RrtStarParams> t = with_anytime_param(ParamTable<RrtStarParams>().real(
+      "rewire-factor", &RrtStarParams::rewire_factor, 0.01, 100.0,
+      "multiplies the rewiring radius bound of Karaman & Frazzoli (docs/planners.md)"));
   return t;
 }
 

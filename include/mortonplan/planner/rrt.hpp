@@ -16,16 +16,15 @@
 #include "mortonplan/nn/nearest_index.hpp"
 #include "mortonplan/nn/nn_kind.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/search_params.hpp"
 #include "mortonplan/planner/steering.hpp"
 
 namespace mortonplan {
 
-/// The RRT loop's own parameters (the limits are the common ones, CommonParams).
-struct RrtParams {
-  double step = 1.0;         ///< steering step in the (x, y, w*t) metric [map units]
-  double goal_bias = 0.05;   ///< probability of sampling the goal region
-  double time_weight = 1.0;  ///< w [map units per time step]
-  NnKind nn = NnKind::Kd;    ///< the nearest-neighbour index (nn/nn_kind.hpp)
+/// The RRT loop's own parameters (the limits are the common ones, CommonParams): the search's
+/// (search_params.hpp) and the index.
+struct RrtParams : SearchParams {
+  NnKind nn = NnKind::Kd;  ///< the nearest-neighbour index (nn/nn_kind.hpp)
 
   /// step, goal-bias, time-weight, nn.
   static const ParamTable<RrtParams>& table();

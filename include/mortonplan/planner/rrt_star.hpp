@@ -20,13 +20,14 @@
 
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/search_params.hpp"
 
 namespace mortonplan {
 
-/// The parameters of the rewiring planners beyond rrt's.
-struct RrtStarParams {
+/// The parameters of the rewiring planners beyond rrt's: the rewiring radius and the anytime budget
+/// (search_params.hpp).
+struct RrtStarParams : AnytimeParams {
   double rewire_factor = 1.1;  ///< multiplies the rewiring radius bound (OMPL's default 1.1)
-  double anytime_ms = 0.0;     ///< keep improving until this long after the start [ms]; 0 = first solution
 
   /// rewire-factor, anytime.
   static const ParamTable<RrtStarParams>& table();
