@@ -4,7 +4,7 @@
 #include <bit>
 #include <string>
 
-#include "detail_config.hpp"
+#include "config_checks.hpp"
 #include "mortonplan/core/splitmix64.hpp"
 #include "mortonplan/memo/store_trace.hpp"
 #include "mortonplan/morton/morton_code.hpp"

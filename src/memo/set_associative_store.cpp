@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "detail_config.hpp"
+#include "config_checks.hpp"
 
 namespace mortonplan {
 

@@ -10,7 +10,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/planner/detail/nn_dispatch.hpp"
 #include "mortonplan/planner/detail/rewiring_tree.hpp"
-#include "mortonplan/planner/detail/solve_run.hpp"
+#include "mortonplan/planner/detail/solve_setup.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/morton_params.hpp"
 #include "mortonplan/planner/rrt.hpp"

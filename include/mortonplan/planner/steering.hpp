@@ -1,6 +1,6 @@
 #pragma once
 // Building blocks shared by the RRT-family planners: steering in the (x, y, w*t) metric with
-// forward time and a speed limit, goal connection, and path extraction from a node vector.
+// forward time and a speed limit, goal connection and goal roots (tree nodes: tree_node.hpp).
 
 #include <cstdint>
 #include <optional>
@@ -9,15 +9,9 @@
 
 #include "mortonplan/core/state.hpp"
 #include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/planner/tree_node.hpp"
 
 namespace mortonplan {
-
-/// A tree node: its state and the index of its parent (kNoParent for the root).
-struct TreeNode {
-  static constexpr std::uint32_t kNoParent = 0xffffffffu;
-  StateXYT state;
-  std::uint32_t parent = kNoParent;
-};
 
 struct SteerParams {
   double step = 1.0;         ///< maximum motion length in the (x, y, w*t) metric
@@ -57,9 +51,6 @@ std::optional<StateXYT> goal_connection(const PlanningSpace& space, const StateX
 /// A valid goal state later than the start, to root a backward tree at: up to `attempts` samples of
 /// the goal regions and time intervals (PlanningSpace::sample_goal), or nullopt.
 std::optional<StateXYT> sample_goal_root(const PlanningSpace& space, std::mt19937_64& rng, int attempts);
-
-/// Root-to-leaf path through parent links.
-Path extract_path(std::span<const TreeNode> nodes, std::uint32_t leaf);
 
 /// Uniform double in [0, 1) from the top 53 bits (identical on every platform, unlike
 /// std::uniform_real_distribution).

@@ -12,7 +12,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/memo/memo_store.hpp"
 #include "mortonplan/nn/nearest_index.hpp"
-#include "mortonplan/planner/detail/solve_run.hpp"
+#include "mortonplan/planner/detail/solve_setup.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"

@@ -2,7 +2,7 @@
 // The RRT loop of `rrt` (no memo) and of `rrt-morton` (the memo policy MortonParams names) over a
 // nearest index NN, one function per planner and index. Each index's instantiations live in one
 // translation unit (KdTreeIndex and LinearIndex: rrt.cpp and rrt_morton.cpp; ClassicKdIndex:
-// rrt_classic.cpp), declared `extern` here, so that adding an index never changes the code GCC
+// rrt_loops_classic_kd.cpp), declared `extern` here, so that adding an index never changes the code GCC
 // generates for another (its inlining decisions depend on everything else a unit instantiates).
 // Internal.
 
