@@ -9,6 +9,7 @@
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/search_params.hpp"
 
 namespace mortonplan {
 namespace {

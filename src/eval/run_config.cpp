@@ -215,8 +215,6 @@ ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& o
   return p;
 }
 
-double time_weight_of(const ParamSet& params) { return params.has("time-weight") ? params.real("time-weight") : 1.0; }
-
 std::string config_key(const std::string& benchmark_id, const std::string& fallback) {
   // "ZAM_Synthetic-l100_T10_N5_s3" (io/synthetic.hpp synthetic_name) and "synthetic_l100_T10_N5_s3".
   static const std::regex synthetic(R"((?:^|[-_])(l[0-9.]+_T[0-9]+_N[0-9]+)_s[0-9]+$)", std::regex::icase);

@@ -11,6 +11,7 @@
 #include "mortonplan/planner/rrt.hpp"
 #include "mortonplan/planner/rrt_morton.hpp"
 #include "mortonplan/planner/rrt_star.hpp"
+#include "mortonplan/planner/search_params.hpp"
 #include "mortonplan/planner/st_connect.hpp"
 #include "mortonplan/planner/st_rrt_star.hpp"
 
@@ -141,11 +142,11 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
     return name_the_rules(result, request.constraints);
   }
   if (result.status != PlanStatus::Solved) return name_the_rules(result, request.constraints);
-  if (!request.params.has("refine") || !request.params.boolean("refine")) return result;
+  if (!info.capabilities.refine || !CommonParams::from(request.params).refine) return result;
   const auto start = std::chrono::steady_clock::now();
   RefineOptions options;
   options.seed = request.seed;
-  if (request.params.has("time-weight")) options.time_weight = request.params.real("time-weight");
+  options.time_weight = time_weight_of(request.params);
   options.deadline = deadline;
   options.keep_arrival = request.constraints.goal_velocity || request.constraints.goal_orientation;
   RefineStats rs;

@@ -98,8 +98,6 @@ ParamSet planner_params(const PlannerInfo& info, const ParamOverrides& overrides
 /// Same, but overrides the planner lacks are skipped (bench with several planners).
 ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& overrides);
 
-/// The time weight [map units per time step] for length_xyt: "time-weight" when the set has it, else 1.
-double time_weight_of(const ParamSet& params);
 
 /// The summary group of a scenario: "l100_T10_N5" for a synthetic benchmark id ending in
 /// "l100_T10_N5_s3" (e.g. "ZAM_Synthetic-l100_T10_N5_s3"), else the benchmark id itself (or `fallback` when the id is

@@ -28,6 +28,13 @@ requires std::derived_from<T, SearchParams> ParamTable<T> with_search_params(Par
   return table;
 }
 
+/// The time weight of a planner's parameter set [map units per time step]: its `time-weight` (every
+/// planner here has one), else SearchParams' default, for what measures a path in the (x, y, w*t)
+/// metric outside the planner (refinement, length_xyt).
+inline double time_weight_of(const ParamSet& params) {
+  return params.has("time-weight") ? params.real("time-weight") : SearchParams{}.time_weight;
+}
+
 /// An anytime planner's budget.
 struct AnytimeParams {
   double anytime_ms = 0.0;  ///< keep improving the path until this long after the start [ms]; 0 = first solution
