@@ -112,66 +112,21 @@ ParamOverrides ParamFlags::given() const {
 }
 
 void ConstraintFlags::add_to(CLI::App& app) {
-  radius_opt_ = app.add_option("--radius", radius_, "vehicle disc radius [map units], >= 0 (default 0: a point)")
-                    ->group("Constraints");
-  clearance_opt_ = app.add_option("--clearance", clearance_,
-                                  "safety margin [map units], >= 0: the disc stays more than this far from every "
-                                  "obstacle (default 0)")
-                       ->group("Constraints");
-  max_speed_opt_ =
-      app.add_option("--max-speed", max_speed_,
-                     "maximum planar speed [map units per second], >= 0; converted with the scenario's dt (default 0: "
-                     "unlimited)")
-          ->group("Constraints");
-  app.add_flag("--off-road", off_road_, "turn road keeping off (default: on when the scenario has lanelets)")
-      ->group("Constraints");
-  app.add_flag("--ignore-lane-direction", ignore_lane_direction_,
-               "turn the lane-direction rule off (default: on for a road network, i.e. a scenario with lanelets "
-               "that is not synthetic; docs/semantics.md, \"Traffic rules\")")
-      ->group("Traffic rules");
-  lane_angle_opt_ =
-      app.add_option("--lane-angle", lane_angle_, "the lane-direction rule's allowed angle [deg], 0..180 (default 90)")
-          ->group("Traffic rules");
-  app.add_flag("--opposite-lanes", opposite_lanes_,
-               "a lanelet with an opposite-direction neighbour may be driven both ways (overtaking)")
-      ->group("Traffic rules");
-  app.add_flag("--ignore-speed-limits", ignore_speed_limits_,
-               "turn the lanelets' posted speed limits off (default: on when a lanelet has one)")
-      ->group("Traffic rules");
-  app.add_flag("--ignore-traffic-lights", ignore_traffic_lights_,
-               "turn the traffic lights off (default: on when a lanelet refers to one: its stop line is an obstacle "
-               "while the light shows red or red-and-yellow)")
-      ->group("Traffic rules");
-  app.add_flag("--stop-at-yellow", stop_at_yellow_, "a traffic light's yellow binds like its red")
-      ->group("Traffic rules");
-  app.add_flag("--ignore-goal-velocity", ignore_goal_velocity_,
-               "do not ask the last motion's speed to lie in the goal's velocity interval (default: asked when the "
-               "goal has one)")
-      ->group("Traffic rules");
-  app.add_flag("--ignore-goal-orientation", ignore_goal_orientation_,
-               "do not ask the arrival's heading to lie in the goal's orientation interval (default: asked when the "
-               "goal has one)")
-      ->group("Traffic rules");
-  app.add_flag("--ignore-traffic-rules", ignore_traffic_rules_,
-               "turn every traffic rule off: the paper's setting (space, time and obstacles only)")
-      ->group("Traffic rules");
+  for (const ConstraintOptionSpec& spec : constraint_option_specs()) {
+    Flag& f = flags_.emplace_back();
+    f.spec = &spec;
+    const std::string name = "--" + std::string(spec.name), help(spec.help);
+    f.option = spec.number ? app.add_option(name, f.text, help) : app.add_flag(name, f.on, help);
+    f.option->group(std::string(spec.group));
+  }
 }
 
 ConstraintOptions ConstraintFlags::options() const {
   ConstraintOptions o;
-  if (radius_opt_->count()) set_constraint_option(o, "radius", radius_);
-  if (clearance_opt_->count()) set_constraint_option(o, "clearance", clearance_);
-  if (max_speed_opt_->count()) set_constraint_option(o, "max-speed", max_speed_);
-  o.off_road = off_road_;
-  o.ignore_lane_direction = ignore_lane_direction_;
-  o.ignore_speed_limits = ignore_speed_limits_;
-  o.ignore_traffic_rules = ignore_traffic_rules_;
-  o.ignore_traffic_lights = ignore_traffic_lights_;
-  o.stop_at_yellow = stop_at_yellow_;
-  o.ignore_goal_velocity = ignore_goal_velocity_;
-  o.ignore_goal_orientation = ignore_goal_orientation_;
-  if (lane_angle_opt_->count()) set_constraint_option(o, "lane-angle", lane_angle_);
-  o.opposite_lanes = opposite_lanes_;
+  for (const Flag& f : flags_) {
+    if (f.spec->number && f.option->count()) set_constraint_option(o, f.spec->name, f.text);
+    if (f.spec->flag) o.*f.spec->flag = f.on;
+  }
   return o;
 }
 

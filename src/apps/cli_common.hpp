@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -33,22 +34,21 @@ class ParamFlags {
   std::vector<std::pair<std::string, CLI::Option*>> options_;
 };
 
-/// --radius, --clearance, --max-speed, --off-road, the traffic rules' --ignore-* flags, --lane-angle,
-/// --opposite-lanes.
+/// The constraint and traffic-rule flags, one per row of constraint_option_specs()
+/// (eval/constraint_options.hpp): --radius, --clearance, --max-speed, --off-road, --ignore-*, ...
 class ConstraintFlags {
  public:
   void add_to(CLI::App& app);
   ConstraintOptions options() const;
 
  private:
-  std::string radius_, clearance_, max_speed_, lane_angle_;
-  bool off_road_ = false, ignore_lane_direction_ = false, opposite_lanes_ = false, ignore_speed_limits_ = false,
-       ignore_traffic_rules_ = false, ignore_traffic_lights_ = false, stop_at_yellow_ = false,
-       ignore_goal_velocity_ = false, ignore_goal_orientation_ = false;
-  CLI::Option* radius_opt_ = nullptr;
-  CLI::Option* clearance_opt_ = nullptr;
-  CLI::Option* max_speed_opt_ = nullptr;
-  CLI::Option* lane_angle_opt_ = nullptr;
+  struct Flag {
+    const ConstraintOptionSpec* spec = nullptr;
+    std::string text;  ///< a number's value as given
+    bool on = false;   ///< a switch
+    CLI::Option* option = nullptr;
+  };
+  std::deque<Flag> flags_;  ///< CLI11 binds to their members: a deque never moves them
 };
 
 /// --planning-problem ID.

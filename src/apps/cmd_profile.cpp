@@ -88,21 +88,7 @@ class ProfileCommand : public Command {
     bool has_limit = false;
     for (const auto& kv : rq.params) has_limit = has_limit || kv.first == "time-limit";
     if (!has_limit) rq.params.emplace_back("time-limit", "86400");
-    const ConstraintOptions c = constraints_.options();
-    auto exact = [](double v) { return format_general(v, 17); };  // reads back as the same double
-    if (c.radius) rq.extra_args.insert(rq.extra_args.end(), {"--radius", exact(*c.radius)});
-    if (c.max_speed_mps) rq.extra_args.insert(rq.extra_args.end(), {"--max-speed", exact(*c.max_speed_mps)});
-    if (c.off_road) rq.extra_args.push_back("--off-road");
-    if (c.clearance) rq.extra_args.insert(rq.extra_args.end(), {"--clearance", exact(*c.clearance)});
-    if (c.ignore_lane_direction) rq.extra_args.push_back("--ignore-lane-direction");
-    if (c.lane_angle_deg) rq.extra_args.insert(rq.extra_args.end(), {"--lane-angle", exact(*c.lane_angle_deg)});
-    if (c.opposite_lanes) rq.extra_args.push_back("--opposite-lanes");
-    if (c.ignore_speed_limits) rq.extra_args.push_back("--ignore-speed-limits");
-    if (c.ignore_traffic_lights) rq.extra_args.push_back("--ignore-traffic-lights");
-    if (c.stop_at_yellow) rq.extra_args.push_back("--stop-at-yellow");
-    if (c.ignore_goal_velocity) rq.extra_args.push_back("--ignore-goal-velocity");
-    if (c.ignore_goal_orientation) rq.extra_args.push_back("--ignore-goal-orientation");
-    if (c.ignore_traffic_rules) rq.extra_args.push_back("--ignore-traffic-rules");
+    rq.extra_args = constraint_option_args(constraints_.options());
     if (problem_.id())
       rq.extra_args.insert(rq.extra_args.end(), {"--planning-problem", std::to_string(*problem_.id())});
     for (const auto& f : collect_scenario_files(inputs_)) {

@@ -99,20 +99,15 @@ Path read_result_path(const std::filesystem::path& file, std::uint64_t max_bytes
 }
 
 nlohmann::json constraints_to_json(const Constraints& c, double dt) {
-  return {{"radius", c.radius},
-          {"clearance", c.clearance},
-          {"max_speed", c.max_speed},
-          {"max_speed_mps", dt > 0 ? c.max_speed / dt : 0.0},
-          {"road_keeping", c.road_keeping},
-          {"keep_in_bounds", c.keep_in_bounds},
-          {"lane_direction", c.lane_direction},
-          {"lane_angle_deg", c.lane_angle_deg},
-          {"opposite_lanes", c.opposite_lanes},
-          {"speed_limits", c.speed_limits},
-          {"traffic_lights", c.traffic_lights},
-          {"stop_at_yellow", c.stop_at_yellow},
-          {"goal_velocity", c.goal_velocity},
-          {"goal_orientation", c.goal_orientation}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const ConstraintField& f : kConstraintFields) {
+    if (f.number)
+      j[std::string(f.key)] = c.*f.number;
+    else
+      j[std::string(f.key)] = c.*f.flag;
+  }
+  j["max_speed_mps"] = dt > 0 ? c.max_speed / dt : 0.0;
+  return j;
 }
 
 nlohmann::json params_to_json(const ParamSet& params) {
@@ -183,24 +178,17 @@ ResultFile read_result_json(const nlohmann::json& doc, const std::filesystem::pa
   if (auto it = doc.find("constraints"); it != doc.end() && !it->is_null()) {
     if (!it->is_object()) fail(file, "\"constraints\": expected an object");
     Constraints c;
-    if (it->contains("radius")) c.radius = finite_nonneg(*it, "radius", file);
-    if (it->contains("clearance")) c.clearance = finite_nonneg(*it, "clearance", file);
-    if (it->contains("max_speed")) c.max_speed = finite_nonneg(*it, "max_speed", file);
-    if (it->contains("road_keeping")) c.road_keeping = boolean(*it, "road_keeping", file);
-    if (it->contains("keep_in_bounds")) c.keep_in_bounds = boolean(*it, "keep_in_bounds", file);
-    if (it->contains("lane_direction")) c.lane_direction = boolean(*it, "lane_direction", file);
-    if (it->contains("lane_angle_deg")) {
-      c.lane_angle_deg = finite_nonneg(*it, "lane_angle_deg", file);
-      if (c.lane_angle_deg > 180.0)
-        fail(file, "constraints.lane_angle_deg: expected an angle in [0, 180] degrees, got " +
-                       (*it)["lane_angle_deg"].dump());
+    for (const ConstraintField& f : kConstraintFields) {
+      const std::string key(f.key);
+      if (!it->contains(key)) continue;  // absent: the default
+      if (f.flag) {
+        c.*f.flag = boolean(*it, key.c_str(), file);
+        continue;
+      }
+      c.*f.number = finite_nonneg(*it, key.c_str(), file);
+      if (c.*f.number > f.max)
+        fail(file, "constraints." + key + ": expected " + std::string(f.range) + ", got " + (*it)[key].dump());
     }
-    if (it->contains("opposite_lanes")) c.opposite_lanes = boolean(*it, "opposite_lanes", file);
-    if (it->contains("speed_limits")) c.speed_limits = boolean(*it, "speed_limits", file);
-    if (it->contains("traffic_lights")) c.traffic_lights = boolean(*it, "traffic_lights", file);
-    if (it->contains("stop_at_yellow")) c.stop_at_yellow = boolean(*it, "stop_at_yellow", file);
-    if (it->contains("goal_velocity")) c.goal_velocity = boolean(*it, "goal_velocity", file);
-    if (it->contains("goal_orientation")) c.goal_orientation = boolean(*it, "goal_orientation", file);
     r.constraints = c;
   }
   return r;

@@ -27,58 +27,7 @@ bool parse_flag_bool(std::string_view text, std::string_view flag) {
   throw InputError("--" + std::string(flag) + ": expected true or false, got '" + std::string(text) + "'");
 }
 
-using NumberSlot = std::optional<double> ConstraintOptions::*;
-using BoolSlot = bool ConstraintOptions::*;
-struct ConstraintOptionSlot {
-  std::string_view name;
-  NumberSlot number = nullptr;
-  BoolSlot flag = nullptr;
-  double max = 1e300;  ///< numbers: the range is [0, max]
-};
-constexpr std::array<ConstraintOptionSlot, 13> kConstraintOptions{{
-    {"radius", &ConstraintOptions::radius, nullptr},
-    {"clearance", &ConstraintOptions::clearance, nullptr},
-    {"max-speed", &ConstraintOptions::max_speed_mps, nullptr},
-    {"lane-angle", &ConstraintOptions::lane_angle_deg, nullptr, 180.0},
-    {"off-road", nullptr, &ConstraintOptions::off_road},
-    {"ignore-lane-direction", nullptr, &ConstraintOptions::ignore_lane_direction},
-    {"opposite-lanes", nullptr, &ConstraintOptions::opposite_lanes},
-    {"ignore-speed-limits", nullptr, &ConstraintOptions::ignore_speed_limits},
-    {"ignore-traffic-lights", nullptr, &ConstraintOptions::ignore_traffic_lights},
-    {"stop-at-yellow", nullptr, &ConstraintOptions::stop_at_yellow},
-    {"ignore-goal-velocity", nullptr, &ConstraintOptions::ignore_goal_velocity},
-    {"ignore-goal-orientation", nullptr, &ConstraintOptions::ignore_goal_orientation},
-    {"ignore-traffic-rules", nullptr, &ConstraintOptions::ignore_traffic_rules},
-}};
-
 }  // namespace
-
-bool is_constraint_option(std::string_view name) {
-  return std::any_of(kConstraintOptions.begin(), kConstraintOptions.end(),
-                     [&](const ConstraintOptionSlot& s) { return s.name == name; });
-}
-
-const std::vector<std::string>& constraint_option_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (const ConstraintOptionSlot& s : kConstraintOptions) out.emplace_back(s.name);
-    return out;
-  }();
-  return names;
-}
-
-void set_constraint_option(ConstraintOptions& options, std::string_view name, std::string_view text) {
-  for (const ConstraintOptionSlot& s : kConstraintOptions) {
-    if (s.name != name) continue;
-    const std::string flag = "--" + std::string(name);
-    if (s.number)
-      options.*s.number = parse_real_in(text, flag, 0.0, s.max);
-    else
-      options.*s.flag = parse_flag_bool(text, name);
-    return;
-  }
-  throw InputError("--" + std::string(name) + ": not a constraint option");
-}
 
 void apply_synthetic_options(SyntheticConfig& c, const ParamOverrides& options) {
   const auto find = [&](std::string_view name) -> const std::string* {
@@ -152,38 +101,6 @@ Constraints default_constraints(const Scenario& scenario) {
         return !l.traffic_light_refs.empty() || (l.stop_line && !l.stop_line->traffic_light_refs.empty());
       });
   return c;
-}
-
-Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options) {
-  if (options.radius) {
-    const double r = *options.radius;
-    if (!std::isfinite(r) || r < 0) throw InputError("--radius: expected a finite number >= 0");
-    base.radius = r;
-  }
-  if (options.clearance) {
-    const double d = *options.clearance;
-    if (!std::isfinite(d) || d < 0) throw InputError("--clearance: expected a finite number >= 0");
-    base.clearance = d;
-  }
-  if (options.max_speed_mps) {
-    const double v = *options.max_speed_mps;
-    if (!std::isfinite(v) || v < 0) throw InputError("--max-speed: expected a finite number >= 0");
-    base.max_speed = v * scenario.dt;
-  }
-  if (options.off_road) base.road_keeping = false;
-  if (options.ignore_lane_direction || options.ignore_traffic_rules) base.lane_direction = false;
-  if (options.ignore_speed_limits || options.ignore_traffic_rules) base.speed_limits = false;
-  if (options.ignore_traffic_lights || options.ignore_traffic_rules) base.traffic_lights = false;
-  if (options.stop_at_yellow) base.stop_at_yellow = true;
-  if (options.ignore_goal_velocity || options.ignore_traffic_rules) base.goal_velocity = false;
-  if (options.ignore_goal_orientation || options.ignore_traffic_rules) base.goal_orientation = false;
-  if (options.lane_angle_deg) {
-    const double a = *options.lane_angle_deg;
-    if (!(a >= 0.0 && a <= 180.0)) throw InputError("--lane-angle: expected an angle in [0, 180] degrees");
-    base.lane_angle_deg = a;
-  }
-  if (options.opposite_lanes) base.opposite_lanes = true;
-  return base;
 }
 
 PlanRequest plan_request(const Scenario& scenario, std::size_t problem_index, const ConstraintOptions& options,

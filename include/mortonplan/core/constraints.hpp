@@ -1,8 +1,10 @@
 #pragma once
 // The motion constraints a path must satisfy besides collision freedom (docs/semantics.md).
 
+#include <array>
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace mortonplan {
@@ -45,6 +47,32 @@ struct Constraints {
 
   bool operator==(const Constraints&) const = default;
 };
+
+/// One field of Constraints as a result file records it (its `constraints` object): the JSON key and
+/// the member, a number in [0, max] (`range`: how a message words a bounded one) or a flag. The
+/// writer, the reader and their tests iterate this table, so that a field is named once.
+struct ConstraintField {
+  std::string_view key;
+  double Constraints::*number = nullptr;
+  bool Constraints::*flag = nullptr;
+  double max = 1e300;
+  std::string_view range = "";
+};
+inline constexpr std::array<ConstraintField, 13> kConstraintFields{{
+    {"radius", &Constraints::radius},
+    {"clearance", &Constraints::clearance},
+    {"max_speed", &Constraints::max_speed},  // [map units per time step]; the writer adds max_speed_mps
+    {"road_keeping", nullptr, &Constraints::road_keeping},
+    {"keep_in_bounds", nullptr, &Constraints::keep_in_bounds},
+    {"lane_direction", nullptr, &Constraints::lane_direction},
+    {"lane_angle_deg", &Constraints::lane_angle_deg, nullptr, 180.0, "an angle in [0, 180] degrees"},
+    {"opposite_lanes", nullptr, &Constraints::opposite_lanes},
+    {"speed_limits", nullptr, &Constraints::speed_limits},
+    {"traffic_lights", nullptr, &Constraints::traffic_lights},
+    {"stop_at_yellow", nullptr, &Constraints::stop_at_yellow},
+    {"goal_velocity", nullptr, &Constraints::goal_velocity},
+    {"goal_orientation", nullptr, &Constraints::goal_orientation},
+}};
 
 /// The traffic rules that are on, in the order of docs/semantics.md ("lane direction, speed limits,
 /// traffic lights, goal velocity, goal orientation"); "" for none. What messages and summaries name.

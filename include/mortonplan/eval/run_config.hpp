@@ -13,27 +13,11 @@
 #include "mortonplan/core/files.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
+#include "mortonplan/eval/constraint_options.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 
 namespace mortonplan {
-
-/// Constraint flags as the user gives them; unset fields keep the base value.
-struct ConstraintOptions {
-  std::optional<double> radius;          ///< [map units], finite, >= 0
-  std::optional<double> max_speed_mps;   ///< [map units per second], finite, >= 0; 0 = unlimited
-  bool off_road = false;                 ///< turn road keeping off
-  std::optional<double> clearance;       ///< [map units], finite, >= 0
-  bool ignore_lane_direction = false;    ///< turn the lane-direction rule off
-  std::optional<double> lane_angle_deg;  ///< the rule's allowed angle [deg], in [0, 180]
-  bool opposite_lanes = false;           ///< lanelets with an opposite neighbour may be driven both ways
-  bool ignore_speed_limits = false;      ///< turn the lanelets' speed limits off
-  bool ignore_traffic_lights = false;    ///< turn the traffic lights off
-  bool stop_at_yellow = false;           ///< yellow binds like red
-  bool ignore_goal_velocity = false;     ///< turn the goal's velocity interval off
-  bool ignore_goal_orientation = false;  ///< turn the goal's orientation interval off
-  bool ignore_traffic_rules = false;     ///< every traffic rule off: the paper's setting
-};
 
 /// Reads a scenario file (read_commonroad), first refusing what is not a file: InputError "FILE: no
 /// such file" / "FILE: is a directory, expected a scenario file". Scenario::source_file is `file`.
@@ -45,11 +29,6 @@ Scenario load_scenario_file(const std::string& file, std::uint64_t max_bytes = k
 /// map, not a road), speed limits when a lanelet has one, traffic lights when a lanelet refers to one,
 /// the goal's velocity and orientation when a goal of a problem has them.
 Constraints default_constraints(const Scenario& scenario);
-/// base with the given options applied; max_speed = max_speed_mps * scenario.dt [map units per step].
-/// Throws InputError "--radius: ..." / "--clearance: ..." / "--max-speed: ..." on negative or non-finite values,
-/// "--lane-angle: ..." outside [0, 180].
-Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options);
-
 /// The constraints `validate` judges a result under, and where they come from ("the result's", "the
 /// scenario's defaults"), for its output line.
 struct JudgedConstraints {
@@ -74,18 +53,6 @@ PlanRequest plan_request(const Scenario& scenario, std::size_t problem_index, co
 /// Options given by name, in the order given: (flag name without "--", value text).
 using ParamOverrides = std::vector<std::pair<std::string, std::string>>;
 
-/// Whether `name` (without "--") is one of the constraint flags: radius, clearance, max-speed,
-/// lane-angle (numbers) or off-road, ignore-lane-direction, opposite-lanes, ignore-speed-limits,
-/// ignore-traffic-lights, stop-at-yellow, ignore-goal-velocity, ignore-goal-orientation,
-/// ignore-traffic-rules (booleans).
-bool is_constraint_option(std::string_view name);
-/// The constraint flag names, in the order above.
-const std::vector<std::string>& constraint_option_names();
-/// Sets the constraint option `name` from text, with the CLI's ranges and messages: "--radius: TEXT is
-/// out of range [0, 1e+300]", "--off-road: expected true or false, got 'x'" (booleans take true/false,
-/// 1/0, on/off). Throws InputError "--name: not a constraint option" for another name.
-void set_constraint_option(ConstraintOptions& options, std::string_view name, std::string_view text);
-
 /// Applies `generate`'s options by flag name (map-size, time-steps, obstacles, seed, style, gap,
 /// window, exact-time-goal) to `config`, with the CLI's ranges, checks ("--gap: only with --style
 /// gate or corridor") and messages. Throws InputError "--name: not an option of generate (...)" for
@@ -97,7 +64,6 @@ void apply_synthetic_options(SyntheticConfig& config, const ParamOverrides& opti
 ParamSet planner_params(const PlannerInfo& info, const ParamOverrides& overrides);
 /// Same, but overrides the planner lacks are skipped (bench with several planners).
 ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& overrides);
-
 
 /// The summary group of a scenario: "l100_T10_N5" for a synthetic benchmark id ending in
 /// "l100_T10_N5_s3" (e.g. "ZAM_Synthetic-l100_T10_N5_s3"), else the benchmark id itself (or `fallback` when the id is
