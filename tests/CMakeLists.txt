@@ -56,7 +56,7 @@ mortonplan_area_tests(collision DEPS mortonplan_collision mortonplan_io)
 mortonplan_area_tests(nn DEPS mortonplan_nn)
 mortonplan_area_tests(morton DEPS mortonplan_morton)
 mortonplan_area_tests(memo DEPS mortonplan_memo)
-mortonplan_area_tests(planner DEPS mortonplan_planner mortonplan_io
+mortonplan_area_tests(planner DEPS mortonplan_planner mortonplan_io mortonplan_eval
   LONG MemoRobustness.NarrowTimeWindowGates)
 mortonplan_area_tests(eval DEPS mortonplan_eval PCH <nlohmann/json.hpp>
   VALGRIND *UnderValgrind*)

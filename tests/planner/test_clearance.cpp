@@ -10,6 +10,7 @@
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "support/oracle.hpp"
+#include "support/path_oracle.hpp"
 #include "support/plan.hpp"
 
 namespace mortonplan {

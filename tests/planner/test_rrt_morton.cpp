@@ -12,6 +12,7 @@
 #include "mortonplan/planner/rrt_morton.hpp"
 #include "support/expect_throw.hpp"
 #include "support/oracle.hpp"
+#include "support/path_oracle.hpp"
 #include "support/plan.hpp"
 
 namespace mortonplan {
@@ -292,7 +293,7 @@ TEST(RrtMorton, SharedScenariosGiveValidPaths) {
       const PlanResult r = plan(s, "rrt-morton", seed, c, {{"time-limit", "5"}});
       if (r.status != PlanStatus::Solved) continue;
       ++checked;
-      const auto bad = test::oracle_path_violation(s, s.problems[0], c, r.path, 50);
+      const auto bad = test::oracle_path_violation(s, s.problems[0], c, r.path);
       EXPECT_FALSE(bad) << e.path() << " seed " << seed << ": " << *bad;
     }
   }

@@ -13,6 +13,7 @@
 #include "mortonplan/planner/planner.hpp"
 #include "support/expect_throw.hpp"
 #include "support/oracle.hpp"
+#include "support/path_oracle.hpp"
 #include "support/plan.hpp"
 
 namespace mortonplan::test {

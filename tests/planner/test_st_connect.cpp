@@ -12,6 +12,7 @@
 #include "mortonplan/planner/planner.hpp"
 #include "support/expect_throw.hpp"
 #include "support/oracle.hpp"
+#include "support/path_oracle.hpp"
 #include "support/plan.hpp"
 
 namespace mortonplan::test {
@@ -130,7 +131,7 @@ TEST(StConnect, SharedScenariosGiveValidPaths) {
       if (r.status != PlanStatus::Solved) continue;
       ++checked;
       EXPECT_TRUE(s.problems[0].goal_reached(r.path.back())) << e.path();
-      const auto bad = oracle_path_violation(s, s.problems[0], c, r.path, 50);
+      const auto bad = oracle_path_violation(s, s.problems[0], c, r.path);
       EXPECT_FALSE(bad) << e.path() << " " << store << ": " << *bad;
     }
   }
