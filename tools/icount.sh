@@ -1,7 +1,7 @@
 #!/bin/bash
 # Instructions executed inside run_planner (callgrind), the repeatable cost figure.
 # usage: tools/icount.sh PLANNER SCENARIO SEED [plan flags...]; MORTONPLAN = the binary (default build/release/mortonplan)
-# The pattern is mortonplan::kRunPlannerSymbol (include/mortonplan/planner/planner.hpp), as in `mortonplan
+# The pattern is mortonplan::kRunPlannerSymbol (include/mortonplan/eval/profile.hpp), as in `mortonplan
 # profile`; tests/eval/test_profile_symbols.cpp checks that the two agree.
 set -euo pipefail
 if [ $# -lt 3 ]; then echo "usage: tools/icount.sh PLANNER SCENARIO SEED [plan flags...]" >&2; exit 2; fi

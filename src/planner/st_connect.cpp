@@ -34,18 +34,7 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
     result.status = status;
     result.message = std::move(message);
     result.tree_nodes = forward.alive_count() + backward.alive_count();
-    result.stats.search = SearchStats{c.nn_queries + c.memo_nn_hits, c.nn_queries,        c.motion_checks,
-                                      c.kinematic_rejects,           c.collision_rejects, c.connect_attempts};
-    if constexpr (Memo::enabled) {
-      MemoSearchStats m;
-      m.memo_nn_hits = c.memo_nn_hits;
-      m.collision_memo_hits = c.skipped_checks;
-      m.final_checks = c.final_checks;
-      m.final_check_failures = c.final_failures;
-      m.removed_nodes = c.removed_nodes;
-      result.stats.memo = m;
-      memo.add_stats(result.stats);
-    }
+    fill_search_stats(result, c, memo);
     setup.conclude(result);
     return result;
   };

@@ -1,7 +1,8 @@
 #pragma once
 // One tree of a space-time search, over a nearest index NN and a memo policy Memo (NoMemo or a
-// Morton store's policy, planner/memo_policy.hpp), for the bidirectional and anytime planners.
-// Internal.
+// Morton store's policy, planner/memo_policy.hpp): the tree `rrt`, `rrt-morton` and `st-connect`
+// grow, with Algorithm 1's repair (a motion whose collision check the memo skipped is verified
+// before a path uses it; a bad one removes its subtree) written once here. Internal.
 //
 // A tree grows toward later times in its own frame. A forward tree's frame is real time; a
 // backward tree (rooted at goal states, growing toward the start) uses the mirrored frame
@@ -21,6 +22,7 @@
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/memo/memo_store.hpp"
 #include "mortonplan/nn/nearest_index.hpp"
+#include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
 #include "mortonplan/planner/steering.hpp"
 
@@ -31,6 +33,23 @@ struct SearchCounters {
   std::size_t nn_queries = 0, memo_nn_hits = 0, motion_checks = 0, skipped_checks = 0, kinematic_rejects = 0,
               collision_rejects = 0, connect_attempts = 0, final_checks = 0, final_failures = 0, removed_nodes = 0;
 };
+
+/// A search's statistics from its counters (and the memo's own, when there is one).
+template <class Memo>
+void fill_search_stats(PlanResult& result, const SearchCounters& c, const Memo& memo) {
+  result.stats.search = SearchStats{c.nn_queries + c.memo_nn_hits, c.nn_queries,        c.motion_checks,
+                                    c.kinematic_rejects,           c.collision_rejects, c.connect_attempts};
+  if constexpr (Memo::enabled) {
+    MemoSearchStats m;
+    m.memo_nn_hits = c.memo_nn_hits;
+    m.collision_memo_hits = c.skipped_checks;
+    m.final_checks = c.final_checks;
+    m.final_check_failures = c.final_failures;
+    m.removed_nodes = c.removed_nodes;
+    result.stats.memo = m;
+    memo.add_stats(result.stats);
+  }
+}
 
 /// The bit of a memo node id that names the backward tree.
 inline constexpr std::uint32_t kBackwardTreeBit = 0x80000000u;
@@ -52,6 +71,17 @@ class SearchTree {
   }
 
   bool backward() const { return backward_; }
+  /// Room for `n` nodes in the node vectors and the index: growing them copies them into fresh
+  /// memory at once, which costs milliseconds of page faults in large trees and would overrun the
+  /// deadline; reserved pages are faulted in one by one.
+  void reserve(std::size_t n) {
+    nodes_.reserve(n);
+    real_.reserve(n);
+    verified_.reserve(n);
+    alive_.reserve(n);
+    chain_ok_.reserve(n);
+    if constexpr (requires { index_.reserve(n); }) index_.reserve(n);
+  }
   std::size_t size() const { return nodes_.size(); }
   std::size_t alive_count() const { return nodes_.size() - removed_; }
 
@@ -72,12 +102,17 @@ class SearchTree {
   /// The usable node nearest to `sample` (frame) that is strictly earlier in the frame: the memo's
   /// answer when it has one, else the index's. nullopt when the tree has no such node.
   std::optional<std::uint32_t> nearest(const StateXYT& sample) {
-    auto score = [&](std::uint32_t id) {
-      if ((id & kBackwardTreeBit) != (backward_ ? kBackwardTreeBit : 0u)) return kInf;
-      const std::uint32_t n = id & ~kBackwardTreeBit;
-      return n < nodes_.size() && alive_[n] && nodes_[n].state.t < sample.t
-                 ? distance2_xyt(nodes_[n].state, sample, time_weight_)
-                 : kInf;
+    // The memo scores each entry of a line (the store's share of the work, counted by `profile`):
+    // the tree's data is captured by value, and an id of the other tree, whose tree bit differs,
+    // becomes an index >= 2^31 beyond any node (id ^ mine), so one comparison rejects it.
+    const std::uint32_t mine = backward_ ? kBackwardTreeBit : 0u;
+    const std::uint32_t count = static_cast<std::uint32_t>(nodes_.size());
+    const TreeNode* nodes = nodes_.data();
+    const unsigned char* alive = alive_.data();
+    const double w = time_weight_;
+    auto score = [mine, count, nodes, alive, w, &sample](std::uint32_t id) {
+      const std::uint32_t n = id ^ mine;
+      return n < count && alive[n] && nodes[n].state.t < sample.t ? distance2_xyt(nodes[n].state, sample, w) : kInf;
     };
     if (const auto hit = memo_.nearest(frame(sample), score)) {
       ++c_.memo_nn_hits;
@@ -127,6 +162,19 @@ class SearchTree {
     const std::uint32_t added = push(from, target, real_target, checked);
     memo_.record_node(frame(sample), real_target, added | (backward_ ? kBackwardTreeBit : 0u));
     return added;
+  }
+
+  /// A forward tree's motion from node `from` to the real state `to`, always checked exactly and
+  /// left out of the memo (a goal connection, a wait in the goal). Returns the new node, or nullopt
+  /// when the motion is invalid.
+  std::optional<std::uint32_t> extend_exact(std::uint32_t from, const StateXYT& to) {
+    assert(!backward_);
+    ++c_.motion_checks;
+    if (auto v = validator_.motion_fault(real_[from], to)) {
+      ++(*v == ViolationKind::Collision ? c_.collision_rejects : c_.kinematic_rejects);
+      return std::nullopt;
+    }
+    return push(from, to, to, true);
   }
 
   /// With a memo that verifies on extension: verifies node n's branch before the search builds on
@@ -193,6 +241,7 @@ class SearchTree {
   }
 
   std::uint32_t push(std::uint32_t parent, const StateXYT& s, const StateXYT& real_state, bool checked) {
+    assert(nodes_.size() < kBackwardTreeBit);  // a node index never reaches the memo's tree bit
     nodes_.push_back({s, parent});
     real_.push_back(real_state);
     verified_.push_back(checked ? 1 : 0);
