@@ -36,7 +36,7 @@ find_package(fcl REQUIRED)
 set(MORTONPLAN_WARNINGS -Wall -Wextra -Wpedantic)
 
 # One static library per area; `mortonplan` links them all. Dependencies (each arrow a PUBLIC link):
-#   apps (the CLI) -> eval -> {planner, io}
+#   apps (the CLI), python -> eval -> service -> {planner, io}
 #   planner -> {memo, nn, collision, morton};  memo -> {core, morton};  nn, collision, io -> core
 #   peers (mortonplan_ompl, not installed) -> planner
 #   morton -> nothing (standard library only);  core -> nothing
@@ -108,7 +108,8 @@ mortonplan_area(nn DEPS mortonplan_core nanoflann::nanoflann
 mortonplan_area(memo DEPS mortonplan_core mortonplan_morton)
 mortonplan_area(planner DEPS mortonplan_memo mortonplan_nn mortonplan_collision mortonplan_morton
   nlohmann_json::nlohmann_json)
-mortonplan_area(eval DEPS mortonplan_planner mortonplan_io Threads::Threads)
+mortonplan_area(service DEPS mortonplan_planner mortonplan_io nlohmann_json::nlohmann_json)
+mortonplan_area(eval DEPS mortonplan_service Threads::Threads)
 # Build time only: most of eval's and the CLI's files include nlohmann-json (and the CLI's CLI11);
 # parsing them once per target instead of once per file saves about a fifth of a build.
 if(MORTONPLAN_PCH)

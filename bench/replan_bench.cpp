@@ -12,9 +12,10 @@
 #include <string>
 
 #include "mortonplan/collision/motion_validator.hpp"
-#include "mortonplan/eval/run_config.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace {
 

@@ -24,12 +24,12 @@
 
 #include "fuzz_support.hpp"
 #include "mortonplan/core/text.hpp"
-#include "mortonplan/eval/result_json.hpp"
-#include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/planner/morton_params.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/rrt.hpp"
 #include "mortonplan/planner/rrt_star.hpp"
+#include "mortonplan/service/result_json.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan::fuzz {
 namespace {

@@ -18,9 +18,9 @@
 #include <string_view>
 
 #include "fuzz_support.hpp"
-#include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan::fuzz {
 

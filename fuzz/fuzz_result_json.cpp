@@ -19,7 +19,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "mortonplan/eval/result_json.hpp"
+#include "mortonplan/service/result_json.hpp"
 
 namespace mortonplan::fuzz {
 namespace {

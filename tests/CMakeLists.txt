@@ -58,6 +58,7 @@ mortonplan_area_tests(morton DEPS mortonplan_morton)
 mortonplan_area_tests(memo DEPS mortonplan_memo)
 mortonplan_area_tests(planner DEPS mortonplan_planner mortonplan_io mortonplan_eval
   LONG MemoRobustness.NarrowTimeWindowGates)
+mortonplan_area_tests(service DEPS mortonplan_service PCH <nlohmann/json.hpp>)
 mortonplan_area_tests(eval DEPS mortonplan_eval PCH <nlohmann/json.hpp>
   VALGRIND *UnderValgrind*)
 mortonplan_area_tests(apps DEPS mortonplan_io nlohmann_json::nlohmann_json PCH <nlohmann/json.hpp>)

@@ -18,9 +18,9 @@
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/process.hpp"
-#include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/result_json.hpp"
 
 namespace mortonplan::cli {
 namespace {

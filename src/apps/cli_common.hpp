@@ -15,7 +15,7 @@
 #include "mortonplan/core/files.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
-#include "mortonplan/eval/run_config.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan::cli {
 
@@ -35,7 +35,7 @@ class ParamFlags {
 };
 
 /// The constraint and traffic-rule flags, one per row of constraint_option_specs()
-/// (eval/constraint_options.hpp): --radius, --clearance, --max-speed, --off-road, --ignore-*, ...
+/// (service/constraint_options.hpp): --radius, --clearance, --max-speed, --off-road, --ignore-*, ...
 class ConstraintFlags {
  public:
   void add_to(CLI::App& app);

@@ -12,10 +12,10 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
-#include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/io/commonroad_solution.hpp"
 #include "mortonplan/memo/store_trace.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/result_json.hpp"
 
 namespace mortonplan::cli {
 namespace {

@@ -4,11 +4,11 @@
 #include "cli_common.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/eval/plot_data.hpp"
-#include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/result_json.hpp"
 
 namespace mortonplan::cli {
 namespace {

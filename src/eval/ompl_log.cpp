@@ -13,9 +13,9 @@
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
-#include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/search_params.hpp"
+#include "mortonplan/service/run_config.hpp"
 #include "mortonplan/version.hpp"
 
 namespace mortonplan {

@@ -20,8 +20,8 @@
 #include "mortonplan/eval/detail/dense_check.hpp"
 #include "mortonplan/eval/detail/job_pool.hpp"
 #include "mortonplan/eval/detail/text_table.hpp"
-#include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/memo/store_kind.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan {
 namespace {

@@ -731,6 +731,17 @@ class Reader : detail::XmlInput {
 
 Scenario read_commonroad_string(std::string_view xml, std::string_view name) { return Reader(xml, name).read(); }
 
+Scenario load_scenario_file(const std::string& file, std::uint64_t max_bytes) {
+  std::error_code ec;
+  // A NUL byte ends the name the system sees: "/tmp/a\0b.xml" would be looked up, and named, as "/tmp/a".
+  if (file.find('\0') != std::string::npos) throw InputError(shown_path(file) + ": the file name holds a NUL byte");
+  if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
+  Scenario s = read_commonroad(file, max_bytes);
+  if (s.source_file.empty()) s.source_file = file;
+  return s;
+}
+
 Scenario read_commonroad(const std::filesystem::path& file, std::uint64_t max_bytes) {
   const std::string text = detail::read_text_file(file, "a CommonRoad XML file", max_bytes);
   return read_commonroad_string(text, shown_path(file));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <regex>
 #include <utility>
 
 #include "mortonplan/core/error.hpp"
@@ -245,6 +246,14 @@ Scenario generate_synthetic(const SyntheticConfig& c) {
   p.goals.push_back(g);
   s.problems.push_back(p);
   return s;
+}
+
+std::string config_key(const std::string& benchmark_id, const std::string& fallback) {
+  // "ZAM_Synthetic-l100_T10_N5_s3" (synthetic_name) and "synthetic_l100_T10_N5_s3".
+  static const std::regex synthetic(R"((?:^|[-_])(l[0-9.]+_T[0-9]+_N[0-9]+)_s[0-9]+$)", std::regex::icase);
+  std::smatch m;
+  if (std::regex_search(benchmark_id, m, synthetic)) return m[1].str();
+  return benchmark_id.empty() ? fallback : benchmark_id;
 }
 
 }  // namespace mortonplan

@@ -8,8 +8,8 @@
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/ompl_log.hpp"
-#include "mortonplan/eval/result_json.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/result_json.hpp"
 #include "mortonplan/version.hpp"
 #include "support/expect_throw.hpp"
 

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "mortonplan/collision/path_validator.hpp"
-#include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
+#include "mortonplan/service/run_config.hpp"
 #include "support/plan.hpp"
 
 namespace mortonplan {

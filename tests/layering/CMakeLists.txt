@@ -39,6 +39,10 @@ mortonplan_include_check(planner_cannot_include_eval TARGET mortonplan_planner E
   HEADERS mortonplan/eval/bench_runner.hpp)
 mortonplan_include_check(eval_cannot_include_peers TARGET mortonplan_eval EXPECT fail
   HEADERS mortonplan/peers/ompl_rrt.hpp)
+mortonplan_include_check(service_cannot_include_eval TARGET mortonplan_service EXPECT fail
+  HEADERS mortonplan/eval/bench_runner.hpp)
+mortonplan_include_check(planner_cannot_include_service TARGET mortonplan_planner EXPECT fail
+  HEADERS mortonplan/service/run_config.hpp)
 mortonplan_include_check(test_memo_cannot_include_planner TARGET test_memo EXPECT fail
   HEADERS mortonplan/planner/planner.hpp)
 
@@ -48,7 +52,7 @@ mortonplan_include_check(memo_can_include_morton TARGET mortonplan_memo EXPECT p
 mortonplan_include_check(core_can_include_version TARGET mortonplan_core EXPECT pass
   HEADERS mortonplan/version.hpp)
 mortonplan_include_check(cli_can_include_eval TARGET mortonplan_cli EXPECT pass
-  HEADERS mortonplan/eval/run_config.hpp mortonplan/io/synthetic.hpp mortonplan/memo/memo_store.hpp)
+  HEADERS mortonplan/service/run_config.hpp mortonplan/io/synthetic.hpp mortonplan/memo/memo_store.hpp)
 if(TARGET mortonplan_ompl)
   mortonplan_include_check(cli_can_include_peers TARGET mortonplan_cli EXPECT pass
     HEADERS mortonplan/peers/ompl_rrt.hpp)
@@ -56,7 +60,7 @@ endif()
 
 # Every header of an area compiles with that area's include directories: no header reaches
 # outside what its area links.
-foreach(area core morton io collision nn memo planner eval)
+foreach(area core morton io collision nn memo planner service eval)
   mortonplan_include_check(${area}_headers_stay_in_layer TARGET mortonplan_${area} EXPECT pass
     HEADERS mortonplan/${area}/*.hpp)
 endforeach()

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "mortonplan/eval/result_json.hpp"
-#include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/result_json.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan {
 

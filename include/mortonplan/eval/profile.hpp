@@ -28,7 +28,7 @@
 #include "mortonplan/eval/callgrind.hpp"
 #include "mortonplan/eval/cycle_model.hpp"
 #include "mortonplan/eval/profile_variant.hpp"
-#include "mortonplan/eval/run_config.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan {
 

@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mortonplan/eval/run_config.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan {
 

@@ -23,5 +23,8 @@ Scenario read_commonroad(const std::filesystem::path& file, std::uint64_t max_by
 /// Same, from text in memory; `name` is used in error messages in place of the file name and
 /// stored in Scenario::source_file.
 Scenario read_commonroad_string(std::string_view xml, std::string_view name);
+/// Reads a scenario file (read_commonroad), first refusing what is not a file: InputError "FILE: no
+/// such file" / "FILE: is a directory, expected a scenario file". Scenario::source_file is `file`.
+Scenario load_scenario_file(const std::string& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
 
 }  // namespace mortonplan

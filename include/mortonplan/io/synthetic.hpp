@@ -64,6 +64,10 @@ inline bool is_synthetic(const Scenario& s) { return s.info.author == kSynthetic
 /// The configuration key used in summaries, without the seed: "l100_T10_N5"; other styles add the
 /// style in front and what differs from the defaults behind: "gate-l200_T100_N5_w3", "mixed-l100_T10_N5_exact".
 std::string synthetic_config_key(const SyntheticConfig& config);
+/// The summary group of a scenario, for tables that group runs by configuration: "l100_T10_N5" for a
+/// synthetic benchmark id ending in "l100_T10_N5_s3" (synthetic_name's form, and
+/// "synthetic_l100_T10_N5_s3"), else the benchmark id itself (or `fallback` when the id is empty).
+std::string config_key(const std::string& benchmark_id, const std::string& fallback = "");
 /// The paper's 12 configurations: l in {100, 200} x T in {10, 100} x N in {5, 10, 20} (in that
 /// nesting order, N fastest), seed left at its default.
 std::vector<SyntheticConfig> paper_suite_configs();

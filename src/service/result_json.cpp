@@ -1,4 +1,4 @@
-#include "mortonplan/eval/result_json.hpp"
+#include "mortonplan/service/result_json.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -7,9 +7,9 @@
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/files.hpp"
 #include "mortonplan/core/text.hpp"
-#include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/search_params.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan {
 namespace {

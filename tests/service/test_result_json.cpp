@@ -1,4 +1,4 @@
-// Result JSON round trips and malformed result files; plot data.
+// Result JSON round trips and malformed result files; constraints from options.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,18 +8,18 @@
 #include <random>
 
 #include "mortonplan/core/error.hpp"
-#include "mortonplan/eval/plot_data.hpp"
-#include "mortonplan/eval/result_json.hpp"
-#include "mortonplan/eval/run_config.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/result_json.hpp"
+#include "mortonplan/service/run_config.hpp"
 #include "support/expect_throw.hpp"
 
 namespace mortonplan {
 namespace {
 
 std::filesystem::path temp_file(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("mortonplan-eval-test-" + std::to_string(::getpid()) + "-" + name);
+  return std::filesystem::temp_directory_path() /
+         ("mortonplan-service-test-" + std::to_string(::getpid()) + "-" + name);
 }
 
 void write(const std::filesystem::path& f, const std::string& text) { std::ofstream(f, std::ios::binary) << text; }
@@ -199,35 +199,6 @@ TEST(RunConfig, ConstraintsFromOptions) {
   EXPECT_THROW(planner_params(rrt, {{"nope", "1"}}), InputError);
   EXPECT_THROW(planner_params(rrt, {{"step", "-1"}}), InputError);
   EXPECT_NO_THROW(planner_params_lenient(rrt, {{"nope", "1"}}));
-}
-
-TEST(PlotData, OutlinesAndFrames) {
-  const std::vector<Vec2> circle = outline(Circle{2.0, {1, 1}}, 32);
-  ASSERT_EQ(circle.size(), 32u);
-  for (Vec2 p : circle) EXPECT_NEAR(norm(p - Vec2{1, 1}), 2.0, 1e-12);
-  EXPECT_EQ(outline(Rectangle{4, 2, {0, 0}, 0}).size(), 4u);
-
-  const Scenario s = generate_synthetic({100.0, 10, 5, 3});
-  const Path path = {{0, 0, 0}, {50, 50, 5}, {100, 100, 10}};
-  const nlohmann::json d = make_plot_data(s, 0, path, 0.5, "title");
-  EXPECT_EQ(d["title"], "title");
-  EXPECT_EQ(d["lanelets"].size(), 1u);
-  EXPECT_EQ(d["path"].size(), 3u);
-  EXPECT_EQ(d["goals"].size(), 1u);
-  EXPECT_EQ(d["t_range"][0], 0);
-  EXPECT_EQ(d["t_range"][1], 10);
-  // 5 trajectory obstacles existing on steps 0..10: one frame each per step.
-  EXPECT_EQ(d["obstacles"].size(), 5u * 11u);
-  for (const auto& o : d["obstacles"]) {
-    const int t = o["t"].get<int>();
-    EXPECT_GE(t, 0);
-    EXPECT_LE(t, 10);
-    ASSERT_EQ(o["polygons"].size(), 1u);
-    EXPECT_EQ(o["polygons"][0].size(), 4u);
-  }
-  const nlohmann::json few = make_plot_data(s, 0, path, 0.5, "t", 4);
-  EXPECT_LE(few["obstacles"].size(), 5u * 4u);
-  EXPECT_EQ(few["frame_stride"], 3);
 }
 
 }  // namespace

@@ -13,15 +13,11 @@
 #include "mortonplan/core/files.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
-#include "mortonplan/eval/constraint_options.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/service/constraint_options.hpp"
 
 namespace mortonplan {
-
-/// Reads a scenario file (read_commonroad), first refusing what is not a file: InputError "FILE: no
-/// such file" / "FILE: is a directory, expected a scenario file". Scenario::source_file is `file`.
-Scenario load_scenario_file(const std::string& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
 
 /// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in
 /// bounds; the traffic rules it carries on (docs/semantics.md "Traffic rules"): the lane direction
@@ -64,10 +60,5 @@ void apply_synthetic_options(SyntheticConfig& config, const ParamOverrides& opti
 ParamSet planner_params(const PlannerInfo& info, const ParamOverrides& overrides);
 /// Same, but overrides the planner lacks are skipped (bench with several planners).
 ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& overrides);
-
-/// The summary group of a scenario: "l100_T10_N5" for a synthetic benchmark id ending in
-/// "l100_T10_N5_s3" (e.g. "ZAM_Synthetic-l100_T10_N5_s3"), else the benchmark id itself (or `fallback` when the id is
-/// empty).
-std::string config_key(const std::string& benchmark_id, const std::string& fallback = "");
 
 }  // namespace mortonplan

@@ -1,11 +1,10 @@
-#include "mortonplan/eval/run_config.hpp"
+#include "mortonplan/service/run_config.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <regex>
 #include <utility>
 
 #include "mortonplan/collision/lane_rules.hpp"
@@ -57,17 +56,6 @@ void apply_synthetic_options(SyntheticConfig& c, const ParamOverrides& options) 
   if (gap) c.gap = parse_real_in(*gap, "--gap", 1e-9, 1e6);
   if (window) c.window = static_cast<int>(parse_integer_in(*window, "--window", 1, 100000));
   if (const std::string* v = find("exact-time-goal")) c.exact_time_goal = parse_flag_bool(*v, "exact-time-goal");
-}
-
-Scenario load_scenario_file(const std::string& file, std::uint64_t max_bytes) {
-  std::error_code ec;
-  // A NUL byte ends the name the system sees: "/tmp/a\0b.xml" would be looked up, and named, as "/tmp/a".
-  if (file.find('\0') != std::string::npos) throw InputError(shown_path(file) + ": the file name holds a NUL byte");
-  if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, expected a scenario file");
-  Scenario s = read_commonroad(file, max_bytes);
-  if (s.source_file.empty()) s.source_file = file;
-  return s;
 }
 
 JudgedConstraints judged_constraints(const Scenario& scenario, const std::optional<Constraints>& recorded,
@@ -130,14 +118,6 @@ ParamSet planner_params_lenient(const PlannerInfo& info, const ParamOverrides& o
   for (const auto& [name, value] : overrides)
     if (p.has(name)) p.set(name, value);
   return p;
-}
-
-std::string config_key(const std::string& benchmark_id, const std::string& fallback) {
-  // "ZAM_Synthetic-l100_T10_N5_s3" (io/synthetic.hpp synthetic_name) and "synthetic_l100_T10_N5_s3".
-  static const std::regex synthetic(R"((?:^|[-_])(l[0-9.]+_T[0-9]+_N[0-9]+)_s[0-9]+$)", std::regex::icase);
-  std::smatch m;
-  if (std::regex_search(benchmark_id, m, synthetic)) return m[1].str();
-  return benchmark_id.empty() ? fallback : benchmark_id;
 }
 
 }  // namespace mortonplan

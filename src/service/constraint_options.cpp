@@ -1,4 +1,4 @@
-#include "mortonplan/eval/constraint_options.hpp"
+#include "mortonplan/service/constraint_options.hpp"
 
 #include <algorithm>
 #include <array>
