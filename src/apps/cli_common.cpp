@@ -20,6 +20,7 @@
 #include "mortonplan/eval/process.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/search_params.hpp"
 #include "mortonplan/service/result_json.hpp"
 
 namespace mortonplan::cli {
@@ -154,12 +155,6 @@ std::uint64_t InputLimitFlag::bytes() const {
 
 Scenario load_scenario(const std::string& file, std::uint64_t max_bytes) { return load_scenario_file(file, max_bytes); }
 
-std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t> id, const std::string& file) {
-  if (scenario.problems.empty()) throw InputError(file + ": scenario has no planning problem");
-  if (!id) return 0;
-  return scenario.problem_index(*id);
-}
-
 std::optional<std::string> given_value(const CLI::Option* opt, const std::string& value) {
   if (opt->count() == 0) return std::nullopt;
   return value;
@@ -253,29 +248,30 @@ std::filesystem::path self_binary(const std::string& what) {
   return p;
 }
 
-std::string summary_text(const nlohmann::json& run) {
+std::string summary_text(const PlanningRun& run) {
+  const RunRecord& rec = run.record;
+  const PlanResult& r = run.result;
   std::ostringstream os;
-  os << "scenario     " << run.value("scenario", "") << " (" << run.value("benchmark_id", "") << ", planning problem "
-     << run.value("planning_problem", 0LL) << ")\n";
-  os << "planner      " << run.value("planner", "") << ", seed " << run.value("seed", 0ULL) << "\n";
-  if (const std::optional<Constraints> on = read_result_json(run, "result").constraints) {
-    const std::string rules = traffic_rules_text(*on);
-    os << "rules        " << (rules.empty() ? std::string("none") : rules) << "\n";
-  }
-  os << "status       " << run.value("status", "");
-  if (!run.value("message", "").empty()) os << " (" << run.value("message", "") << ")";
+  os << "scenario     " << rec.scenario << " (" << rec.benchmark_id << ", planning problem " << rec.planning_problem
+     << ")\n";
+  os << "planner      " << rec.planner << ", seed " << rec.seed << "\n";
+  const std::string rules = traffic_rules_text(rec.constraints);
+  os << "rules        " << (rules.empty() ? std::string("none") : rules) << "\n";
+  os << "status       " << (run.solved() ? "solved" : "failed");
+  if (!r.message.empty()) os << " (" << r.message << ")";
   os << "\n";
-  const auto& path = run.at("path");
-  if (!path.empty()) {
-    os << "path         " << path.size() << " waypoints, ends at (" << path.back()[0].get<double>() << ", "
-       << path.back()[1].get<double>() << ") t=" << path.back()[2].get<double>() << " [steps]\n";
-    os << "length       " << run.value("length_xy", 0.0) << " (xy), " << run.value("length_xyt", 0.0) << " (xyt)\n";
+  if (!r.path.empty()) {
+    const StateXYT& end = r.path.back();
+    os << "path         " << r.path.size() << " waypoints, ends at (" << end.x << ", " << end.y << ") t=" << end.t
+       << " [steps]\n";
+    os << "length       " << length_xy(r.path) << " (xy), " << length_xyt(r.path, time_weight_of(rec.params))
+       << " (xyt)\n";
   }
-  os << "time         " << run.value("time_ms", 0.0) << " ms\n";
-  os << "iterations   " << run.value("iterations", 0ULL) << ", tree nodes " << run.value("tree_nodes", 0ULL) << "\n";
-  if (run.contains("stats") && !run["stats"].empty()) {
+  os << "time         " << r.time_ms << " ms\n";
+  os << "iterations   " << r.iterations << ", tree nodes " << r.tree_nodes << "\n";
+  if (const nlohmann::json stats = r.stats.to_json(); !stats.empty()) {
     os << "stats       ";
-    for (const auto& [k, v] : run["stats"].items()) os << " " << k << "=" << v.dump();
+    for (const auto& [k, v] : stats.items()) os << " " << k << "=" << v.dump();
     os << "\n";
   }
   return os.str();

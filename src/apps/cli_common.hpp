@@ -15,6 +15,7 @@
 #include "mortonplan/core/files.hpp"
 #include "mortonplan/core/params.hpp"
 #include "mortonplan/core/scenario.hpp"
+#include "mortonplan/service/planning_service.hpp"
 #include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan::cli {
@@ -75,8 +76,6 @@ class InputLimitFlag {
 };
 
 Scenario load_scenario(const std::string& file, std::uint64_t max_bytes = kDefaultMaxInputBytes);
-/// Problem index: the flag, else `recorded`, else the first problem. Throws when the scenario has none.
-std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t> id, const std::string& file);
 
 /// The value of an option the user gave (also ""), nullopt when not given.
 std::optional<std::string> given_value(const CLI::Option* opt, const std::string& value);
@@ -113,8 +112,8 @@ void draw_with_tool(const std::string& script_name, const nlohmann::json& data, 
 /// Throws InputError unless out ends in .png, .svg or .pdf.
 void check_plot_output(const std::string& out, const std::string& flag);
 
-/// Human summary of a run for the terminal.
-std::string summary_text(const nlohmann::json& run);
+/// Human summary of a run for the terminal, from its typed record.
+std::string summary_text(const PlanningRun& run);
 
 /// Subcommands: each adds itself to the app; run() is called when it was selected. Returns the exit code.
 struct Command {

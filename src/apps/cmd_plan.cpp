@@ -51,10 +51,13 @@ class PlanCommand : public Command {
   }
 
   int run() override {
-    const std::uint64_t seed = seed_opt_->count() ? parse_seed(seed_, "--seed") : 1;
-    const PlannerInfo& info = find_planner(planner_, "--planner");
-    ParamSet params = planner_params(info, params_.given());
-    const ConstraintOptions copt = constraints_.options();
+    PlanOptions options;
+    options.seed = seed_opt_->count() ? parse_seed(seed_, "--seed") : 1;
+    options.planner = planner_;
+    options.params = params_.given();
+    ResolvedPlanner planner = resolve_planner(options);  // before any file is read
+    options.constraints = constraints_.options();
+    options.planning_problem = problem_.id();
     // Every destination before any work (nothing is planned after a usage error), none of them the
     // scenario, and no two of them one file.
     std::vector<UsedFile> taken{{scenario_, "the scenario"}};
@@ -68,15 +71,14 @@ class PlanCommand : public Command {
     check(trace_opt_, trace_, "--trace-store", false);
     const bool tracing = trace_opt_->count() > 0;
     const Scenario scenario = load_scenario(scenario_, limit_.bytes());
-    const std::size_t pi = choose_problem(scenario, problem_.id(), scenario_);
-    PlanRequest req = plan_request(scenario, pi, copt, seed, std::move(params));
+    PlanningRequest req = planning_request(scenario, options, std::move(planner), scenario_);
     StoreTrace trace;
-    if (tracing) req.store_trace = &trace;
-    const PlanResult result = run_planner(info, req);
+    if (tracing) req.request.store_trace = &trace;
+    const PlanningRun run = plan(req);
+    const PlanResult& result = run.result;
 
-    const nlohmann::json doc = run_to_json(result, run_record(req, info.name, scenario_));
-    if (json_ != "-") std::cout << summary_text(doc) << std::flush;
-    if (json_opt_->count()) write_json(doc, json_, "--json");
+    if (json_ != "-") std::cout << summary_text(run) << std::flush;
+    if (json_opt_->count()) write_json(run_to_json(result, run.record), json_, "--json");
     if (tracing) {
       try {
         trace.write(trace_);
@@ -84,10 +86,10 @@ class PlanCommand : public Command {
         throw InputError("--trace-store: " + std::string(e.what()));
       }
     }
-    const bool solved = result.status == PlanStatus::Solved;
+    const bool solved = run.solved();
     if (solution_opt_->count()) {
       if (solved) {
-        write_and_check_solution(scenario, pi, req.constraints, result.path);
+        write_and_check_solution(scenario, run.problem_index, run.record.constraints, result.path);
       } else {
         std::cerr << "mortonplan: --solution: " << solution_ << " not written (no path was found)\n";
       }
@@ -159,39 +161,41 @@ class ValidateCommand : public Command {
                          " (benchmark id '" + scenario.info.benchmark_id + "')");
       const SolutionTrajectory* t = flag_problem ? sol.find(*flag_problem) : nullptr;
       if (!t) t = &sol.trajectories.front();
-      const std::size_t pi = choose_problem(scenario, flag_problem ? flag_problem : t->planning_problem, scenario_);
-      return report(scenario, pi, judged_constraints(scenario, std::nullopt, copt, trust_, result_), t->path, "states");
+      const RecordedPath recorded{t->path, std::nullopt, t->planning_problem, sol.benchmark_id, result_, "solution"};
+      return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, how(copt), false), "states");
     }
     const ResultFile rf = read_result_file(result_, limit_.bytes());
-    // A result names the scenario it was planned on (plan --json writes it): without the name, a path
-    // would be judged on any scenario it is given with.
-    if (rf.benchmark_id.empty())
-      throw InputError(result_ +
-                       ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json "
-                       "writes it; for " +
-                       scenario_ + " it is \"" + scenario.info.benchmark_id + "\")");
-    if (rf.benchmark_id != scenario.info.benchmark_id)
-      throw InputError(result_ + ": a result for scenario '" + rf.benchmark_id + "', not for " + scenario_ +
-                       " (benchmark id '" + scenario.info.benchmark_id + "')");
-    const std::size_t pi = choose_problem(scenario, flag_problem ? flag_problem : rf.planning_problem, scenario_);
-    return report(scenario, pi, judged_constraints(scenario, rf.constraints, copt, trust_, result_), rf.path,
-                  "waypoints");
+    const RecordedPath recorded{rf.path,
+                                rf.constraints,
+                                rf.planning_problem,
+                                rf.benchmark_id.empty() ? std::nullopt : std::optional(rf.benchmark_id),
+                                result_,
+                                "result"};
+    return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, how(copt), true), "waypoints");
   }
 
  private:
+  ValidationOptions how(const ConstraintOptions& copt) const {
+    ValidationOptions v;
+    v.constraints = copt;
+    v.trust_recorded = trust_;
+    v.planning_problem = problem_.id();
+    return v;
+  }
+
   /// "valid: ..." or "invalid: ...", then the line of what it was judged under.
-  static int report(const Scenario& scenario, std::size_t pi, const JudgedConstraints& judged, const Path& path,
-                    const char* what) {
-    const MotionValidator validator(scenario, judged.constraints);
-    const ValidationReport rep = validate_path(validator, scenario.problems[pi], path);
+  static int report(const Scenario& scenario, const RecordedPath& recorded, const ValidationRun& v, const char* what) {
+    const ValidationReport& rep = v.report;
+    const Path& path = recorded.path;
     if (rep.valid) {
-      std::cout << "valid: " << path.size() << " " << what << ", planning problem " << scenario.problems[pi].id;
+      std::cout << "valid: " << path.size() << " " << what << ", planning problem "
+                << scenario.problems[v.problem_index].id;
       if (rep.goal_index) std::cout << ", goal " << *rep.goal_index << " reached";
       std::cout << " at t=" << path.back().t << " [steps]\n";
     } else {
       std::cout << "invalid: " << rep.reason << "\n";
     }
-    std::cout << "judged under " << judged.source << ": " << constraints_text(judged.constraints) << "\n";
+    std::cout << "judged under " << v.judged.source << ": " << constraints_text(v.judged.constraints) << "\n";
     return rep.valid ? 0 : 1;
   }
 

@@ -82,21 +82,16 @@ class DemoCommand : public Command {
     write_commonroad(generate_synthetic(cfg), xml);
     // Plan what is on disk, so that `mortonplan validate` on the written files agrees.
     const Scenario s = read_commonroad(xml);
-    const PlannerInfo& info = find_planner("rrt");
-    PlanRequest req;
-    req.scenario = &s;
-    req.problem_index = choose_problem(s, std::nullopt, xml.string());
-    req.constraints = default_constraints(s);
-    req.seed = seed;
-    req.params = default_params(info);
-    const PlanResult result = run_planner(info, req);
-    const nlohmann::json doc = run_to_json(result, run_record(req, info.name, xml.string()));
-    write_json(doc, json.string(), "--out");
-    std::cout << summary_text(doc);
+    PlanOptions options;  // rrt at its defaults
+    options.seed = seed;
+    const PlanningRun run = plan(planning_request(s, options, resolve_planner(options), xml.string()));
+    const PlanResult& result = run.result;
+    write_json(run_to_json(result, run.record), json.string(), "--out");
+    std::cout << summary_text(run);
     std::string plotted = ", " + png.string();
     try {
-      render_plot(make_plot_data(s, req.problem_index, result.path, req.constraints.radius,
-                                 s.info.benchmark_id + " (" + doc["status"].get<std::string>() + ")"),
+      render_plot(make_plot_data(s, run.problem_index, result.path, run.record.constraints.radius,
+                                 s.info.benchmark_id + " (" + (run.solved() ? "solved" : "failed") + ")"),
                   png);
     } catch (const InputError& e) {
       std::cout << "note: path.png not written: " << e.what() << "\n";

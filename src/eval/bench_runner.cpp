@@ -17,6 +17,7 @@
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/eval/detail/job_pool.hpp"
 #include "mortonplan/eval/detail/text_table.hpp"
+#include "mortonplan/service/planning_service.hpp"
 
 namespace mortonplan {
 namespace {
@@ -227,30 +228,25 @@ BenchOutcome run_bench(const BenchRequest& request) {
     const std::uint64_t seed = job % request.seeds + 1;
     BenchRow& row = rows[job];
     row.config = sj.config;
-    row.record.scenario = sj.label;
-    row.record.benchmark_id = sj.scenario->info.benchmark_id;
-    row.record.planner = infos[p]->name;
-    row.record.seed = seed;
-    row.record.planning_problem = sj.scenario->problems[sj.problem_index].id;
-    row.record.dt = sj.scenario->dt;
-    row.record.constraints = sj.constraints;
-    row.record.params = params[p];
+    PlanningRequest run;  // through the planning service, as plan and Python plan
+    run.planner = infos[p];
+    run.scenario_name = sj.label;
+    PlanRequest& req = run.request;
+    req.scenario = sj.scenario;
+    req.problem_index = sj.problem_index;
+    req.constraints = sj.constraints;
+    req.seed = seed;
+    req.params = params[p];
+    if (request.reuse_setup) req.validator = sj.lent[static_cast<std::size_t>(CommonParams::collision_of(req.params))];
+    row.record = run_record(req, run.planner->name, run.scenario_name);  // an error row keeps its record too
+    row.setup_reused = request.reuse_setup;
     try {
-      PlanRequest req;
-      req.scenario = sj.scenario;
-      req.problem_index = sj.problem_index;
-      req.constraints = sj.constraints;
-      req.seed = seed;
-      req.params = params[p];
-      if (request.reuse_setup)
-        req.validator = sj.lent[static_cast<std::size_t>(CommonParams::collision_of(req.params))];
-      row.setup_reused = request.reuse_setup;
-      row.result = run_planner(*infos[p], req);
-      if (row.result.status == PlanStatus::Solved) {
-        const ValidationReport rep =
-            validate_path(*sj.validator, sj.scenario->problems[sj.problem_index], row.result.path);
-        row.valid = rep.valid;
-        row.validation = rep.reason;
+      // Solved paths are judged with the default collision backend, as `validate` judges them.
+      PlanningRun done = plan(run, sj.validator.get());
+      row.result = std::move(done.result);
+      if (done.validation) {
+        row.valid = done.validation->valid;
+        row.validation = done.validation->reason;
       }
     } catch (const std::exception& e) {
       row.error = true;

@@ -21,6 +21,7 @@
 #include "mortonplan/eval/detail/job_pool.hpp"
 #include "mortonplan/eval/detail/text_table.hpp"
 #include "mortonplan/memo/store_kind.hpp"
+#include "mortonplan/service/planning_service.hpp"
 #include "mortonplan/service/run_config.hpp"
 
 namespace mortonplan {
@@ -220,14 +221,17 @@ StressRun run_stress_case(const StressCase& c) {
   r.c = c;
   try {
     const Scenario scenario = generate_synthetic(c.scenario);
-    PlanRequest req;
+    PlanningRequest run;  // through the planning service
+    run.planner = &find_planner(c.planner);
+    run.scenario_name = scenario.info.benchmark_id;
+    PlanRequest& req = run.request;
     req.scenario = &scenario;
     req.problem_index = 0;
     req.constraints = c.constraints;
     req.seed = c.plan_seed;
     req.params = c.params;
     const double cpu0 = thread_cpu_ms();
-    const PlanResult result = run_planner(find_planner(c.planner), req);
+    const PlanResult result = plan(run).result;
     r.cpu_ms = thread_cpu_ms() - cpu0;
     r.status = result.status;
     r.message = result.message;

@@ -30,6 +30,8 @@
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/search_params.hpp"
+#include "mortonplan/service/planning_service.hpp"
 #include "mortonplan/service/result_json.hpp"
 #include "mortonplan/service/run_config.hpp"
 #include "mortonplan/version.hpp"
@@ -174,19 +176,14 @@ Scenario load_scenario(const py::handle& source, const py::handle& max_input_byt
   return load_scenario_file(*file, limit);
 }
 
-std::size_t choose_problem(const Scenario& scenario, const std::optional<std::int64_t>& id) {
-  const std::string name = scenario.source_file.empty() ? scenario.info.benchmark_id : scenario.source_file;
-  if (scenario.problems.empty()) throw InputError(name + ": scenario has no planning problem");
-  return id ? scenario.problem_index(*id) : 0;
-}
-
-/// The result of plan(): the run's JSON record (what `plan --json` writes) and the path.
+/// The result of plan(): the service's typed run (result and record); JSON only for to_dict() and
+/// to_json(), as `plan --json` writes it.
 struct Result {
-  nlohmann::json doc;
-  Path path;
-  std::size_t problem_index = 0;
+  PlanningRun run;
 
-  bool solved() const { return doc.at("status") == "solved"; }
+  bool solved() const { return run.solved(); }
+  const Path& path() const { return run.result.path; }
+  nlohmann::json doc() const { return run_to_json(run.result, run.record); }
 };
 
 py::array_t<double> path_array(const Path& path) {
@@ -278,12 +275,14 @@ Prepared prepare(const py::object& scenario_obj, const py::kwargs& kwargs) {
 Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::string& planner,
                 const py::object& seed_arg, const std::optional<std::int64_t>& planning_problem,
                 const py::object& solution, const py::kwargs& kwargs) {
-  const std::uint64_t seed = static_cast<std::uint64_t>(
+  PlanOptions options;
+  options.seed = static_cast<std::uint64_t>(
       parse_integer_in(option_text(seed_arg, "--seed"), "--seed", 0, std::numeric_limits<long long>::max()));
-  const PlannerInfo& info = find_planner(planner, "--planner");
-  ConstraintOptions copt;
-  ParamOverrides overrides;
-  const std::vector<std::string> constraint_options = split_options(kwargs, copt, &overrides);
+  options.planner = planner;
+  options.planning_problem = planning_problem;
+  find_planner(planner, "--planner");  // the name first, as the CLI checks it
+  ParamOverrides& overrides = options.params;
+  const std::vector<std::string> constraint_options = split_options(kwargs, options.constraints, &overrides);
   if (prepared) {
     if (!constraint_options.empty())
       throw InputError("--" + constraint_options.front() +
@@ -294,7 +293,7 @@ Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::s
       overrides.emplace_back("collision", std::string(choice_name<CollisionBackend>(kCollisionBackendChoices,
                                                                                     prepared->validator->backend())));
   }
-  const ParamSet params = planner_params(info, overrides);
+  ResolvedPlanner resolved = resolve_planner(options);
   std::optional<std::string> solution_file;
   if (!solution.is_none()) {
     solution_file = as_path(solution, "--solution");
@@ -304,22 +303,16 @@ Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::s
     if (!scenario.source_file.empty()) used.push_back({scenario.source_file, "the scenario"});
     check_output_path(*solution_file, "--solution", used);
   }
-  const std::size_t pi = choose_problem(scenario, planning_problem);
-  PlanRequest req = plan_request(scenario, pi, copt, seed, params);
+  PlanningRequest req = planning_request(scenario, options, std::move(resolved));
   if (prepared) {
-    req.constraints = prepared->validator->constraints();
-    req.validator = prepared->validator.get();
+    req.request.constraints = prepared->validator->constraints();
+    req.request.validator = prepared->validator.get();
   }
   Result out;
-  out.problem_index = pi;
   {
     py::gil_scoped_release release;
-    PlanResult result = run_planner(info, req);
-    out.doc = run_to_json(
-        result,
-        run_record(req, info.name, scenario.source_file.empty() ? scenario.info.benchmark_id : scenario.source_file));
-    out.path = std::move(result.path);
-    if (solution_file && out.solved()) write_solution(scenario, pi, out.path, *solution_file);
+    out.run = mortonplan::plan(req);
+    if (solution_file && out.solved()) write_solution(scenario, out.run.problem_index, out.path(), *solution_file);
   }
   return out;
 }
@@ -359,57 +352,53 @@ struct Validation {
   std::string judged_under;  ///< "the result's: radius 0, ..." (validate's output line)
 };
 
-/// What validate() checks: the path and the constraints and problem recorded with it, if any.
+/// What validate() checks: the path and what it recorded (constraints, problem, scenario), and whether
+/// it must name its scenario (a result file must).
 struct Checked {
-  Path path;
-  std::optional<Constraints> constraints;
-  std::optional<std::int64_t> planning_problem;
-  std::string benchmark_id;
-  std::string what;  ///< for messages: the file, or "path"
+  RecordedPath recorded;
+  bool require_benchmark_id = false;
 };
 
 Checked checked_input(const py::handle& what, const std::optional<std::int64_t>& problem, std::uint64_t limit) {
   Checked c;
+  RecordedPath& r = c.recorded;
   if (py::isinstance<Result>(what)) {
-    const Result& r = what.cast<const Result&>();
-    c.path = r.path;
-    const ResultFile rf = read_result_json(r.doc, "result");
-    c.constraints = rf.constraints;
-    c.planning_problem = rf.planning_problem;
-    c.benchmark_id = rf.benchmark_id;
-    c.what = "result";
-    if (c.path.empty()) throw InputError("result: the run found no path (status " + rf.status + ")");
+    const Result& res = what.cast<const Result&>();
+    if (!res.solved()) throw InputError("result: the run found no path (status failed)");
+    r.path = res.path();
+    r.constraints = res.run.record.constraints;
+    r.planning_problem = res.run.record.planning_problem;
+    r.benchmark_id = res.run.record.benchmark_id;
+    r.name = "result";
     return c;
   }
   if (const std::optional<std::string> file = as_path(what, "validate")) {
-    c.what = shown_path(*file);
+    r.name = shown_path(*file);
     std::error_code ec;
-    if (file->find('\0') != std::string::npos) throw InputError(c.what + ": the file name holds a NUL byte");
+    if (file->find('\0') != std::string::npos) throw InputError(r.name + ": the file name holds a NUL byte");
     if (std::filesystem::is_directory(*file, ec))
-      throw InputError(c.what + ": is a directory, expected a result JSON file or a CommonRoad solution file");
-    if (!std::filesystem::exists(*file, ec)) throw InputError(c.what + ": no such file");
+      throw InputError(r.name + ": is a directory, expected a result JSON file or a CommonRoad solution file");
+    if (!std::filesystem::exists(*file, ec)) throw InputError(r.name + ": no such file");
     if (file_looks_like_xml(*file)) {
       const SolutionFile sf = read_solution(*file, limit);
       const SolutionTrajectory* tr = problem ? sf.find(*problem) : &sf.trajectories.front();
       if (!tr) throw InputError(*file + ": no trajectory for planning problem " + std::to_string(*problem));
-      c.path = tr->path;
-      c.planning_problem = tr->planning_problem;
-      c.benchmark_id = sf.benchmark_id;
+      r.path = tr->path;
+      r.planning_problem = tr->planning_problem;
+      r.benchmark_id = sf.benchmark_id;
+      r.noun = "solution";
     } else {
       const ResultFile rf = read_result_file(*file, limit);
-      if (rf.benchmark_id.empty())
-        throw InputError(c.what +
-                         ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json "
-                         "writes it)");
-      c.path = rf.path;
-      c.constraints = rf.constraints;
-      c.planning_problem = rf.planning_problem;
-      c.benchmark_id = rf.benchmark_id;
+      r.path = rf.path;
+      r.constraints = rf.constraints;
+      r.planning_problem = rf.planning_problem;
+      if (!rf.benchmark_id.empty()) r.benchmark_id = rf.benchmark_id;
+      c.require_benchmark_id = true;
     }
     return c;
   }
-  c.path = path_from_array(what);
-  c.what = "path";
+  r.path = path_from_array(what);
+  r.name = "path";
   return c;
 }
 
@@ -418,38 +407,28 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
 Validation validate_run(const Scenario& scenario, const Prepared* prepared, const py::handle& what,
                         const std::optional<std::int64_t>& problem, bool trust, std::uint64_t limit,
                         const py::kwargs& kwargs) {
-  ConstraintOptions copt;
-  const std::vector<std::string> given = split_options(kwargs, copt, nullptr);
+  ValidationOptions how;
+  const std::vector<std::string> given = split_options(kwargs, how.constraints, nullptr);
   if (prepared && !given.empty())
     throw InputError("--" + given.front() + ": a Prepared scenario validates under the constraints given to prepare()");
+  how.trust_recorded = trust;
+  how.planning_problem = problem;
+  how.prepared = prepared ? prepared->validator.get() : nullptr;
   const Checked in = checked_input(what, problem, limit);
-  if (!in.benchmark_id.empty() && in.benchmark_id != scenario.info.benchmark_id)
-    throw InputError(in.what + ": a result for scenario '" + in.benchmark_id + "', not for " +
-                     (scenario.source_file.empty() ? "this scenario" : scenario.source_file) + " (benchmark id '" +
-                     scenario.info.benchmark_id + "')");
-  const std::size_t pi = choose_problem(scenario, problem ? problem : in.planning_problem);
-  if (prepared && in.constraints && !(*in.constraints == prepared->validator->constraints()))
-    throw InputError(in.what + ": planned under other constraints (" +
-                     constraints_to_json(*in.constraints, scenario.dt).dump() + ") than the Prepared's (" +
-                     constraints_to_json(prepared->validator->constraints(), scenario.dt).dump() +
-                     "); validate it on the scenario instead");
+  const std::string name = scenario.source_file.empty() ? "this scenario" : scenario.source_file;
+  ValidationRun run;
+  {
+    py::gil_scoped_release release;
+    run = validate_recorded(scenario, name, in.recorded, how, in.require_benchmark_id);
+  }
   Validation v;
-  v.planning_problem = scenario.problems[pi].id;
+  v.valid = run.report.valid;
+  v.reason = run.report.reason;
+  v.goal_index = run.report.goal_index;
+  v.planning_problem = scenario.problems[run.problem_index].id;
   v.dt = scenario.dt;
-  // The constraints as the CLI's validate judges (judged_constraints): the result's own where they ask
-  // at least as much as the scenario's defaults, else refused unless trusted; a Prepared's.
-  JudgedConstraints judged{prepared ? prepared->validator->constraints() : Constraints{}, "the Prepared scenario's"};
-  if (!prepared) judged = judged_constraints(scenario, in.constraints, copt, trust, in.what);
-  v.constraints = judged.constraints;
-  v.judged_under = judged.source + ": " + constraints_text(judged.constraints);
-  py::gil_scoped_release release;
-  std::optional<MotionValidator> own;
-  if (!prepared) own.emplace(scenario, judged.constraints);
-  const MotionValidator& validator = prepared ? *prepared->validator : *own;
-  const ValidationReport rep = validate_path(validator, scenario.problems[pi], in.path);
-  v.valid = rep.valid;
-  v.reason = rep.reason;
-  v.goal_index = rep.goal_index;
+  v.constraints = run.judged.constraints;
+  v.judged_under = run.judged.source + ": " + constraints_text(run.judged.constraints);
   return v;
 }
 
@@ -567,30 +546,32 @@ PYBIND11_MODULE(mortonplan, m) {
       .def("__repr__", &scenario_repr);
 
   py::class_<Result>(m, "Result", "What plan() returns: the run as `mortonplan plan --json` records it.")
-      .def_property_readonly("status", [](const Result& r) { return r.doc.at("status").get<std::string>(); })
+      .def_property_readonly("status", [](const Result& r) { return std::string(r.solved() ? "solved" : "failed"); })
       .def_property_readonly("solved", &Result::solved)
       .def_property_readonly(
-          "path", [](const Result& r) { return path_array(r.path); }, "N x 3 array of waypoints (x, y, t)")
+          "path", [](const Result& r) { return path_array(r.path()); }, "N x 3 array of waypoints (x, y, t)")
       .def_property_readonly(
-          "length", [](const Result& r) { return r.doc.at("length_xy").get<double>(); }, "planar length [map units]")
-      .def_property_readonly("length_xyt", [](const Result& r) { return r.doc.at("length_xyt").get<double>(); })
+          "length", [](const Result& r) { return length_xy(r.path()); }, "planar length [map units]")
+      .def_property_readonly("length_xyt",
+                             [](const Result& r) { return length_xyt(r.path(), time_weight_of(r.run.record.params)); })
       .def_property_readonly(
-          "time_ms", [](const Result& r) { return r.doc.at("time_ms").get<double>(); },
+          "time_ms", [](const Result& r) { return r.run.result.time_ms; },
           "in-process planning time, as `plan --json` reports it [ms]")
-      .def_property_readonly("iterations", [](const Result& r) { return r.doc.at("iterations").get<std::size_t>(); })
-      .def_property_readonly("tree_nodes", [](const Result& r) { return r.doc.at("tree_nodes").get<std::size_t>(); })
-      .def_property_readonly("stats", [](const Result& r) { return to_python(r.doc.at("stats")); })
-      .def_property_readonly("message", [](const Result& r) { return r.doc.at("message").get<std::string>(); })
-      .def_property_readonly("planner", [](const Result& r) { return r.doc.at("planner").get<std::string>(); })
-      .def_property_readonly("seed", [](const Result& r) { return r.doc.at("seed").get<std::uint64_t>(); })
-      .def_property_readonly("planning_problem",
-                             [](const Result& r) { return r.doc.at("planning_problem").get<std::int64_t>(); })
-      .def_property_readonly("constraints", [](const Result& r) { return to_python(r.doc.at("constraints")); })
-      .def_property_readonly("params", [](const Result& r) { return to_python(r.doc.at("params")); })
+      .def_property_readonly("iterations", [](const Result& r) { return r.run.result.iterations; })
+      .def_property_readonly("tree_nodes", [](const Result& r) { return r.run.result.tree_nodes; })
+      .def_property_readonly("stats", [](const Result& r) { return to_python(r.run.result.stats.to_json()); })
+      .def_property_readonly("message", [](const Result& r) { return r.run.result.message; })
+      .def_property_readonly("planner", [](const Result& r) { return r.run.record.planner; })
+      .def_property_readonly("seed", [](const Result& r) { return r.run.record.seed; })
+      .def_property_readonly("planning_problem", [](const Result& r) { return r.run.record.planning_problem; })
+      .def_property_readonly(
+          "constraints",
+          [](const Result& r) { return to_python(constraints_to_json(r.run.record.constraints, r.run.record.dt)); })
+      .def_property_readonly("params", [](const Result& r) { return to_python(params_to_json(r.run.record.params)); })
       .def(
-          "to_dict", [](const Result& r) { return to_python(r.doc); }, "the whole record as a dict")
+          "to_dict", [](const Result& r) { return to_python(r.doc()); }, "the whole record as a dict")
       .def(
-          "to_json", [](const Result& r) { return json_text(r.doc); }, "the record as `plan --json` writes it")
+          "to_json", [](const Result& r) { return json_text(r.doc()); }, "the record as `plan --json` writes it")
       .def(
           "write_solution",
           [](const Result& r, const py::object& scenario, const py::object& file) {
@@ -598,16 +579,15 @@ PYBIND11_MODULE(mortonplan, m) {
             const std::optional<std::string> f = as_path(file);
             if (!f) throw InputError("--solution: expected a file name or a path");
             if (!r.solved()) throw InputError("--solution: the run found no path, there is no solution to write");
-            write_solution(s, r.problem_index, r.path, *f);
+            write_solution(s, r.run.problem_index, r.path(), *f);
           },
           py::arg("scenario"), py::arg("file"), "writes the path as a CommonRoad solution file (docs/commonroad.md)")
       .def("__repr__", [](const Result& r) {
         std::ostringstream o;
-        o << "<mortonplan.Result " << r.doc.at("planner").get<std::string>() << " seed "
-          << r.doc.at("seed").get<std::uint64_t>() << ": " << r.doc.at("status").get<std::string>();
-        if (r.solved())
-          o << ", " << r.path.size() << " waypoints, length " << format_shortest(r.doc.at("length_xy").get<double>());
-        o << ", " << format_shortest(r.doc.at("time_ms").get<double>()) << " ms>";
+        o << "<mortonplan.Result " << r.run.record.planner << " seed " << r.run.record.seed << ": "
+          << (r.solved() ? "solved" : "failed");
+        if (r.solved()) o << ", " << r.path().size() << " waypoints, length " << format_shortest(length_xy(r.path()));
+        o << ", " << format_shortest(r.run.result.time_ms) << " ms>";
         return o.str();
       });
 
@@ -650,7 +630,7 @@ PYBIND11_MODULE(mortonplan, m) {
         "Reads a CommonRoad scenario (2020a or 2018b) from a file name, a path, or an XML string (text "
         "starting with '<'). A file or string over max_input_bytes (default 256 MiB) is refused at once.");
   m.def("planners", &planners, "The planners, each {name, description, params: [{name, kind, default, ...}]}.");
-  m.def("plan", &plan, py::arg("scenario"), py::arg("planner") = "rrt", py::arg("seed") = 1,
+  m.def("plan", &mortonplan::python::plan, py::arg("scenario"), py::arg("planner") = "rrt", py::arg("seed") = 1,
         py::arg("planning_problem") = py::none(), py::arg("solution") = py::none(),
         "Plans a path on a Scenario, or on a Prepared one (prepare()). Keyword arguments are the CLI's planner "
         "parameters and constraint options with '_' for '-' (max_iterations=1000, time_limit=2.5, "

@@ -1,0 +1,83 @@
+#include "mortonplan/service/planning_service.hpp"
+
+#include <utility>
+
+#include "mortonplan/core/error.hpp"
+
+namespace mortonplan {
+namespace {
+
+std::string name_of(const Scenario& scenario, const std::string& given) {
+  if (!given.empty()) return given;
+  return scenario.source_file.empty() ? scenario.info.benchmark_id : scenario.source_file;
+}
+
+}  // namespace
+
+std::size_t choose_problem(const Scenario& scenario, std::optional<std::int64_t> id, const std::string& name) {
+  if (scenario.problems.empty()) throw InputError(name + ": scenario has no planning problem");
+  if (!id) return 0;
+  return scenario.problem_index(*id);
+}
+
+ResolvedPlanner resolve_planner(const PlanOptions& options) {
+  ResolvedPlanner r;
+  r.info = &find_planner(options.planner, "--planner");
+  r.params = planner_params(*r.info, options.params);
+  return r;
+}
+
+PlanningRequest planning_request(const Scenario& scenario, const PlanOptions& options, ResolvedPlanner planner,
+                                 std::string scenario_name) {
+  PlanningRequest r;
+  r.scenario_name = name_of(scenario, scenario_name);
+  r.planner = planner.info;
+  const std::size_t pi = choose_problem(scenario, options.planning_problem, r.scenario_name);
+  r.request = plan_request(scenario, pi, options.constraints, options.seed, std::move(planner.params));
+  return r;
+}
+
+PlanningRun plan(const PlanningRequest& request, const MotionValidator* judge) {
+  PlanningRun run;
+  run.problem_index = request.request.problem_index;
+  run.record = run_record(request.request, request.planner->name, request.scenario_name);
+  run.result = run_planner(*request.planner, request.request);
+  if (judge && run.solved())
+    run.validation = validate_path(*judge, request.request.scenario->problems[run.problem_index], run.result.path);
+  return run;
+}
+
+ValidationRun validate_recorded(const Scenario& scenario, const std::string& scenario_name, const RecordedPath& path,
+                                const ValidationOptions& options, bool require_benchmark_id) {
+  const std::string& id = scenario.info.benchmark_id;
+  if (path.benchmark_id && *path.benchmark_id != id)
+    throw InputError(path.name + ": a " + path.noun + " for scenario '" + *path.benchmark_id + "', not for " +
+                     scenario_name + " (benchmark id '" + id + "')");
+  // A result names the scenario it was planned on (plan --json writes it): without the name, a path
+  // would be judged on any scenario it is given with.
+  if (!path.benchmark_id && require_benchmark_id)
+    throw InputError(path.name + ": no \"benchmark_id\": a result names the scenario it was planned on (plan --json " +
+                     "writes it; for " + scenario_name + " it is \"" + id + "\")");
+  ValidationRun v;
+  v.problem_index = choose_problem(
+      scenario, options.planning_problem ? options.planning_problem : path.planning_problem, scenario_name);
+  const PlanningProblem& problem = scenario.problems[v.problem_index];
+  if (options.prepared) {
+    // A validator built once judges under its own constraints: a result planned under others is
+    // refused rather than judged under constraints it was not planned for.
+    const Constraints& own = options.prepared->constraints();
+    if (path.constraints && !(*path.constraints == own))
+      throw InputError(path.name + ": planned under other constraints (" +
+                       json_text(constraints_to_json(*path.constraints, scenario.dt)) + ") than the Prepared's (" +
+                       json_text(constraints_to_json(own, scenario.dt)) + "); validate it on the scenario instead");
+    v.judged = {own, "the Prepared scenario's"};
+    v.report = validate_path(*options.prepared, problem, path.path);
+    return v;
+  }
+  v.judged = judged_constraints(scenario, path.constraints, options.constraints, options.trust_recorded, path.name);
+  const MotionValidator validator(scenario, v.judged.constraints);
+  v.report = validate_path(validator, problem, path.path);
+  return v;
+}
+
+}  // namespace mortonplan
