@@ -215,7 +215,8 @@ if(MORTONPLAN_PYTHON)
   if(Python_FOUND AND pybind11_FOUND)
     set(MORTONPLAN_HAVE_PYTHON ON)
     # NO_EXTRAS: no LTO (the areas are static archives built without it) and no stripping.
-    pybind11_add_module(mortonplan_python MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/src/python/module.cpp)
+    pybind11_add_module(mortonplan_python MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/src/python/module.cpp
+      ${PROJECT_SOURCE_DIR}/src/python/arguments.cpp ${PROJECT_SOURCE_DIR}/src/python/bindings.cpp)
     set_target_properties(mortonplan_python PROPERTIES OUTPUT_NAME mortonplan CXX_VISIBILITY_PRESET hidden
       VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
     target_link_libraries(mortonplan_python PRIVATE mortonplan_eval)

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "api.hpp"
+#include "arguments.hpp"
 #include "mortonplan/collision/collision_backend.hpp"
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/collision/path_validator.hpp"
@@ -39,122 +41,7 @@
 #include "mortonplan/peers/ompl_rrt.hpp"
 #endif
 
-namespace py = pybind11;
-
 namespace mortonplan::python {
-namespace {
-
-/// nlohmann JSON -> Python (dict, list, int, float, str, bool, None).
-py::object to_python(const nlohmann::json& j) {
-  switch (j.type()) {
-    case nlohmann::json::value_t::object: {
-      py::dict d;
-      for (const auto& [k, v] : j.items()) d[py::str(k)] = to_python(v);
-      return d;
-    }
-    case nlohmann::json::value_t::array: {
-      py::list l;
-      for (const auto& v : j) l.append(to_python(v));
-      return l;
-    }
-    case nlohmann::json::value_t::string:
-      return py::str(j.get<std::string>());
-    case nlohmann::json::value_t::boolean:
-      return py::bool_(j.get<bool>());
-    case nlohmann::json::value_t::number_integer:
-      return py::int_(j.get<std::int64_t>());
-    case nlohmann::json::value_t::number_unsigned:
-      return py::int_(j.get<std::uint64_t>());
-    case nlohmann::json::value_t::number_float:
-      return py::float_(j.get<double>());
-    default:
-      return py::none();
-  }
-}
-
-/// The Python type name of an argument, for messages.
-std::string type_name(const py::handle& h) { return py::str(py::type::of(h).attr("__name__")).cast<std::string>(); }
-
-/// A Python str as UTF-8. A str that is not Unicode text (it holds a lone surrogate, which UTF-8
-/// cannot encode) is an InputError naming `what`, where pybind11's cast says only "Unable to cast".
-std::string utf8(const py::handle& s, const std::string& what) {
-  Py_ssize_t n = 0;
-  const char* p = PyUnicode_AsUTF8AndSize(s.ptr(), &n);
-  if (p == nullptr) {
-    PyErr_Clear();
-    throw InputError(what + ": the text holds a lone surrogate: not Unicode text");
-  }
-  return std::string(p, static_cast<std::size_t>(n));
-}
-
-/// A keyword argument's value as the text a CLI flag would carry: bool -> "true"/"false", int ->
-/// decimal, float -> Python's repr (shortest round trip), str as is. `flag` is "--name" for messages.
-std::string option_text(const py::handle& value, const std::string& flag) {
-  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
-  if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
-  if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
-  if (py::isinstance<py::str>(value)) return utf8(value, flag);
-  throw InputError(flag + ": expected a number, a bool or a string, got " + type_name(value));
-}
-
-/// A keyword name as a flag name: max_iterations -> max-iterations.
-std::string flag_name(std::string name) {
-  for (char& c : name)
-    if (c == '_') c = '-';
-  return name;
-}
-
-/// A path argument: str, bytes or os.PathLike, as the file system's bytes (os.fsencode: a str's
-/// undecodable bytes, held as surrogates, are those bytes again). nullopt for another type; a str that
-/// no file name can be (a lone surrogate fsencode cannot map) is an InputError naming `what`.
-std::optional<std::string> as_path(const py::handle& h, const std::string& what = "path") {
-  if (!py::isinstance<py::str>(h) && !py::isinstance<py::bytes>(h) && !py::hasattr(h, "__fspath__"))
-    return std::nullopt;
-  try {
-    return py::module_::import("os").attr("fsencode")(h).cast<std::string>();
-  } catch (const py::error_already_set&) {
-    throw InputError(what + ": not a file name (it holds a character the file system cannot encode)");
-  }
-}
-
-/// Arguments of the wrong Python type raise a one-line TypeError naming the function and the argument
-/// (pybind11's own overload error lists every signature over several lines).
-[[noreturn]] void wrong_type(const std::string& function, const std::string& argument, const std::string& expected,
-                             const py::handle& got) {
-  throw py::type_error(function + "(): " + argument + ": expected " + expected + ", got " + type_name(got));
-}
-
-const Scenario& scenario_arg(const py::handle& h, const std::string& function) {
-  if (!py::isinstance<Scenario>(h)) wrong_type(function, "scenario", "a mortonplan.Scenario", h);
-  return h.cast<const Scenario&>();
-}
-
-std::string string_arg(const py::handle& h, const std::string& function, const std::string& argument) {
-  if (!py::isinstance<py::str>(h)) wrong_type(function, argument, "a str", h);
-  return utf8(h, function + "(): " + argument);
-}
-
-/// max_input_bytes: None (the default limit) or an int in [1, 2^40], as --max-input-bytes.
-std::uint64_t input_limit_arg(const py::handle& h, const std::string& function) {
-  if (h.is_none()) return kDefaultMaxInputBytes;
-  if (!py::isinstance<py::int_>(h) || py::isinstance<py::bool_>(h))
-    wrong_type(function, "max_input_bytes", "None or an int", h);
-  return static_cast<std::uint64_t>(parse_integer_in(py::str(h).cast<std::string>(), "--max-input-bytes", 1,
-                                                     static_cast<long long>(kMaxInputBytesLimit)));
-}
-
-/// planning_problem: None or an int (a planning problem's id).
-std::optional<std::int64_t> problem_arg(const py::handle& h, const std::string& function) {
-  if (h.is_none()) return std::nullopt;
-  if (!py::isinstance<py::int_>(h) || py::isinstance<py::bool_>(h))
-    wrong_type(function, "planning_problem", "None or an int (a planning problem's id)", h);
-  try {
-    return h.cast<std::int64_t>();
-  } catch (const py::cast_error&) {
-    throw InputError("planning_problem: " + py::str(h).cast<std::string>() + " is not a planning problem id");
-  }
-}
-
 /// load_scenario(path_or_xml): a str whose first non-blank character is '<' is XML, anything else a file.
 Scenario load_scenario(const py::handle& source, const py::handle& max_input_bytes) {
   const std::uint64_t limit = input_limit_arg(max_input_bytes, "load_scenario");
@@ -175,77 +62,6 @@ Scenario load_scenario(const py::handle& source, const py::handle& max_input_byt
   py::gil_scoped_release release;
   return load_scenario_file(*file, limit);
 }
-
-/// The result of plan(): the service's typed run (result and record); JSON only for to_dict() and
-/// to_json(), as `plan --json` writes it.
-struct Result {
-  PlanningRun run;
-
-  bool solved() const { return run.solved(); }
-  const Path& path() const { return run.result.path; }
-  nlohmann::json doc() const { return run_to_json(run.result, run.record); }
-};
-
-py::array_t<double> path_array(const Path& path) {
-  py::array_t<double> a({static_cast<py::ssize_t>(path.size()), static_cast<py::ssize_t>(3)});
-  auto m = a.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    m(i, 0) = path[i].x;
-    m(i, 1) = path[i].y;
-    m(i, 2) = path[i].t;
-  }
-  return a;
-}
-
-/// An N x 3 array-like of finite numbers -> Path. Throws InputError "path: ...".
-Path path_from_array(const py::handle& h) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> a;
-  try {
-    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
-  } catch (const py::error_already_set&) {
-    throw InputError("path: expected an N x 3 array of (x, y, t)");
-  }
-  if (!a || a.ndim() != 2 || a.shape(1) != 3) throw InputError("path: expected an N x 3 array of (x, y, t)");
-  Path p;
-  auto r = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
-    const StateXYT s{r(i, 0), r(i, 1), r(i, 2)};
-    if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.t))
-      throw InputError("path: waypoint " + std::to_string(i) + " is not three finite numbers");
-    p.push_back(s);
-  }
-  if (p.empty()) throw InputError("path: expected at least one waypoint");
-  return p;
-}
-
-/// Splits keyword arguments into constraint options and planner parameter overrides (by flag name).
-/// Returns the flag names of the constraint options given.
-std::vector<std::string> split_options(const py::kwargs& kwargs, ConstraintOptions& constraints,
-                                       ParamOverrides* params) {
-  std::vector<std::string> given;
-  for (const auto& [key, value] : kwargs) {
-    const std::string name = flag_name(utf8(key, "keyword argument"));
-    const std::string text = option_text(value, "--" + name);
-    if (is_constraint_option(name)) {
-      set_constraint_option(constraints, name, text);
-      given.push_back(name);
-    } else if (params) {
-      params->emplace_back(name, text);
-    } else {
-      throw InputError("--" + name + ": not a constraint option (the options: --" +
-                       join(constraint_option_names(), ", --") + ")");
-    }
-  }
-  return given;
-}
-
-/// What prepare() returns: a scenario's validator (its collision world, drivable area, lane rules
-/// and stop lines) built once under its constraints, for many plan() calls (PlanRequest::validator).
-struct Prepared {
-  py::object scenario_ref;  ///< the Python Scenario, kept alive while the validator refers to it
-  const Scenario* scenario = nullptr;
-  std::unique_ptr<const MotionValidator> validator;
-};
 
 Prepared prepare(const py::object& scenario_obj, const py::kwargs& kwargs) {
   const Scenario& scenario = scenario_arg(scenario_obj, "prepare");
@@ -341,16 +157,6 @@ Result plan(const py::object& scenario, const py::object& planner, const py::obj
   const Target target = target_arg(scenario, "plan");
   return plan_run(target.scenario, target.prepared, name, seed_arg, problem, solution, kwargs);
 }
-
-struct Validation {
-  bool valid = false;
-  std::string reason;
-  std::optional<std::size_t> goal_index;
-  std::int64_t planning_problem = 0;
-  Constraints constraints;   ///< what the path was judged under
-  double dt = 0.0;           ///< the scenario's, for constraints' units
-  std::string judged_under;  ///< "the result's: radius 0, ..." (validate's output line)
-};
 
 /// What validate() checks: the path and what it recorded (constraints, problem, scenario), and whether
 /// it must name its scenario (a result file must).
@@ -494,7 +300,6 @@ std::string scenario_repr(const Scenario& s) {
   return o.str();
 }
 
-}  // namespace
 }  // namespace mortonplan::python
 
 PYBIND11_MODULE(mortonplan, m) {
@@ -517,153 +322,8 @@ PYBIND11_MODULE(mortonplan, m) {
     }
   });
 
-  py::class_<Scenario>(m, "Scenario", "A CommonRoad scenario (immutable from Python).")
-      .def_property_readonly("benchmark_id", [](const Scenario& s) { return s.info.benchmark_id; })
-      .def_property_readonly("version", [](const Scenario& s) { return s.info.version; })
-      .def_property_readonly(
-          "dt", [](const Scenario& s) { return s.dt; }, "time step [s]")
-      .def_property_readonly("source", [](const Scenario& s) { return s.source_file; })
-      .def_property_readonly("obstacles", [](const Scenario& s) { return s.obstacles.size(); })
-      .def_property_readonly("lanelets", [](const Scenario& s) { return s.lanelets.size(); })
-      .def_property_readonly("planning_problems",
-                             [](const Scenario& s) {
-                               std::vector<std::int64_t> ids;
-                               for (const PlanningProblem& p : s.problems) ids.push_back(p.id);
-                               return ids;
-                             })
-      .def_property_readonly("synthetic", [](const Scenario& s) { return is_synthetic(s); })
-      .def(
-          "to_xml", [](const Scenario& s) { return write_commonroad_string(s); },
-          "the scenario as CommonRoad 2020a XML")
-      .def(
-          "write",
-          [](const Scenario& s, const py::object& file) {
-            const std::optional<std::string> f = as_path(file);
-            if (!f) throw InputError("write: expected a file name or a path");
-            write_commonroad(s, *f);
-          },
-          py::arg("file"), "writes the scenario as a CommonRoad 2020a file")
-      .def("__repr__", &scenario_repr);
-
-  py::class_<Result>(m, "Result", "What plan() returns: the run as `mortonplan plan --json` records it.")
-      .def_property_readonly("status", [](const Result& r) { return std::string(r.solved() ? "solved" : "failed"); })
-      .def_property_readonly("solved", &Result::solved)
-      .def_property_readonly(
-          "path", [](const Result& r) { return path_array(r.path()); }, "N x 3 array of waypoints (x, y, t)")
-      .def_property_readonly(
-          "length", [](const Result& r) { return length_xy(r.path()); }, "planar length [map units]")
-      .def_property_readonly("length_xyt",
-                             [](const Result& r) { return length_xyt(r.path(), time_weight_of(r.run.record.params)); })
-      .def_property_readonly(
-          "time_ms", [](const Result& r) { return r.run.result.time_ms; },
-          "in-process planning time, as `plan --json` reports it [ms]")
-      .def_property_readonly("iterations", [](const Result& r) { return r.run.result.iterations; })
-      .def_property_readonly("tree_nodes", [](const Result& r) { return r.run.result.tree_nodes; })
-      .def_property_readonly("stats", [](const Result& r) { return to_python(r.run.result.stats.to_json()); })
-      .def_property_readonly("message", [](const Result& r) { return r.run.result.message; })
-      .def_property_readonly("planner", [](const Result& r) { return r.run.record.planner; })
-      .def_property_readonly("seed", [](const Result& r) { return r.run.record.seed; })
-      .def_property_readonly("planning_problem", [](const Result& r) { return r.run.record.planning_problem; })
-      .def_property_readonly(
-          "constraints",
-          [](const Result& r) { return to_python(constraints_to_json(r.run.record.constraints, r.run.record.dt)); })
-      .def_property_readonly("params", [](const Result& r) { return to_python(params_to_json(r.run.record.params)); })
-      .def(
-          "to_dict", [](const Result& r) { return to_python(r.doc()); }, "the whole record as a dict")
-      .def(
-          "to_json", [](const Result& r) { return json_text(r.doc()); }, "the record as `plan --json` writes it")
-      .def(
-          "write_solution",
-          [](const Result& r, const py::object& scenario, const py::object& file) {
-            const Scenario& s = scenario_arg(scenario, "write_solution");
-            const std::optional<std::string> f = as_path(file);
-            if (!f) throw InputError("--solution: expected a file name or a path");
-            if (!r.solved()) throw InputError("--solution: the run found no path, there is no solution to write");
-            write_solution(s, r.run.problem_index, r.path(), *f);
-          },
-          py::arg("scenario"), py::arg("file"), "writes the path as a CommonRoad solution file (docs/commonroad.md)")
-      .def("__repr__", [](const Result& r) {
-        std::ostringstream o;
-        o << "<mortonplan.Result " << r.run.record.planner << " seed " << r.run.record.seed << ": "
-          << (r.solved() ? "solved" : "failed");
-        if (r.solved()) o << ", " << r.path().size() << " waypoints, length " << format_shortest(length_xy(r.path()));
-        o << ", " << format_shortest(r.run.result.time_ms) << " ms>";
-        return o.str();
-      });
-
-  py::class_<Prepared>(m, "Prepared",
-                       "What prepare() returns: a scenario with its collision world, drivable area and lane rules "
-                       "built once under its constraints; plan(prepared, ...) reuses them.")
-      .def_property_readonly("scenario", [](const Prepared& p) { return p.scenario_ref; })
-      .def_property_readonly(
-          "constraints",
-          [](const Prepared& p) { return to_python(constraints_to_json(p.validator->constraints(), p.scenario->dt)); })
-      .def_property_readonly(
-          "collision",
-          [](const Prepared& p) {
-            return std::string(choice_name<CollisionBackend>(kCollisionBackendChoices, p.validator->backend()));
-          })
-      .def("__repr__", [](const Prepared& p) {
-        const std::string rules = traffic_rules_text(p.validator->constraints());
-        return "<mortonplan.Prepared " + p.scenario->info.benchmark_id + ", collision " +
-               std::string(choice_name<CollisionBackend>(kCollisionBackendChoices, p.validator->backend())) +
-               ", traffic rules: " + (rules.empty() ? std::string("none") : rules) + ">";
-      });
-
-  py::class_<Validation>(m, "Validation", "What validate() returns; true when the path is valid.")
-      .def_readonly("valid", &Validation::valid)
-      .def_readonly("reason", &Validation::reason, "why the path is invalid; empty when valid")
-      .def_readonly("goal_index", &Validation::goal_index, "the goal state reached, when valid")
-      .def_readonly("planning_problem", &Validation::planning_problem)
-      .def_property_readonly(
-          "constraints", [](const Validation& v) { return to_python(constraints_to_json(v.constraints, v.dt)); },
-          "the constraints the path was judged under, as a result records them")
-      .def_readonly("judged_under", &Validation::judged_under,
-                    "what the path was judged under and why, as `mortonplan validate` prints it")
-      .def("__bool__", [](const Validation& v) { return v.valid; })
-      .def("__repr__", [](const Validation& v) {
-        return v.valid ? std::string("<mortonplan.Validation valid>")
-                       : "<mortonplan.Validation invalid: " + v.reason + ">";
-      });
-
-  m.def("load_scenario", &load_scenario, py::arg("source"), py::arg("max_input_bytes") = py::none(),
-        "Reads a CommonRoad scenario (2020a or 2018b) from a file name, a path, or an XML string (text "
-        "starting with '<'). A file or string over max_input_bytes (default 256 MiB) is refused at once.");
-  m.def("planners", &planners, "The planners, each {name, description, params: [{name, kind, default, ...}]}.");
-  m.def("plan", &mortonplan::python::plan, py::arg("scenario"), py::arg("planner") = "rrt", py::arg("seed") = 1,
-        py::arg("planning_problem") = py::none(), py::arg("solution") = py::none(),
-        "Plans a path on a Scenario, or on a Prepared one (prepare()). Keyword arguments are the CLI's planner "
-        "parameters and constraint options with '_' for '-' (max_iterations=1000, time_limit=2.5, "
-        "ignore_traffic_rules=True, radius=0.5); on a Prepared scenario, planner parameters only (its constraints "
-        "and validator are used; `collision`, when given, must be the Prepared's). `solution` writes a CommonRoad "
-        "solution file when solved. Releases the GIL while planning.");
-  m.def("prepare", &prepare, py::arg("scenario"),
-        "Builds a scenario's collision world, drivable area and lane rules once, for many plan() calls (a "
-        "driving stack's replanning). Keyword arguments: the constraint options of plan() and `collision` "
-        "(bvh, fcl or brute). Releases the GIL while building.");
-  m.def("validate", &validate, py::arg("scenario"), py::arg("path"), py::arg("planning_problem") = py::none(),
-        py::arg("trust_result_constraints") = false, py::arg("max_input_bytes") = py::none(),
-        "Checks a path (a Result, an N x 3 array, or a file: `plan --json` output or a CommonRoad solution) "
-        "against a Scenario (docs/semantics.md), with constraint options as in plan(); or on a Prepared scenario "
-        "(prepare()), under its constraints and with its validator, where a result that records other "
-        "constraints is an InputError and constraint options are not taken. A result is judged under the "
-        "constraints it records where they ask at least as much as the scenario's defaults; a result whose "
-        "constraints are weaker is an InputError unless trust_result_constraints=True.");
-  m.def("generate", &generate,
-        "A synthetic scenario of the paper's benchmark; keyword arguments as `mortonplan generate`'s options "
-        "(map_size, time_steps, obstacles, seed, style, gap, window, exact_time_goal).");
-  m.def(
-      "paper_suite_configs",
-      []() {
-        py::list out;
-        for (const SyntheticConfig& c : paper_suite_configs()) {
-          py::dict d;
-          d["map_size"] = c.map_size;
-          d["time_steps"] = c.time_steps;
-          d["obstacles"] = c.obstacles;
-          out.append(std::move(d));
-        }
-        return out;
-      },
-      "The paper's 12 configurations as keyword dicts for generate().");
+  bind_scenario(m);
+  bind_result(m);
+  bind_prepared_and_validation(m);
+  bind_functions(m);
 }
