@@ -182,8 +182,7 @@ double RunRecords::store_share(const std::string& b, const std::string& vkey, co
   return geomean_or_nan(s);
 }
 
-double RunRecords::paired_median(const std::string& b, const std::string& rules,
-                                 double RunRecordLine::*field) const {
+double RunRecords::paired_median(const std::string& b, const std::string& rules, double RunRecordLine::*field) const {
   std::vector<double> v;
   for (const RunRecordLine& r : records_) {
     if (r.part != "cycles" || r.baseline != b || r.rules != rules) continue;
@@ -207,7 +206,8 @@ ReproduceRecords read_run_records(const fs::path& dir) {
   if (!meta.complete) throw InputError((dir / kMetaFile).string() + ": the run did not finish (complete: false)");
   if (meta.shard.count > 1)
     throw InputError((dir / kMetaFile).string() + ": shard " + std::to_string(meta.shard.index) + "/" +
-                     std::to_string(meta.shard.count) + " of a run; merge the shards first (mortonplan reproduce merge)");
+                     std::to_string(meta.shard.count) +
+                     " of a run; merge the shards first (mortonplan reproduce merge)");
   const fs::path runs_file = dir / kRunsFile;
   std::ifstream in(runs_file, std::ios::binary);
   if (!in) throw InputError(runs_file.string() + ": cannot read");
@@ -258,7 +258,8 @@ ReproduceFigures compute_figures(const ReproduceRecords& in) {
         over_configs(configs, [&](const std::string& c) { return R.instructions_per_iteration(b.key, c); }).mean;
     bf.paper_rules_iterations = R.paired_median(b.key, "paper", &RunRecordLine::iterations);
     bf.paper_rules_instructions = R.paired_median(b.key, "paper", &RunRecordLine::instructions);
-    const double bound = over_configs(configs, [&](const std::string& c) { return R.speedup(b.key, "perfect", c); }).mean;
+    const double bound =
+        over_configs(configs, [&](const std::string& c) { return R.speedup(b.key, "perfect", c); }).mean;
     out.baselines.push_back(std::move(bf));
     for (const ReproduceSetting& r : reproduce_rules()) {
       SettingFigures sf = setting_figures(R, configs, b.key, r.key, bound);

@@ -1,11 +1,12 @@
 // `mortonplan reproduce`'s run directory: the variants of a baseline, meta.json, and the summary's
 // keys (include/mortonplan/eval/detail/reproduce_files.hpp, include/mortonplan/eval/reproduce.hpp).
+#include "mortonplan/eval/detail/reproduce_files.hpp"
+
 #include <algorithm>
 #include <fstream>
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
-#include "mortonplan/eval/detail/reproduce_files.hpp"
 #include "mortonplan/eval/reproduce.hpp"
 
 namespace mortonplan {

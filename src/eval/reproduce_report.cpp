@@ -53,8 +53,8 @@ const std::vector<Claim>& claims() {
   static const std::vector<Claim> c = {
       {"Fig. 2: share of instructions in the software store (geometric mean)", "≈ 27 %", 0.27,
        [](const S& s) { return s.fig2_share; }, ClaimKind::Share, true},
-      {"software store, native speedup (paper: Intel i7)", "1.96×", 1.96, [](const S& s) { return s.native_sw_speedup; },
-       ClaimKind::Average},
+      {"software store, native speedup (paper: Intel i7)", "1.96×", 1.96,
+       [](const S& s) { return s.native_sw_speedup; }, ClaimKind::Average},
       {"software store, simulated speedup (average)", "2.28×", 2.28, [](const S& s) { return s.sw_linear.mean; },
        ClaimKind::Average},
       {"software store, simulated speedup (best configuration)", "6.74×", 6.74,
@@ -121,7 +121,8 @@ json figures_json(const ReproduceFigures& fig) {
   F["configs"] = fig.meta.protocol.configs;
   F["quick"] = fig.meta.protocol.quick;
   F["machine"] = join(fig.meta.machines, "; ");
-  for (const ReproduceSetting& b : reproduce_baselines()) F["baselines"].push_back({{"key", b.key}, {"title", b.title}});
+  for (const ReproduceSetting& b : reproduce_baselines())
+    F["baselines"].push_back({{"key", b.key}, {"title", b.title}});
   for (const ReproduceSetting& r : reproduce_rules()) F["rules"].push_back({{"key", r.key}, {"title", r.title}});
   F["paper"] = {{"fig2_share", 0.27},      {"native_sw_speedup", 1.96}, {"sw_linear_speedup", 2.28},
                 {"hw_speedup", 8.0},       {"hw_speedup_best", 56.3},   {"length_ratio_sw", 1.42},
@@ -143,8 +144,12 @@ json figures_json(const ReproduceFigures& fig) {
     }
   F["sensitivity"] = json::array();
   for (const detail::SensitivityPoint& p : fig.sensitivity)
-    F["sensitivity"].push_back(
-        {{"baseline", p.baseline}, {"rules", p.rules}, {"store", p.store}, {"config", p.config}, {"x", p.x}, {"y", p.y}});
+    F["sensitivity"].push_back({{"baseline", p.baseline},
+                                {"rules", p.rules},
+                                {"store", p.store},
+                                {"config", p.config},
+                                {"x", p.x},
+                                {"y", p.y}});
   return F;
 }
 
@@ -333,7 +338,8 @@ std::string report_markdown(const ReproduceFigures& fig) {
   md << "\n### What the differences say\n\n";
   write_shared_differences(md, fig);
   // The better baseline's bound, for the averages the paper's figures are set against.
-  const double bp = fig.setting("paper", "ours").perfect_memo_bound, bo = fig.setting("ours", "ours").perfect_memo_bound;
+  const double bp = fig.setting("paper", "ours").perfect_memo_bound,
+               bo = fig.setting("ours", "ours").perfect_memo_bound;
   const double bound_hi = std::max(std::isfinite(bp) ? bp : 0.0, std::isfinite(bo) ? bo : 0.0);
   for (const Claim& c : claims())
     if (std::isfinite(c.paper)) write_claim_difference(md, fig, c, bound_hi);

@@ -85,7 +85,8 @@ struct OverConfigs {
 /// One store's figures under one baseline and rule set.
 struct StoreFigures {
   std::string store;  ///< sw-linear, sw-hashed, hw-cam
-  std::map<std::string, double> modelled_speedup, length_ratio, store_share, native_time_ms, native_speedup;  ///< per configuration
+  std::map<std::string, double> modelled_speedup, length_ratio, store_share, native_time_ms,
+      native_speedup;  ///< per configuration
   double us101 = kReproduceNaN, us101_native = kReproduceNaN;
 };
 
