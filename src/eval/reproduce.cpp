@@ -25,19 +25,11 @@ namespace {
 namespace fs = std::filesystem;
 using detail::ReproduceVariant;
 
-const std::vector<std::string>& all_configs() {
-  static const std::vector<std::string> configs = [] {
-    std::vector<std::string> c;
-    for (const SyntheticConfig& s : paper_suite_configs()) c.push_back(synthetic_config_key(s));
-    return c;
-  }();
-  return configs;
-}
-
 SyntheticConfig config_by_key(const std::string& key) {
   for (const SyntheticConfig& s : paper_suite_configs())
     if (synthetic_config_key(s) == key) return s;
-  throw InputError("--configs: unknown configuration '" + key + "' (known: " + join(all_configs(), ", ") + ")");
+  throw InputError("--configs: unknown configuration '" + key + "' (known: " + join(detail::suite_config_keys(), ", ") +
+                   ")");
 }
 
 /// One scenario of the run: its file, configuration, and index within the configuration (s1 = 1).
@@ -158,339 +150,243 @@ void check_resumable(const detail::ReproduceMeta& old, const detail::ReproduceMe
                      "; resume with the same options and binary, or start a new --out");
 }
 
-}  // namespace
+/// A native part: one variant over a set of scenarios and seeds (one run_bench call).
+struct NativePart {
+  Part part;
+  std::vector<fs::path> files;  ///< of `scenarios`, for the records' keys
+  std::span<const Scenario> scenarios;
+  std::uint64_t seeds;
+  ReproduceVariant variant;
+  bool us101;
+};
 
-const std::vector<ReproduceSetting>& reproduce_baselines() {
-  static const std::vector<ReproduceSetting> b = {
-      {"paper", "paper-style baseline (classic kd-tree, FCL)", {{"nn", "classic"}, {"collision", "fcl"}}},
-      {"ours", "our baseline (nanoflann kd-tree, BVH)", {}},
-  };
-  return b;
+/// A cycle-level part: variants over scenario files and seeds (one run_profile call).
+struct CyclePart {
+  Part part;
+  std::vector<fs::path> files;
+  std::uint64_t seeds;
+  std::vector<ReproduceVariant> variants;
+  bool us101;
+};
+
+bool listed(const std::vector<std::string>& list, const std::string& c) {
+  return std::find(list.begin(), list.end(), c) != list.end();
 }
 
-const std::vector<ReproduceSetting>& reproduce_rules() {
-  static const std::vector<ReproduceSetting> r = {
-      {"paper",
-       "the paper's memo rules (newest node, shared cells, final check only)",
-       {{"memo-nn", "newest"}, {"col-mask-bits", "-1"}, {"verify", "goal"}}},
-      {"ours", "our memo rules (the defaults)", {}},
-  };
-  return r;
-}
+/// One run of `mortonplan reproduce`, in the steps run_reproduce takes in order.
+class ReproduceRun {
+ public:
+  explicit ReproduceRun(const ReproduceRequest& rq)
+      : rq_(rq), p_(rq.protocol), runs_file_(rq.out / detail::kRunsFile) {}
 
-Shard parse_shard(std::string_view text) {
-  const std::size_t slash = text.find('/');
-  const std::string t(text);
-  auto number = [&](std::string_view part) -> long long {
-    if (part.empty() || part.size() > 5 ||
-        !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }))
-      throw InputError("--shard: expected I/N with 1 <= I <= N <= 10000, got '" + t + "'");
-    return std::stoll(std::string(part));
-  };
-  if (slash == std::string_view::npos) number("");
-  const long long i = number(text.substr(0, slash)), n = number(text.substr(slash + 1));
-  if (i < 1 || n < 1 || n > 10000 || i > n)
-    throw InputError("--shard: expected I/N with 1 <= I <= N <= 10000, got '" + t + "'");
-  return {unsigned(i), unsigned(n)};
-}
-
-ReproduceProtocol ReproduceProtocol::full() {
-  ReproduceProtocol p;
-  p.configs = p.cycle_configs = p.paper_rules_cycle_configs = all_configs();
-  return p;
-}
-
-ReproduceProtocol ReproduceProtocol::quick_set() {
-  ReproduceProtocol p;
-  p.quick = true;
-  p.configs = all_configs();
-  // Native: one scenario per configuration (the paper-style baseline under the paper's rules takes
-  // 2-10 s a run, half of the native part's time).
-  p.native_scenarios = 1;
-  p.native_seeds = 2;
-  // Cycle-level: every configuration once; the paper's rules (whose runs under the paper-style
-  // baseline take minutes to hours under valgrind) on the smallest map with 10 obstacles only, with
-  // the two stores the paper evaluates.
-  p.cycle_configs = all_configs();
-  p.cycle_scenarios = 1;
-  p.cycle_seeds = 1;
-  p.paper_rules_cycle_configs = {"l100_T10_N10"};
-  p.paper_rules_variants = {"sw-linear", "hw-cam"};
-  p.us101_native_seeds = 3;
-  p.us101_cycle_seeds = 1;
-  p.us101_paper_rules_cycles = false;
-  return p;
-}
-
-void ReproduceProtocol::restrict_to(const std::vector<std::string>& subset) {
-  for (const std::string& c : subset)
-    if (!std::count(configs.begin(), configs.end(), c))
-      throw InputError("--configs: unknown configuration '" + c + "' (known: " + join(configs, ", ") + ")");
-  auto keep = [&](std::vector<std::string>& list) {
-    std::erase_if(list, [&](const std::string& c) { return !std::count(subset.begin(), subset.end(), c); });
-  };
-  keep(configs);
-  keep(cycle_configs);
-  keep(paper_rules_cycle_configs);
-  if (cycle_configs.empty() && !configs.empty()) cycle_configs = {configs.front()};
-}
-
-nlohmann::json ReproduceProtocol::to_json() const {
-  return {{"quick", quick},
-          {"native", native},
-          {"cycles", cycles},
-          {"configs", configs},
-          {"native_scenarios", native_scenarios},
-          {"native_seeds", native_seeds},
-          {"cycle_configs", cycle_configs},
-          {"cycle_scenarios", cycle_scenarios},
-          {"cycle_seeds", cycle_seeds},
-          {"paper_rules_cycle_configs", paper_rules_cycle_configs},
-          {"paper_rules_variants", paper_rules_variants},
-          {"us101_native_seeds", us101_native_seeds},
-          {"us101_cycle_seeds", us101_cycle_seeds},
-          {"us101_paper_rules_cycles", us101_paper_rules_cycles},
-          {"us101_max_speed_mps", us101_max_speed_mps}};
-}
-
-ReproduceProtocol ReproduceProtocol::from_json(const nlohmann::json& j) {
-  ReproduceProtocol p;
-  p.quick = j.at("quick").get<bool>();
-  p.native = j.at("native").get<bool>();
-  p.cycles = j.at("cycles").get<bool>();
-  p.configs = j.at("configs").get<std::vector<std::string>>();
-  p.native_scenarios = j.at("native_scenarios").get<unsigned>();
-  p.native_seeds = j.at("native_seeds").get<unsigned>();
-  p.cycle_configs = j.at("cycle_configs").get<std::vector<std::string>>();
-  p.cycle_scenarios = j.at("cycle_scenarios").get<unsigned>();
-  p.cycle_seeds = j.at("cycle_seeds").get<unsigned>();
-  p.paper_rules_cycle_configs = j.at("paper_rules_cycle_configs").get<std::vector<std::string>>();
-  p.paper_rules_variants = j.at("paper_rules_variants").get<std::vector<std::string>>();
-  p.us101_native_seeds = j.at("us101_native_seeds").get<unsigned>();
-  p.us101_cycle_seeds = j.at("us101_cycle_seeds").get<unsigned>();
-  p.us101_paper_rules_cycles = j.at("us101_paper_rules_cycles").get<bool>();
-  p.us101_max_speed_mps = j.at("us101_max_speed_mps").get<double>();
-  return p;
-}
-
-void run_reproduce(const ReproduceRequest& rq) {
-  const ReproduceProtocol& p = rq.protocol;
-  for (const std::string& c : p.configs) config_by_key(c);
-  auto subset = [](const std::vector<std::string>& part, const std::vector<std::string>& whole, const char* what) {
-    for (const std::string& c : part)
-      if (!std::count(whole.begin(), whole.end(), c))
-        throw std::logic_error(std::string("reproduce protocol: ") + what + " '" + c + "' not in the larger set");
-  };
-  subset(p.cycle_configs, p.configs, "cycle configuration");
-  subset(p.paper_rules_cycle_configs, p.cycle_configs, "paper-rules cycle configuration");
-  std::error_code ec;
-  fs::create_directories(rq.out / "scenarios", ec);
-  if (ec || !fs::is_directory(rq.out / "scenarios"))
-    throw InputError("--out: cannot create directory " + (rq.out / "scenarios").string() +
-                     (ec ? " (" + ec.message() + ")" : ""));
-  std::optional<Scenario> us101;
-  if (rq.us101) us101 = read_commonroad(*rq.us101);  // a bad file fails here, before any run
-
-  // The scenario list (configuration-major, then index; US101 last) and this shard's part of it.
-  const unsigned per_config = std::max(p.native_scenarios, p.cycle_scenarios);
-  std::vector<RunScenario> mine;
-  std::size_t position = 0;
-  auto take = [&] { return position++ % rq.shard.count == rq.shard.index - 1; };
-  for (const std::string& key : p.configs) {
-    for (unsigned s = 1; s <= per_config; ++s) {
-      if (!take()) continue;
-      SyntheticConfig c = config_by_key(key);
-      c.seed = s;
-      const fs::path file = rq.out / "scenarios" / (synthetic_name(c) + ".xml");
-      write_commonroad(generate_synthetic(c), file);
-      mine.push_back({file, key, s});
-    }
-  }
-  const bool us101_mine = us101 && take();
-
-  detail::ReproduceMeta meta;
-  meta.version = kVersion;
-  meta.machines = {rq.machine};
-  meta.protocol = p;
-  meta.shard = rq.shard;
-  meta.us101 = rq.us101 ? rq.us101->string() : "";
-  meta.binary = file_digest(rq.mortonplan);
-  meta.complete = false;
-  EarlierRecords earlier;
-  double earlier_elapsed_s = 0.0;
-  const fs::path runs_file = rq.out / detail::kRunsFile;
-  if (rq.resume && fs::exists(rq.out / detail::kMetaFile)) {
-    const detail::ReproduceMeta old = detail::read_meta(rq.out);
-    check_resumable(old, meta, rq.out);
-    meta.protocol.native = old.protocol.native || p.native;
-    meta.protocol.cycles = old.protocol.cycles || p.cycles;
-    for (const std::string& m : old.machines)
-      if (std::find(meta.machines.begin(), meta.machines.end(), m) == meta.machines.end()) meta.machines.push_back(m);
-    earlier = read_earlier_records(runs_file);
-    earlier_elapsed_s = old.elapsed_s;
-  }
-  const ReproduceProtocol& parts = meta.protocol;  // what this run completes: native, cycles
-  const auto started = std::chrono::steady_clock::now();
-
-  // The scenarios each part runs.
-  std::vector<Scenario> native_scenarios;
-  std::vector<fs::path> native_files, cycle_files, paper_cycle_files;
-  auto in = [](const std::vector<std::string>& list, const std::string& c) {
-    return std::find(list.begin(), list.end(), c) != list.end();
-  };
-  for (const RunScenario& s : mine) {
-    if (parts.native && s.index <= p.native_scenarios)
-      native_scenarios.push_back(read_commonroad(s.file)), native_files.push_back(s.file);
-    if (parts.cycles && s.index <= p.cycle_scenarios && in(p.cycle_configs, s.config)) {
-      cycle_files.push_back(s.file);
-      if (in(p.paper_rules_cycle_configs, s.config)) paper_cycle_files.push_back(s.file);
-    }
-  }
-
-  // Parts, planned first so that the progress estimate knows the whole. Under the paper's rules the
-  // cycle-level runs are a part of their own, without the baseline: their speedups come from the
-  // baseline's runs of the same scenarios and seeds in the part before (the report pairs them).
-  struct NativePart {
-    Part part;
-    std::vector<fs::path> files;  ///< of `scenarios`, for the records' keys
-    std::span<const Scenario> scenarios;
-    std::uint64_t seeds;
-    ReproduceVariant variant;
-    bool us101;
-  };
-  struct CyclePart {
-    Part part;
-    std::vector<fs::path> files;
-    std::uint64_t seeds;
-    std::vector<ReproduceVariant> variants;
-    bool us101;
-  };
-  std::vector<NativePart> native_parts;
-  std::vector<CyclePart> cycle_parts;
-  auto chosen_paper_store = [&](const ReproduceVariant& v) { return in(p.paper_rules_variants, v.label); };
-  for (const ReproduceSetting& b : reproduce_baselines()) {
-    const std::vector<ReproduceVariant> vs = detail::reproduce_variants(b.key);
-    auto add_native = [&](std::span<const Scenario> sc, std::vector<fs::path> files, std::uint64_t seeds,
-                          bool is_us101) {
-      if (sc.empty()) return;
-      for (const ReproduceVariant& v : vs) {
-        if (v.cycles_only || (v.rules == "paper" && !chosen_paper_store(v))) continue;
-        const std::string where = is_us101 ? "US101" : "suite";
-        native_parts.push_back({{"native " + where + ", " + b.key + " baseline, " + v.title(), sc.size() * seeds,
-                                 job_weight(false, v.rules == "paper", b.key == "paper", is_us101)},
-                                files,
-                                sc,
-                                seeds,
-                                v,
-                                is_us101});
-      }
+  /// Everything that can fail before a run: the configurations, the output directory, the US101 file.
+  void check_request() {
+    for (const std::string& c : p_.configs) config_by_key(c);
+    auto subset = [](const std::vector<std::string>& part, const std::vector<std::string>& whole, const char* what) {
+      for (const std::string& c : part)
+        if (!listed(whole, c))
+          throw std::logic_error(std::string("reproduce protocol: ") + what + " '" + c + "' not in the larger set");
     };
-    add_native(native_scenarios, native_files, p.native_seeds, false);
-    if (parts.native && us101_mine)
-      add_native(std::span<const Scenario>(&*us101, 1), {*rq.us101}, p.us101_native_seeds, true);
+    subset(p_.cycle_configs, p_.configs, "cycle configuration");
+    subset(p_.paper_rules_cycle_configs, p_.cycle_configs, "paper-rules cycle configuration");
+    std::error_code ec;
+    fs::create_directories(rq_.out / "scenarios", ec);
+    if (ec || !fs::is_directory(rq_.out / "scenarios"))
+      throw InputError("--out: cannot create directory " + (rq_.out / "scenarios").string() +
+                       (ec ? " (" + ec.message() + ")" : ""));
+    if (rq_.us101) us101_ = read_commonroad(*rq_.us101);  // a bad file fails here, before any run
+  }
 
-    auto add_cycles = [&](const std::vector<fs::path>& files, std::uint64_t seeds, bool paper_rules, bool is_us101) {
-      std::vector<ReproduceVariant> chosen;
-      for (const ReproduceVariant& v : vs) {
-        const bool take_it = paper_rules ? v.rules == "paper" && chosen_paper_store(v)
-                                         : v.rules == "ours" || v.key() == "rrt" || (v.cycles_only && !is_us101);
-        if (take_it) chosen.push_back(v);
+  /// The scenario list (configuration-major, then index; US101 last): this shard's part of it is
+  /// written to DIR/scenarios.
+  void write_scenarios() {
+    const unsigned per_config = std::max(p_.native_scenarios, p_.cycle_scenarios);
+    std::size_t position = 0;
+    auto take = [&] { return position++ % rq_.shard.count == rq_.shard.index - 1; };
+    for (const std::string& key : p_.configs) {
+      for (unsigned s = 1; s <= per_config; ++s) {
+        if (!take()) continue;
+        SyntheticConfig c = config_by_key(key);
+        c.seed = s;
+        const fs::path file = rq_.out / "scenarios" / (synthetic_name(c) + ".xml");
+        write_commonroad(generate_synthetic(c), file);
+        mine_.push_back({file, key, s});
       }
-      if (files.empty() || chosen.empty()) return;
-      const std::string where = is_us101 ? "US101" : "suite";
-      cycle_parts.push_back(
-          {{"cycles " + where + ", " + b.key + " baseline, " + (paper_rules ? "paper's" : "our") + " rules",
-            files.size() * seeds * chosen.size(), job_weight(true, paper_rules, b.key == "paper", is_us101)},
-           files,
-           seeds,
-           chosen,
-           is_us101});
-    };
-    add_cycles(cycle_files, p.cycle_seeds, false, false);
-    add_cycles(paper_cycle_files, p.cycle_seeds, true, false);
-    if (parts.cycles && us101_mine) {
-      add_cycles({*rq.us101}, p.us101_cycle_seeds, false, true);
-      if (p.us101_paper_rules_cycles) add_cycles({*rq.us101}, p.us101_cycle_seeds, true, true);
+    }
+    us101_mine_ = us101_ && take();
+  }
+
+  /// meta.json's content; with --resume, the earlier run's records and parts.
+  void start_meta() {
+    meta_.version = kVersion;
+    meta_.machines = {rq_.machine};
+    meta_.protocol = p_;
+    meta_.shard = rq_.shard;
+    meta_.us101 = rq_.us101 ? rq_.us101->string() : "";
+    meta_.binary = file_digest(rq_.mortonplan);
+    meta_.complete = false;
+    if (rq_.resume && fs::exists(rq_.out / detail::kMetaFile)) {
+      const detail::ReproduceMeta old = detail::read_meta(rq_.out);
+      check_resumable(old, meta_, rq_.out);
+      meta_.protocol.native = old.protocol.native || p_.native;
+      meta_.protocol.cycles = old.protocol.cycles || p_.cycles;
+      for (const std::string& m : old.machines)
+        if (!listed(meta_.machines, m)) meta_.machines.push_back(m);
+      earlier_ = read_earlier_records(runs_file_);
+      earlier_elapsed_s_ = old.elapsed_s;
+    }
+    started_ = std::chrono::steady_clock::now();
+  }
+
+  /// The parts, planned first so that the progress estimate knows the whole. Under the paper's rules
+  /// the cycle-level runs are a part of their own, without the baseline: their speedups come from the
+  /// baseline's runs of the same scenarios and seeds in the part before (the report pairs them).
+  void plan_parts() {
+    const ReproduceProtocol& parts = meta_.protocol;  // what this run completes: native, cycles
+    for (const RunScenario& s : mine_) {
+      if (parts.native && s.index <= p_.native_scenarios)
+        native_scenarios_.push_back(read_commonroad(s.file)), native_files_.push_back(s.file);
+      if (parts.cycles && s.index <= p_.cycle_scenarios && listed(p_.cycle_configs, s.config)) {
+        cycle_files_.push_back(s.file);
+        if (listed(p_.paper_rules_cycle_configs, s.config)) paper_cycle_files_.push_back(s.file);
+      }
+    }
+    for (const ReproduceSetting& b : reproduce_baselines()) {
+      const std::vector<ReproduceVariant> vs = detail::reproduce_variants(b.key);
+      add_native(b, vs, native_scenarios_, native_files_, p_.native_seeds, false);
+      if (parts.native && us101_mine_)
+        add_native(b, vs, std::span<const Scenario>(&*us101_, 1), {*rq_.us101}, p_.us101_native_seeds, true);
+      add_cycles(b, vs, cycle_files_, p_.cycle_seeds, false, false);
+      add_cycles(b, vs, paper_cycle_files_, p_.cycle_seeds, true, false);
+      if (parts.cycles && us101_mine_) {
+        add_cycles(b, vs, {*rq_.us101}, p_.us101_cycle_seeds, false, true);
+        if (p_.us101_paper_rules_cycles) add_cycles(b, vs, {*rq_.us101}, p_.us101_cycle_seeds, true, true);
+      }
     }
   }
 
-  // With --resume: a native part whose every record is there is kept whole, any other is run again
-  // (its records are written when it ends); a cycle-level job is skipped when its record is there.
-  std::set<std::string> done;
-  std::vector<bool> native_done(native_parts.size(), false);
-  for (std::size_t i = 0; i < native_parts.size(); ++i) {
-    const NativePart& n = native_parts[i];
-    std::vector<std::string> keys;
-    for (const fs::path& f : n.files)
-      for (std::uint64_t seed = 1; seed <= n.seeds; ++seed) keys.push_back(job_key("native", n.variant, f, seed));
-    native_done[i] =
-        std::all_of(keys.begin(), keys.end(), [&](const std::string& k) { return earlier.lines.count(k); });
-    if (native_done[i]) done.insert(keys.begin(), keys.end());
-  }
-  auto cycle_job_done = [&](const CyclePart& c, const ProfileJob& j) {
-    const std::string k = job_key("cycles", c.variants[j.variant], c.files[j.scenario], j.seed);
-    if (!earlier.lines.count(k)) return false;
-    done.insert(k);
-    return true;
-  };
-  std::vector<std::size_t> cycle_left(cycle_parts.size(), 0);
-  for (std::size_t i = 0; i < cycle_parts.size(); ++i) {
-    const CyclePart& c = cycle_parts[i];
-    for (std::size_t s = 0; s < c.files.size(); ++s)
-      for (std::uint64_t seed = 1; seed <= c.seeds; ++seed)
-        for (std::size_t v = 0; v < c.variants.size(); ++v) cycle_left[i] += !cycle_job_done(c, {s, seed, v});
-  }
-
-  std::ofstream runs(runs_file, std::ios::binary | std::ios::trunc);
-  if (!runs) throw InputError("--out: cannot write " + runs_file.string());
-  auto write_row = [&](const nlohmann::json& row) {
-    runs << row.dump() << '\n';
-    if (!runs.flush()) throw InputError("--out: cannot write " + runs_file.string());
-  };
-  for (const auto& [key, line] : earlier.lines)  // the records this run keeps, then its own
-    if (done.count(key)) runs << line << '\n';
-  if (!runs.flush()) throw InputError("--out: cannot write " + runs_file.string());
-  // meta.json's elapsed time counts this attempt up to its last record, so that an attempt killed
-  // before its end (a session of a multi-session run) still adds its time.
-  auto checkpoint = [&] {
-    meta.elapsed_s =
-        earlier_elapsed_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    detail::write_meta(meta, rq.out);
-  };
-  checkpoint();
-
-  Progress progress(rq.progress);
-  for (std::size_t i = 0; i < native_parts.size(); ++i)
-    if (!native_done[i]) progress.plan(native_parts[i].part);
-  for (std::size_t i = 0; i < cycle_parts.size(); ++i)
-    if (cycle_left[i] > 0) progress.plan({cycle_parts[i].part.name, cycle_left[i], cycle_parts[i].part.weight});
-
-  for (std::size_t i = 0; i < native_parts.size(); ++i) {
-    if (native_done[i]) continue;
-    const NativePart& n = native_parts[i];
-    BenchRequest b;
-    b.scenarios = n.scenarios;
-    b.planners = {n.variant.planner};
-    b.seeds = n.seeds;
-    b.threads = rq.jobs;
-    b.params = n.variant.params;
-    if (n.us101) b.constraints.max_speed_mps = p.us101_max_speed_mps;
-    b.constraints.ignore_traffic_rules = true;  // the paper's setting
-    b.progress = progress.part(n.part);
-    const BenchOutcome out = run_bench(b);
-    for (const BenchRow& row : out.rows) {
-      nlohmann::json j = tagged(bench_row_to_json(row), "native", n.variant);
-      j.erase("path");  // validated here (valid, validation); the paths would make the file 100x larger
-      write_row(j);
+  /// With --resume: a native part whose every record is there is kept whole, any other is run again
+  /// (its records are written when it ends); a cycle-level job is skipped when its record is there.
+  void mark_done() {
+    native_done_.assign(native_parts_.size(), false);
+    for (std::size_t i = 0; i < native_parts_.size(); ++i) {
+      const NativePart& n = native_parts_[i];
+      std::vector<std::string> keys;
+      for (const fs::path& f : n.files)
+        for (std::uint64_t seed = 1; seed <= n.seeds; ++seed) keys.push_back(job_key("native", n.variant, f, seed));
+      native_done_[i] =
+          std::all_of(keys.begin(), keys.end(), [&](const std::string& k) { return earlier_.lines.count(k); });
+      if (native_done_[i]) done_.insert(keys.begin(), keys.end());
     }
+    cycle_left_.assign(cycle_parts_.size(), 0);
+    for (std::size_t i = 0; i < cycle_parts_.size(); ++i) {
+      const CyclePart& c = cycle_parts_[i];
+      for (std::size_t s = 0; s < c.files.size(); ++s)
+        for (std::uint64_t seed = 1; seed <= c.seeds; ++seed)
+          for (std::size_t v = 0; v < c.variants.size(); ++v) {
+            const std::string k = job_key("cycles", c.variants[v], c.files[s], seed);
+            if (earlier_.lines.count(k))
+              done_.insert(k);
+            else
+              ++cycle_left_[i];
+          }
+    }
+  }
+
+  /// runs.jsonl, starting with the records this run keeps; the first checkpoint of meta.json.
+  void open_records() {
+    runs_.open(runs_file_, std::ios::binary | std::ios::trunc);
+    if (!runs_) throw InputError("--out: cannot write " + runs_file_.string());
+    for (const auto& [key, line] : earlier_.lines)
+      if (done_.count(key)) runs_ << line << '\n';
+    if (!runs_.flush()) throw InputError("--out: cannot write " + runs_file_.string());
     checkpoint();
   }
 
-  const fs::path work = rq.out / "work";
-  fs::remove_all(work, ec);  // job directories of an interrupted run
-  for (std::size_t i = 0; i < cycle_parts.size(); ++i) {
-    const CyclePart& c = cycle_parts[i];
-    if (cycle_left[i] == 0) continue;
+  void plan_progress(Progress& progress) const {
+    for (std::size_t i = 0; i < native_parts_.size(); ++i)
+      if (!native_done_[i]) progress.plan(native_parts_[i].part);
+    for (std::size_t i = 0; i < cycle_parts_.size(); ++i)
+      if (cycle_left_[i] > 0) progress.plan({cycle_parts_[i].part.name, cycle_left_[i], cycle_parts_[i].part.weight});
+  }
+
+  void run_native_parts(Progress& progress) {
+    for (std::size_t i = 0; i < native_parts_.size(); ++i) {
+      if (native_done_[i]) continue;
+      const NativePart& n = native_parts_[i];
+      BenchRequest b;
+      b.scenarios = n.scenarios;
+      b.planners = {n.variant.planner};
+      b.seeds = n.seeds;
+      b.threads = rq_.jobs;
+      b.params = n.variant.params;
+      if (n.us101) b.constraints.max_speed_mps = p_.us101_max_speed_mps;
+      b.constraints.ignore_traffic_rules = true;  // the paper's setting
+      b.progress = progress.part(n.part);
+      const BenchOutcome out = run_bench(b);
+      for (const BenchRow& row : out.rows) {
+        nlohmann::json j = tagged(bench_row_to_json(row), "native", n.variant);
+        j.erase("path");  // validated here (valid, validation); the paths would make the file 100x larger
+        write_row(j);
+      }
+      checkpoint();
+    }
+  }
+
+  void run_cycle_parts(Progress& progress) {
+    const fs::path work = rq_.out / "work";
+    std::error_code ec;
+    fs::remove_all(work, ec);  // job directories of an interrupted run
+    for (std::size_t i = 0; i < cycle_parts_.size(); ++i) {
+      if (cycle_left_[i] == 0) continue;
+      const ProfileOutcome out = run_profile(profile_request(cycle_parts_[i], cycle_left_[i], work, progress));
+      if (out.summary.errors == 0) fs::remove_all(work, ec);
+    }
+  }
+
+  void finish() {
+    runs_.close();
+    meta_.complete = true;
+    checkpoint();
+  }
+
+ private:
+  void add_native(const ReproduceSetting& b, const std::vector<ReproduceVariant>& vs, std::span<const Scenario> sc,
+                  const std::vector<fs::path>& files, std::uint64_t seeds, bool is_us101) {
+    if (sc.empty()) return;
+    for (const ReproduceVariant& v : vs) {
+      if (v.cycles_only || (v.rules == "paper" && !listed(p_.paper_rules_variants, v.label))) continue;
+      const std::string where = is_us101 ? "US101" : "suite";
+      native_parts_.push_back({{"native " + where + ", " + b.key + " baseline, " + v.title(), sc.size() * seeds,
+                                job_weight(false, v.rules == "paper", b.key == "paper", is_us101)},
+                               files,
+                               sc,
+                               seeds,
+                               v,
+                               is_us101});
+    }
+  }
+
+  void add_cycles(const ReproduceSetting& b, const std::vector<ReproduceVariant>& vs,
+                  const std::vector<fs::path>& files, std::uint64_t seeds, bool paper_rules, bool is_us101) {
+    std::vector<ReproduceVariant> chosen;
+    for (const ReproduceVariant& v : vs) {
+      const bool take_it = paper_rules ? v.rules == "paper" && listed(p_.paper_rules_variants, v.label)
+                                       : v.rules == "ours" || v.key() == "rrt" || (v.cycles_only && !is_us101);
+      if (take_it) chosen.push_back(v);
+    }
+    if (files.empty() || chosen.empty()) return;
+    const std::string where = is_us101 ? "US101" : "suite";
+    cycle_parts_.push_back(
+        {{"cycles " + where + ", " + b.key + " baseline, " + (paper_rules ? "paper's" : "our") + " rules",
+          files.size() * seeds * chosen.size(), job_weight(true, paper_rules, b.key == "paper", is_us101)},
+         files,
+         seeds,
+         chosen,
+         is_us101});
+  }
+
+  ProfileRequest profile_request(const CyclePart& c, std::size_t left, const fs::path& work, Progress& progress) {
     ProfileRequest pr;
     pr.scenarios = c.files;
     for (const ReproduceVariant& v : c.variants) {
@@ -502,22 +398,22 @@ void run_reproduce(const ReproduceRequest& rq) {
       pr.variants.push_back(pv);
     }
     pr.seeds = c.seeds;
-    pr.jobs = std::max(1u, rq.jobs);
-    pr.valgrind = rq.valgrind;
-    pr.mortonplan = rq.mortonplan;
+    pr.jobs = std::max(1u, rq_.jobs);
+    pr.valgrind = rq_.valgrind;
+    pr.mortonplan = rq_.mortonplan;
     // Under valgrind a run is 50-100x slower: no wall-clock limit (the iteration limit bounds it).
     pr.params = {{"time-limit", "86400"}};
     pr.extra_args = {"--ignore-traffic-rules"};  // the paper's setting
-    if (c.us101) pr.extra_args.insert(pr.extra_args.end(), {"--max-speed", format_general(p.us101_max_speed_mps, 17)});
+    if (c.us101) pr.extra_args.insert(pr.extra_args.end(), {"--max-speed", format_general(p_.us101_max_speed_mps, 17)});
     pr.work_dir = work;
-    pr.progress = progress.part({c.part.name, cycle_left[i], c.part.weight});
-    pr.select = [&](const ProfileJob& j) {
-      return !done.count(job_key("cycles", c.variants[j.variant], c.files[j.scenario], j.seed));
+    pr.progress = progress.part({c.part.name, left, c.part.weight});
+    pr.select = [this, &c](const ProfileJob& j) {
+      return !done_.count(job_key("cycles", c.variants[j.variant], c.files[j.scenario], j.seed));
     };
     // Each record is written as soon as its job ends, so that a killed run loses only the jobs in
     // flight (--resume). Speedups are the report's: it pairs each run with the baseline's run of
     // the same scenario and seed, whichever part and process made it.
-    pr.on_record = [&](const ProfileRecord& r) {
+    pr.on_record = [this, &c](const ProfileRecord& r) {
       const auto it = std::find_if(c.variants.begin(), c.variants.end(),
                                    [&](const ReproduceVariant& v) { return v.key() == r.variant; });
       nlohmann::json row = tagged(profile_record_to_json(r), "cycles", *it);
@@ -526,66 +422,57 @@ void run_reproduce(const ReproduceRequest& rq) {
       write_row(row);
       checkpoint();
     };
-    const ProfileOutcome out = run_profile(pr);
-    if (out.summary.errors == 0) fs::remove_all(work, ec);
+    return pr;
   }
-  runs.close();
-  meta.complete = true;
-  checkpoint();
-}
 
-void merge_shards(std::span<const fs::path> dirs, const fs::path& out) {
-  if (dirs.empty()) throw InputError("reproduce merge: no shard directories given");
-  std::vector<detail::ReproduceMeta> metas;
-  for (const fs::path& d : dirs) {
-    std::error_code ec;
-    if (fs::exists(out, ec) && fs::equivalent(d, out, ec))
-      throw InputError("reproduce merge: --out " + out.string() + " is one of the shards");
-    metas.push_back(detail::read_meta(d));
-    if (!metas.back().complete)
-      throw InputError("reproduce merge: " + d.string() + ": the run did not finish (meta.json: complete false)");
+  void write_row(const nlohmann::json& row) {
+    runs_ << row.dump() << '\n';
+    if (!runs_.flush()) throw InputError("--out: cannot write " + runs_file_.string());
   }
-  const unsigned n = metas[0].shard.count;
-  std::vector<int> by_index(n + 1, -1);
-  for (std::size_t i = 0; i < metas.size(); ++i) {
-    const detail::ReproduceMeta& m = metas[i];
-    if (m.shard.count != n || !(m.protocol == metas[0].protocol) ||
-        fs::path(m.us101).filename() != fs::path(metas[0].us101).filename())
-      throw InputError("reproduce merge: " + dirs[i].string() +
-                       " belongs to another run (shard count, protocol or "
-                       "US101 file differ from " +
-                       dirs[0].string() + ")");
-    if (by_index[m.shard.index] >= 0)
-      throw InputError("reproduce merge: shard " + std::to_string(m.shard.index) + "/" + std::to_string(n) +
-                       " given twice (" + dirs[by_index[m.shard.index]].string() + ", " + dirs[i].string() + ")");
-    by_index[m.shard.index] = int(i);
+
+  /// meta.json's elapsed time counts this attempt up to its last record, so that an attempt killed
+  /// before its end (a session of a multi-session run) still adds its time.
+  void checkpoint() {
+    meta_.elapsed_s =
+        earlier_elapsed_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    detail::write_meta(meta_, rq_.out);
   }
-  for (unsigned k = 1; k <= n; ++k)
-    if (by_index[k] < 0)
-      throw InputError("reproduce merge: shard " + std::to_string(k) + "/" + std::to_string(n) + " is missing");
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (!fs::is_directory(out)) throw InputError("--out: cannot create directory " + out.string());
-  std::ofstream runs(out / detail::kRunsFile, std::ios::binary | std::ios::trunc);
-  detail::ReproduceMeta merged = metas[0];
-  merged.machines.clear();
-  merged.shard = {1, 1};
-  merged.merged_from = n;
-  merged.elapsed_s = 0;
-  for (const detail::ReproduceMeta& m : metas)
-    if (m.binary != merged.binary) merged.binary = "several builds";
-  for (unsigned k = 1; k <= n; ++k) {
-    const detail::ReproduceMeta& m = metas[by_index[k]];
-    for (const std::string& machine : m.machines)
-      if (std::find(merged.machines.begin(), merged.machines.end(), machine) == merged.machines.end())
-        merged.machines.push_back(machine);
-    merged.elapsed_s += m.elapsed_s;
-    std::ifstream in(dirs[by_index[k]] / detail::kRunsFile, std::ios::binary);
-    if (!in) throw InputError("reproduce merge: cannot read " + (dirs[by_index[k]] / detail::kRunsFile).string());
-    if (in.peek() != std::char_traits<char>::eof()) runs << in.rdbuf();
-  }
-  if (!runs.flush()) throw InputError("--out: cannot write " + (out / detail::kRunsFile).string());
-  detail::write_meta(merged, out);
+
+  const ReproduceRequest& rq_;
+  const ReproduceProtocol& p_;
+  const fs::path runs_file_;
+  std::optional<Scenario> us101_;
+  std::vector<RunScenario> mine_;
+  bool us101_mine_ = false;
+  detail::ReproduceMeta meta_;
+  EarlierRecords earlier_;
+  double earlier_elapsed_s_ = 0.0;
+  std::chrono::steady_clock::time_point started_;
+  std::vector<Scenario> native_scenarios_;  ///< spans of it are in native_parts_: filled before them
+  std::vector<fs::path> native_files_, cycle_files_, paper_cycle_files_;
+  std::vector<NativePart> native_parts_;
+  std::vector<CyclePart> cycle_parts_;
+  std::set<std::string> done_;  ///< keys of the jobs whose records are kept
+  std::vector<bool> native_done_;
+  std::vector<std::size_t> cycle_left_;
+  std::ofstream runs_;
+};
+
+}  // namespace
+
+void run_reproduce(const ReproduceRequest& rq) {
+  ReproduceRun run(rq);
+  run.check_request();
+  run.write_scenarios();
+  run.start_meta();
+  run.plan_parts();
+  run.mark_done();
+  run.open_records();
+  Progress progress(rq.progress);
+  run.plan_progress(progress);
+  run.run_native_parts(progress);
+  run.run_cycle_parts(progress);
+  run.finish();
 }
 
 }  // namespace mortonplan

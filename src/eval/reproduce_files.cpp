@@ -1,5 +1,6 @@
-// `mortonplan reproduce`'s run directory: the variants of a baseline, meta.json, and the summary's
-// keys (include/mortonplan/eval/detail/reproduce_files.hpp, include/mortonplan/eval/reproduce.hpp).
+// `mortonplan reproduce`'s run directory: the variants of a baseline, meta.json, the merge of
+// shard directories and the summary's keys (include/mortonplan/eval/detail/reproduce_files.hpp,
+// include/mortonplan/eval/reproduce.hpp).
 #include "mortonplan/eval/detail/reproduce_files.hpp"
 
 #include <algorithm>
@@ -10,6 +11,9 @@
 #include "mortonplan/eval/reproduce.hpp"
 
 namespace mortonplan {
+
+namespace fs = std::filesystem;
+
 namespace detail {
 
 std::vector<std::string> perfect_memo_functions(const std::string& baseline_key) {
@@ -86,6 +90,60 @@ ReproduceMeta read_meta(const std::filesystem::path& dir) {
 }
 
 }  // namespace detail
+
+void merge_shards(std::span<const fs::path> dirs, const fs::path& out) {
+  if (dirs.empty()) throw InputError("reproduce merge: no shard directories given");
+  std::vector<detail::ReproduceMeta> metas;
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
+    if (fs::exists(out, ec) && fs::equivalent(d, out, ec))
+      throw InputError("reproduce merge: --out " + out.string() + " is one of the shards");
+    metas.push_back(detail::read_meta(d));
+    if (!metas.back().complete)
+      throw InputError("reproduce merge: " + d.string() + ": the run did not finish (meta.json: complete false)");
+  }
+  const unsigned n = metas[0].shard.count;
+  std::vector<int> by_index(n + 1, -1);
+  for (std::size_t i = 0; i < metas.size(); ++i) {
+    const detail::ReproduceMeta& m = metas[i];
+    if (m.shard.count != n || !(m.protocol == metas[0].protocol) ||
+        fs::path(m.us101).filename() != fs::path(metas[0].us101).filename())
+      throw InputError("reproduce merge: " + dirs[i].string() +
+                       " belongs to another run (shard count, protocol or "
+                       "US101 file differ from " +
+                       dirs[0].string() + ")");
+    if (by_index[m.shard.index] >= 0)
+      throw InputError("reproduce merge: shard " + std::to_string(m.shard.index) + "/" + std::to_string(n) +
+                       " given twice (" + dirs[by_index[m.shard.index]].string() + ", " + dirs[i].string() + ")");
+    by_index[m.shard.index] = int(i);
+  }
+  for (unsigned k = 1; k <= n; ++k)
+    if (by_index[k] < 0)
+      throw InputError("reproduce merge: shard " + std::to_string(k) + "/" + std::to_string(n) + " is missing");
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (!fs::is_directory(out)) throw InputError("--out: cannot create directory " + out.string());
+  std::ofstream runs(out / detail::kRunsFile, std::ios::binary | std::ios::trunc);
+  detail::ReproduceMeta merged = metas[0];
+  merged.machines.clear();
+  merged.shard = {1, 1};
+  merged.merged_from = n;
+  merged.elapsed_s = 0;
+  for (const detail::ReproduceMeta& m : metas)
+    if (m.binary != merged.binary) merged.binary = "several builds";
+  for (unsigned k = 1; k <= n; ++k) {
+    const detail::ReproduceMeta& m = metas[by_index[k]];
+    for (const std::string& machine : m.machines)
+      if (std::find(merged.machines.begin(), merged.machines.end(), machine) == merged.machines.end())
+        merged.machines.push_back(machine);
+    merged.elapsed_s += m.elapsed_s;
+    std::ifstream in(dirs[by_index[k]] / detail::kRunsFile, std::ios::binary);
+    if (!in) throw InputError("reproduce merge: cannot read " + (dirs[by_index[k]] / detail::kRunsFile).string());
+    if (in.peek() != std::char_traits<char>::eof()) runs << in.rdbuf();
+  }
+  if (!runs.flush()) throw InputError("--out: cannot write " + (out / detail::kRunsFile).string());
+  detail::write_meta(merged, out);
+}
 
 const std::vector<std::string>& reproduce_summary_keys() {
   static const std::vector<std::string> k = {"sw_linear_speedup",  "sw_hashed_speedup", "hw_speedup",

@@ -15,6 +15,9 @@ inline constexpr const char* kMetaFile = "meta.json";
 /// Where meta.json is written before it is renamed over the old one.
 inline constexpr const char* kMetaPartFile = "meta.json.part";
 
+/// The keys of the paper's suite configurations ("l100_T10_N10", ...), in paper_suite_configs() order.
+const std::vector<std::string>& suite_config_keys();
+
 /// One column of the evaluation under one baseline.
 struct ReproduceVariant {
   std::string label;     ///< rrt, sw-linear, sw-hashed, hw-cam, perfect
