@@ -72,8 +72,8 @@ using ompl_detail::PeerRun;
 using ompl_detail::SamplingMotionValidator;
 using ompl_detail::SeededSampler;
 using ompl_detail::SeedStream;
+using ompl_detail::solution_path;
 using ompl_detail::StateChecker;
-using ompl_detail::validate_result;
 
 // ---- state mapping ----------------------------------------------------------------------------
 
@@ -149,23 +149,8 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
   const double time_limit = limits.time_limit_s;                  // [s]
   const long long max_iterations = limits.max_iterations;
 
-  // OMPL's RRT never tests the start against the goal; a start already in the goal is a
-  // one-waypoint path.
-  if (problem.goal_reached(problem.initial)) {
-    const Path path{problem.initial};
-    const ValidationReport report = validate_path(space.validator(), problem, path);
-    if (report.valid) {
-      result.path = path;
-      result.tree_nodes = 1;
-      return run.finish(PlanStatus::Solved, "");
-    }
-  }
+  if (auto settled = run.settle_before_planning()) return std::move(*settled);
   const Aabb2& box = space.sampling_box();
-  if (box.empty()) return run.finish(PlanStatus::Failed, "empty sampling box");
-  if (!(space.t_max() > space.t0())) {
-    return run.finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
-                                              " is not after the initial time " + std::to_string(space.t0()));
-  }
 
   Counters counters;
   try {
@@ -227,33 +212,13 @@ PlanResult OmplRrtPlanner::solve(const PlanRequest& request) {
     result.tree_nodes = rrt->tree_size();
     copy_counters(counters, stats);
 
-    if (status == ob::PlannerStatus::INVALID_START) {
-      const auto v = space.validator().check_state(problem.initial);
-      return run.finish(PlanStatus::Failed, "initial state invalid" + (v ? ": " + v->detail : std::string()));
-    }
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
-      std::string why = "no exact solution";
-      if (counters.motion_checks >= iteration_cap) {
-        why += " within max-iterations " + std::to_string(max_iterations);
-      } else if (status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
-        why += " within time-limit " + std::to_string(time_limit) + " s";
-      } else {
-        why += " (OMPL status: " + status.asString() + ")";
-      }
-      return run.finish(PlanStatus::Failed, why);
+      return run.finish_unsolved(status, counters.motion_checks >= iteration_cap,
+                                 " within time-limit " + std::to_string(time_limit) + " s", "");
     }
-
-    const auto& ompl_path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-    Path path;
-    path.reserve(ompl_path.getStateCount());
-    for (std::size_t i = 0; i < ompl_path.getStateCount(); ++i) path.push_back(from_ompl(ompl_path.getState(i), w));
+    Path path = solution_path(*pdef, map);
     if (!path.empty()) path.front() = problem.initial;  // exact, without the w round trip
-
-    if (std::optional<std::string> invalid = validate_result(space, path, stats)) {
-      return run.finish(PlanStatus::Failed, std::move(*invalid));
-    }
-    result.path = std::move(path);
-    return run.finish(PlanStatus::Solved, "");
+    return run.finish_with_path(std::move(path));
   } catch (const ompl::Exception& e) {
     return run.finish(PlanStatus::Failed, std::string("OMPL error: ") + e.what());
   }

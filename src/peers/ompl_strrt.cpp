@@ -160,21 +160,8 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
   const double deadline_s = anytime ? std::min(limits.time_limit_s, params.anytime_ms / 1000.0) : limits.time_limit_s;
   const bool anytime_deadline = anytime && params.anytime_ms / 1000.0 < limits.time_limit_s;
 
-  // ST-RRT* never tests the start against the goal; a start already in the goal is a one-waypoint path.
-  if (problem.goal_reached(problem.initial)) {
-    const Path path{problem.initial};
-    if (validate_path(space.validator(), problem, path).valid) {
-      result.path = path;
-      result.tree_nodes = 1;
-      return run.finish(PlanStatus::Solved, "");
-    }
-  }
+  if (auto settled = run.settle_before_planning()) return std::move(*settled);
   const Aabb2& box = space.sampling_box();
-  if (box.empty()) return run.finish(PlanStatus::Failed, "empty sampling box");
-  if (!(space.t_max() > space.t0())) {
-    return run.finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
-                                              " is not after the initial time " + std::to_string(space.t0()));
-  }
   const double max_speed = space.constraints().max_speed;  // [map units per time step], 0 = unlimited
   const double v_max = max_speed > 0.0 ? max_speed : kUnlimitedVMaxFactor * norm(box.hi - box.lo);
 
@@ -255,38 +242,21 @@ PlanResult OmplStrrtPlanner::solve(const PlanRequest& request) {
     stats.solutions = solutions;
     stats.goal_time_rejections = counters.goal_time_rejections;
 
-    if (status == ob::PlannerStatus::INVALID_START) {
-      const auto v = space.validator().check_state(problem.initial);
-      return run.finish(PlanStatus::Failed, "initial state invalid" + (v ? ": " + v->detail : std::string()));
-    }
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
-      std::string why = "no exact solution";
-      if (result.iterations >= iteration_cap) {
-        why += " within max-iterations " + std::to_string(limits.max_iterations);
-      } else if (status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
-        why += anytime_deadline ? " within anytime " + std::to_string(params.anytime_ms) + " ms"
-                                : " within time-limit " + std::to_string(limits.time_limit_s) + " s";
-      } else {
-        why += " (OMPL status: " + status.asString() + ")";
-      }
-      if (counters.goal_time_rejections > 0) {
-        why += "; " + std::to_string(counters.goal_time_rejections) +
-               " tree connections reached a goal region outside its time interval (ST-RRT* chooses goal times "
-               "itself, ignoring the goal's time interval)";
-      }
-      return run.finish(PlanStatus::Failed, why);
+      const std::string time_limit = anytime_deadline
+                                         ? " within anytime " + std::to_string(params.anytime_ms) + " ms"
+                                         : " within time-limit " + std::to_string(limits.time_limit_s) + " s";
+      const std::string note =
+          counters.goal_time_rejections == 0
+              ? ""
+              : "; " + std::to_string(counters.goal_time_rejections) +
+                    " tree connections reached a goal region outside its time interval (ST-RRT* chooses goal "
+                    "times itself, ignoring the goal's time interval)";
+      return run.finish_unsolved(status, result.iterations >= iteration_cap, time_limit, note);
     }
-
-    const auto& ompl_path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-    Path path;
-    path.reserve(ompl_path.getStateCount());
-    for (std::size_t i = 0; i < ompl_path.getStateCount(); ++i) path.push_back(map.to_xyt(ompl_path.getState(i)));
+    Path path = solution_path(*pdef, map);
     if (!path.empty()) stats.arrival_t = path.back().t;
-    if (std::optional<std::string> invalid = validate_result(space, path, stats)) {
-      return run.finish(PlanStatus::Failed, std::move(*invalid));
-    }
-    result.path = std::move(path);
-    return run.finish(PlanStatus::Solved, "");
+    return run.finish_with_path(std::move(path));
   } catch (const ompl::Exception& e) {
     return run.finish(PlanStatus::Failed, std::string("OMPL error: ") + e.what());
   }

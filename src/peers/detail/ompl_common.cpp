@@ -86,13 +86,51 @@ void copy_counters(const Counters& counters, OmplStats& stats) {
   stats.goal_samples = counters.goal_samples;
 }
 
-std::optional<std::string> validate_result(const PlanningSpace& space, const Path& path, OmplStats& stats) {
+std::optional<PlanResult> PeerRun::settle_before_planning() {
+  const PlanningProblem& problem = space.problem();
+  if (problem.goal_reached(problem.initial)) {
+    const Path path{problem.initial};
+    if (validate_path(space.validator(), problem, path).valid) {
+      result.path = path;
+      result.tree_nodes = 1;
+      return finish(PlanStatus::Solved, "");
+    }
+  }
+  if (space.sampling_box().empty()) return finish(PlanStatus::Failed, "empty sampling box");
+  if (!(space.t_max() > space.t0())) {
+    return finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
+                                          " is not after the initial time " + std::to_string(space.t0()));
+  }
+  return std::nullopt;
+}
+
+PlanResult PeerRun::finish_unsolved(const ob::PlannerStatus& status, bool iteration_cap_hit,
+                                    const std::string& time_limit, const std::string& note) {
+  if (status == ob::PlannerStatus::INVALID_START) {
+    const auto v = space.validator().check_state(space.problem().initial);
+    return finish(PlanStatus::Failed, "initial state invalid" + (v ? ": " + v->detail : std::string()));
+  }
+  std::string why = "no exact solution";
+  if (iteration_cap_hit) {
+    why += " within max-iterations " + std::to_string(limits.max_iterations);
+  } else if (status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
+    why += time_limit;
+  } else {
+    why += " (OMPL status: " + status.asString() + ")";
+  }
+  return finish(PlanStatus::Failed, why + note);
+}
+
+PlanResult PeerRun::finish_with_path(Path path) {
   const ValidationReport report = validate_path(space.validator(), space.problem(), path);
-  if (report.valid) return std::nullopt;
-  stats.invalid_path = true;
-  if (report.waypoint) stats.invalid_waypoint = *report.waypoint;
-  stats.invalid_path_waypoints = path.size();
-  return "OMPL path invalid under exact semantics: " + report.reason;
+  if (!report.valid) {
+    stats.invalid_path = true;
+    if (report.waypoint) stats.invalid_waypoint = *report.waypoint;
+    stats.invalid_path_waypoints = path.size();
+    return finish(PlanStatus::Failed, "OMPL path invalid under exact semantics: " + report.reason);
+  }
+  result.path = std::move(path);
+  return finish(PlanStatus::Solved, "");
 }
 
 }  // namespace mortonplan::ompl_detail

@@ -13,10 +13,13 @@
 //   double time_scale() const;                          w of the goal distance [map units per time step]
 
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerStatus.h>
+#include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
 
 #include <algorithm>
 #include <chrono>
@@ -92,6 +95,20 @@ struct PeerRun {
   double elapsed_s() const;
   /// The result with `status`, `message` and the time so far; the run ends with it (result is moved).
   PlanResult finish(PlanStatus status, std::string message);
+  /// What both peers settle before building OMPL's objects: a start already in the goal is a
+  /// one-waypoint path (neither OMPL planner tests the start against the goal); an empty sampling box,
+  /// or a latest goal time not after the initial time, fails. nullopt: plan.
+  std::optional<PlanResult> settle_before_planning();
+  /// The end of a solve without an exact solution: "initial state invalid" (and why) for
+  /// INVALID_START, else "no exact solution" and what stopped it: max-iterations when
+  /// `iteration_cap_hit`, `time_limit` (" within time-limit 1.000000 s") on a timeout or an
+  /// approximate solution, the OMPL status otherwise; then `note` ("; ..." or "").
+  PlanResult finish_unsolved(const ob::PlannerStatus& status, bool iteration_cap_hit, const std::string& time_limit,
+                             const std::string& note);
+  /// The end of a solve with OMPL's solution already converted to our states: Solved with it when it
+  /// is valid under the exact semantics, else Failed ("OMPL path invalid under exact semantics:
+  /// <reason>", stats' invalid_* fields filled).
+  PlanResult finish_with_path(Path path);
 
   std::chrono::steady_clock::time_point started;
   PlanResult result;
@@ -269,10 +286,15 @@ class GoalXYT : public ob::GoalSampleableRegion {
 
 // ---- the answer -------------------------------------------------------------------------------
 
-/// Runs validate_path on an OMPL solution already converted to our states. Returns the failure
-/// message ("OMPL path invalid under exact semantics: <reason>") and fills stats' invalid_* fields
-/// when the path is invalid; nullopt when it is valid.
-std::optional<std::string> validate_result(const PlanningSpace& space, const Path& path, OmplStats& stats);
+/// The problem definition's solution path in our states.
+template <class M>
+Path solution_path(const ob::ProblemDefinition& pdef, const M& map) {
+  const auto& ompl_path = *pdef.getSolutionPath()->as<ompl::geometric::PathGeometric>();
+  Path path;
+  path.reserve(ompl_path.getStateCount());
+  for (std::size_t i = 0; i < ompl_path.getStateCount(); ++i) path.push_back(map.to_xyt(ompl_path.getState(i)));
+  return path;
+}
 
 #ifdef MORTONPLAN_HAVE_OMPL_STRRT
 /// ompl-strrt's planner-table entry (src/peers/ompl_strrt.cpp), registered by register_ompl_planners().
