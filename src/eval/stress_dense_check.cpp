@@ -172,6 +172,133 @@ ShapeSet dense_footprint(const Obstacle& o, double t) {
   return out;
 }
 
+namespace {
+
+/// Where the obstacle's reference point is at t, linearly between its poses (nullopt: not present).
+std::optional<Vec2> obstacle_position(const Obstacle& ob, double t) {
+  if (ob.motion == ObstacleMotion::Static) return ob.static_pose.position;
+  const double first = ob.first_step, last = ob.first_step + double(ob.poses.size()) - 1;
+  if (ob.poses.empty() || !(t >= first && t <= last)) return std::nullopt;
+  const int i = std::min(static_cast<int>(std::floor(t) - first), static_cast<int>(ob.poses.size()) - 1);
+  const double s = t - (first + i);
+  const Vec2 a = ob.poses[i].position;
+  return i + 1 < static_cast<int>(ob.poses.size()) ? a + (ob.poses[i + 1].position - a) * s : a;
+}
+
+/// The world as the dense check samples it: the sampling resolution (from the map's extent unless
+/// given), the obstacles prepared, the lanes' polygons when the road is kept; judge() decides one instant.
+class DenseWorld {
+ public:
+  DenseWorld(const Scenario& scenario, const Constraints& c, std::span<const StateXYT> path,
+             const DenseCheckOptions& opt)
+      : scenario_(scenario), c_(c), opt_(opt) {
+    double lo_x = kInf, lo_y = kInf, hi_x = -kInf, hi_y = -kInf;
+    auto grow = [&](Vec2 p) {
+      lo_x = std::min(lo_x, p.x), lo_y = std::min(lo_y, p.y), hi_x = std::max(hi_x, p.x), hi_y = std::max(hi_y, p.y);
+    };
+    for (const Lanelet& l : scenario.lanelets) {
+      for (Vec2 p : l.left_bound) grow(p);
+      for (Vec2 p : l.right_bound) grow(p);
+    }
+    if (scenario.bounds) grow(scenario.bounds->lo), grow(scenario.bounds->hi);
+    for (const StateXYT& s : path) grow(s.xy());
+    const double extent = std::max(hi_x - lo_x, hi_y - lo_y);
+    resolution_ = opt.resolution > 0.0 ? opt.resolution : std::max(1e-3 * extent, 1e-6);
+    for (const Obstacle& o : scenario.obstacles) {
+      obstacles_.push_back(prepare(o));
+      obstacle_speed_ = std::max(obstacle_speed_, obstacles_.back().speed);
+    }
+    if (c.road_keeping)
+      for (const Lanelet& l : scenario.lanelets) {
+        std::vector<Vec2> poly = l.right_bound;
+        poly.insert(poly.end(), l.left_bound.rbegin(), l.left_bound.rend());
+        if (poly.size() >= 3) lanes_.push_back(std::move(poly));
+      }
+  }
+
+  double resolution() const { return resolution_; }
+  /// The largest speed of any obstacle point [map units per time step].
+  double obstacle_speed() const { return obstacle_speed_; }
+
+  /// Everything judged at one instant; returns the reason or "".
+  std::string judge(Vec2 p, double t) const {
+    const double tol = opt_.tolerance;
+    if (c_.keep_in_bounds && scenario_.bounds) {
+      const Aabb2& b = *scenario_.bounds;
+      if (p.x < b.lo.x - tol || p.x > b.hi.x + tol || p.y < b.lo.y - tol || p.y > b.hi.y + tol)
+        return "out of bounds at (" + fmt(p.x) + ", " + fmt(p.y) + ") t=" + fmt(t);
+    }
+    if (!lanes_.empty() && !on_road(p)) return "off the road at (" + fmt(p.x) + ", " + fmt(p.y) + ") t=" + fmt(t);
+    return obstacle_hit(p, t);
+  }
+
+ private:
+  bool on_road(Vec2 p) const {
+    for (const auto& poly : lanes_) {
+      double d = kInf;
+      for (std::size_t i = 0, j = poly.size() - 1; i < poly.size() && d > opt_.road_tolerance; j = i++)
+        d = std::min(d, segment_distance(p, poly[j], poly[i]));
+      if (d <= opt_.road_tolerance || inside_polygon(poly, p)) return true;
+    }
+    return false;
+  }
+
+  std::string obstacle_hit(Vec2 p, double t) const {
+    const double tol = opt_.tolerance;
+    for (const Prepared& o : obstacles_) {
+      if (o.reach < kInf) {  // cheap rejection: the vehicle is beyond the obstacle's bounding circle
+        const std::optional<Vec2> at = obstacle_position(*o.obstacle, t);
+        if (!at) continue;
+        if (hyp(p.x - at->x, p.y - at->y) - o.reach > c_.radius + c_.clearance + tol) continue;
+      }
+      for (const Shape& s : dense_footprint(*o.obstacle, t)) {
+        const double depth = c_.radius + c_.clearance - dense_signed_distance(s, p);
+        if (depth > tol)
+          return "obstacle " + std::to_string(o.obstacle->id) + " at t=" + fmt(t) + " (" + fmt(p.x) + ", " + fmt(p.y) +
+                 "), penetration " + fmt(depth);
+      }
+    }
+    return "";
+  }
+
+  const Scenario& scenario_;
+  const Constraints& c_;
+  const DenseCheckOptions& opt_;
+  double resolution_ = 0.0, obstacle_speed_ = 0.0;
+  std::vector<Prepared> obstacles_;
+  std::vector<std::vector<Vec2>> lanes_;
+};
+
+/// The instants sampled along motion a -> b: at least 8 and one per `resolution` of relative
+/// displacement (capped at max_samples, `capped` set then), every integer time step, both ends.
+void motion_times(const StateXYT& a, const StateXYT& b, double travel, double resolution, std::size_t max_samples,
+                  bool& capped, std::vector<double>& times) {
+  const double dt = b.t - a.t;
+  double n = std::ceil(travel / resolution);
+  n = std::max(n, 8.0);
+  if (n > double(max_samples)) {
+    n = double(max_samples);
+    capped = true;
+  }
+  times.clear();
+  const auto count = static_cast<std::size_t>(n);
+  for (std::size_t k = 0; k <= count; ++k) times.push_back(k == count ? b.t : a.t + dt * double(k) / n);
+  for (double k = std::ceil(a.t); k <= b.t; k += 1.0) times.push_back(k);
+  std::sort(times.begin(), times.end());
+}
+
+bool in_some_goal(const PlanningProblem& problem, const StateXYT& end, double tol) {
+  for (const GoalState& g : problem.goals) {
+    if (end.t < g.time.lo - tol || end.t > g.time.hi + tol) continue;
+    bool in = g.position.empty();
+    for (const Shape& s : g.position) in = in || dense_signed_distance(s, end.xy()) <= tol;
+    if (in) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 DenseVerdict dense_check_path(const Scenario& scenario, const PlanningProblem& problem, const Constraints& c,
                               std::span<const StateXYT> path, const DenseCheckOptions& opt) {
   DenseVerdict v;
@@ -188,80 +315,11 @@ DenseVerdict dense_check_path(const Scenario& scenario, const PlanningProblem& p
     return fail("waypoint 0 (" + fmt(s0.x) + ", " + fmt(s0.y) + ", " + fmt(s0.t) + ") is not the start (" +
                 fmt(problem.initial.x) + ", " + fmt(problem.initial.y) + ", " + fmt(problem.initial.t) + ")");
 
-  // The map's extent, for the default resolution.
-  double lo_x = kInf, lo_y = kInf, hi_x = -kInf, hi_y = -kInf;
-  auto grow = [&](Vec2 p) {
-    lo_x = std::min(lo_x, p.x), lo_y = std::min(lo_y, p.y), hi_x = std::max(hi_x, p.x), hi_y = std::max(hi_y, p.y);
-  };
-  for (const Lanelet& l : scenario.lanelets) {
-    for (Vec2 p : l.left_bound) grow(p);
-    for (Vec2 p : l.right_bound) grow(p);
-  }
-  if (scenario.bounds) grow(scenario.bounds->lo), grow(scenario.bounds->hi);
-  for (const StateXYT& s : path) grow(s.xy());
-  const double extent = std::max(hi_x - lo_x, hi_y - lo_y);
-  const double resolution = opt.resolution > 0.0 ? opt.resolution : std::max(1e-3 * extent, 1e-6);
-
-  std::vector<Prepared> obstacles;
-  double obstacle_speed = 0.0;
-  for (const Obstacle& o : scenario.obstacles) {
-    obstacles.push_back(prepare(o));
-    obstacle_speed = std::max(obstacle_speed, obstacles.back().speed);
-  }
-  std::vector<std::vector<Vec2>> lanes;
-  if (c.road_keeping)
-    for (const Lanelet& l : scenario.lanelets) {
-      std::vector<Vec2> poly = l.right_bound;
-      poly.insert(poly.end(), l.left_bound.rbegin(), l.left_bound.rend());
-      if (poly.size() >= 3) lanes.push_back(std::move(poly));
-    }
-
-  // Everything judged at one instant; returns the reason or "".
-  auto judge = [&](Vec2 p, double t) -> std::string {
+  const DenseWorld world(scenario, c, path, opt);
+  auto judge = [&](Vec2 p, double t) {
     ++v.samples;
-    if (c.keep_in_bounds && scenario.bounds) {
-      const Aabb2& b = *scenario.bounds;
-      if (p.x < b.lo.x - tol || p.x > b.hi.x + tol || p.y < b.lo.y - tol || p.y > b.hi.y + tol)
-        return "out of bounds at (" + fmt(p.x) + ", " + fmt(p.y) + ") t=" + fmt(t);
-    }
-    if (!lanes.empty()) {
-      bool on_road = false;
-      for (const auto& poly : lanes) {
-        double d = kInf;
-        for (std::size_t i = 0, j = poly.size() - 1; i < poly.size() && d > opt.road_tolerance; j = i++)
-          d = std::min(d, segment_distance(p, poly[j], poly[i]));
-        if (d <= opt.road_tolerance || inside_polygon(poly, p)) {
-          on_road = true;
-          break;
-        }
-      }
-      if (!on_road) return "off the road at (" + fmt(p.x) + ", " + fmt(p.y) + ") t=" + fmt(t);
-    }
-    for (const Prepared& o : obstacles) {
-      if (o.reach < kInf) {  // cheap rejection: the vehicle is beyond the obstacle's bounding circle
-        const std::optional<Vec2> at = [&]() -> std::optional<Vec2> {
-          const Obstacle& ob = *o.obstacle;
-          if (ob.motion == ObstacleMotion::Static) return ob.static_pose.position;
-          const double first = ob.first_step, last = ob.first_step + double(ob.poses.size()) - 1;
-          if (ob.poses.empty() || !(t >= first && t <= last)) return std::nullopt;
-          const int i = std::min(static_cast<int>(std::floor(t) - first), static_cast<int>(ob.poses.size()) - 1);
-          const double s = t - (first + i);
-          const Vec2 a = ob.poses[i].position;
-          return i + 1 < static_cast<int>(ob.poses.size()) ? a + (ob.poses[i + 1].position - a) * s : a;
-        }();
-        if (!at) continue;
-        if (hyp(p.x - at->x, p.y - at->y) - o.reach > c.radius + c.clearance + tol) continue;
-      }
-      for (const Shape& s : dense_footprint(*o.obstacle, t)) {
-        const double depth = c.radius + c.clearance - dense_signed_distance(s, p);
-        if (depth > tol)
-          return "obstacle " + std::to_string(o.obstacle->id) + " at t=" + fmt(t) + " (" + fmt(p.x) + ", " + fmt(p.y) +
-                 "), penetration " + fmt(depth);
-      }
-    }
-    return "";
+    return world.judge(p, t);
   };
-
   std::vector<double> times;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const StateXYT& a = path[i];
@@ -272,18 +330,8 @@ DenseVerdict dense_check_path(const Scenario& scenario, const PlanningProblem& p
     if (c.max_speed > 0.0 && len > c.max_speed * dt * (1.0 + 1e-9) + tol)
       return fail(motion_label(i) + "speed " + fmt(len / dt) + " exceeds " + fmt(c.max_speed) + " [per step]");
     // Relative displacement of the motion: its own length plus what any obstacle point covers.
-    const double travel = len + obstacle_speed * dt;
-    double n = std::ceil(travel / resolution);
-    n = std::max(n, 8.0);
-    if (n > double(opt.max_samples_per_motion)) {
-      n = double(opt.max_samples_per_motion);
-      v.capped = true;
-    }
-    times.clear();
-    const auto count = static_cast<std::size_t>(n);
-    for (std::size_t k = 0; k <= count; ++k) times.push_back(k == count ? b.t : a.t + dt * double(k) / n);
-    for (double k = std::ceil(a.t); k <= b.t; k += 1.0) times.push_back(k);
-    std::sort(times.begin(), times.end());
+    const double travel = len + world.obstacle_speed() * dt;
+    motion_times(a, b, travel, world.resolution(), opt.max_samples_per_motion, v.capped, times);
     for (double t : times) {
       const double s = t == b.t ? 1.0 : (t - a.t) / dt;
       const Vec2 p{a.x + (b.x - a.x) * s, a.y + (b.y - a.y) * s};
@@ -295,19 +343,8 @@ DenseVerdict dense_check_path(const Scenario& scenario, const PlanningProblem& p
     std::string why = judge(s0.xy(), s0.t);
     if (!why.empty()) return fail("waypoint 0: " + why);
   }
-
   const StateXYT& end = path.back();
-  bool reached = false;
-  for (const GoalState& g : problem.goals) {
-    if (end.t < g.time.lo - tol || end.t > g.time.hi + tol) continue;
-    bool in = g.position.empty();
-    for (const Shape& s : g.position) in = in || dense_signed_distance(s, end.xy()) <= tol;
-    if (in) {
-      reached = true;
-      break;
-    }
-  }
-  if (!reached)
+  if (!in_some_goal(problem, end, tol))
     return fail("last waypoint (" + fmt(end.x) + ", " + fmt(end.y) + ", " + fmt(end.t) + ") is in no goal region");
   return v;
 }
