@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "commonroad_vocabulary.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/files.hpp"
 #include "mortonplan/core/text.hpp"
@@ -22,45 +23,6 @@
 
 namespace mortonplan {
 namespace {
-
-constexpr std::array<std::string_view, 4> kStaticTypes = {"unknown", "parkedVehicle", "constructionZone",
-                                                          "roadBoundary"};
-constexpr std::array<std::string_view, 10> kDynamicTypes = {
-    "unknown", "car", "truck", "bus", "motorcycle", "bicycle", "pedestrian", "priorityVehicle", "train", "taxi"};
-constexpr std::array<std::string_view, 3> kEnvironmentTypes = {"building", "pillar", "median_strip"};
-constexpr std::array<std::string_view, 28> kTags = {"interstate",
-                                                    "highway",
-                                                    "urban",
-                                                    "comfort",
-                                                    "critical",
-                                                    "evasive",
-                                                    "cut_in",
-                                                    "illegal_cutin",
-                                                    "intersection",
-                                                    "lane_change",
-                                                    "lane_following",
-                                                    "merging_lanes",
-                                                    "multi_lane",
-                                                    "no_oncoming_traffic",
-                                                    "oncoming_traffic",
-                                                    "parallel_lanes",
-                                                    "race_track",
-                                                    "roundabout",
-                                                    "rural",
-                                                    "simulated",
-                                                    "single_lane",
-                                                    "slip_road",
-                                                    "speed_limit",
-                                                    "traffic_jam",
-                                                    "turn_left",
-                                                    "turn_right",
-                                                    "two_lane",
-                                                    "emergency_braking"};
-
-template <std::size_t N>
-bool among(const std::array<std::string_view, N>& list, std::string_view v) {
-  return std::find(list.begin(), list.end(), v) != list.end();
-}
 
 class Writer {
  public:
@@ -133,7 +95,9 @@ class Writer {
       if (d[i] < '0' || d[i] > '9') return false;
     return true;
   }
-  static bool is_environment(const Obstacle& o) { return among(kEnvironmentTypes, o.type) && o.static_pose == Pose{}; }
+  static bool is_environment(const Obstacle& o) {
+    return detail::among(detail::kEnvironmentTypes, o.type) && o.static_pose == Pose{};
+  }
 
   static long long whole_step(double t, std::string_view what) {
     if (!std::isfinite(t) || t != std::floor(t) || std::abs(t) > 9e15)
@@ -190,7 +154,7 @@ class Writer {
     std::vector<std::string_view> seen;
     open(1, "scenarioTags");
     for (const std::string_view tag : split_tokens(s_.info.tags, " \t\n\r,")) {
-      if (!among(kTags, tag) || std::find(seen.begin(), seen.end(), tag) != seen.end()) continue;
+      if (!detail::among(detail::kTags, tag) || std::find(seen.begin(), seen.end(), tag) != seen.end()) continue;
       seen.push_back(tag);
       open(2, tag);
     }
@@ -337,7 +301,8 @@ class Writer {
   }
 
   void write_static(const Obstacle& o) {
-    obstacle_head("staticObstacle", o, among(kStaticTypes, o.type) ? std::string_view(o.type) : "unknown");
+    obstacle_head("staticObstacle", o,
+                  detail::among(detail::kStaticTypes, o.type) ? std::string_view(o.type) : "unknown");
     shape_set(2, o.shape);
     state(2, "initialState", o.static_pose, 0);
     close(1, "staticObstacle");
@@ -350,7 +315,8 @@ class Writer {
   }
 
   void write_dynamic(const Obstacle& o) {
-    obstacle_head("dynamicObstacle", o, among(kDynamicTypes, o.type) ? std::string_view(o.type) : "unknown");
+    obstacle_head("dynamicObstacle", o,
+                  detail::among(detail::kDynamicTypes, o.type) ? std::string_view(o.type) : "unknown");
     if (o.motion == ObstacleMotion::Trajectory) {
       if (o.poses.empty())
         throw InputError("write_commonroad: dynamicObstacle[id=" + std::to_string(o.id) + "]: trajectory has no poses");
