@@ -117,7 +117,7 @@ void ConstraintFlags::add_to(CLI::App& app) {
     Flag& f = flags_.emplace_back();
     f.spec = &spec;
     const std::string name = "--" + std::string(spec.name), help(spec.help);
-    f.option = spec.number ? app.add_option(name, f.text, help) : app.add_flag(name, f.on, help);
+    f.option = spec.number || spec.choice ? app.add_option(name, f.text, help) : app.add_flag(name, f.on, help);
     f.option->group(std::string(spec.group));
   }
 }
@@ -125,7 +125,7 @@ void ConstraintFlags::add_to(CLI::App& app) {
 ConstraintOptions ConstraintFlags::options() const {
   ConstraintOptions o;
   for (const Flag& f : flags_) {
-    if (f.spec->number && f.option->count()) set_constraint_option(o, f.spec->name, f.text);
+    if ((f.spec->number || f.spec->choice) && f.option->count()) set_constraint_option(o, f.spec->name, f.text);
     if (f.spec->flag) o.*f.spec->flag = f.on;
   }
   return o;

@@ -10,6 +10,7 @@
 #include "cli_common.hpp"
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/collision/solution_check.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
 #include "mortonplan/io/commonroad_solution.hpp"
@@ -89,7 +90,7 @@ class PlanCommand : public Command {
     const bool solved = run.solved();
     if (solution_opt_->count()) {
       if (solved) {
-        write_and_check_solution(scenario, run.problem_index, run.record.constraints, result.path);
+        write_and_check_solution(scenario, run.problem_index, run.record.constraints, result);
       } else {
         std::cerr << "mortonplan: --solution: " << solution_ << " not written (no path was found)\n";
       }
@@ -101,23 +102,31 @@ class PlanCommand : public Command {
   /// Writes the solution file, reads it back and validates its integer-step trajectory (linear
   /// between states) under the plan's constraints: one line "solution: FILE (...)" on stdout (on
   /// stderr with --json -, which keeps stdout one JSON object).
+  /// With the point-mass model the trajectory's own states are written (PM<type>) and judged, as read
+  /// back, by CommonRoad's criteria (check_solution_criteria).
   void write_and_check_solution(const Scenario& scenario, std::size_t pi, const Constraints& constraints,
-                                const Path& path) const {
+                                const PlanResult& result) const {
     try {
-      write_solution(scenario, pi, path, solution_);
+      write_solution(scenario, pi, result.path, solution_, result.velocity,
+                     constraints.point_mass ? constraints.vehicle_type : 1);
     } catch (const InputError& e) {
       throw InputError("--solution: " + std::string(e.what()));
     }
     const SolutionFile back = read_solution(solution_);
-    const Path& states = back.trajectories.front().path;
+    const SolutionTrajectory& traj = back.trajectories.front();
+    const Path& states = traj.path;
     const MotionValidator validator(scenario, constraints);
-    const ValidationReport rep = validate_path(validator, scenario.problems[pi], states);
+    std::string verdict;
+    if (constraints.point_mass) {
+      const SolutionVerdict v = check_solution_criteria(validator, scenario.problems[pi], states, traj.velocity);
+      verdict = v.accepted ? "meets CommonRoad's solution criteria" : "fails CommonRoad's criteria: " + v.reason;
+    } else {
+      const ValidationReport rep = validate_path(validator, scenario.problems[pi], states);
+      verdict = rep.valid ? std::string("valid as written")
+                          : "the integer-step trajectory breaks the semantics: " + rep.reason;
+    }
     std::ostream& os = json_opt_->count() && json_ == "-" ? std::cerr : std::cout;
-    os << "solution: " << solution_ << " (" << states_text(states) << "; "
-       << (rep.valid ? std::string("valid as written")
-                     : "the integer-step trajectory breaks the semantics: " + rep.reason)
-       << ")\n"
-       << std::flush;
+    os << "solution: " << solution_ << " (" << states_text(states) << "; " << verdict << ")\n" << std::flush;
   }
 
   std::string scenario_, planner_ = "rrt", seed_, json_, solution_, trace_;
@@ -161,8 +170,15 @@ class ValidateCommand : public Command {
                          " (benchmark id '" + scenario.info.benchmark_id + "')");
       const SolutionTrajectory* t = flag_problem ? sol.find(*flag_problem) : nullptr;
       if (!t) t = &sol.trajectories.front();
-      const RecordedPath recorded{t->path, std::nullopt, t->planning_problem, sol.benchmark_id, result_, "solution"};
-      return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, how(copt), false), "states");
+      RecordedPath recorded{t->path, std::nullopt, t->planning_problem, sol.benchmark_id, result_, "solution"};
+      for (const Vec2& v : t->velocity) recorded.velocity.push_back(v * scenario.dt);
+      ValidationOptions options = how(copt);
+      // The vehicle the solution names (PM1, PM2, PM3), unless a flag names another.
+      if (!options.constraints.vehicle_type && sol.vehicle.size() == 3 && sol.vehicle.starts_with("PM") &&
+          sol.vehicle[2] >= '1' && sol.vehicle[2] <= '3' &&
+          apply_constraint_options(default_constraints(scenario), scenario, copt).point_mass)
+        options.constraints.vehicle_type = sol.vehicle[2] - '0';
+      return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, options, false), "states");
     }
     const ResultFile rf = read_result_file(result_, limit_.bytes());
     const RecordedPath recorded{rf.path,
@@ -170,7 +186,8 @@ class ValidateCommand : public Command {
                                 rf.planning_problem,
                                 rf.benchmark_id.empty() ? std::nullopt : std::optional(rf.benchmark_id),
                                 result_,
-                                "result"};
+                                "result",
+                                rf.velocity};
     return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, how(copt), true), "waypoints");
   }
 

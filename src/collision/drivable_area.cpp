@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "mortonplan/collision/detail/bvh.hpp"
 #include "mortonplan/collision/detail/geometry.hpp"
+#include "mortonplan/core/error.hpp"
 
 namespace mortonplan {
 namespace {
@@ -88,14 +92,92 @@ bool is_simple(const Vec2* in, std::size_t count) {
   return true;
 }
 
+/// A union edge clipped to a convex query polygon: a-b, its extent [lo, hi] along the slicing axis.
+struct ClipSeg {
+  Vec2 a, b;
+  double lo, hi;
+};
+
+/// A sub-interval [sa, sb] of a point-mass step with its end positions and velocities.
+struct PmInterval {
+  double sa, sb;
+  Vec2 pa, pb, va, vb;
+  int depth;
+};
+
 /// Per-thread scratch buffers, reused across queries (no allocation once warm).
 struct Scratch {
   std::vector<double> params;
   std::vector<Span> spans;
+  std::vector<double> cuts;           ///< convex_inside: slicing positions
+  std::vector<std::uint64_t> edges;   ///< convex_inside: (polygon slot, edge) keys
+  std::vector<ClipSeg> clipped;       ///< convex_inside: union edges clipped to the polygon
+  std::vector<PmInterval> intervals;  ///< contains_pm_step: the bisection's stack
 };
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
+}
+
+/// contains_pm_step refuses a failing sub-interval instead of splitting it once its convex bound
+/// exceeds the body's sweep by at most this much [map units].
+constexpr double kPmMargin = 1e-3;
+/// contains_pm_step's budget: convex tests per step and bisection depth.
+constexpr int kPmMaxTests = 128;
+constexpr int kPmMaxDepth = 24;
+
+/// Throws InputError unless the vehicle's length and width [map units] are finite and >= 0.
+void check_body(const char* what, double length, double width) {
+  if (std::isfinite(length) && std::isfinite(width) && length >= 0.0 && width >= 0.0) return;
+  throw InputError(std::string("drivable area: ") + what + ": vehicle length " + std::to_string(length) +
+                   " and width " + std::to_string(width) + ": expected finite values >= 0");
+}
+
+bool finite(Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+
+/// The real cross product of a and b is exactly 0: each product is its rounding plus an exact fma
+/// remainder, a pair that determines the real product uniquely (no underflow assumed).
+bool cross_is_zero(Vec2 a, Vec2 b) {
+  const double p = a.x * b.y, q = a.y * b.x;
+  return p == q && std::fma(a.x, b.y, -p) == std::fma(a.y, b.x, -q);
+}
+
+/// The corners, counter-clockwise, of the rectangle at centre c with unit heading `dir` and half
+/// length hl, half width hw.
+void rect_corners(Vec2 c, Vec2 dir, double hl, double hw, Vec2* out) {
+  const Vec2 f = dir * hl, l = Vec2{-dir.y, dir.x} * hw;
+  out[0] = c - f - l;
+  out[1] = c + f - l;
+  out[2] = c + f + l;
+  out[3] = c - f + l;
+}
+
+/// The regular octagon around c whose inscribed circle has radius r.
+void octagon(Vec2 c, double r, Vec2* out) {
+  const double R = r / std::cos(M_PI / 8.0);
+  for (int j = 0; j < 8; ++j) out[j] = c + Vec2{std::cos(j * M_PI / 4.0), std::sin(j * M_PI / 4.0)} * R;
+}
+
+/// Andrew's monotone chain: the convex hull of pts[0..n) (reordered) counter-clockwise, without
+/// collinear vertices, into out (room for 2 n points); returns its size (1 or 2 when it is a point
+/// or a segment).
+std::size_t convex_hull(Vec2* pts, std::size_t n, Vec2* out) {
+  std::sort(pts, pts + n, [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  n = static_cast<std::size_t>(std::unique(pts, pts + n) - pts);
+  if (n < 3) {
+    std::copy(pts, pts + n, out);
+    return n;
+  }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (k >= 2 && cross(out[k - 1] - out[k - 2], pts[i] - out[k - 2]) <= 0.0) --k;
+    out[k++] = pts[i];
+  }
+  for (std::size_t i = n - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(out[k - 1] - out[k - 2], pts[i] - out[k - 2]) <= 0.0) --k;
+    out[k++] = pts[i];
+  }
+  return k - 1;
 }
 
 }  // namespace
@@ -235,6 +317,151 @@ struct DrivableArea::Impl {
   bool poly_contains(const Poly& p, Vec2 q) const {
     if (!p.box.inflated(kBoundaryTol).contains(q)) return false;
     return parity(p, q) || near_boundary(p, q, kBoundaryTol);
+  }
+
+  /// The closed convex polygon k[0..n) (counter-clockwise, no collinear vertices, n >= 3) lies in the
+  /// closed union, up to contains_segment's rules. Method: slice k across the direction u of its
+  /// longest edge at every position along u where the arrangement of the union's edges inside k
+  /// changes (k's vertices, union vertices inside k, union edges crossing k's boundary or each
+  /// other inside k). Inside one slice the union's edges run from side to side without meeting, so
+  /// every cell of the arrangement there (inside or outside every polygon as a whole, a hole
+  /// included) crosses the slice's middle chord: k is inside iff every middle chord is (the union
+  /// is closed, so the slicing lines and k's boundary follow).
+  bool convex_inside(const DrivableArea& area, const Vec2* k, std::size_t n) const {
+    Aabb3 q;
+    for (std::size_t i = 0; i < n; ++i) q.xy.expand(k[i]);
+    q.t0 = q.t1 = 0.0;
+    // Fast paths: a convex piece or convex polygon holding every vertex holds k.
+    if (!pieces.empty() && piece_bvh.visit(q, [&](std::uint32_t slot) {
+          for (std::size_t i = 0; i < n; ++i)
+            if (!piece_contains(pieces[slot], k[i])) return false;
+          return true;
+        }))
+      return true;
+    if (bvh.visit(q, [&](std::uint32_t slot) {
+          const Poly& p = polys[slot];
+          if (!p.convex) return false;
+          for (std::size_t i = 0; i < n; ++i)
+            if (!poly_contains(p, k[i])) return false;
+          return true;
+        }))
+      return true;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!area.contains(k[i])) return false;
+    std::size_t longest = 0;
+    for (std::size_t i = 1; i < n; ++i)
+      if (norm2(k[(i + 1) % n] - k[i]) > norm2(k[(longest + 1) % n] - k[longest])) longest = i;
+    const Vec2 e = k[(longest + 1) % n] - k[longest];
+    const Vec2 u = e / norm(e), w{-u.y, u.x};
+    Scratch& sc = scratch();
+    sc.cuts.clear();
+    sc.edges.clear();
+    sc.clipped.clear();
+    for (std::size_t i = 0; i < n; ++i) sc.cuts.push_back(dot(k[i], u));
+    const Aabb2& box = q.xy;
+    bvh.visit(q, [&](std::uint32_t slot) {
+      const Poly& p = polys[slot];
+      if (!p.box.overlaps(box)) return false;
+      const double r0 = along(box.lo, p.axis), r1 = along(box.hi, p.axis);
+      for_edges(p, r0, r1, [&](std::uint32_t e) { sc.edges.push_back((std::uint64_t{slot} << 32) | e); });
+      return false;
+    });
+    std::sort(sc.edges.begin(), sc.edges.end());
+    sc.edges.erase(std::unique(sc.edges.begin(), sc.edges.end()), sc.edges.end());
+    for (const std::uint64_t key : sc.edges) {
+      const Poly& p = polys[key >> 32];
+      const auto ek = static_cast<std::uint32_t>(key & 0xffffffffu);
+      const Vec2* v = verts.data() + p.v0;
+      const Vec2 e0 = v[ek == 0 ? p.nv - 1 : ek - 1], e1 = v[ek], d = e1 - e0;
+      if (std::max(e0.x, e1.x) < box.lo.x || std::min(e0.x, e1.x) > box.hi.x || std::max(e0.y, e1.y) < box.lo.y ||
+          std::min(e0.y, e1.y) > box.hi.y)
+        continue;
+      // Clip to k (Cyrus-Beck; inside every edge's left half-plane).
+      double lo = 0.0, hi = 1.0;
+      bool empty = false;
+      for (std::size_t j = 0; j < n && !empty; ++j) {
+        const Vec2 kj = k[j], ke = k[(j + 1) % n] - kj;
+        const double c0 = cross(ke, e0 - kj), c1 = cross(ke, d);  // inside: c0 + t c1 >= 0
+        if (c1 == 0.0) {
+          empty = c0 < 0.0;
+        } else if (c1 > 0.0) {
+          lo = std::max(lo, -c0 / c1);
+        } else {
+          hi = std::min(hi, -c0 / c1);
+        }
+        empty = empty || lo > hi;
+      }
+      if (empty) continue;
+      const Vec2 a = e0 + d * lo, b = e0 + d * hi;
+      const double ta = dot(a, u), tb = dot(b, u);
+      sc.cuts.push_back(ta);
+      sc.cuts.push_back(tb);
+      sc.clipped.push_back({a, b, std::min(ta, tb), std::max(ta, tb)});
+    }
+    // Crossings of the clipped edges with each other (touching ends are cuts already).
+    std::sort(sc.clipped.begin(), sc.clipped.end(), [](const ClipSeg& x, const ClipSeg& y) { return x.lo < y.lo; });
+    for (std::size_t i = 0; i < sc.clipped.size(); ++i) {
+      const ClipSeg& si = sc.clipped[i];
+      const Vec2 di = si.b - si.a;
+      for (std::size_t j = i + 1; j < sc.clipped.size() && sc.clipped[j].lo <= si.hi; ++j) {
+        const ClipSeg& sj = sc.clipped[j];
+        const Vec2 dj = sj.b - sj.a, ab = sj.a - si.a;
+        const double den = cross(di, dj);
+        if (den == 0.0) continue;  // parallel: where they overlap, their ends are cuts
+        const double ti = cross(ab, dj) / den, tj = cross(ab, di) / den;
+        constexpr double kSlack = 1e-9;  // a crossing found near an end only adds a cut
+        if (ti >= -kSlack && ti <= 1.0 + kSlack && tj >= -kSlack && tj <= 1.0 + kSlack)
+          sc.cuts.push_back(dot(si.a + di * ti, u));
+      }
+    }
+    std::sort(sc.cuts.begin(), sc.cuts.end());
+    for (std::size_t i = 0; i + 1 < sc.cuts.size(); ++i) {
+      const double lo = sc.cuts[i], hi = sc.cuts[i + 1], mid = 0.5 * (lo + hi);
+      if (!(mid > lo && mid < hi)) continue;  // equal cuts, or a slice one rounding step wide
+      double wmin = std::numeric_limits<double>::infinity(), wmax = -wmin;
+      Vec2 c0, c1;
+      for (std::size_t j = 0; j < n; ++j) {
+        const Vec2 ka = k[j], kb = k[(j + 1) % n];
+        const double ta = dot(ka, u), tb = dot(kb, u);
+        if ((ta < mid) == (tb < mid)) continue;
+        const Vec2 x = ka + (kb - ka) * ((mid - ta) / (tb - ta));
+        const double s = dot(x, w);
+        if (s < wmin) wmin = s, c0 = x;
+        if (s > wmax) wmax = s, c1 = x;
+      }
+      if (wmin > wmax) continue;
+      if (!area.contains_segment(c0, c1)) return false;
+    }
+    return true;
+  }
+
+  /// convex_inside for the hull h[0..n) from convex_hull, a point or a segment included.
+  bool hull_inside(const DrivableArea& area, const Vec2* h, std::size_t n) const {
+    if (n == 0) return false;
+    if (n == 1) return area.contains(h[0]);
+    if (n == 2) return area.contains_segment(h[0], h[1]);
+    return convex_inside(area, h, n);
+  }
+
+  /// The rectangle at centre c, unit heading dir, half length hl, half width hw lies in the union.
+  bool body_inside(const DrivableArea& area, Vec2 c, Vec2 dir, double hl, double hw) const {
+    if (hl == 0.0 && hw == 0.0) return area.contains(c);
+    if (hl == 0.0 || hw == 0.0) {
+      const Vec2 half = hl == 0.0 ? Vec2{-dir.y, dir.x} * hw : dir * hl;
+      return area.contains_segment(c - half, c + half);
+    }
+    Vec2 r[4];
+    rect_corners(c, dir, hl, hw, r);
+    return convex_inside(area, r, 4);
+  }
+
+  /// The hull of the rectangles (half sizes hl, hw) at ca heading da and at cb heading db lies in
+  /// the union: for a translation along a-b, the exact sweep.
+  bool hull2_inside(const DrivableArea& area, Vec2 ca, Vec2 da, Vec2 cb, Vec2 db, double hl, double hw) const {
+    Vec2 pts[8], h[16];
+    rect_corners(ca, da, hl, hw, pts);
+    rect_corners(cb, db, hl, hw, pts + 4);
+    return hull_inside(area, h, convex_hull(pts, 8, h));
   }
 
   /// Appends to `out` the parameter spans of [a, b] lying in polygon p (closed).
@@ -387,6 +614,109 @@ bool DrivableArea::contains_segment(Vec2 a, Vec2 b) const {
     return false;
   });
   return covered_by(sc.spans);
+}
+
+bool DrivableArea::contains_rectangle(Vec2 c, double heading, double length, double width) const {
+  check_body("contains_rectangle", length, width);
+  if (!finite(c) || !std::isfinite(heading)) return false;
+  return impl_->body_inside(*this, c, {std::cos(heading), std::sin(heading)}, 0.5 * length, 0.5 * width);
+}
+
+// Bisection over s. On a sub-interval [sa, sb] (h = sb - sa) where v != 0, every body point
+// q(s) = p(s) + Rot(theta(s)) d (|d| <= dmax, the half diagonal) lies within e of the linear
+// interpolation of its end positions, which lies in the hull of the two end rectangles, so the sweep
+// lies in the hull of the end rectangles grown by e on every side. Two bounds for e:
+//   e_lin = |a| h^2 / 8 + 2 dmax sin(dtheta / 2)   (centre's chord error; the rotation's chord, the
+//           heading monotone with dtheta < pi since v(s) is linear and misses 0),
+//   e_quad = h^2 / 8 max |q''|, |q''| <= |a| + dmax (theta'^2 + |theta''|), where with the constant
+//           c = cross(v, a): theta' = c / |v|^2, |theta''| = 2 |c| |v.a| / |v|^4 <= 2 |c| |a| / |v|^3,
+//           bounded with the least |v| on the sub-interval.
+// Where e is large (fast turns) the body lies instead in the hull of the centre's chord grown by
+// dmax + |a| h^2 / 8 (an octagon around each end): valid at any heading. The hull exceeds the sweep by
+// at most e_lin (a hull point (1 - l) x_a + l x_b is that close to the body at s = sa + l h), the
+// growth by sqrt(2) e (squares, not discs), so a sub-interval that fails with
+// e_lin + sqrt(2) e <= kPmMargin has its body within kPmMargin of the complement at some instant.
+bool DrivableArea::contains_pm_step(Vec2 p0, Vec2 v0, Vec2 p1, Vec2 v1, double rest_heading, double length,
+                                    double width) const {
+  check_body("contains_pm_step", length, width);
+  if (!finite(p0) || !finite(v0) || !finite(p1) || !finite(v1) || !std::isfinite(rest_heading)) return false;
+  const Impl& m = *impl_;
+  const double hl = 0.5 * length, hw = 0.5 * width, dmax = std::hypot(hl, hw);
+  const Vec2 a = v1 - v0;
+  const Vec2 lin = p1 - p0 - a * 0.5;  // v0 up to rounding; puts p(1) on p1
+  auto pos = [&](double s) { return s >= 1.0 ? p1 : p0 + lin * s + a * (0.5 * s * s); };
+  auto unit = [](Vec2 v) { return v / norm(v); };
+  const Vec2 rest{std::cos(rest_heading), std::sin(rest_heading)};
+  const Vec2 zero{};
+
+  if (cross_is_zero(v0, v1)) {
+    // Straight: the centre moves along one line, monotone between the instants where v = 0, at one
+    // heading (its opposite is the same rectangle), so each monotone part sweeps exactly the hull of
+    // its end rectangles; an instant with v = 0 adds the rectangle at rest_heading.
+    if (v0 == zero && v1 == zero) return m.hull2_inside(*this, p0, rest, p1, rest, hl, hw);
+    if (v0 == zero || v1 == zero) {
+      const Vec2 dir = unit(v0 == zero ? v1 : v0);
+      return m.body_inside(*this, v0 == zero ? p0 : p1, rest, hl, hw) &&
+             m.hull2_inside(*this, p0, dir, p1, dir, hl, hw);
+    }
+    const Vec2 dir = unit(v0);
+    if (dot(v0, v1) > 0.0) return m.hull2_inside(*this, p0, dir, p1, dir, hl, hw);
+    const double n0 = norm(v0), s_stop = n0 / (n0 + norm(v1));
+    const Vec2 ps = pos(s_stop);
+    return m.body_inside(*this, ps, rest, hl, hw) && m.hull2_inside(*this, p0, dir, ps, dir, hl, hw) &&
+           m.hull2_inside(*this, ps, dir, p1, dir, hl, hw);
+  }
+
+  // v(s) = (1 - s) v0 + s v1 with v0, v1 not parallel: never 0, the heading continuous and monotone.
+  auto corners_inside = [&](Vec2 c, Vec2 v) {
+    if (!(norm2(v) > 0.0)) return false;  // only by rounding; refuse
+    Vec2 r[4];
+    rect_corners(c, unit(v), hl, hw, r);
+    for (const Vec2& x : r)
+      if (!contains(x)) return false;
+    return true;
+  };
+  if (!corners_inside(p0, v0) || !corners_inside(p1, v1)) return false;
+  const double amag = norm(a), c = std::abs(cross(v0, v1));
+  std::vector<PmInterval>& stack = scratch().intervals;
+  stack.clear();
+  stack.push_back({0.0, 1.0, p0, p1, v0, v1, 0});
+  int tests = 0;
+  while (!stack.empty()) {
+    const PmInterval iv = stack.back();
+    stack.pop_back();
+    const double h = iv.sb - iv.sa, ec = amag * h * h / 8.0;
+    const double dtheta = std::atan2(std::abs(cross(iv.va, iv.vb)), dot(iv.va, iv.vb));
+    const double e_lin = ec + 2.0 * dmax * std::sin(0.5 * dtheta);
+    double e = e_lin;
+    const double vmin = std::sqrt(detail::point_segment_d2(zero, iv.va, iv.vb));
+    if (vmin > 0.0) {
+      const double v2 = vmin * vmin;
+      e = std::min(e, h * h / 8.0 * (amag + dmax * (c * c / (v2 * v2) + 2.0 * c * amag / (v2 * vmin))));
+    }
+    const bool rect_mode = e <= 0.5 * dmax && norm2(iv.va) > 0.0 && norm2(iv.vb) > 0.0;
+    Vec2 pts[16], hull[32];
+    std::size_t np = 0;
+    if (rect_mode) {
+      rect_corners(iv.pa, unit(iv.va), hl + e, hw + e, pts);
+      rect_corners(iv.pb, unit(iv.vb), hl + e, hw + e, pts + 4);
+      np = 8;
+    } else {
+      octagon(iv.pa, dmax + ec, pts);
+      octagon(iv.pb, dmax + ec, pts + 8);
+      np = 16;
+    }
+    ++tests;
+    if (m.hull_inside(*this, hull, convex_hull(pts, np, hull))) continue;
+    if (rect_mode && e_lin + std::sqrt(2.0) * e <= kPmMargin) return false;
+    if (iv.depth >= kPmMaxDepth || tests >= kPmMaxTests) return false;
+    const double sm = 0.5 * (iv.sa + iv.sb);
+    const Vec2 pm = pos(sm), vm = v0 + a * sm;
+    if (!corners_inside(pm, vm)) return false;  // the body leaves at sm
+    stack.push_back({sm, iv.sb, pm, iv.pb, vm, iv.vb, iv.depth + 1});
+    stack.push_back({iv.sa, sm, iv.pa, pm, iv.va, vm, iv.depth + 1});
+  }
+  return true;
 }
 
 }  // namespace mortonplan

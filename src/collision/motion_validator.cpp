@@ -1,8 +1,11 @@
 #include "mortonplan/collision/motion_validator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+
+#include "mortonplan/core/vehicle.hpp"
 
 namespace mortonplan {
 namespace {
@@ -30,6 +33,10 @@ Violation collision_violation(const CollisionHit& h, double clearance) {
           "collision with obstacle " + std::to_string(h.obstacle_id) + " at t=" + num(h.t)};
 }
 
+/// How far a point-mass step strays from its chord at most [map units]: the collision world's and
+/// the stop lines' discs are grown by it, so that checking the chord covers the curved step.
+double sweep_margin(const Constraints& c) { return c.point_mass ? pm_chord_deviation(c.max_accel) : 0.0; }
+
 }  // namespace
 
 MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& constraints, CollisionBackend collision,
@@ -37,7 +44,7 @@ MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& co
     : scenario_(&scenario),
       constraints_(constraints),
       backend_(collision),
-      world_(scenario, constraints.radius + constraints.clearance, collision, deadline),
+      world_(scenario, constraints.radius + constraints.clearance + sweep_margin(constraints), collision, deadline),
       area_(scenario.lanelets, DrivableArea::Pieces::Use, deadline) {
   if (constraints.lane_direction || constraints.speed_limits) {
     LaneRules::Options o;
@@ -51,7 +58,7 @@ MotionValidator::MotionValidator(const Scenario& scenario, const Constraints& co
   if (constraints.traffic_lights) {
     StopLines::Options o;
     o.stop_at_yellow = constraints.stop_at_yellow;
-    lights_ = StopLines(scenario, constraints.radius, o, deadline);
+    lights_ = StopLines(scenario, constraints.radius + sweep_margin(constraints), o, deadline);
   }
 }
 
@@ -151,6 +158,73 @@ std::optional<ViolationKind> MotionValidator::motion_fault(const StateXYT& a, co
   if (auto kind = kinematic_fault(a, b)) return kind;
   if (!world_.motion_free(a, b)) return ViolationKind::Collision;
   return std::nullopt;
+}
+
+std::optional<ViolationKind> MotionValidator::pm_kinematic_fault(const StateXYT& a, Vec2 va, const StateXYT& b, Vec2 vb,
+                                                                 double rest_heading) const {
+  if (b.t - a.t != 1.0) return b.t > a.t ? ViolationKind::NotAStep : ViolationKind::TimeNotIncreasing;
+  if (norm(b.xy() - a.xy() - (va + vb) * 0.5) > kPmStepTolerance) return ViolationKind::NotAStep;
+  if (norm(vb - va) > constraints_.max_accel * (1.0 + 1e-12)) return ViolationKind::Acceleration;
+  const double fastest = std::max(norm(va), norm(vb));
+  if (constraints_.max_speed > 0.0 && fastest > constraints_.max_speed + 1e-9) return ViolationKind::Speed;
+  if (!lanes_.empty() && constraints_.speed_limits && fastest > lanes_.speed_bound(a.xy(), b.xy()) + 1e-9)
+    return ViolationKind::SpeedLimit;
+  if (auto kind = kinematic_fault(a, b)) return kind;
+  if (constraints_.road_keeping && !area_.empty() &&
+      !area_.contains_pm_step(a.xy(), va, b.xy(), vb, rest_heading, constraints_.vehicle_length,
+                              constraints_.vehicle_width))
+    return ViolationKind::OffRoad;
+  return std::nullopt;
+}
+
+std::optional<ViolationKind> MotionValidator::pm_step_fault(const StateXYT& a, Vec2 va, const StateXYT& b, Vec2 vb,
+                                                            double rest_heading) const {
+  if (auto kind = pm_kinematic_fault(a, va, b, vb, rest_heading)) return kind;
+  if (!world_.motion_free(a, b)) return ViolationKind::Collision;
+  return std::nullopt;
+}
+
+std::optional<Violation> MotionValidator::check_pm_step(const StateXYT& a, Vec2 va, const StateXYT& b, Vec2 vb,
+                                                        double rest_heading) const {
+  const auto kind = pm_kinematic_fault(a, va, b, vb, rest_heading);
+  const double per_second = 1.0 / scenario_->dt;  // [time steps per s]
+  if (!kind) {
+    if (const auto hit = world_.earliest_contact(a, b)) return collision_violation(*hit);
+    return std::nullopt;
+  }
+  switch (*kind) {
+    case ViolationKind::TimeNotIncreasing:
+    case ViolationKind::NotAStep:
+      if (b.t - a.t != 1.0)
+        return Violation{*kind, std::nullopt, a.t,
+                         "states not one time step apart (t=" + num(a.t) + " -> " + num(b.t) + ")"};
+      return Violation{*kind, std::nullopt, a.t,
+                       "no constant acceleration joins the states: the position is " +
+                           num(norm(b.xy() - a.xy() - (va + vb) * 0.5)) + " from a + (va + vb) dt / 2"};
+    case ViolationKind::Acceleration:
+      return Violation{*kind, std::nullopt, a.t,
+                       "needs |a| = " + num(norm(vb - va) * per_second * per_second) + " m/s^2 > " +
+                           num(constraints_.max_accel * per_second * per_second)};
+    case ViolationKind::Speed:
+      return Violation{*kind, std::nullopt, a.t,
+                       "speed " + num(std::max(norm(va), norm(vb)) * per_second) + " m/s > max " +
+                           num(constraints_.max_speed * per_second)};
+    case ViolationKind::SpeedLimit:
+      if (std::max(norm(va), norm(vb)) > lanes_.speed_bound(a.xy(), b.xy()) + 1e-9)
+        return Violation{*kind, std::nullopt, a.t,
+                         "speed " + num(std::max(norm(va), norm(vb)) * per_second) +
+                             " m/s exceeds the speed limit of a lanelet it touches (" +
+                             num(lanes_.speed_bound(a.xy(), b.xy()) * per_second) + " m/s)"};
+      return *check_motion_kinematics(a, b);
+    case ViolationKind::OffRoad:
+      if (!kinematic_fault(a, b))
+        return Violation{*kind, std::nullopt, a.t,
+                         "the vehicle's rectangle leaves the drivable area between " + point_text(a.x, a.y) + " and " +
+                             point_text(b.x, b.y)};
+      return *check_motion_kinematics(a, b);
+    default:
+      return *check_motion_kinematics(a, b);
+  }
 }
 
 }  // namespace mortonplan

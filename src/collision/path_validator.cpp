@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string>
 
+#include "mortonplan/core/vehicle.hpp"
+
 namespace mortonplan {
 namespace {
 
@@ -19,6 +21,12 @@ std::string num(double v) {
 std::string state_text(const StateXYT& s) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g, t=%.6g)", s.x, s.y, s.t);
+  return buf;
+}
+
+std::string vel_text(Vec2 v, double dt) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", v.x / dt, v.y / dt);
   return buf;
 }
 
@@ -99,6 +107,76 @@ ValidationReport validate_path(const MotionValidator& validator, const PlanningP
       why += refused(goal);
   }
   std::string d = "last waypoint " + std::to_string(li) + " " + state_text(last) + " reaches no goal (" + why + ")";
+  return fail(li, {ViolationKind::GoalNotReached, std::nullopt, last.t, d}, d);
+}
+
+ValidationReport validate_trajectory(const MotionValidator& validator, const PlanningProblem& problem,
+                                     std::span<const StateXYT> path, std::span<const Vec2> velocity) {
+  if (path.empty())
+    return fail(std::nullopt, {ViolationKind::Empty, std::nullopt, std::nullopt, "empty path"}, "empty path");
+  if (velocity.size() != path.size()) {
+    std::string d = std::to_string(velocity.size()) + " velocities for " + std::to_string(path.size()) + " states";
+    return fail(std::nullopt, {ViolationKind::NotAStep, std::nullopt, std::nullopt, d}, d);
+  }
+  const double dt = validator.scenario().dt;
+  const StateXYT& s0 = path.front();
+  const StateXYT& init = problem.initial;
+  if (std::abs(s0.x - init.x) > kStartTol || std::abs(s0.y - init.y) > kStartTol ||
+      std::abs(s0.t - init.t) > kStartTol) {
+    std::string d = "state 0 " + state_text(s0) + " is not the initial state " + state_text(init);
+    return fail(0, {ViolationKind::NotAtStart, std::nullopt, s0.t, d}, d);
+  }
+  const Vec2 v0 = initial_velocity_vector(problem, dt);
+  if (norm(velocity[0] - v0) > kStartTol) {
+    std::string d = "state 0's velocity " + vel_text(velocity[0], dt) + " m/s is not the initial velocity " +
+                    vel_text(v0, dt) + " m/s";
+    return fail(0, {ViolationKind::NotAtStart, std::nullopt, s0.t, d}, d);
+  }
+  if (auto v = validator.check_state(s0)) {
+    std::string reason = "state 0: " + v->detail;
+    return fail(0, std::move(*v), std::move(reason));
+  }
+  double heading = problem.initial_orientation.value_or(0.0);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (auto v = validator.check_pm_step(path[i], velocity[i], path[i + 1], velocity[i + 1], heading)) {
+      std::string reason = "state " + std::to_string(i) + " -> " + std::to_string(i + 1) + ": " + v->detail;
+      return fail(i, std::move(*v), std::move(reason));
+    }
+    if (norm(velocity[i + 1]) > 0.0) heading = pm_orientation(velocity[i + 1]);
+  }
+  const std::size_t li = path.size() - 1;
+  ValidationReport ok;
+  ok.valid = true;
+  if (problem.goals.empty()) {
+    ok.reason = "valid (no goal)";
+    return ok;
+  }
+  const Constraints& c = validator.constraints();
+  const StateXYT& last = path.back();
+  const double mps = norm(velocity.back()) / dt, orientation = pm_orientation(velocity.back());
+  const auto refused = [&](const GoalState& goal) -> std::string {
+    if (c.goal_velocity && !goal.speed_ok(mps))
+      return "speed " + num(mps) + " m/s, not in [" + num(goal.velocity->lo) + ", " + num(goal.velocity->hi) + "] m/s";
+    if (c.goal_orientation && !goal.heading_ok(orientation))
+      return "orientation " + num(orientation) + " rad, not in [" + num(goal.orientation->lo) + ", " +
+             num(goal.orientation->hi) + "] rad";
+    return "";
+  };
+  std::string why;
+  for (std::size_t g = 0; g < problem.goals.size(); ++g) {
+    const GoalState& goal = problem.goals[g];
+    const std::string r = !goal.time.contains(last.t)
+                              ? "t=" + num(last.t) + " not in [" + num(goal.time.lo) + ", " + num(goal.time.hi) + "]"
+                          : !goal.reached(last) ? std::string("outside the goal region")
+                                                : refused(goal);
+    if (r.empty()) {
+      ok.goal_index = g;
+      ok.reason = "valid (goal " + std::to_string(g) + ")";
+      return ok;
+    }
+    why += (g ? "; goal " : "goal ") + std::to_string(g) + ": " + r;
+  }
+  std::string d = "last state " + std::to_string(li) + " " + state_text(last) + " reaches no goal (" + why + ")";
   return fail(li, {ViolationKind::GoalNotReached, std::nullopt, last.t, d}, d);
 }
 

@@ -206,6 +206,35 @@ std::vector<SolutionState> solution_states(const Path& path, double dt) {
   return out;
 }
 
+std::vector<SolutionState> solution_states(const Path& path, std::span<const Vec2> velocity, double dt) {
+  if (velocity.empty()) return solution_states(path, dt);
+  if (!(std::isfinite(dt) && dt > 0.0)) refuse("dt " + shown(dt) + ": expected a positive finite number");
+  if (velocity.size() != path.size())
+    refuse(std::to_string(velocity.size()) + " velocities for " + std::to_string(path.size()) + " states");
+  if (path.size() > static_cast<std::size_t>(kMaxStates)) refuse("more than 10000000 states");
+  std::vector<SolutionState> out;
+  out.reserve(path.size());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const StateXYT& w = path[i];
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(velocity[i].x) || !std::isfinite(velocity[i].y))
+      refuse("state " + std::to_string(i) + ": expected finite x, y and velocity");
+    if (w.t != std::floor(w.t) || w.t < 0.0 || w.t > static_cast<double>(kMaxStep) ||
+        (i > 0 && w.t != path[i - 1].t + 1.0))
+      refuse("state " + std::to_string(i) + ": t=" + shown(w.t) +
+             " (a point-mass trajectory has a state at every whole time step in xs:int's range)");
+    SolutionState st;
+    st.step = static_cast<std::int64_t>(w.t);
+    st.x = w.x;
+    st.y = w.y;
+    st.vx = velocity[i].x / dt;
+    st.vy = velocity[i].y / dt;
+    if (!std::isfinite(st.vx) || !std::isfinite(st.vy))
+      refuse("state " + std::to_string(i) + ": its velocity is beyond the range of a double");
+    out.push_back(st);
+  }
+  return out;
+}
+
 Path solution_path(const std::vector<SolutionState>& states) {
   Path p;
   p.reserve(states.size());
@@ -213,7 +242,8 @@ Path solution_path(const std::vector<SolutionState>& states) {
   return p;
 }
 
-std::string write_solution_string(const Scenario& scenario, std::size_t problem_index, const Path& path) {
+std::string write_solution_string(const Scenario& scenario, std::size_t problem_index, const Path& path,
+                                  std::span<const Vec2> velocity, int vehicle_type) {
   if (problem_index >= scenario.problems.size())
     throw InputError("write_solution: planning problem index " + std::to_string(problem_index) +
                      " is out of range (the scenario has " + std::to_string(scenario.problems.size()) + ")");
@@ -225,7 +255,9 @@ std::string write_solution_string(const Scenario& scenario, std::size_t problem_
     throw InputError("write_solution: benchmark id '" + id + "' has surrounding white space, which a reader drops");
   if (const auto fault = detail::xml_string_fault(id))
     throw InputError("write_solution: the benchmark id holds " + *fault + ": XML cannot hold it");
-  const std::vector<SolutionState> states = solution_states(path, scenario.dt);
+  if (vehicle_type < 1 || vehicle_type > 3)
+    throw InputError("write_solution: vehicle type " + std::to_string(vehicle_type) + " (expected 1, 2 or 3)");
+  const std::vector<SolutionState> states = solution_states(path, velocity, scenario.dt);
   const std::string version = scenario.info.version.empty() ? std::string("2020a") : scenario.info.version;
   if (const auto fault = detail::xml_string_fault(version))
     throw InputError("write_solution: the scenario's version holds " + *fault + ": XML cannot hold it");
@@ -236,7 +268,7 @@ std::string write_solution_string(const Scenario& scenario, std::size_t problem_
   decl.append_attribute("encoding") = "UTF-8";
   pugi::xml_node root = doc.append_child("CommonRoadSolution");
   const std::string benchmark =
-      std::string(kSolutionVehicleId) + ":" + std::string(kSolutionCostId) + ":" + id + ":" + version;
+      "PM" + std::to_string(vehicle_type) + ":" + std::string(kSolutionCostId) + ":" + id + ":" + version;
   root.append_attribute("benchmark_id") = benchmark.c_str();
   root.append_attribute("date") = utc_now().c_str();
   pugi::xml_node traj = root.append_child("pmTrajectory");
@@ -258,8 +290,8 @@ std::string write_solution_string(const Scenario& scenario, std::size_t problem_
 }
 
 void write_solution(const Scenario& scenario, std::size_t problem_index, const Path& path,
-                    const std::filesystem::path& file) {
-  write_output_file(file, write_solution_string(scenario, problem_index, path), "");
+                    const std::filesystem::path& file, std::span<const Vec2> velocity, int vehicle_type) {
+  write_output_file(file, write_solution_string(scenario, problem_index, path, velocity, vehicle_type), "");
 }
 
 const SolutionTrajectory* SolutionFile::find(std::int64_t id) const {

@@ -20,18 +20,22 @@ namespace {
 
 std::vector<PlannerInfo>& table() {
   static std::vector<PlannerInfo> planners = {
-      {"rrt", "baseline space-time RRT, exact kd-tree nearest neighbour, exact collision checks",
+      {"rrt",
+       "baseline space-time RRT, exact kd-tree nearest neighbour, exact collision checks",
        RrtParams::table().specs(),
-       []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<KdTreeIndex>>(); }},
-      {"rrt-linear", "baseline RRT with a linear-scan nearest neighbour (oracle for testing)",
+       []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<KdTreeIndex>>(); },
+       {.point_mass = true}},
+      {"rrt-linear",
+       "baseline RRT with a linear-scan nearest neighbour (oracle for testing)",
        RrtParams::table().specs(),
-       []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<LinearIndex>>(); }},
+       []() -> std::unique_ptr<Planner> { return std::make_unique<RrtPlanner<LinearIndex>>(); },
+       {.point_mass = true}},
       {"rrt-morton",
        "RRT over a Morton store (Luo & Suh, Algorithm 1): software (linear, hashed) or the modelled hardware "
        "CAM; skipped checks verified exactly before a path is returned",
        rrt_morton_params(),
        []() -> std::unique_ptr<Planner> { return std::make_unique<RrtMortonPlanner>(); },
-       {.store = true, .store_trace = true}},
+       {.store = true, .store_trace = true, .point_mass = true}},
       {"st-connect",
        "bidirectional space-time RRT-Connect: a forward tree from the start, a backward tree from sampled goal "
        "states, greedy connection; any nearest index and Morton store (store=none: no memo)",
@@ -52,6 +56,42 @@ std::vector<PlannerInfo>& table() {
        {.store = true, .anytime = true}},
   };
   return planners;
+}
+
+std::string point_mass_planner_names() {
+  std::string out;
+  for (const PlannerInfo& p : table())
+    if (p.capabilities.point_mass) out += (out.empty() ? "" : ", ") + p.name;
+  return out;
+}
+
+/// run_planner's refinement of a point-mass trajectory (refine_trajectory), timed into the result.
+PlanResult refine_point_mass(PlanResult result, const PlanRequest& request, const Deadline& deadline) {
+  const auto start = std::chrono::steady_clock::now();
+  RefineOptions options;
+  options.seed = request.seed;
+  options.time_weight = time_weight_of(request.params);
+  options.deadline = deadline;
+  RefineStats rs;
+  const double heading = request.scenario->problems.at(request.problem_index).initial_orientation.value_or(0.0);
+  try {
+    if (request.validator) {
+      refine_trajectory(lent_validator(request), result.path, result.velocity, heading, options, &rs);
+    } else {
+      const MotionValidator validator(*request.scenario, request.constraints,
+                                      CommonParams::collision_of(request.params), deadline);
+      refine_trajectory(validator, result.path, result.velocity, heading, options, &rs);
+    }
+  } catch (const TimeLimitReached&) {
+    rs.stopped_at_deadline = true;
+    rs.length_xy_before = length_xy(result.path);
+    rs.length_xyt_before = length_xyt(result.path, options.time_weight);
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.time_ms += ms;
+  result.stats.refine =
+      RefineRunStats{ms, rs.checks, rs.length_xy_before, rs.length_xyt_before, rs.stopped_at_deadline};
+  return result;
 }
 
 }  // namespace
@@ -111,6 +151,9 @@ PlanResult& name_the_rules(PlanResult& r, const Constraints& c) {
 }  // namespace
 
 PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
+  if (request.constraints.point_mass && !info.capabilities.point_mass)
+    throw InputError("--vehicle: planner '" + info.name + "' plans without vehicle dynamics (the point-mass model: " +
+                     point_mass_planner_names() + "); give --vehicle none");
   if (request.store_trace != nullptr) {
     const bool cam =
         info.capabilities.store_trace && request.params.has("store") && request.params.text("store") == "cam";
@@ -143,6 +186,7 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   }
   if (result.status != PlanStatus::Solved) return name_the_rules(result, request.constraints);
   if (!info.capabilities.refine || !CommonParams::from(request.params).refine) return result;
+  if (request.constraints.point_mass) return refine_point_mass(result, request, deadline);
   const auto start = std::chrono::steady_clock::now();
   RefineOptions options;
   options.seed = request.seed;

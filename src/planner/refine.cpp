@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include "mortonplan/core/vehicle.hpp"
+
 namespace mortonplan {
 namespace {
 
@@ -225,6 +227,64 @@ Path refine_path(const MotionValidator& validator, const Path& path, const Refin
   st.length_xy_after = length_xy(out);
   st.length_xyt_after = length_xyt(out, options.time_weight);
   return out;
+}
+
+void refine_trajectory(const MotionValidator& validator, Path& path, std::vector<Vec2>& velocity,
+                       double initial_heading, const RefineOptions& options, RefineStats* stats) {
+  RefineStats local;
+  RefineStats& st = stats ? *stats : local;
+  st.waypoints_before = path.size();
+  st.length_xy_before = length_xy(path);
+  st.length_xyt_before = length_xyt(path, options.time_weight);
+  const double amax = validator.constraints().max_accel;
+  std::mt19937_64 rng(options.seed);
+  Path cand;
+  std::vector<Vec2> cand_v;
+  for (std::size_t attempt = 0; attempt < options.random_attempts && path.size() >= 3; ++attempt) {
+    if (options.deadline.expired()) {
+      st.stopped_at_deadline = true;
+      break;
+    }
+    const std::size_t n = path.size();
+    std::size_t i = static_cast<std::size_t>(rng() % n), j = static_cast<std::size_t>(rng() % n);
+    if (i > j) std::swap(i, j);
+    if (j - i < 2) continue;
+    const int steps = static_cast<int>(j - i);
+    const PmConnection k = pm_connect(path[i].xy(), velocity[i], path[j].xy(), velocity[j], steps);
+    if (norm(k.a1) > amax || norm(k.a2) > amax) continue;
+    cand.assign(1, path[i]);
+    cand_v.assign(1, velocity[i]);
+    for (int s = 0; s < steps; ++s) {
+      const Vec2 a = s < k.first ? k.a1 : k.a2;
+      const Vec2 v = cand_v.back() + a;
+      const Vec2 p = cand.back().xy() + (cand_v.back() + v) * 0.5;
+      cand.push_back({p.x, p.y, path[i].t + s + 1});
+      cand_v.push_back(v);
+    }
+    cand.back() = path[j];  // exactly the kept state (rounding of the steps)
+    cand_v.back() = velocity[j];
+    if (!(length_xy(cand) < length_xy(std::vector<StateXYT>(path.begin() + i, path.begin() + j + 1)))) continue;
+    // The heading at rest before state i: the last heading moved in (the initial one before any).
+    double heading = initial_heading;
+    for (std::size_t q = i + 1; q-- > 0;)
+      if (norm(velocity[q]) > 0.0) {
+        heading = pm_orientation(velocity[q]);
+        break;
+      }
+    bool ok = true;
+    for (std::size_t s = 0; s + 1 < cand.size() && ok; ++s) {
+      ++st.checks;
+      ok = !validator.pm_step_fault(cand[s], cand_v[s], cand[s + 1], cand_v[s + 1], heading);
+      if (norm(cand_v[s + 1]) > 0.0) heading = pm_orientation(cand_v[s + 1]);
+    }
+    if (!ok) continue;
+    std::copy(cand.begin() + 1, cand.end() - 1, path.begin() + i + 1);
+    std::copy(cand_v.begin() + 1, cand_v.end() - 1, velocity.begin() + i + 1);
+    ++st.shortcuts;
+  }
+  st.waypoints_after = path.size();
+  st.length_xy_after = length_xy(path);
+  st.length_xyt_after = length_xyt(path, options.time_weight);
 }
 
 }  // namespace mortonplan

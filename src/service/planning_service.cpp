@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "mortonplan/collision/solution_check.hpp"
 #include "mortonplan/core/error.hpp"
 
 namespace mortonplan {
@@ -47,6 +48,37 @@ PlanningRun plan(const PlanningRequest& request, const MotionValidator* judge) {
   return run;
 }
 
+namespace {
+
+/// The verdict on a recorded path under the validator's constraints: without the point-mass model,
+/// validate_path; with it, a solution file's states by CommonRoad's criteria (check_solution_criteria)
+/// and a result's trajectory by validate_trajectory. A path without velocities cannot be judged as
+/// a point-mass trajectory: it was planned without the model.
+ValidationReport judge(const MotionValidator& validator, const PlanningProblem& problem, const RecordedPath& path) {
+  if (!validator.constraints().point_mass) return validate_path(validator, problem, path.path);
+  if (path.velocity.empty()) {
+    ValidationReport r;
+    r.reason = "the " + path.noun +
+               " has no velocities: it was planned without the point-mass vehicle model (give --vehicle none to "
+               "judge its path as a disc's)";
+    r.violation = Violation{ViolationKind::NotAStep, std::nullopt, std::nullopt, r.reason};
+    return r;
+  }
+  if (path.noun != "solution") return validate_trajectory(validator, problem, path.path, path.velocity);
+  std::vector<Vec2> mps(path.velocity.size());
+  for (std::size_t i = 0; i < mps.size(); ++i) mps[i] = path.velocity[i] / validator.scenario().dt;
+  const SolutionVerdict s = check_solution_criteria(validator, problem, path.path, mps);
+  ValidationReport r;
+  r.valid = s.accepted;
+  r.waypoint = s.state;
+  r.goal_index = s.goal;
+  r.reason = s.accepted ? "valid (" + s.reason + ")" : "CommonRoad's criteria: " + s.reason;
+  if (!s.accepted) r.violation = Violation{ViolationKind::NotAStep, std::nullopt, std::nullopt, s.reason};
+  return r;
+}
+
+}  // namespace
+
 ValidationRun validate_recorded(const Scenario& scenario, const std::string& scenario_name, const RecordedPath& path,
                                 const ValidationOptions& options, bool require_benchmark_id) {
   const std::string& id = scenario.info.benchmark_id;
@@ -71,12 +103,12 @@ ValidationRun validate_recorded(const Scenario& scenario, const std::string& sce
                        json_text(constraints_to_json(*path.constraints, scenario.dt)) + ") than the Prepared's (" +
                        json_text(constraints_to_json(own, scenario.dt)) + "); validate it on the scenario instead");
     v.judged = {own, "the Prepared scenario's"};
-    v.report = validate_path(*options.prepared, problem, path.path);
+    v.report = judge(*options.prepared, problem, path);
     return v;
   }
   v.judged = judged_constraints(scenario, path.constraints, options.constraints, options.trust_recorded, path.name);
   const MotionValidator validator(scenario, v.judged.constraints);
-  v.report = validate_path(validator, problem, path.path);
+  v.report = judge(validator, problem, path);
   return v;
 }
 

@@ -54,6 +54,26 @@ Path parse_path(const nlohmann::json& doc, const std::filesystem::path& file) {
   return path;
 }
 
+/// The "velocity" array ([vx, vy] per path state), or empty when absent.
+std::vector<Vec2> parse_velocity(const nlohmann::json& doc, std::size_t states, const std::filesystem::path& file) {
+  std::vector<Vec2> out;
+  auto it = doc.find("velocity");
+  if (it == doc.end() || it->is_null()) return out;
+  if (!it->is_array() || it->size() != states)
+    fail(file, "\"velocity\": expected an array of [vx, vy], one per path state (" + std::to_string(states) + ")");
+  out.reserve(states);
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const nlohmann::json& w = (*it)[i];
+    bool ok = w.is_array() && w.size() == 2;
+    if (ok)
+      for (const auto& v : w) ok = ok && v.is_number() && std::isfinite(v.get<double>());
+    if (!ok)
+      fail(file, "velocity[" + std::to_string(i) + "]: expected [vx, vy] with two finite numbers, got " + w.dump());
+    out.push_back({w[0].get<double>(), w[1].get<double>()});
+  }
+  return out;
+}
+
 double finite_nonneg(const nlohmann::json& c, const char* key, const std::filesystem::path& file) {
   const nlohmann::json& v = c.at(key);
   if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
@@ -79,6 +99,11 @@ nlohmann::json result_to_json(const PlanResult& result, const std::string& scena
   nlohmann::json path = nlohmann::json::array();
   for (const StateXYT& s : result.path) path.push_back({s.x, s.y, s.t});
   j["path"] = std::move(path);
+  if (!result.velocity.empty()) {  // the point-mass model: [vx, vy] per state [map units per time step]
+    nlohmann::json velocity = nlohmann::json::array();
+    for (const Vec2& v : result.velocity) velocity.push_back({v.x, v.y});
+    j["velocity"] = std::move(velocity);
+  }
   j["length_xy"] = length_xy(result.path);
   j["length_xyt"] = length_xyt(result.path, time_weight);
   j["time_ms"] = result.time_ms;
@@ -107,6 +132,8 @@ nlohmann::json constraints_to_json(const Constraints& c, double dt) {
       j[std::string(f.key)] = c.*f.flag;
   }
   j["max_speed_mps"] = dt > 0 ? c.max_speed / dt : 0.0;
+  j["vehicle_type"] = c.vehicle_type;
+  j["max_accel_mps2"] = dt > 0 ? c.max_accel / (dt * dt) : 0.0;
   return j;
 }
 
@@ -163,6 +190,7 @@ ResultFile read_result_json(const nlohmann::json& doc, const std::filesystem::pa
   if (!doc.is_object()) fail(file, "expected a JSON object");
   ResultFile r;
   r.path = parse_path(doc, file);
+  r.velocity = parse_velocity(doc, r.path.size(), file);
   if (auto it = doc.find("status"); it != doc.end()) {
     if (!it->is_string()) fail(file, "\"status\": expected a string");
     r.status = it->get<std::string>();
@@ -189,6 +217,14 @@ ResultFile read_result_json(const nlohmann::json& doc, const std::filesystem::pa
       if (c.*f.number > f.max)
         fail(file, "constraints." + key + ": expected " + std::string(f.range) + ", got " + (*it)[key].dump());
     }
+    if (auto vt = it->find("vehicle_type"); vt != it->end()) {
+      if (!vt->is_number_integer() || vt->get<long long>() < 0 || vt->get<long long>() > 3)
+        fail(file, "constraints.vehicle_type: expected a vehicle type 0 (none) to 3, got " + vt->dump());
+      c.vehicle_type = static_cast<int>(vt->get<long long>());
+    }
+    if (c.point_mass != (c.vehicle_type != 0))
+      fail(file, "constraints: point_mass " + std::string(c.point_mass ? "true" : "false") + " with vehicle_type " +
+                     std::to_string(c.vehicle_type) + " (a point-mass vehicle has a type 1 to 3, none has 0)");
     r.constraints = c;
   }
   return r;

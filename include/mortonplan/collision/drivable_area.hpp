@@ -33,6 +33,31 @@ class DrivableArea {
   /// shorter than 1e-4 map units are closed; docs/semantics.md).
   bool contains_segment(Vec2 a, Vec2 b) const;
 
+  /// The closed rectangle of a vehicle at centre `c`, heading `heading` [rad] (its length along the
+  /// heading), `length` x `width` [map units], lies in the closed union: every point of it, so that a
+  /// hole of the union under it, however small, refuses it. Exact up to contains_segment's rules (the
+  /// 1e-9 boundary tolerance, gaps shorter than 1e-4 closed along the chords it tests) and rounding.
+  /// A zero length or width tests a segment, both zero the point c. False for a non-finite c or
+  /// heading; throws InputError for a negative or non-finite length or width.
+  bool contains_rectangle(Vec2 c, double heading, double length, double width) const;
+
+  /// One point-mass step: the centre moves with constant acceleration from (p0, v0) to (p1, v1) over
+  /// one time step (p(s) = p0 + v0 s + a s^2 / 2, v(s) = v0 + a s, a = v1 - v0, s in [0, 1]; callers
+  /// guarantee p1 = p0 + (v0 + v1) / 2 up to rounding, and the position's linear term is taken so that
+  /// p(1) = p1 exactly). Positions in map units, velocities in map units per step. The rectangle (as in
+  /// contains_rectangle) has heading atan2(v(s)) while v(s) != 0 and `rest_heading` [rad] where
+  /// v(s) = 0 (v0 = 0, v1 = 0, or v0 and v1 exactly opposite: then v passes through 0 once; heading
+  /// and heading + pi are the same rectangle). True only if the rectangle lies in the closed union at
+  /// every instant s in [0, 1]: never true for a step that leaves it at any instant (up to
+  /// contains_rectangle's rules and rounding). Conservative: it may refuse a step that stays inside,
+  /// but only when (a) at some instant the body comes closer than 1e-3 map units to the union's
+  /// complement, or (b) the step needs more than 128 convex tests (bisections of [0, 1], at most 24
+  /// deep): only where the heading turns fast (|v| small against |a|) while the body is near the
+  /// boundary, e.g. a body spinning through v ~ 0 in a narrow lane. Straight steps (v0, v1 parallel or
+  /// zero, judged on the exact cross product) are exact: no margin. False for a non-finite state or rest_heading;
+  /// throws as contains_rectangle. No allocation once warm (per-thread scratch).
+  bool contains_pm_step(Vec2 p0, Vec2 v0, Vec2 p1, Vec2 v1, double rest_heading, double length, double width) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

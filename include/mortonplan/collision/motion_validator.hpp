@@ -28,7 +28,9 @@ enum class ViolationKind {
   Collision,
   NotAtStart,
   GoalNotReached,
-  Empty
+  Empty,
+  Acceleration,  ///< a point-mass step needs |a| > max_accel (Constraints::point_mass)
+  NotAStep       ///< point mass: consecutive states not one time step apart, or not one constant-input step
 };
 
 struct Violation {
@@ -62,6 +64,27 @@ class MotionValidator {
   std::optional<ViolationKind> motion_fault(const StateXYT& a, const StateXYT& b) const;
   /// The kind of check_motion_kinematics' violation, without its message.
   std::optional<ViolationKind> kinematic_fault(const StateXYT& a, const StateXYT& b) const;
+
+  /// With the point-mass model (Constraints::point_mass): every constraint of one step of constant
+  /// acceleration from state a with velocity va to state b with velocity vb [map units per time step]
+  /// (docs/semantics.md, "Vehicle dynamics"): b.t = a.t + 1 and b = a + (va + vb) / 2 (within
+  /// kPmStepTolerance), |vb - va| <= max_accel, |va|, |vb| <= max_speed (the speed is convex along the
+  /// step, so its ends bound it) and the lanes' speed limits the chord touches; then the chord's own
+  /// checks (check_motion_kinematics: bounds, road, lane direction, lights), the rectangle on the road
+  /// while road keeping (DrivableArea::contains_pm_step, its heading `rest_heading` [rad] while at
+  /// rest) and collisions of the chord, whose disc is grown by the step's largest distance from it
+  /// (pm_chord_deviation(max_accel), built into the collision world), so that the curved step is covered.
+  std::optional<Violation> check_pm_step(const StateXYT& a, Vec2 va, const StateXYT& b, Vec2 vb,
+                                         double rest_heading) const;
+  /// The planners' form: the kind of check_pm_step's violation, without its message.
+  std::optional<ViolationKind> pm_step_fault(const StateXYT& a, Vec2 va, const StateXYT& b, Vec2 vb,
+                                             double rest_heading) const;
+  /// check_pm_step's tests before the collision query.
+  std::optional<ViolationKind> pm_kinematic_fault(const StateXYT& a, Vec2 va, const StateXYT& b, Vec2 vb,
+                                                  double rest_heading) const;
+  /// How far a step's end may lie from a + (va + vb) / 2 [map units]: rounding of the planners' own
+  /// steps, far below CommonRoad's 0.02 tolerance.
+  static constexpr double kPmStepTolerance = 1e-6;
 
   const CollisionWorld& collision() const { return world_; }
   const DrivableArea& drivable_area() const { return area_; }

@@ -44,6 +44,20 @@ struct Constraints {
   /// A path arrives at a goal with an orientation interval at a heading in it: the direction of its
   /// last motion that moves in the plane (the initial orientation when none does).
   bool goal_orientation = false;
+  /// The vehicle model (docs/semantics.md "Vehicle dynamics"): false = a disc that may change its
+  /// velocity at once (the paper's setting); true = CommonRoad's point-mass model: a state at every
+  /// time step, constant acceleration between them with |a| <= max_accel, |v| <= max_speed at every
+  /// instant, the path starting at the problem's initial velocity and arriving at the goal's speed and
+  /// orientation as the vehicle's state there; the body is the vehicle_length x vehicle_width
+  /// rectangle heading along the velocity (radius is its covering disc for collisions).
+  bool point_mass = false;
+  /// With point_mass: CommonRoad's vehicle type the limits and body come from (1, 2, 3); else 0.
+  int vehicle_type = 0;
+  /// With point_mass: the friction circle's radius [map units per time step^2] (a [m/s^2] * dt^2).
+  double max_accel = 0.0;
+  /// With point_mass: the body's length (along the heading) and width [map units].
+  double vehicle_length = 0.0;
+  double vehicle_width = 0.0;
 
   bool operator==(const Constraints&) const = default;
 };
@@ -58,7 +72,7 @@ struct ConstraintField {
   double max = 1e300;
   std::string_view range = "";
 };
-inline constexpr std::array<ConstraintField, 13> kConstraintFields{{
+inline constexpr std::array<ConstraintField, 17> kConstraintFields{{
     {"radius", &Constraints::radius},
     {"clearance", &Constraints::clearance},
     {"max_speed", &Constraints::max_speed},  // [map units per time step]; the writer adds max_speed_mps
@@ -72,6 +86,10 @@ inline constexpr std::array<ConstraintField, 13> kConstraintFields{{
     {"stop_at_yellow", nullptr, &Constraints::stop_at_yellow},
     {"goal_velocity", nullptr, &Constraints::goal_velocity},
     {"goal_orientation", nullptr, &Constraints::goal_orientation},
+    {"point_mass", nullptr, &Constraints::point_mass},  // the writer adds vehicle_type
+    {"max_accel", &Constraints::max_accel},             // [map units per step^2]; the writer adds max_accel_mps2
+    {"vehicle_length", &Constraints::vehicle_length},
+    {"vehicle_width", &Constraints::vehicle_width},
 }};
 
 /// The traffic rules that are on, in the order of docs/semantics.md ("lane direction, speed limits,
@@ -107,6 +125,9 @@ inline std::string constraints_text(const Constraints& c) {
     out += c.opposite_lanes ? ", opposite lanes allowed)" : ")";
   }
   if (c.traffic_lights && c.stop_at_yellow) out += " (stop at yellow)";
+  if (c.point_mass)
+    out += ", vehicle: point mass, type " + std::to_string(c.vehicle_type) + " (" + num(c.vehicle_length) + " x " +
+           num(c.vehicle_width) + ", max accel " + num(c.max_accel) + " [map units per step^2])";
   return out;
 }
 
@@ -147,6 +168,13 @@ inline std::vector<std::string> weaker_than(const Constraints& given, const Cons
     rule(given.stop_at_yellow, required.stop_at_yellow, "stop at yellow");
   rule(given.goal_velocity, required.goal_velocity, "goal velocity");
   rule(given.goal_orientation, required.goal_orientation, "goal orientation");
+  rule(given.point_mass, required.point_mass, "vehicle dynamics");
+  if (required.point_mass && given.point_mass) {
+    if (given.max_accel > required.max_accel)
+      out.push_back("max accel " + num(given.max_accel) + " > " + num(required.max_accel) + " [map units per step^2]");
+    less(given.vehicle_length, required.vehicle_length, "vehicle length", "");
+    less(given.vehicle_width, required.vehicle_width, "vehicle width", "");
+  }
   return out;
 }
 

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,7 +24,8 @@
 namespace mortonplan {
 
 /// The vehicle model and type id written into a solution's benchmark id: PM = point mass (the only
-/// model whose states are positions and velocities), 1 = vehicle type 1 (Ford Escort).
+/// model whose states are positions and velocities) and the vehicle type, PM1 (type 1, Ford Escort)
+/// unless the writer is given another.
 inline constexpr std::string_view kSolutionVehicleId = "PM1";
 /// The cost function id written: JB1, one of those commonroad-io accepts for the PM model.
 inline constexpr std::string_view kSolutionCostId = "JB1";
@@ -55,6 +57,11 @@ struct SolutionState {
 /// not a whole step, times that do not strictly increase, steps outside xs:int [0, 2147483647], or
 /// more than 10^7 states.
 std::vector<SolutionState> solution_states(const Path& path, double dt);
+/// A point-mass trajectory's states as they are (Constraints::point_mass: `path` holds a state at
+/// every whole time step, `velocity` their velocities [map units per step], converted to [map units
+/// per second]); solution_states(path, dt) when `velocity` is empty. Throws InputError ("solution:
+/// ...") for sizes that differ, non-finite values and times that are not consecutive whole steps.
+std::vector<SolutionState> solution_states(const Path& path, std::span<const Vec2> velocity, double dt);
 
 /// The states' positions as a path (x, y, t = step), linear between states: the trajectory a
 /// solution file describes, in the form validate_path checks.
@@ -68,11 +75,14 @@ Path solution_path(const std::vector<SolutionState>& states);
 /// the shortest fixed-notation text that reads back as the identical double. Throws InputError for
 /// a problem index out of range, a scenario without a benchmark id (or one holding ':'), and as
 /// solution_states.
-std::string write_solution_string(const Scenario& scenario, std::size_t problem_index, const Path& path);
+/// With `velocity` (a point-mass trajectory) its states are written as they are (solution_states with
+/// velocities) and the benchmark id names vehicle type `vehicle_type` (PM1, PM2, PM3).
+std::string write_solution_string(const Scenario& scenario, std::size_t problem_index, const Path& path,
+                                  std::span<const Vec2> velocity = {}, int vehicle_type = 1);
 /// The same, written to `file` whole or not at all (OutputFile, core/files.hpp); also throws
 /// InputError "cannot write FILE (<reason>)".
 void write_solution(const Scenario& scenario, std::size_t problem_index, const Path& path,
-                    const std::filesystem::path& file);
+                    const std::filesystem::path& file, std::span<const Vec2> velocity = {}, int vehicle_type = 1);
 
 /// One trajectory of a solution file.
 struct SolutionTrajectory {

@@ -66,6 +66,9 @@ struct PlanResult {
   /// Planner counters, typed, by group (PlannerStats::to_json gives the documented names).
   PlannerStats stats;
   std::string message;  ///< why it failed, or empty
+  /// With the point-mass model (Constraints::point_mass): the velocity at each state of `path` [map
+  /// units per time step] (the path then holds a state at every time step); empty otherwise.
+  std::vector<Vec2> velocity;
   /// Anytime planners: the first solution and every later improvement, in time order; empty for the
   /// others.
   std::vector<CostPoint> progress;
@@ -101,6 +104,9 @@ struct PlannerCapabilities {
   bool store_trace = false;  ///< records a store trace (PlanRequest::store_trace) when its store is the CAM
   bool anytime = false;      ///< keeps improving its path after the first solution: the `anytime` parameter [ms]
   bool refine = true;        ///< run_planner shortcuts its solved paths with `refine` (every planner here)
+  /// plans with the point-mass vehicle model (Constraints::point_mass); run_planner refuses the model
+  /// for a planner without it
+  bool point_mass = false;
 };
 
 struct PlannerInfo {

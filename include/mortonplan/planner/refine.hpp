@@ -12,10 +12,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/core/deadline.hpp"
 #include "mortonplan/core/state.hpp"
+#include "mortonplan/core/vec2.hpp"
 
 namespace mortonplan {
 
@@ -57,5 +59,17 @@ struct RefineStats {
 /// segment, at its interpolated time) only when check_motion accepts every new motion.
 Path refine_path(const MotionValidator& validator, const Path& path, const RefineOptions& options = {},
                  RefineStats* stats = nullptr);
+
+/// A point-mass trajectory (Constraints::point_mass: a state per time step, `velocity` per state [map
+/// units per step]) shortened in place: up to options.random_attempts random pairs of states i < j
+/// (j - i >= 2) whose states between are replaced by the two constant-acceleration pieces that join
+/// them exactly (pm_connect, core/vehicle.hpp), taken only when every new step passes
+/// MotionValidator::pm_step_fault and the planar length shrinks. The first and last states and
+/// every state's time are kept, so the start, the arrival and the goal stay as they were; the result
+/// passes validate_trajectory whenever the input does. Deterministic for (validator, input, options).
+/// `initial_heading` [rad]: the rectangle's heading before the vehicle moves (the problem's initial
+/// orientation).
+void refine_trajectory(const MotionValidator& validator, Path& path, std::vector<Vec2>& velocity,
+                       double initial_heading, const RefineOptions& options = {}, RefineStats* stats = nullptr);
 
 }  // namespace mortonplan

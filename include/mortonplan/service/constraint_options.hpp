@@ -32,9 +32,13 @@ struct ConstraintOptions {
   bool ignore_goal_velocity = false;     ///< turn the goal's velocity interval off
   bool ignore_goal_orientation = false;  ///< turn the goal's orientation interval off
   bool ignore_traffic_rules = false;     ///< every traffic rule off: the paper's setting
+  std::optional<std::string> vehicle;    ///< the vehicle model: "pm" (point mass) or "none"
+  std::optional<double> vehicle_type;    ///< CommonRoad's vehicle type, 1, 2 or 3 (with the point-mass model)
+  std::optional<double> max_accel_mps2;  ///< the friction circle [map units per second^2], > 0 (point mass)
 };
 
-/// One option: a number (`number` set: its value in [0, max]) or a switch (`flag` set).
+/// One option: a number (`number` set: its value in [0, max]), a switch (`flag` set) or a choice
+/// (`choice` set: one of `choices`, '|'-separated).
 struct ConstraintOptionSpec {
   std::string_view name;   ///< the flag without "--" (Python: with '_' for '-')
   std::string_view group;  ///< the CLI help's group: "Constraints" or "Traffic rules"
@@ -42,12 +46,14 @@ struct ConstraintOptionSpec {
   std::optional<double> ConstraintOptions::*number = nullptr;
   bool ConstraintOptions::*flag = nullptr;
   double max = 1e300;
+  std::optional<std::string> ConstraintOptions::*choice = nullptr;
+  std::string_view choices = "";
 };
 
 /// The options, in the order the CLI lists them: radius, clearance, max-speed, off-road, then the
 /// traffic rules' ignore-lane-direction, lane-angle, opposite-lanes, ignore-speed-limits,
 /// ignore-traffic-lights, stop-at-yellow, ignore-goal-velocity, ignore-goal-orientation,
-/// ignore-traffic-rules.
+/// ignore-traffic-rules, then the vehicle's vehicle, vehicle-type, max-accel.
 std::span<const ConstraintOptionSpec> constraint_option_specs();
 
 /// Whether `name` (without "--") is one of the options.
@@ -63,8 +69,13 @@ void set_constraint_option(ConstraintOptions& options, std::string_view name, st
 std::vector<std::string> constraint_option_args(const ConstraintOptions& options);
 
 /// base with the given options applied; max_speed = max_speed_mps * scenario.dt [map units per step].
-/// Throws InputError "--radius: ..." / "--clearance: ..." / "--max-speed: ..." on negative or
-/// non-finite values, "--lane-angle: ..." outside [0, 180].
+/// The vehicle first: --vehicle none clears the point-mass fields (radius 0, unlimited speed, as a
+/// scenario without the model has); --vehicle pm / --vehicle-type set the type's body and limits
+/// (with_vehicle_type, core/vehicle.hpp); --max-accel replaces its a_max; then --radius, --clearance
+/// and --max-speed replace what the vehicle gave. Throws InputError "--radius: ..." / "--clearance:
+/// ..." / "--max-speed: ..." on negative or non-finite values, "--lane-angle: ..." outside [0, 180],
+/// "--vehicle-type: ..." for another value than 1, 2, 3, and "--vehicle-type: only with the point-mass
+/// model (--vehicle pm)" / "--max-accel: ..." without it.
 Constraints apply_constraint_options(Constraints base, const Scenario& scenario, const ConstraintOptions& options);
 
 }  // namespace mortonplan

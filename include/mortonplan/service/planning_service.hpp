@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/collision/path_validator.hpp"
@@ -81,6 +82,8 @@ struct RecordedPath {
   std::optional<std::string> benchmark_id;       ///< the scenario it names; nullopt: it names none
   std::string name;                              ///< in messages: its file, or "result" / "path"
   std::string noun = "result";                   ///< what it is, in messages: "result" or "solution"
+  /// A point-mass trajectory's velocities [map units per time step], one per state; empty otherwise.
+  std::vector<Vec2> velocity;
 };
 
 /// How to judge it: the options that relax or tighten the scenario's defaults, whether to trust

@@ -60,6 +60,8 @@ nlohmann::json run_to_json(const PlanResult& result, const RunRecord& record);
 /// A result file as `validate` and `plot` read it: the path, plus what the run recorded when present.
 struct ResultFile {
   Path path;
+  /// The point-mass model's "velocity" ([vx, vy] per state [map units per time step]); empty when absent.
+  std::vector<Vec2> velocity;
   std::optional<Constraints> constraints;
   std::optional<std::int64_t> planning_problem;
   std::string status;        ///< "" when absent

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "mortonplan/collision/motion_validator.hpp"
+#include "mortonplan/core/vehicle.hpp"
 #include "mortonplan/memo/memo_store.hpp"
 #include "mortonplan/nn/nearest_index.hpp"
 #include "mortonplan/planner/planner.hpp"
@@ -177,6 +178,58 @@ class SearchTree {
     return push(from, to, to, true);
   }
 
+  /// Point mass (Constraints::point_mass): a root with its velocity [map units per step]; nodes added
+  /// by extend_pm only, so that node i's velocity and rest heading are velocity(i) and heading(i).
+  std::uint32_t add_pm_root(const StateXYT& real_state, Vec2 v, double rest_heading) {
+    const std::uint32_t r = add_root(real_state);
+    vel_.push_back(v);
+    heading_.push_back(norm(v) > 0.0 ? pm_orientation(v) : rest_heading);
+    return r;
+  }
+  Vec2 velocity(std::uint32_t i) const { return vel_[i]; }
+  /// The rectangle's heading at rest after node i: the last heading it moved in [rad].
+  double heading(std::uint32_t i) const { return heading_[i]; }
+
+  /// A forward tree's point-mass step from node `from` to (to, v), one time step of constant
+  /// acceleration (MotionValidator::pm_step_fault): as extend(), the memo keyed by `sample` may skip
+  /// the collision query (the dynamic and static checks always run); `exact` checks it and leaves it
+  /// out of the memo (a goal connection). Returns the new node, or nullopt when the step is invalid.
+  std::optional<std::uint32_t> extend_pm(std::uint32_t from, const StateXYT& sample, const StateXYT& to, Vec2 v,
+                                         bool exact) {
+    assert(!backward_);
+    const StateXYT& a = real_[from];
+    const Vec2 va = vel_[from];
+    const double rest = heading_[from];
+    bool checked = true;
+    if (!exact && memo_.collision(to) == CollisionState::NoCollision) {
+      if (validator_.pm_kinematic_fault(a, va, to, v, rest)) {
+        ++c_.kinematic_rejects;
+        return std::nullopt;
+      }
+      ++c_.skipped_checks;
+      checked = false;
+    } else {
+      ++c_.motion_checks;
+      if (auto k = validator_.pm_step_fault(a, va, to, v, rest)) {
+        ++(*k == ViolationKind::Collision ? c_.collision_rejects : c_.kinematic_rejects);
+        if (!exact) memo_.record_collision(to);
+        return std::nullopt;
+      }
+    }
+    const std::uint32_t added = push(from, to, to, checked);
+    vel_.push_back(v);
+    heading_.push_back(norm(v) > 0.0 ? pm_orientation(v) : rest);
+    if (!exact) memo_.record_node(sample, to, added);
+    return added;
+  }
+  /// The velocities of append_branch's states, in the same order.
+  void append_branch_velocity(std::uint32_t leaf, std::vector<Vec2>& out) const {
+    std::vector<Vec2> chain;
+    for (std::uint32_t i = leaf; i != TreeNode::kNoParent; i = nodes_[i].parent) chain.push_back(vel_[i]);
+    if (!backward_) std::reverse(chain.begin(), chain.end());
+    out.insert(out.end(), chain.begin(), chain.end());
+  }
+
   /// With a memo that verifies on extension: verifies node n's branch before the search builds on
   /// it. True when it may be extended.
   bool ready_to_extend(std::uint32_t n) { return !memo_.verify_on_extend() || verified_[n] || verify_branch(n); }
@@ -291,6 +344,8 @@ class SearchTree {
   /// verify_branch; a stale 0 only costs a longer walk).
   std::vector<unsigned char> chain_ok_;
   std::vector<std::uint32_t> branch_;  ///< scratch of verify_branch
+  std::vector<Vec2> vel_;              ///< point mass: per node, its velocity [map units per step]
+  std::vector<double> heading_;        ///< point mass: per node, the rectangle's heading at rest [rad]
   std::size_t indexed_ = 0;
   std::size_t removed_ = 0;
 };

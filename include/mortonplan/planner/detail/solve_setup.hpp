@@ -72,9 +72,12 @@ struct SolveSetup {
 /// path.
 inline void validate_or_fail(PlanResult& r, const MotionValidator& validator, const PlanningProblem& problem) {
   if (r.status != PlanStatus::Solved) return;
-  const ValidationReport report = validate_path(validator, problem, r.path);
+  const ValidationReport report = validator.constraints().point_mass
+                                      ? validate_trajectory(validator, problem, r.path, r.velocity)
+                                      : validate_path(validator, problem, r.path);
   if (report.valid) return;
   r.path.clear();
+  r.velocity.clear();
   r.status = PlanStatus::Failed;
   r.message = "internal error: planned path failed validation: " + report.reason;
 }

@@ -1,0 +1,124 @@
+#include "mortonplan/planner/pm_steering.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "mortonplan/core/vehicle.hpp"
+
+namespace mortonplan {
+
+PmSteerParams pm_steer_params_for(const PlanningSpace& space, double step, double time_weight) {
+  const Constraints& c = space.constraints();
+  PmSteerParams p;
+  p.max_accel = c.max_accel;
+  p.max_speed = c.max_speed;
+  p.max_steps = std::max(1, static_cast<int>(std::min(1e6, std::floor(step / time_weight))));
+  if (!space.validator().lane_rules().empty()) p.lanes = &space.validator().lane_rules();
+  return p;
+}
+
+PmState pm_step(const PmState& from, Vec2 a, const PmSteerParams& p) {
+  if (!p.lanes) return pm_step(from, a, p.max_speed);
+  const Vec2 at = from.s.xy();
+  Vec2 v = from.v + a;
+  if (norm(v) > 0.0) v = p.lanes->steer_direction(at, v);
+  double limit = p.max_speed > 0.0 ? p.max_speed : std::numeric_limits<double>::infinity();
+  limit = std::min(limit, p.lanes->speed_bound(at, at + (from.v + v) * 0.5));
+  if (const double n = norm(v); n > limit) v = v * (limit / n);
+  Vec2 a2 = v - from.v;
+  if (const double n = norm(a2); n > p.max_accel) a2 = a2 * (p.max_accel / n);
+  return pm_step(from, a2, p.max_speed);
+}
+
+PmState pm_step(const PmState& from, Vec2 a, double max_speed) {
+  Vec2 v = from.v + a;
+  if (max_speed > 0.0) {
+    const double n = norm(v);
+    if (n > max_speed) v = v * (max_speed / n);
+  }
+  const Vec2 p = from.s.xy() + (from.v + v) * 0.5;
+  return {{p.x, p.y, from.s.t + 1.0}, v};
+}
+
+Vec2 pm_aim(Vec2 p, Vec2 v, Vec2 q, int steps, double max_accel) {
+  const double k = steps;
+  Vec2 a = (q - p - v * k) * (2.0 / (k * k));
+  const double n = norm(a);
+  if (n > max_accel) a = a * (max_accel / n);
+  return a;
+}
+
+bool pm_in_goal(const PlanningSpace& space, const PmState& x) {
+  const PlanningProblem& problem = space.problem();
+  const Constraints& c = space.constraints();
+  const double mps = norm(x.v) / space.scenario().dt, orientation = pm_orientation(x.v);
+  for (const GoalState& g : problem.goals) {
+    if (!g.reached(x.s)) continue;
+    if (c.goal_velocity && !g.speed_ok(mps)) continue;
+    if (c.goal_orientation && !g.heading_ok(orientation)) continue;
+    return true;
+  }
+  return false;
+}
+
+std::optional<std::vector<PmState>> pm_goal_connection(const PlanningSpace& space, const PmState& from,
+                                                       const PmSteerParams& p) {
+  const auto& goals = space.problem().goals;
+  const Constraints& c = space.constraints();
+  const double dt = space.scenario().dt;
+  const double vmax = p.max_speed > 0.0 ? p.max_speed : std::numeric_limits<double>::infinity();
+  for (std::size_t g = 0; g < goals.size(); ++g) {
+    const GoalState& goal = goals[g];
+    const Vec2 q = space.goal_target(g, from.s.xy());
+    const Vec2 d = q - from.s.xy();
+    // The arrival velocity: a speed the goal accepts, along a heading it accepts.
+    double speed = norm(from.v);
+    if (c.goal_velocity && goal.velocity)
+      speed = std::clamp(0.5 * (goal.velocity->lo + goal.velocity->hi) * dt, goal.velocity->lo * dt,
+                         goal.velocity->hi * dt);
+    speed = std::min(speed, vmax);
+    double heading = norm(d) > 0.0 ? std::atan2(d.y, d.x) : pm_orientation(from.v);
+    if (c.goal_orientation && goal.orientation) heading = 0.5 * (goal.orientation->lo + goal.orientation->hi);
+    const Vec2 v1{speed * std::cos(heading), speed * std::sin(heading)};
+    // Arrival times: about the time at the mean of the two speeds, and a few around it, in the window.
+    const double lo = std::max(goal.time.lo, from.s.t + 2.0), hi = std::min(goal.time.hi, space.t_max());
+    if (lo > hi) continue;
+    const double mean = 0.5 * (norm(from.v) + speed);
+    const double guess = from.s.t + (mean > 0.0 ? norm(d) / mean : 2.0);
+    const std::array<double, 4> candidates{guess, guess * 0.75 + from.s.t * 0.25, guess * 1.5 - from.s.t * 0.5, lo};
+    for (double tc : candidates) {
+      const double t1 = std::clamp(std::ceil(tc), std::ceil(lo), std::floor(hi));
+      if (t1 < lo || t1 > hi) continue;
+      const int steps = static_cast<int>(t1 - from.s.t);
+      if (steps < 2 || steps > 100000) continue;
+      const PmConnection k = pm_connect(from.s.xy(), from.v, q, v1, steps);
+      if (norm(k.a1) > p.max_accel || norm(k.a2) > p.max_accel) continue;
+      std::vector<PmState> out;
+      out.reserve(static_cast<std::size_t>(steps));
+      PmState x = from;
+      bool ok = true;
+      for (int i = 0; i < steps && ok; ++i) {
+        const PmState prev = x;
+        x = pm_step(x, i < k.first ? k.a1 : k.a2, 0.0);
+        ok = norm(x.v) <= vmax &&
+             (!p.lanes || std::max(norm(prev.v), norm(x.v)) <= p.lanes->speed_bound(prev.s.xy(), x.s.xy()));
+        out.push_back(x);
+      }
+      if (!ok) continue;
+      // Land exactly on the aimed state (rounding of the steps), then ask the goal's own test.
+      out.back().v = v1;
+      if (out.size() >= 2) {
+        const PmState& prev = out[out.size() - 2];
+        const Vec2 end = prev.s.xy() + (prev.v + v1) * 0.5;
+        out.back().s.x = end.x;
+        out.back().s.y = end.y;
+      }
+      if (pm_in_goal(space, out.back())) return out;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace mortonplan
