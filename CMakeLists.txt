@@ -145,7 +145,9 @@ if(MORTONPLAN_WITH_OMPL)
   endif()
 endif()
 if(MORTONPLAN_HAVE_OMPL)
-  set(ompl_srcs ${PROJECT_SOURCE_DIR}/src/peers/ompl_rrt.cpp ${PROJECT_SOURCE_DIR}/src/peers/detail/ompl_common.cpp)
+  # ompl-sst (ompl::control's SST with the point-mass model) builds with every OMPL found.
+  set(ompl_srcs ${PROJECT_SOURCE_DIR}/src/peers/ompl_rrt.cpp ${PROJECT_SOURCE_DIR}/src/peers/ompl_sst.cpp
+                ${PROJECT_SOURCE_DIR}/src/peers/detail/ompl_common.cpp)
   if(MORTONPLAN_HAVE_OMPL_STRRT)
     list(APPEND ompl_srcs ${PROJECT_SOURCE_DIR}/src/peers/ompl_strrt.cpp)
   endif()
@@ -161,6 +163,7 @@ if(MORTONPLAN_HAVE_OMPL)
   # Only what links the peer (the CLI, test_peers) sees the macros; the installed libraries and
   # headers do not depend on them.
   target_compile_definitions(mortonplan_ompl INTERFACE MORTONPLAN_HAVE_OMPL=1)
+  target_compile_definitions(mortonplan_ompl PUBLIC MORTONPLAN_HAVE_OMPL_SST=1)
   if(MORTONPLAN_HAVE_OMPL_STRRT)
     target_compile_definitions(mortonplan_ompl PUBLIC MORTONPLAN_HAVE_OMPL_STRRT=1)
     message(STATUS "mortonplan: OMPL ${OMPL_VERSION} found (${ompl_DIR}), building ompl-rrt and ompl-strrt")

@@ -5,7 +5,8 @@
 #   scripts/golden-runs.sh OUT [SEEDS]
 # Writes OUT/suite (the 12 configurations, scenario seed 1), then OUT/runs.jsonl: `mortonplan bench`
 # of rrt, rrt-linear, rrt-morton (stores hashed, linear, cam), st-connect, rrt-star, st-rrt-star and
-# ompl-rrt (when built) with seeds 1..SEEDS (default 3), --max-iterations 2000 --time-limit 86400, on
+# ompl-rrt (when built) with seeds 1..SEEDS (default 3), --max-iterations 2000 --time-limit 86400 and
+# --vehicle none (the disc the digest was recorded with; real scenarios default to the point mass), on
 # the suite and on ../shared/data/commonroad/scenarios (when present), and OUT/digest.tsv: per run
 # the planner, store, scenario (folder/file), seed, status, iterations, tree nodes and the path's
 # SHA-256.
@@ -23,7 +24,7 @@ inputs=("$out/suite")
 planners=rrt,rrt-linear,st-connect,rrt-star,st-rrt-star
 grep -q ompl-rrt < <("$bin" plan --help) && planners="$planners,ompl-rrt"
 : >"$out/runs.jsonl"
-bounded=(--seeds "$seeds" --threads "${JOBS:-2}" --max-iterations 2000 --time-limit 86400)
+bounded=(--seeds "$seeds" --threads "${JOBS:-2}" --max-iterations 2000 --time-limit 86400 --vehicle none)
 for input in "${inputs[@]}"; do
   "$bin" bench "$input" --planners "$planners" "${bounded[@]}" --json - 2>/dev/null >>"$out/runs.jsonl"
   for store in hashed linear cam; do

@@ -20,6 +20,15 @@ namespace {
 constexpr double kBoundaryTol = 1e-9;
 /// Uncovered stretches of a segment shorter than this are closed [map units] (docs/collision.md).
 constexpr double kGapTol = 1e-4;
+/// Uncovered stretches no longer than this count as no gap at all when a caller asks whether a
+/// segment is covered exactly: their points lie within kBoundaryTol of a polygon (rounding between
+/// neighbouring polygons' crossing parameters) [map units].
+constexpr double kExactGap = 2.0 * kBoundaryTol;
+
+/// How a segment or convex polygon lies in the union: not at all (some point outside, beyond the
+/// gap rule), exactly (every point in the union up to kExactGap), or only with gaps shorter than
+/// kGapTol closed along the chords tested.
+enum class Cover { Out, Exact, Gapped };
 
 struct Poly {
   std::uint32_t v0 = 0, nv = 0;
@@ -327,7 +336,11 @@ struct DrivableArea::Impl {
   /// every cell of the arrangement there (inside or outside every polygon as a whole, a hole
   /// included) crosses the slice's middle chord: k is inside iff every middle chord is (the union
   /// is closed, so the slicing lines and k's boundary follow).
-  bool convex_inside(const DrivableArea& area, const Vec2* k, std::size_t n) const {
+  ///
+  /// `axis` (a unit vector), when given, replaces the longest edge's direction as u. With
+  /// `want_exact` the answer tells Exact from Gapped (every chord is tested); without it an inside
+  /// answer may be either.
+  Cover convex_cover(const DrivableArea& area, const Vec2* k, std::size_t n, const Vec2* axis, bool want_exact) const {
     Aabb3 q;
     for (std::size_t i = 0; i < n; ++i) q.xy.expand(k[i]);
     q.t0 = q.t1 = 0.0;
@@ -337,7 +350,7 @@ struct DrivableArea::Impl {
             if (!piece_contains(pieces[slot], k[i])) return false;
           return true;
         }))
-      return true;
+      return Cover::Exact;
     if (bvh.visit(q, [&](std::uint32_t slot) {
           const Poly& p = polys[slot];
           if (!p.convex) return false;
@@ -345,14 +358,20 @@ struct DrivableArea::Impl {
             if (!poly_contains(p, k[i])) return false;
           return true;
         }))
-      return true;
+      return Cover::Exact;
     for (std::size_t i = 0; i < n; ++i)
-      if (!area.contains(k[i])) return false;
-    std::size_t longest = 0;
-    for (std::size_t i = 1; i < n; ++i)
-      if (norm2(k[(i + 1) % n] - k[i]) > norm2(k[(longest + 1) % n] - k[longest])) longest = i;
-    const Vec2 e = k[(longest + 1) % n] - k[longest];
-    const Vec2 u = e / norm(e), w{-u.y, u.x};
+      if (!area.contains(k[i])) return Cover::Out;
+    Vec2 u;
+    if (axis) {
+      u = *axis;
+    } else {
+      std::size_t longest = 0;
+      for (std::size_t i = 1; i < n; ++i)
+        if (norm2(k[(i + 1) % n] - k[i]) > norm2(k[(longest + 1) % n] - k[longest])) longest = i;
+      const Vec2 e = k[(longest + 1) % n] - k[longest];
+      u = e / norm(e);
+    }
+    const Vec2 w{-u.y, u.x};
     Scratch& sc = scratch();
     sc.cuts.clear();
     sc.edges.clear();
@@ -415,32 +434,42 @@ struct DrivableArea::Impl {
       }
     }
     std::sort(sc.cuts.begin(), sc.cuts.end());
-    for (std::size_t i = 0; i + 1 < sc.cuts.size(); ++i) {
-      const double lo = sc.cuts[i], hi = sc.cuts[i + 1], mid = 0.5 * (lo + hi);
-      if (!(mid > lo && mid < hi)) continue;  // equal cuts, or a slice one rounding step wide
+    // The chord of k across u at position t (false where k's width there is none).
+    auto chord = [&](double t, Vec2& c0, Vec2& c1) {
       double wmin = std::numeric_limits<double>::infinity(), wmax = -wmin;
-      Vec2 c0, c1;
       for (std::size_t j = 0; j < n; ++j) {
         const Vec2 ka = k[j], kb = k[(j + 1) % n];
         const double ta = dot(ka, u), tb = dot(kb, u);
-        if ((ta < mid) == (tb < mid)) continue;
-        const Vec2 x = ka + (kb - ka) * ((mid - ta) / (tb - ta));
+        if ((ta < t) == (tb < t)) continue;
+        const Vec2 x = ka + (kb - ka) * ((t - ta) / (tb - ta));
         const double s = dot(x, w);
         if (s < wmin) wmin = s, c0 = x;
         if (s > wmax) wmax = s, c1 = x;
       }
-      if (wmin > wmax) continue;
-      if (!area.contains_segment(c0, c1)) return false;
+      return wmin <= wmax;
+    };
+    Cover result = Cover::Exact;
+    for (std::size_t i = 0; i + 1 < sc.cuts.size(); ++i) {
+      const double lo = sc.cuts[i], hi = sc.cuts[i + 1], mid = 0.5 * (lo + hi);
+      if (!(mid > lo && mid < hi)) continue;  // equal cuts, or a slice one rounding step wide
+      Vec2 c0, c1;
+      if (!chord(mid, c0, c1)) continue;
+      const Cover c = segment_cover(area, c0, c1, want_exact);
+      if (c == Cover::Out) return Cover::Out;
+      if (c == Cover::Gapped) result = Cover::Gapped;
     }
-    return true;
+    return result;
+  }
+  bool convex_inside(const DrivableArea& area, const Vec2* k, std::size_t n) const {
+    return convex_cover(area, k, n, nullptr, false) != Cover::Out;
   }
 
-  /// convex_inside for the hull h[0..n) from convex_hull, a point or a segment included.
-  bool hull_inside(const DrivableArea& area, const Vec2* h, std::size_t n) const {
-    if (n == 0) return false;
-    if (n == 1) return area.contains(h[0]);
-    if (n == 2) return area.contains_segment(h[0], h[1]);
-    return convex_inside(area, h, n);
+  /// convex_cover for the hull h[0..n) from convex_hull, a point or a segment included.
+  Cover hull_cover(const DrivableArea& area, const Vec2* h, std::size_t n, const Vec2* axis, bool want_exact) const {
+    if (n == 0) return Cover::Out;
+    if (n == 1) return area.contains(h[0]) ? Cover::Exact : Cover::Out;
+    if (n == 2) return segment_cover(area, h[0], h[1], want_exact);
+    return convex_cover(area, h, n, axis, want_exact);
   }
 
   /// The rectangle at centre c, unit heading dir, half length hl, half width hw lies in the union.
@@ -456,12 +485,74 @@ struct DrivableArea::Impl {
   }
 
   /// The hull of the rectangles (half sizes hl, hw) at ca heading da and at cb heading db lies in
-  /// the union: for a translation along a-b, the exact sweep.
-  bool hull2_inside(const DrivableArea& area, Vec2 ca, Vec2 da, Vec2 cb, Vec2 db, double hl, double hw) const {
+  /// the union: for a translation along a-b, the exact sweep. Sliced across `axis` (the rectangles'
+  /// own slicing direction, so that the gap rule is measured along their chords' direction).
+  bool hull2_inside(const DrivableArea& area, Vec2 ca, Vec2 da, Vec2 cb, Vec2 db, double hl, double hw,
+                    Vec2 axis) const {
     Vec2 pts[8], h[16];
     rect_corners(ca, da, hl, hw, pts);
     rect_corners(cb, db, hl, hw, pts + 4);
-    return hull_inside(area, h, convex_hull(pts, 8, h));
+    return hull_cover(area, h, convex_hull(pts, 8, h), &axis, false) != Cover::Out;
+  }
+
+  /// How the segment a-b lies in the union (contains_segment's rules: it is inside unless Out).
+  /// With `want_exact` the answer tells Exact from Gapped; without it an inside answer may be either.
+  Cover segment_cover(const DrivableArea& area, Vec2 a, Vec2 b, bool want_exact) const {
+    const double len = norm(b - a);
+    if (len <= kGapTol) {
+      if (!(area.contains(a) || area.contains(b) || area.contains(lerp(a, b, 0.5)))) return Cover::Out;
+      if (len == 0.0) return Cover::Exact;
+      if (!want_exact) return Cover::Gapped;
+    }
+    Aabb3 q;
+    q.xy.expand(a);
+    q.xy.expand(b);
+    q.t0 = q.t1 = 0.0;
+    // Fast paths: one convex piece, or one convex polygon, holding both endpoints holds the segment.
+    if (!pieces.empty() && piece_bvh.visit(q, [&](std::uint32_t slot) {
+          const Piece& pc = pieces[slot];
+          return piece_contains(pc, a) && piece_contains(pc, b);
+        }))
+      return Cover::Exact;
+    if (bvh.visit(q, [&](std::uint32_t slot) {
+          const Poly& p = polys[slot];
+          return p.convex && poly_contains(p, a) && poly_contains(p, b);
+        }))
+      return Cover::Exact;
+    Scratch& sc = scratch();
+    const double gap = kGapTol / len, tiny = kExactGap / len;
+    // The union of uncovered stretches shrinks from pieces to polygons (pieces lie inside them), so
+    // pieces covering the segment up to the gap tolerance settle it; otherwise the polygons decide.
+    auto covered_by = [&](std::vector<Span>& spans, double g) {
+      std::sort(spans.begin(), spans.end(), [](const Span& x, const Span& y) { return x.lo < y.lo; });
+      double covered = 0.0;
+      for (const Span& sp : spans) {
+        if (sp.lo > covered + g) return false;
+        covered = std::max(covered, sp.hi);
+        if (covered >= 1.0) return true;
+      }
+      return covered >= 1.0 - g;
+    };
+    if (!pieces.empty() && len > kGapTol) {
+      sc.spans.clear();
+      piece_bvh.visit(q, [&](std::uint32_t slot) {
+        Span sp;
+        if (piece_span(pieces[slot], a, b, sp)) sc.spans.push_back(sp);
+        return false;
+      });
+      if (covered_by(sc.spans, gap)) {
+        if (covered_by(sc.spans, tiny)) return Cover::Exact;
+        if (!want_exact) return Cover::Gapped;
+      }
+    }
+    sc.spans.clear();
+    bvh.visit(q, [&](std::uint32_t slot) {
+      covered_spans(polys[slot], a, b, sc.params, sc.spans);
+      return false;
+    });
+    if (covered_by(sc.spans, tiny)) return Cover::Exact;
+    if (len <= kGapTol) return Cover::Gapped;  // inside by the three points above
+    return covered_by(sc.spans, gap) ? Cover::Gapped : Cover::Out;
   }
 
   /// Appends to `out` the parameter spans of [a, b] lying in polygon p (closed).
@@ -567,53 +658,7 @@ bool DrivableArea::contains(Vec2 p) const {
 }
 
 bool DrivableArea::contains_segment(Vec2 a, Vec2 b) const {
-  const Impl& m = *impl_;
-  const double len = norm(b - a);
-  if (len <= kGapTol) return contains(a) || contains(b) || contains(lerp(a, b, 0.5));
-  Aabb3 q;
-  q.xy.expand(a);
-  q.xy.expand(b);
-  q.t0 = q.t1 = 0.0;
-  // Fast paths: one convex piece, or one convex polygon, holding both endpoints holds the segment.
-  if (!m.pieces.empty() && m.piece_bvh.visit(q, [&](std::uint32_t slot) {
-        const Piece& pc = m.pieces[slot];
-        return Impl::piece_contains(pc, a) && Impl::piece_contains(pc, b);
-      }))
-    return true;
-  if (m.bvh.visit(q, [&](std::uint32_t slot) {
-        const Poly& p = m.polys[slot];
-        return p.convex && m.poly_contains(p, a) && m.poly_contains(p, b);
-      }))
-    return true;
-  Scratch& sc = scratch();
-  const double gap = kGapTol / len;
-  // The union of uncovered stretches shrinks from pieces to polygons (pieces lie inside them), so
-  // pieces covering the segment up to the gap tolerance settle it; otherwise the polygons decide.
-  auto covered_by = [&](std::vector<Span>& spans) {
-    std::sort(spans.begin(), spans.end(), [](const Span& x, const Span& y) { return x.lo < y.lo; });
-    double covered = 0.0;
-    for (const Span& sp : spans) {
-      if (sp.lo > covered + gap) return false;
-      covered = std::max(covered, sp.hi);
-      if (covered >= 1.0) return true;
-    }
-    return covered >= 1.0 - gap;
-  };
-  if (!m.pieces.empty()) {
-    sc.spans.clear();
-    m.piece_bvh.visit(q, [&](std::uint32_t slot) {
-      Span sp;
-      if (Impl::piece_span(m.pieces[slot], a, b, sp)) sc.spans.push_back(sp);
-      return false;
-    });
-    if (covered_by(sc.spans)) return true;
-  }
-  sc.spans.clear();
-  m.bvh.visit(q, [&](std::uint32_t slot) {
-    m.covered_spans(m.polys[slot], a, b, sc.params, sc.spans);
-    return false;
-  });
-  return covered_by(sc.spans);
+  return impl_->segment_cover(*this, a, b, false) != Cover::Out;
 }
 
 bool DrivableArea::contains_rectangle(Vec2 c, double heading, double length, double width) const {
@@ -622,6 +667,17 @@ bool DrivableArea::contains_rectangle(Vec2 c, double heading, double length, dou
   return impl_->body_inside(*this, c, {std::cos(heading), std::sin(heading)}, 0.5 * length, 0.5 * width);
 }
 
+// Every rectangle tested is tested as contains_rectangle tests it (body_inside, the heading's unit
+// vector taken from atan2(v)): the step's ends, the rest instant and every bisection instant, so an
+// accepted step has them all accepted by contains_rectangle. The 1e-4 gap rule is measured along
+// the chords a convex test slices its polygon into, so which seam (a sliver between lanelets) it
+// closes depends on the seam's angle to them: the rectangle bounds of the sweep (hulls) are therefore
+// sliced across the body's own slicing axis at the sub-interval's middle heading, as
+// contains_rectangle slices the body, and an octagon bound (the heading turning fast, no one axis)
+// settles a sub-interval only when inside without the gap rule. Sliced across their own longest
+// edge, hulls closed a seam that crossed the body's chords too shallowly for contains_rectangle to
+// close (USA_US101-1_1_T-1, a 6e-5 sliver between lanelets 538 and 540).
+//
 // Bisection over s. On a sub-interval [sa, sb] (h = sb - sa) where v != 0, every body point
 // q(s) = p(s) + Rot(theta(s)) d (|d| <= dmax, the half diagonal) lies within e of the linear
 // interpolation of its end positions, which lies in the hull of the two end rectangles, so the sweep
@@ -648,35 +704,39 @@ bool DrivableArea::contains_pm_step(Vec2 p0, Vec2 v0, Vec2 p1, Vec2 v1, double r
   auto unit = [](Vec2 v) { return v / norm(v); };
   const Vec2 rest{std::cos(rest_heading), std::sin(rest_heading)};
   const Vec2 zero{};
+  // The rectangle at centre c, velocity v != 0, exactly as contains_rectangle(c, atan2(v)) tests it.
+  auto body_at = [&](Vec2 c, Vec2 v) {
+    if (!(norm2(v) > 0.0)) return false;  // only by rounding; refuse
+    const double h = std::atan2(v.y, v.x);
+    return m.body_inside(*this, c, {std::cos(h), std::sin(h)}, hl, hw);
+  };
+  // The direction contains_rectangle slices a rectangle of unit heading d across (its longest edge).
+  auto slice_axis = [&](Vec2 d) { return hl >= hw ? d : Vec2{-d.y, d.x}; };
 
   if (cross_is_zero(v0, v1)) {
     // Straight: the centre moves along one line, monotone between the instants where v = 0, at one
     // heading (its opposite is the same rectangle), so each monotone part sweeps exactly the hull of
     // its end rectangles; an instant with v = 0 adds the rectangle at rest_heading.
-    if (v0 == zero && v1 == zero) return m.hull2_inside(*this, p0, rest, p1, rest, hl, hw);
+    if (v0 == zero && v1 == zero)  // p1 = p0 up to rounding
+      return m.body_inside(*this, p0, rest, hl, hw) && m.body_inside(*this, p1, rest, hl, hw) &&
+             m.hull2_inside(*this, p0, rest, p1, rest, hl, hw, slice_axis(rest));
     if (v0 == zero || v1 == zero) {
       const Vec2 dir = unit(v0 == zero ? v1 : v0);
       return m.body_inside(*this, v0 == zero ? p0 : p1, rest, hl, hw) &&
-             m.hull2_inside(*this, p0, dir, p1, dir, hl, hw);
+             body_at(v0 == zero ? p1 : p0, v0 == zero ? v1 : v0) &&
+             m.hull2_inside(*this, p0, dir, p1, dir, hl, hw, slice_axis(dir));
     }
     const Vec2 dir = unit(v0);
-    if (dot(v0, v1) > 0.0) return m.hull2_inside(*this, p0, dir, p1, dir, hl, hw);
+    if (!body_at(p0, v0) || !body_at(p1, v1)) return false;
+    if (dot(v0, v1) > 0.0) return m.hull2_inside(*this, p0, dir, p1, dir, hl, hw, slice_axis(dir));
     const double n0 = norm(v0), s_stop = n0 / (n0 + norm(v1));
     const Vec2 ps = pos(s_stop);
-    return m.body_inside(*this, ps, rest, hl, hw) && m.hull2_inside(*this, p0, dir, ps, dir, hl, hw) &&
-           m.hull2_inside(*this, ps, dir, p1, dir, hl, hw);
+    return m.body_inside(*this, ps, rest, hl, hw) && m.hull2_inside(*this, p0, dir, ps, dir, hl, hw, slice_axis(dir)) &&
+           m.hull2_inside(*this, ps, dir, p1, dir, hl, hw, slice_axis(dir));
   }
 
   // v(s) = (1 - s) v0 + s v1 with v0, v1 not parallel: never 0, the heading continuous and monotone.
-  auto corners_inside = [&](Vec2 c, Vec2 v) {
-    if (!(norm2(v) > 0.0)) return false;  // only by rounding; refuse
-    Vec2 r[4];
-    rect_corners(c, unit(v), hl, hw, r);
-    for (const Vec2& x : r)
-      if (!contains(x)) return false;
-    return true;
-  };
-  if (!corners_inside(p0, v0) || !corners_inside(p1, v1)) return false;
+  if (!body_at(p0, v0) || !body_at(p1, v1)) return false;
   const double amag = norm(a), c = std::abs(cross(v0, v1));
   std::vector<PmInterval>& stack = scratch().intervals;
   stack.clear();
@@ -694,25 +754,31 @@ bool DrivableArea::contains_pm_step(Vec2 p0, Vec2 v0, Vec2 p1, Vec2 v1, double r
       const double v2 = vmin * vmin;
       e = std::min(e, h * h / 8.0 * (amag + dmax * (c * c / (v2 * v2) + 2.0 * c * amag / (v2 * vmin))));
     }
-    const bool rect_mode = e <= 0.5 * dmax && norm2(iv.va) > 0.0 && norm2(iv.vb) > 0.0;
+    const Vec2 vmid = iv.va + iv.vb;  // the heading halfway through (dtheta < pi)
+    const bool rect_mode = e <= 0.5 * dmax && norm2(iv.va) > 0.0 && norm2(iv.vb) > 0.0 && norm2(vmid) > 0.0;
     Vec2 pts[16], hull[32];
     std::size_t np = 0;
+    Vec2 axis{};
     if (rect_mode) {
       rect_corners(iv.pa, unit(iv.va), hl + e, hw + e, pts);
       rect_corners(iv.pb, unit(iv.vb), hl + e, hw + e, pts + 4);
       np = 8;
+      axis = slice_axis(unit(vmid));
     } else {
       octagon(iv.pa, dmax + ec, pts);
       octagon(iv.pb, dmax + ec, pts + 8);
       np = 16;
     }
     ++tests;
-    if (m.hull_inside(*this, hull, convex_hull(pts, np, hull))) continue;
-    if (rect_mode && e_lin + std::sqrt(2.0) * e <= kPmMargin) return false;
+    // An octagon bound, sliced across no direction of the body's, settles the sub-interval only when
+    // inside without the gap rule; a rectangle bound, sliced across the body's axis, with it.
+    const Cover cover = m.hull_cover(*this, hull, convex_hull(pts, np, hull), rect_mode ? &axis : nullptr, !rect_mode);
+    if (cover == Cover::Exact || (cover == Cover::Gapped && rect_mode)) continue;
+    if (cover == Cover::Out && rect_mode && e_lin + std::sqrt(2.0) * e <= kPmMargin) return false;
     if (iv.depth >= kPmMaxDepth || tests >= kPmMaxTests) return false;
     const double sm = 0.5 * (iv.sa + iv.sb);
     const Vec2 pm = pos(sm), vm = v0 + a * sm;
-    if (!corners_inside(pm, vm)) return false;  // the body leaves at sm
+    if (!body_at(pm, vm)) return false;  // the body leaves at sm
     stack.push_back({sm, iv.sb, pm, iv.pb, vm, iv.vb, iv.depth + 1});
     stack.push_back({iv.sa, sm, iv.pa, pm, iv.va, vm, iv.depth + 1});
   }

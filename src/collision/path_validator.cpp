@@ -132,11 +132,11 @@ ValidationReport validate_trajectory(const MotionValidator& validator, const Pla
                     vel_text(v0, dt) + " m/s";
     return fail(0, {ViolationKind::NotAtStart, std::nullopt, s0.t, d}, d);
   }
-  if (auto v = validator.check_state(s0)) {
+  double heading = norm(velocity[0]) > 0.0 ? pm_orientation(velocity[0]) : problem.initial_orientation.value_or(0.0);
+  if (auto v = validator.check_pm_state(s0, heading)) {
     std::string reason = "state 0: " + v->detail;
     return fail(0, std::move(*v), std::move(reason));
   }
-  double heading = problem.initial_orientation.value_or(0.0);
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     if (auto v = validator.check_pm_step(path[i], velocity[i], path[i + 1], velocity[i + 1], heading)) {
       std::string reason = "state " + std::to_string(i) + " -> " + std::to_string(i + 1) + ": " + v->detail;

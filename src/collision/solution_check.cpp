@@ -43,6 +43,17 @@ double angle_between(double a, double b) {
   return std::abs(d);
 }
 
+/// A collision of the body's cover discs (core/vehicle.hpp) at state s, heading `heading` [rad].
+std::optional<CollisionHit> body_collision(const CollisionWorld& world, const Constraints& c, const StateXYT& s,
+                                           double heading) {
+  if (!c.point_mass) return world.check_state(s);
+  for (int k = 0; k < kPmCoverDiscs; ++k) {
+    const double d = pm_cover_offset(k, c.vehicle_length);
+    if (auto hit = world.check_state({s.x + d * std::cos(heading), s.y + d * std::sin(heading), s.t})) return hit;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 SolutionVerdict check_solution_criteria(const MotionValidator& validator, const PlanningProblem& problem,
@@ -106,11 +117,13 @@ SolutionVerdict check_solution_criteria(const MotionValidator& validator, const 
   if (!problem.goals.empty() && !in_goal)
     return {false, std::nullopt, std::nullopt,
             "no state lies in a goal state (time step, position, speed and orientation)"};
-  // (5) collisions and (6) the rectangle on the road, state by state.
+  // (5) collisions and (6) the rectangle on the road, state by state. The states are judged with the
+  // body's own discs: the validator's world grows them by the sweep margin its steps need.
+  const CollisionWorld exact(validator.scenario(), c.radius + c.clearance);
   double heading = problem.initial_orientation.value_or(0.0);
   for (std::size_t i = 0; i < path.size(); ++i) {
     if (norm(velocity[i]) > 0.0) heading = pm_orientation(velocity[i]);
-    if (const auto hit = validator.collision().check_state(path[i]))
+    if (const auto hit = body_collision(exact, c, path[i], heading))
       return refuse(i, "state " + std::to_string(i) + ": collides with obstacle " + std::to_string(hit->obstacle_id) +
                            " at time step " + num(path[i].t));
     if (c.road_keeping && !validator.drivable_area().empty() &&

@@ -116,7 +116,8 @@ void StressTally::add(const StressRun& r) {
 std::vector<std::string> stress_planners(const StressOptions& o) {
   std::vector<std::string> out;
   if (o.planners.empty()) {
-    for (const PlannerInfo& p : planner_table()) out.push_back(p.name);
+    for (const PlannerInfo& p : planner_table())
+      if (p.capabilities.disc) out.push_back(p.name);  // stress plans the disc on synthetic scenarios
     return out;
   }
   for (const std::string& name : o.planners) {

@@ -2,7 +2,8 @@
 // configure it for the (x, y, t) problem; built against Debian's OMPL 1.5.2 or OMPL 2.0.2 (the same
 // configuration and results with either). Exact configuration, metric, resolution and seeding:
 // docs/ompl-peer.md. register_ompl_planners() also registers ompl-strrt (src/peers/ompl_strrt.cpp)
-// when OMPL has ST-RRT* (MORTONPLAN_HAVE_OMPL_STRRT).
+// when OMPL has ST-RRT* (MORTONPLAN_HAVE_OMPL_STRRT), and ompl-sst (src/peers/ompl_sst.cpp) where it is
+// built (MORTONPLAN_HAVE_OMPL_SST).
 //
 // OMPL's API is built on std::shared_ptr (SpaceInformationPtr, ...); those stay inside this file.
 // Thread safety: distinct OmplRrtPlanner instances may solve concurrently (every OMPL object is
@@ -244,6 +245,9 @@ void register_ompl_planners() {
          &make_ompl_rrt});
 #ifdef MORTONPLAN_HAVE_OMPL_STRRT
     add(ompl_detail::ompl_strrt_info());
+#endif
+#ifdef MORTONPLAN_HAVE_OMPL_SST
+    add(ompl_detail::ompl_sst_info());
 #endif
   });
 }

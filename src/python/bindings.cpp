@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <sstream>
 #include <string>
 
@@ -59,6 +60,15 @@ void bind_result(py::module_& m) {
       .def_property_readonly("solved", &Result::solved)
       .def_property_readonly(
           "path", [](const Result& r) { return path_array(r.path()); }, "N x 3 array of waypoints (x, y, t)")
+      .def_property_readonly(
+          "velocity",
+          [](const Result& r) {
+            std::vector<std::array<double, 2>> v;
+            for (const Vec2& q : r.run.result.velocity) v.push_back({q.x, q.y});
+            return v;
+          },
+          "with the point-mass vehicle: the velocity at each path state, [vx, vy] [map units per time step]; "
+          "empty otherwise")
       .def_property_readonly(
           "length", [](const Result& r) { return length_xy(r.path()); }, "planar length [map units]")
       .def_property_readonly("length_xyt",

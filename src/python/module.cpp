@@ -172,6 +172,7 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
     const Result& res = what.cast<const Result&>();
     if (!res.solved()) throw InputError("result: the run found no path (status failed)");
     r.path = res.path();
+    r.velocity = res.run.result.velocity;
     r.constraints = res.run.record.constraints;
     r.planning_problem = res.run.record.planning_problem;
     r.benchmark_id = res.run.record.benchmark_id;
@@ -190,12 +191,14 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
       const SolutionTrajectory* tr = problem ? sf.find(*problem) : &sf.trajectories.front();
       if (!tr) throw InputError(*file + ": no trajectory for planning problem " + std::to_string(*problem));
       r.path = tr->path;
+      r.velocity = tr->velocity;  // [m/s] here; validate_run converts with the scenario's dt
       r.planning_problem = tr->planning_problem;
       r.benchmark_id = sf.benchmark_id;
       r.noun = "solution";
     } else {
       const ResultFile rf = read_result_file(*file, limit);
       r.path = rf.path;
+      r.velocity = rf.velocity;
       r.constraints = rf.constraints;
       r.planning_problem = rf.planning_problem;
       if (!rf.benchmark_id.empty()) r.benchmark_id = rf.benchmark_id;
@@ -220,7 +223,9 @@ Validation validate_run(const Scenario& scenario, const Prepared* prepared, cons
   how.trust_recorded = trust;
   how.planning_problem = problem;
   how.prepared = prepared ? prepared->validator.get() : nullptr;
-  const Checked in = checked_input(what, problem, limit);
+  Checked in = checked_input(what, problem, limit);
+  if (in.recorded.noun == "solution")  // a solution file's velocities [m/s] -> [map units per step]
+    for (Vec2& v : in.recorded.velocity) v = v * scenario.dt;
   const std::string name = scenario.source_file.empty() ? "this scenario" : scenario.source_file;
   ValidationRun run;
   {

@@ -10,6 +10,7 @@
 #include "mortonplan/collision/lane_rules.hpp"
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/core/text.hpp"
+#include "mortonplan/core/vehicle.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/io/synthetic.hpp"
 
@@ -88,6 +89,8 @@ Constraints default_constraints(const Scenario& scenario) {
       road && std::any_of(scenario.lanelets.begin(), scenario.lanelets.end(), [](const Lanelet& l) {
         return !l.traffic_light_refs.empty() || (l.stop_line && !l.stop_line->traffic_light_refs.empty());
       });
+  // A real CommonRoad scenario is planned for a car: CommonRoad's point mass of vehicle type 1.
+  if (!is_synthetic(scenario)) c = with_vehicle_type(c, kVehicleTypes[0], scenario.dt);
   return c;
 }
 

@@ -465,14 +465,14 @@ TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
   // A result that drives west on lanelet 10 is refused by validate under the default rules, and
   // accepted with them off.
   write("west.json", R"({"benchmark_id": "ZAM_Traffic-1_1_T-1", "path": [[5, 2, 0], [60, 2, 60], [40, 2, 90]]})");
-  const CliRun v = run("validate " + f + " " + p("west.json"));
+  const CliRun v = run("validate " + f + " " + p("west.json") + " --vehicle none");
   EXPECT_EQ(v.rc, 1) << v.out << v.err;
   EXPECT_NE((v.out + v.err).find("drives against lanelet 10"), std::string::npos) << v.out << v.err;
-  const CliRun off = run("validate " + f + " " + p("west.json") + " --ignore-traffic-rules");
+  const CliRun off = run("validate " + f + " " + p("west.json") + " --ignore-traffic-rules" + " --vehicle none");
   EXPECT_EQ(off.rc, 0) << off.out << off.err;
   // Faster than the posted limit: 55 units in 20 steps of 0.1 s is 27.5 m/s.
   write("fast.json", R"({"benchmark_id": "ZAM_Traffic-1_1_T-1", "path": [[5, 2, 0], [60, 2, 20], [70, 2, 60]]})");
-  const CliRun fast = run("validate " + f + " " + p("fast.json"));
+  const CliRun fast = run("validate " + f + " " + p("fast.json") + " --vehicle none");
   EXPECT_EQ(fast.rc, 1) << fast.out << fast.err;
   EXPECT_NE((fast.out + fast.err).find("exceeds the speed limit of lanelet 10"), std::string::npos)
       << fast.out << fast.err;
@@ -480,15 +480,15 @@ TEST_F(Cli, TrafficRulesAreOnByDefaultAndRecorded) {
   // Across lanelet 10's stop line (x = 90) at t = 89, red (red on [32, 62], [87, 117], ...), and at
   // t = 85, yellow, which binds only with --stop-at-yellow.
   write("red.json", R"({"benchmark_id": "ZAM_Traffic-1_1_T-1", "path": [[5, 2, 0], [85, 2, 84], [95, 2, 94]]})");
-  const CliRun red = run("validate " + f + " " + p("red.json"));
+  const CliRun red = run("validate " + f + " " + p("red.json") + " --vehicle none");
   EXPECT_EQ(red.rc, 1) << red.out << red.err;
   EXPECT_NE((red.out + red.err).find("on the stop line of lanelet 10 while traffic light 31 shows red at t=89"),
             std::string::npos)
       << red.out << red.err;
-  EXPECT_EQ(run("validate " + f + " " + p("red.json") + " --ignore-traffic-lights").rc, 0);
+  EXPECT_EQ(run("validate " + f + " " + p("red.json") + " --ignore-traffic-lights" + " --vehicle none").rc, 0);
   write("yellow.json", R"({"benchmark_id": "ZAM_Traffic-1_1_T-1", "path": [[5, 2, 0], [85, 2, 80], [95, 2, 90]]})");
-  EXPECT_EQ(run("validate " + f + " " + p("yellow.json")).rc, 0);
-  EXPECT_EQ(run("validate " + f + " " + p("yellow.json") + " --stop-at-yellow").rc, 1);
+  EXPECT_EQ(run("validate " + f + " " + p("yellow.json") + " --vehicle none").rc, 0);
+  EXPECT_EQ(run("validate " + f + " " + p("yellow.json") + " --stop-at-yellow" + " --vehicle none").rc, 1);
   EXPECT_EQ(j["constraints"]["traffic_lights"], true);
   EXPECT_EQ(constraints("--ignore-traffic-rules")["traffic_lights"], false);
 }
@@ -809,7 +809,9 @@ TEST(CliSharedData, PlanSolutionsOnRealScenariosValidate) {
     if (WEXITSTATUS(plan) == 1) continue;  // not solved within the limit: nothing written
     ASSERT_EQ(WEXITSTATUS(plan), 0) << slurp(out);
     const std::string text = slurp(out);
-    const bool valid_as_written = text.find("; valid as written)") != std::string::npos;
+    // A real scenario: the point-mass trajectory, written as it is, meets CommonRoad's criteria.
+    EXPECT_NE(text.find("; meets CommonRoad's solution criteria)"), std::string::npos) << text;
+    const bool valid_as_written = text.find("; meets CommonRoad's solution criteria)") != std::string::npos;
     EXPECT_NE(text.find("solution: " + sol.string() + " ("), std::string::npos) << text;
     const std::string lint = lint_solution(sol);
     if (lint != "skip") {

@@ -1,17 +1,20 @@
-// DrivableArea::contains_rectangle and contains_pm_step: hand cases, and random rectangles and
-// point-mass steps over four road layouts against a slow oracle (dense sampling of the body, at many
-// instants, with contains(Vec2)).
+// DrivableArea::contains_rectangle and contains_pm_step: hand cases, a real case (US101 lanelets
+// with a sub-1e-4 sliver between lanes), and random rectangles and point-mass steps over five road
+// layouts against a slow oracle (dense sampling of the body, at many instants, with contains(Vec2))
+// and against contains_rectangle itself (an accepted step's rectangles at its instants).
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 #include <vector>
 
 #include "mortonplan/collision/drivable_area.hpp"
 #include "mortonplan/core/error.hpp"
+#include "mortonplan/io/commonroad_reader.hpp"
 #include "support/expect_throw.hpp"
 
 namespace mortonplan {
@@ -58,6 +61,9 @@ struct Layout {
   const char* name;
   std::vector<Lanelet> lanelets;
   double (*heading)(Vec2 p, std::mt19937_64& rng);
+  /// Slivers narrower than 1e-4 between lanelets, which contains_rectangle closes or not by their
+  /// angle to its chords (the point oracle cannot see them).
+  bool seams = false;
 };
 
 double random_axis(std::mt19937_64& rng) { return std::uniform_int_distribution<int>(0, 3)(rng) * M_PI / 2.0; }
@@ -127,12 +133,54 @@ Layout intersection(double slip_outer = 12.5) {
   return s;
 }
 
+/// Three lanes on a quarter circle around the origin (radii 40 to 50.5, 3.5 wide), four successive
+/// lanelets each (sharing their rungs exactly), a bound point every 0.25 degrees: many short bound
+/// segments, as CommonRoad roads have. Each lane boundary is a polyline with a vertex every 0.5
+/// degrees, and a point halfway along each of its chords; the outer lane's copy of those halfway
+/// points is pushed outwards by up to `seam` (0 to seam, varying along the road), so that a lens-
+/// shaped sliver up to `seam` wide runs between neighbouring lanes, closed at every shared vertex
+/// (as between lanelets 538 and 540 of USA_US101-1_1_T-1).
+Layout seamed_road(double seam = 9.5e-5) {
+  Layout s{"seamed", {}, [](Vec2 p, std::mt19937_64&) { return std::atan2(p.x, -p.y); }, true};
+  const double radii[] = {40.0, 43.5, 47.0, 50.5}, da = 0.5 * M_PI / 180.0;
+  const int per = 45;  // boundary vertices' steps per lanelet (22.5 degrees)
+  auto at = [](double r, double a) { return Vec2{std::cos(a), std::sin(a)} * r; };
+  for (int lane = 0; lane < 3; ++lane) {
+    for (int i = 0; i < 4; ++i) {
+      std::vector<Vec2> right, left;  // right: the outer boundary, left: the inner one
+      for (int k = 0; k <= per; ++k) {
+        const double a = (i * per + k) * da;
+        right.push_back(at(radii[lane + 1], a));
+        left.push_back(at(radii[lane], a));
+        if (k == per) break;
+        const double am = a + 0.5 * da;
+        const double push = lane == 0 ? 0.0 : seam * (0.5 + 0.5 * std::sin(7.0 * am + 3.0 * lane));
+        right.push_back((at(radii[lane + 1], a) + at(radii[lane + 1], a + da)) * 0.5);
+        left.push_back((at(radii[lane], a) + at(radii[lane], a + da)) * 0.5 + at(push, am));
+      }
+      s.lanelets.push_back(lanelet(10 * lane + i, right, left));
+    }
+  }
+  return s;
+}
+
+/// contains(q), or with a `slack` > 0, contains at one of the 8 points `slack` away from q (every
+/// 45 degrees): a point in a sliver narrower than 0.9 slack passes.
+bool contains_near(const DrivableArea& area, Vec2 q, double slack) {
+  if (area.contains(q)) return true;
+  for (int k = 0; slack > 0.0 && k < 8; ++k)
+    if (area.contains(q + Vec2{std::cos(k * M_PI / 4), std::sin(k * M_PI / 4)} * slack)) return true;
+  return false;
+}
+
 /// The body at centre c, heading h: sample points (its boundary every <= `boundary` map units, a grid
-/// over its area every <= `inner`), each tested with contains(Vec2).
+/// over its area every <= `inner`), each tested with contains(Vec2) (contains_near with `slack`).
 bool oracle_rect(const DrivableArea& area, Vec2 c, double h, double length, double width, double boundary = 0.05,
-                 double inner = 0.4) {
+                 double inner = 0.4, double slack = 0.0) {
   const Vec2 f{std::cos(h), std::sin(h)}, l{-f.y, f.x};
-  auto at = [&](double x, double y) { return area.contains(c + f * (x * length / 2) + l * (y * width / 2)); };
+  auto at = [&](double x, double y) {
+    return contains_near(area, c + f * (x * length / 2) + l * (y * width / 2), slack);
+  };
   const int nl = std::max(1, static_cast<int>(std::ceil(length / boundary)));
   const int nw = std::max(1, static_cast<int>(std::ceil(width / boundary)));
   for (int i = 0; i <= nl; ++i) {
@@ -162,9 +210,10 @@ struct Step {
 Step make_step(Vec2 p0, Vec2 v0, Vec2 v1, double rest = 0.0) { return {p0, v0, p0 + (v0 + v1) * 0.5, v1, rest}; }
 
 /// The oracle over a step: the body at `instants` instants spread over [0, 1] (and at the instant where
-/// v = 0, when v0 and v1 are exactly opposite), each sampled as oracle_rect does; grown by `grow` on
-/// every side.
-bool oracle_step(const DrivableArea& area, const Step& st, double grow, int instants = 24, double boundary = 0.05) {
+/// v = 0, when v0 and v1 are exactly opposite), each sampled as oracle_rect does (with `slack`);
+/// grown by `grow` on every side.
+bool oracle_step(const DrivableArea& area, const Step& st, double grow, int instants = 24, double boundary = 0.05,
+                 double slack = 0.0) {
   const double length = kLength + 2 * grow, width = kWidth + 2 * grow;
   // v0 and v1 exactly opposite (the random cases make them so by scaling with powers of 2): v(s) is
   // along v0 except at the one instant where it is 0, though rounding makes v(s) noise near there.
@@ -172,7 +221,7 @@ bool oracle_step(const DrivableArea& area, const Step& st, double grow, int inst
   auto body = [&](double s, bool at_rest) {
     const Vec2 v = opposite ? st.v0 : st.vel(s);
     const double h = at_rest || v == Vec2{} ? st.rest : std::atan2(v.y, v.x);
-    return oracle_rect(area, s == 1.0 ? st.p1 : st.pos(s), h, length, width, boundary);
+    return oracle_rect(area, s == 1.0 ? st.p1 : st.pos(s), h, length, width, boundary, 0.4, slack);
   };
   for (int i = 0; i <= instants; ++i) {
     const double s = static_cast<double>(i) / instants;
@@ -181,6 +230,39 @@ bool oracle_step(const DrivableArea& area, const Step& st, double grow, int inst
   if (opposite) {
     const double s = norm(st.v0) / (norm(st.v0) + norm(st.v1));
     if (!body(s, true) || !body(s, false)) return false;
+  }
+  return true;
+}
+
+/// contains_rectangle accepts the body at `instants` instants spread over [0, 1] (both ends
+/// included; the heading as oracle_step takes it) and at the instant where v = 0 (v0, v1 exactly
+/// opposite): an accepted step must pass, since each of these rectangles is part of it. With
+/// `corner_slack` > 0, an instant strictly inside (0, 1) also passes when the body shrunk by
+/// corner_slack on every side does: contains_rectangle refuses a body whose corner lies in a sliver
+/// narrower than 1e-4 between lanelets (a point test), which contains_pm_step does not promise to
+/// see between the instants it tests.
+bool rectangles_accepted(const DrivableArea& area, const Step& st, int instants, double corner_slack = 0.0,
+                         int* failed_at = nullptr) {
+  const bool opposite = cross(st.v0, st.v1) == 0.0 && dot(st.v0, st.v1) < 0.0;
+  auto body = [&](double s, bool at_rest, bool end) {
+    const Vec2 v = opposite ? st.v0 : st.vel(s);
+    const double h = at_rest || v == Vec2{} ? st.rest : std::atan2(v.y, v.x);
+    const Vec2 c = s == 1.0 ? st.p1 : st.pos(s);
+    return area.contains_rectangle(c, h, kLength, kWidth) ||
+           (!end && corner_slack > 0.0 &&
+            area.contains_rectangle(c, h, kLength - 2 * corner_slack, kWidth - 2 * corner_slack));
+  };
+  for (int i = 0; i <= instants; ++i) {
+    const bool end = i == 0 || i == instants;
+    if (!body(static_cast<double>(i) / instants, (i == 0 && st.v0 == Vec2{}) || (i == instants && st.v1 == Vec2{}),
+              end)) {
+      if (failed_at) *failed_at = i;
+      return false;
+    }
+  }
+  if (opposite) {
+    const double s = norm(st.v0) / (norm(st.v0) + norm(st.v1));
+    if (!body(s, true, true)) return false;
   }
   return true;
 }
@@ -293,9 +375,116 @@ TEST(DrivableAreaRectangle, StepsThroughZeroVelocity) {
   EXPECT_FALSE(accepts(area, make_step({96.5, 1.75}, {3, 0}, {0, 0}, 0.0)));
 }
 
+/// Lanelets 536, 538 and 540 of USA_US101-1_1_T-1 (CommonRoad 2020a) around x in [10, 30], their
+/// bound points as the file has them: three lanes side by side whose shared bounds do not share
+/// their points. Lanelet 540's left bound has points (15.7666, -5.4794), (19.4939, -5.511) and
+/// (19.6214, -5.512) that lie up to 8.8e-5 below lanelet 538's right bound (its chord from
+/// (18.3207, -5.501) to (21.0826, -5.5244)), leaving a sliver of that width outside the union
+/// between the two lanes (536 and 538 have the like beside (14.55, -2.125)).
+std::vector<Lanelet> us101_lanelets() {
+  return {
+      lanelet(536,
+              {{3.8691, -2.1429},
+               {14.4935, -2.122},
+               {14.5533, -2.1253},
+               {14.6041, -2.1281},
+               {18.3476, -2.3338},
+               {18.5712, -2.3383},
+               {29.0338, -2.5496}},
+              {{4.0595, 1.3226},
+               {14.5732, 1.059},
+               {14.7279, 1.0531},
+               {14.7758, 1.0505},
+               {18.5201, 0.84831},
+               {18.6354, 0.84197},
+               {29.1007, 0.76242}}),
+      lanelet(538,
+              {{10.3412, -5.4215},
+               {14.458, -5.4682},
+               {18.3207, -5.501},
+               {21.0826, -5.5244},
+               {24.7103, -5.7238},
+               {24.8081, -5.7284},
+               {29.0203, -5.8695}},
+              {{10.4571, -2.1333},
+               {14.4935, -2.122},
+               {18.3476, -2.3338},
+               {21.1459, -2.3903},
+               {24.8893, -2.4659},
+               {24.9601, -2.4673},
+               {29.1306, -2.5515}}),
+      lanelet(540,
+              {{10.4522, -8.6494},
+               {15.7075, -8.7445},
+               {19.3065, -8.9401},
+               {19.4901, -8.9471},
+               {21.021, -8.9765},
+               {21.0355, -8.9767},
+               {24.8917, -9.0294},
+               {29.9937, -9.0991}},
+              {{10.5104, -5.4348},
+               {15.7666, -5.4794},
+               {19.4939, -5.511},
+               {19.6214, -5.512},
+               {21.0826, -5.5244},
+               {21.2248, -5.5322},
+               {24.9367, -5.7362},
+               {30.098, -5.9047}}),
+  };
+}
+
+/// States 36 to 38 of a planned point-mass trajectory there (a 4.298 x 1.674 car turning right
+/// across the sliver): the rectangle at state 37 crosses the sliver at about 26 degrees to its width,
+/// where the sliver is 1.1e-4 along the width, so contains_rectangle refuses it; both steps used to
+/// be accepted, their hulls sliced across another direction, along which the sliver is under 1e-4.
+void expect_us101_case(const DrivableArea& area) {
+  const Vec2 p36{19.571646961713874, -4.827770716639143}, v36{0.1890888373973327, -0.13586765074099594};
+  const Vec2 p37{19.703799298624556, -4.971668617210219}, v37{0.07521583642402918, -0.1519281504011565};
+  const Vec2 p38{19.822815955311913, -5.086344410044911}, v38{0.16281747695068327, -0.07742343526822762};
+  const double length = 4.298, width = 1.674, h37 = std::atan2(v37.y, v37.x);
+  // A point of the sliver under the rectangle at state 37 (the dense oracle's witness): outside.
+  const Vec2 hole{19.4939, -5.51097};
+  EXPECT_FALSE(area.contains(hole));
+  EXPECT_TRUE(area.contains(hole + Vec2{0, 1e-4}));
+  EXPECT_TRUE(area.contains(hole - Vec2{0, 1e-4}));
+  const Vec2 f{std::cos(h37), std::sin(h37)}, rel = hole - p37;
+  ASSERT_LT(std::abs(dot(rel, f)), length / 2);
+  ASSERT_LT(std::abs(cross(f, rel)), width / 2);
+  EXPECT_FALSE(area.contains_rectangle(p37, h37, length, width));
+  EXPECT_TRUE(area.contains_rectangle(p36, std::atan2(v36.y, v36.x), length, width));
+  EXPECT_TRUE(area.contains_rectangle(p38, std::atan2(v38.y, v38.x), length, width));
+  EXPECT_FALSE(area.contains_pm_step(p36, v36, p37, v37, 0.0, length, width));
+  EXPECT_FALSE(area.contains_pm_step(p37, v37, p38, v38, 0.0, length, width));
+  // A car on the sliver heading nearly along the road: its chords cross the sliver steeply, where
+  // it is under 1e-4 along them, so the gap rule closes it; steps changing lanes there: accepted.
+  const Vec2 q{19.5, -5.4};
+  EXPECT_TRUE(area.contains_rectangle(q, 0.0, length, width));
+  EXPECT_TRUE(area.contains_rectangle(q, -0.5, length, width));
+  const Vec2 va{0.4, -0.02}, vb{0.4, -0.06}, wa{0.4, -0.2}, wb{0.35, -0.25};
+  EXPECT_TRUE(area.contains_pm_step(q, va, q + (va + vb) * 0.5, vb, 0.0, length, width));
+  EXPECT_TRUE(area.contains_pm_step(q, wa, q + (wa + wb) * 0.5, wb, 0.0, length, width));
+}
+
+TEST(DrivableAreaRectangle, StepNeverAcceptsAnEndRectangleThatIsRefused) {
+  for (const auto pieces : {DrivableArea::Pieces::Use, DrivableArea::Pieces::None}) {
+    const DrivableArea area(us101_lanelets(), pieces);
+    expect_us101_case(area);
+  }
+}
+
+// The same on the scenario file itself (skipped when the shared data is absent).
+TEST(DrivableAreaRectangle, StepNeverAcceptsAnEndRectangleThatIsRefusedOnUS101) {
+  const std::filesystem::path file =
+      std::filesystem::path(MORTONPLAN_SHARED_DATA) / "commonroad/scenarios/2020a/USA_US101-1_1_T-1.xml";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no shared data at " << file;
+  const DrivableArea area(read_commonroad(file).lanelets);
+  expect_us101_case(area);
+}
+
 struct Tally {
   int cases = 0, accepted = 0, well_inside = 0, refused_well_inside = 0;
-  double seconds = 0.0;  ///< in the method under test
+  int refused_at_ends = 0;  ///< steps well inside refused, contains_rectangle refusing an end (seams)
+  double seconds = 0.0;     ///< in the method under test
 };
 
 /// f() timed into t.seconds.
@@ -326,6 +515,8 @@ void run_random(const Layout& layout, std::uint64_t seed, int n_rects, int n_ste
     return uni(rng) < 0.2 ? uni(rng) * 2 * M_PI : layout.heading(p, rng) + (uni(rng) - 0.5) * 0.5;
   };
   constexpr double kWell = 0.05;  // "well inside": the body grown by this on every side stays inside
+  // Over seams the point oracle closes slivers as the gap rule may (1e-4 across them).
+  const double slack = layout.seams ? 1e-4 : 0.0;
   for (int i = 0; i < n_rects; ++i) {
     const Vec2 c = centre();
     const double h = heading(c);
@@ -334,11 +525,11 @@ void run_random(const Layout& layout, std::uint64_t seed, int n_rects, int n_ste
     ++rects.cases;
     if (got) {
       ++rects.accepted;
-      ASSERT_TRUE(oracle_rect(area, c, h, kLength, kWidth, 0.02, 0.1))
+      ASSERT_TRUE(oracle_rect(area, c, h, kLength, kWidth, 0.02, 0.1, slack))
           << layout.name << " rect " << i << ": accepted, the oracle finds it leaving; c " << c.x << " " << c.y << " h "
           << h;
     }
-    if (oracle_rect(area, c, h, kLength + 2 * kWell, kWidth + 2 * kWell)) {
+    if (oracle_rect(area, c, h, kLength + 2 * kWell, kWidth + 2 * kWell, 0.05, 0.4, slack)) {
       ++rects.well_inside;
       if (!got) ++rects.refused_well_inside;
     }
@@ -366,13 +557,24 @@ void run_random(const Layout& layout, std::uint64_t seed, int n_rects, int n_ste
     ++steps.cases;
     if (got) {
       ++steps.accepted;
-      ASSERT_TRUE(oracle_step(area, st, 0.0, 48, 0.03))
+      ASSERT_TRUE(oracle_step(area, st, 0.0, 48, 0.03, slack))
           << layout.name << " step " << i << ": accepted, the oracle finds it leaving; p0 " << p0.x << " " << p0.y
           << " v0 " << v0.x << " " << v0.y << " v1 " << v1.x << " " << v1.y << " rest " << st.rest;
+      // Its rectangles, the ends first, as contains_rectangle judges them (seams included).
+      int at = -1;
+      ASSERT_TRUE(rectangles_accepted(area, st, 48, layout.seams ? 1e-4 : 0.0, &at))
+          << layout.name << " step " << i << ": accepted, contains_rectangle refuses it at s = " << at << "/48; p0 "
+          << p0.x << " " << p0.y << " v0 " << v0.x << " " << v0.y << " v1 " << v1.x << " " << v1.y << " rest "
+          << st.rest;
     }
-    if (oracle_step(area, st, kWell, 16, 0.1)) {
+    if (oracle_step(area, st, kWell, 16, 0.1, slack)) {
       ++steps.well_inside;
-      if (!got) ++steps.refused_well_inside;
+      // Over a seam contains_rectangle may refuse an end of a step well inside (a corner in the
+      // sliver, or chords crossing it too shallowly); the step must follow it.
+      if (!got && layout.seams && !rectangles_accepted(area, st, 1))
+        ++steps.refused_at_ends;
+      else if (!got)
+        ++steps.refused_well_inside;
     }
   }
 }
@@ -381,17 +583,21 @@ TEST(DrivableAreaRectangle, RandomCasesNeverAcceptWhatTheOracleRefuses) {
   const auto t0 = std::chrono::steady_clock::now();
   Tally rects_all, steps_all;
   std::uint64_t seed = 7;
-  for (const Layout& layout : {straight_road(), curved_road(), roads_with_holes(), intersection()}) {
+  for (const Layout& layout : {straight_road(), curved_road(), roads_with_holes(), intersection(), seamed_road()}) {
     Tally rects, steps;
-    run_random(layout, seed++, 1000, 400, rects, steps);
+    run_random(layout, seed++, 1000, layout.seams ? 600 : 400, rects, steps);
     if (HasFatalFailure()) return;
     std::printf(
         "[ %-12s ] rectangles %d: %d accepted, %d well inside, %d of them refused; steps %d: %d accepted, %d well "
-        "inside, %d of them refused\n",
+        "inside, %d of them refused (%d more with an end rectangle refused)\n",
         layout.name, rects.cases, rects.accepted, rects.well_inside, rects.refused_well_inside, steps.cases,
-        steps.accepted, steps.well_inside, steps.refused_well_inside);
-    // Rectangles are exact: one with 0.05 to spare is never refused.
-    EXPECT_EQ(rects.refused_well_inside, 0) << layout.name;
+        steps.accepted, steps.well_inside, steps.refused_well_inside, steps.refused_at_ends);
+    // Rectangles are exact: one with 0.05 to spare is never refused (but for a seam under it,
+    // crossing the rectangle's chords too shallowly, or under a corner).
+    if (layout.seams)
+      EXPECT_LT(rects.refused_well_inside, 0.1 * rects.well_inside) << layout.name;
+    else
+      EXPECT_EQ(rects.refused_well_inside, 0) << layout.name;
     EXPECT_GT(rects.well_inside, rects.cases / 10) << layout.name;
     EXPECT_GT(steps.well_inside, steps.cases / 10) << layout.name;
     EXPECT_LT(steps.refused_well_inside, 0.05 * steps.well_inside) << layout.name;
@@ -400,6 +606,7 @@ TEST(DrivableAreaRectangle, RandomCasesNeverAcceptWhatTheOracleRefuses) {
       all->accepted += one->accepted;
       all->well_inside += one->well_inside;
       all->refused_well_inside += one->refused_well_inside;
+      all->refused_at_ends += one->refused_at_ends;
       all->seconds += one->seconds;
     }
   }

@@ -125,6 +125,7 @@ TEST(BenchRunner, SummaryMatchesHandComputedValues) {
   register_fakes();
   std::vector<Scenario> sc = {empty_world("B"), empty_world("A")};
   BenchRequest req;
+  req.constraints.vehicle = "none";  // the fake planners plan a disc
   req.scenarios = sc;
   req.planners = {"test-fake", "test-fake2"};
   req.seeds = 4;
@@ -186,6 +187,7 @@ TEST(BenchRunner, ParameterOfAnotherPlannerIsRejectedByName) {
   // In a bench, a parameter is set on the planners that have it and skipped for the others.
   std::vector<Scenario> sc = {empty_world("A")};
   BenchRequest req;
+  req.constraints.vehicle = "none";  // the fake planners plan a disc
   req.scenarios = sc;
   req.planners = {"test-fake", "rrt"};
   req.params = {{"step", "2"}, {"max-iterations", "5"}};
@@ -201,6 +203,7 @@ TEST(BenchRunner, PlannerExceptionsBecomeErrorRows) {
   register_fakes();
   std::vector<Scenario> sc = {empty_world("A")};
   BenchRequest req;
+  req.constraints.vehicle = "none";  // the fake planners plan a disc
   req.scenarios = sc;
   req.planners = {"test-throw"};
   req.seeds = 2;
@@ -248,6 +251,7 @@ TEST(BenchRunner, RrtResultsIndependentOfThreadCount) {
   for (std::uint64_t seed : {2, 1}) sc.push_back(generate_synthetic({100.0, 10, 5, seed}));
   for (Scenario& s : sc) s.source_file = s.info.benchmark_id;
   BenchRequest req;
+  req.constraints.vehicle = "none";  // the fake planners plan a disc
   req.scenarios = sc;
   req.planners = {"rrt"};
   req.seeds = 3;
@@ -284,6 +288,7 @@ TEST(BenchRunner, ReusedSetupGivesTheSameRows) {
   for (std::uint64_t seed : {1, 2}) sc.push_back(generate_synthetic({100.0, 100, 10, seed}));
   for (Scenario& s : sc) s.source_file = s.info.benchmark_id;
   BenchRequest req;
+  req.constraints.vehicle = "none";  // the fake planners plan a disc
   req.scenarios = sc;
   req.planners = {"rrt", "st-connect", "rrt-star"};
   req.seeds = 2;

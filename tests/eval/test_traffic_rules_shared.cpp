@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mortonplan/collision/path_validator.hpp"
+#include "mortonplan/core/vehicle.hpp"
 #include "mortonplan/io/commonroad_reader.hpp"
 #include "mortonplan/service/run_config.hpp"
 #include "support/plan.hpp"
@@ -205,7 +206,8 @@ TEST(TrafficRulesShared, EveryPathObeysEveryRulePresent) {
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
     if (e.path().extension() != ".xml") continue;
     const Scenario s = read_commonroad(e.path());
-    const Constraints c = default_constraints(s);
+    // The disc (the point-mass trajectories are judged in tests/planner/test_point_mass_planning.cpp).
+    const Constraints c = without_vehicle(default_constraints(s));
     ruled += c.lane_direction;
     for (const char* planner : {"rrt", "st-connect", "st-rrt-star"}) {
       SCOPED_TRACE(e.path().filename().string() + " " + planner);
@@ -229,7 +231,7 @@ TEST(TrafficRulesShared, TheCheckFindsWhatThePapersSettingBreaks) {
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
     if (e.path().extension() != ".xml") continue;
     const Scenario s = read_commonroad(e.path());
-    const Constraints rules = default_constraints(s);
+    const Constraints rules = without_vehicle(default_constraints(s));
     ConstraintOptions off;
     off.ignore_traffic_rules = true;
     const Constraints paper = apply_constraint_options(rules, s, off);

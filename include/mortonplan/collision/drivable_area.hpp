@@ -37,6 +37,11 @@ class DrivableArea {
   /// heading), `length` x `width` [map units], lies in the closed union: every point of it, so that a
   /// hole of the union under it, however small, refuses it. Exact up to contains_segment's rules (the
   /// 1e-9 boundary tolerance, gaps shorter than 1e-4 closed along the chords it tests) and rounding.
+  /// The chords run across the rectangle's longest side (across the heading unless it is wider than
+  /// long), so a seam narrower than 1e-4 between lanelets is closed or not by its angle to them: a
+  /// 6e-5 sliver between neighbouring lanes refuses a car crossing it at under ~37 degrees to the
+  /// chords, and a seam across the road (between successive lanelets) refuses a car heading along
+  /// the road over it; a corner in a seam (a point outside) refuses it too.
   /// A zero length or width tests a segment, both zero the point c. False for a non-finite c or
   /// heading; throws InputError for a negative or non-finite length or width.
   bool contains_rectangle(Vec2 c, double heading, double length, double width) const;
@@ -49,8 +54,15 @@ class DrivableArea {
   /// v(s) = 0 (v0 = 0, v1 = 0, or v0 and v1 exactly opposite: then v passes through 0 once; heading
   /// and heading + pi are the same rectangle). True only if the rectangle lies in the closed union at
   /// every instant s in [0, 1]: never true for a step that leaves it at any instant (up to
-  /// contains_rectangle's rules and rounding). Conservative: it may refuse a step that stays inside,
-  /// but only when (a) at some instant the body comes closer than 1e-3 map units to the union's
+  /// contains_rectangle's rules and rounding). Every rectangle it tests is tested as
+  /// contains_rectangle(c, atan2(v)) (or rest_heading) tests it, among them both ends and the
+  /// rest instant: true only if contains_rectangle accepts those. Between them the sweep is bounded
+  /// by convex hulls sliced across the body's own axis (so the gap rule is measured along the body's
+  /// chord direction, within half the heading's turn over a sub-interval); where the heading turns
+  /// fast the bound (no one axis) must lie in the union without the gap rule. A step between
+  /// accepted ends may still have an instant between them whose corner dips into a seam narrower
+  /// than 1e-4, which contains_rectangle alone would refuse. Conservative: it may refuse a step that
+  /// stays inside, but only when (a) at some instant the body comes closer than 1e-3 map units to the union's
   /// complement, or (b) the step needs more than 128 convex tests (bisections of [0, 1], at most 24
   /// deep): only where the heading turns fast (|v| small against |a|) while the body is near the
   /// boundary, e.g. a body spinning through v ~ 0 in a narrow lane. Straight steps (v0, v1 parallel or

@@ -5,6 +5,7 @@
 // be called concurrently.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -85,6 +86,27 @@ class MotionValidator {
   /// How far a step's end may lie from a + (va + vb) / 2 [map units]: rounding of the planners' own
   /// steps, far below CommonRoad's 0.02 tolerance.
   static constexpr double kPmStepTolerance = 1e-6;
+  /// The body against obstacles, with the point-mass model: the rectangle covered by kPmCoverDiscs
+  /// discs of radius Constraints::radius (core/vehicle.hpp pm_cover_radius, pm_cover_offset) along the
+  /// heading. Over a step each disc's centre strays from its chord by at most
+  /// pm_chord_deviation(max_accel) + pm_offset_deviation(offset, turn), the turn being the heading's
+  /// change over the step; the collision world's discs are grown by that bound for the outermost
+  /// offset and a turn of kPmHeadingCap [rad], and a step that turns more is split in time
+  /// (kPmSplitDepth halvings at most; a step that still turns more, e.g. one whose velocity passes
+  /// through 0, is refused).
+  static constexpr double kPmHeadingCap = 0.03;
+  static constexpr int kPmSplitDepth = 6;
+  /// The obstacle id of pm_collision's refusal of a sweep it cannot bound (no obstacle has it).
+  static constexpr std::int64_t kUnboundedSweep = std::numeric_limits<std::int64_t>::min();
+  /// With the point-mass model: check_state, the rectangle on the road (while road keeping) and the
+  /// body's discs against obstacles, at state s with heading `heading` [rad].
+  std::optional<Violation> check_pm_state(const StateXYT& s, double heading) const;
+  /// A collision of the body's discs at state s, heading `heading` [rad], or nullopt.
+  std::optional<CollisionHit> pm_state_collision(const StateXYT& s, double heading) const;
+  /// A collision of the body over one point-mass step (check_pm_step's), or nullopt; `report`: the
+  /// earliest contact of the first disc that collides (else any hit, obstacle id 0).
+  std::optional<CollisionHit> pm_collision(const StateXYT& a, Vec2 va, const StateXYT& b, Vec2 vb, double rest_heading,
+                                           bool report, int depth = 0) const;
 
   const CollisionWorld& collision() const { return world_; }
   const DrivableArea& drivable_area() const { return area_; }
@@ -107,6 +129,12 @@ class MotionValidator {
   LaneRules lanes_;
   StopLines lights_;
   Violation red_light_violation(const StopLines::Crossing& c) const;
+  /// A point-mass step's chord: bounds (on the curve itself), the centre on the road, the lane
+  /// direction, the lights (its speeds are judged at its ends instead).
+  std::optional<ViolationKind> pm_chord_fault(const StateXYT& a, Vec2 va, const StateXYT& b, Vec2 vb) const;
+  /// The violation of kind `kind` of the chord a -> b, with check_motion_kinematics' message when it
+  /// finds that kind, else a generic one.
+  Violation chord_violation(const StateXYT& a, const StateXYT& b, ViolationKind kind) const;
 };
 
 }  // namespace mortonplan

@@ -45,9 +45,26 @@ inline std::optional<VehicleType> vehicle_type(int id) {
   return std::nullopt;
 }
 
+/// The discs that cover the vehicle's rectangle against obstacles: kPmCoverDiscs equal discs whose
+/// centres split its length into equal parts along the heading.
+inline constexpr int kPmCoverDiscs = 5;
+/// The radius of each [map units]: the half diagonal of one part, length / kPmCoverDiscs x width.
+inline double pm_cover_radius(double length, double width) {
+  return std::hypot(length / (2.0 * kPmCoverDiscs), width / 2.0);
+}
+/// The offset of disc k (0 <= k < kPmCoverDiscs) from the centre along the heading [map units].
+constexpr double pm_cover_offset(int k, double length) {
+  return (2.0 * k - (kPmCoverDiscs - 1)) * length / (2.0 * kPmCoverDiscs);
+}
+
+/// How far a point at distance `offset` from the centre along the heading strays from its chord over
+/// a step whose heading turns by `turn` [rad] (<= pi): the arc against the chord of the unit heading,
+/// at most 2 sin(turn / 2), scaled by the offset [map units].
+inline double pm_offset_deviation(double offset, double turn) { return std::abs(offset) * 2.0 * std::sin(turn / 2.0); }
+
 /// `c` with the point-mass model of vehicle type `t` (dt [s per time step] converts its limits): the
-/// type's id, a_max * dt^2, v_max * dt as max_speed, its length and width, and radius = the half
-/// diagonal (the disc that covers the rectangle at every heading: what obstacles are kept from).
+/// type's id, a_max * dt^2, v_max * dt as max_speed, its length and width, and radius =
+/// pm_cover_radius (each of the discs that cover the rectangle against obstacles).
 inline Constraints with_vehicle_type(Constraints c, const VehicleType& t, double dt) {
   c.point_mass = true;
   c.vehicle_type = t.id;
@@ -55,7 +72,7 @@ inline Constraints with_vehicle_type(Constraints c, const VehicleType& t, double
   c.max_speed = t.max_speed * dt;
   c.vehicle_length = t.length;
   c.vehicle_width = t.width;
-  c.radius = 0.5 * std::hypot(t.length, t.width);
+  c.radius = pm_cover_radius(t.length, t.width);
   return c;
 }
 

@@ -107,6 +107,8 @@ struct PlannerCapabilities {
   /// plans with the point-mass vehicle model (Constraints::point_mass); run_planner refuses the model
   /// for a planner without it
   bool point_mass = false;
+  /// plans the disc without vehicle dynamics (every planner but the kinodynamic peer ompl-sst)
+  bool disc = true;
 };
 
 struct PlannerInfo {

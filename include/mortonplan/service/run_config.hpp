@@ -19,11 +19,14 @@
 
 namespace mortonplan {
 
-/// Defaults for a scenario: radius 0, unlimited speed, road keeping on iff it has lanelets, keep in
+/// Defaults for a scenario: radius 0, unlimited speed (both the vehicle type's on a real scenario,
+/// below), road keeping on iff it has lanelets, keep in
 /// bounds; the traffic rules it carries on (docs/semantics.md "Traffic rules"): the lane direction
 /// when it has lanelets and is not synthetic (io/synthetic.hpp is_synthetic: its bounds lanelet is a
 /// map, not a road), speed limits when a lanelet has one, traffic lights when a lanelet refers to one,
-/// the goal's velocity and orientation when a goal of a problem has them.
+/// the goal's velocity and orientation when a goal of a problem has them; and on a scenario that is
+/// not synthetic, the point-mass vehicle model of vehicle type 1 (core/vehicle.hpp with_vehicle_type:
+/// its a_max, v_max, body and the radius of its covering discs).
 Constraints default_constraints(const Scenario& scenario);
 /// The constraints `validate` judges a result under, and where they come from ("the result's", "the
 /// scenario's defaults"), for its output line.

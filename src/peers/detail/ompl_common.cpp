@@ -11,9 +11,12 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/splitmix64.hpp"
+#include "mortonplan/core/vehicle.hpp"
+#include "mortonplan/planner/pm_steering.hpp"
 
 namespace mortonplan::ompl_detail {
 
@@ -104,6 +107,30 @@ std::optional<PlanResult> PeerRun::settle_before_planning() {
   return std::nullopt;
 }
 
+std::optional<PlanResult> PeerRun::settle_before_planning_pm(Vec2 initial_velocity) {
+  const PlanningProblem& problem = space.problem();
+  const double heading =
+      norm(initial_velocity) > 0.0 ? pm_orientation(initial_velocity) : problem.initial_orientation.value_or(0.0);
+  if (const auto v = space.validator().check_pm_state(problem.initial, heading))
+    return finish(PlanStatus::Failed, "initial state invalid: " + v->detail);
+  if (pm_in_goal(space, PmState{problem.initial, initial_velocity})) {
+    const Path path{problem.initial};
+    const std::vector<Vec2> velocity{initial_velocity};
+    if (validate_trajectory(space.validator(), problem, path, velocity).valid) {
+      result.path = path;
+      result.velocity = velocity;
+      result.tree_nodes = 1;
+      return finish(PlanStatus::Solved, "");
+    }
+  }
+  if (space.sampling_box().empty()) return finish(PlanStatus::Failed, "empty sampling box");
+  if (!(space.t_max() > space.t0())) {
+    return finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
+                                          " is not after the initial time " + std::to_string(space.t0()));
+  }
+  return std::nullopt;
+}
+
 PlanResult PeerRun::finish_unsolved(const ob::PlannerStatus& status, bool iteration_cap_hit,
                                     const std::string& time_limit, const std::string& note) {
   if (status == ob::PlannerStatus::INVALID_START) {
@@ -130,6 +157,19 @@ PlanResult PeerRun::finish_with_path(Path path) {
     return finish(PlanStatus::Failed, "OMPL path invalid under exact semantics: " + report.reason);
   }
   result.path = std::move(path);
+  return finish(PlanStatus::Solved, "");
+}
+
+PlanResult PeerRun::finish_with_trajectory(Path path, std::vector<Vec2> velocity) {
+  const ValidationReport report = validate_trajectory(space.validator(), space.problem(), path, velocity);
+  if (!report.valid) {
+    stats.invalid_path = true;
+    if (report.waypoint) stats.invalid_waypoint = *report.waypoint;
+    stats.invalid_path_waypoints = path.size();
+    return finish(PlanStatus::Failed, "OMPL path invalid under exact semantics: " + report.reason);
+  }
+  result.path = std::move(path);
+  result.velocity = std::move(velocity);
   return finish(PlanStatus::Solved, "");
 }
 

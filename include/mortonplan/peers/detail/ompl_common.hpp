@@ -1,5 +1,5 @@
 #pragma once
-// What the OMPL peer planners (ompl-rrt, ompl-strrt) share: seeding, counters, the exact state
+// What the OMPL peer planners (ompl-rrt, ompl-strrt, ompl-sst) share: seeding, counters, the exact state
 // checker, the sampling motion validator, the goal region and the exact re-validation of OMPL's
 // answer. Internal to mortonplan_ompl (it includes OMPL headers); docs/ompl-peer.md.
 //
@@ -32,9 +32,11 @@
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/core/state.hpp"
+#include "mortonplan/core/vec2.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
 
@@ -46,7 +48,7 @@ namespace ob = ompl::base;
 
 /// Independent seed streams derived from the request seed (values are part of the seeding
 /// contract: changing one changes every run of that planner).
-enum class SeedStream : std::uint64_t { Global = 0, Sampler = 1, Rrt = 2, Goal = 3, RngSequence = 4 };
+enum class SeedStream : std::uint64_t { Global = 0, Sampler = 1, Rrt = 2, Goal = 3, RngSequence = 4, Control = 5 };
 
 std::uint64_t derive_seed64(std::uint64_t seed, SeedStream stream);
 /// OMPL seeds are 32-bit and must be non-zero (0 is ignored / replaced by OMPL).
@@ -109,6 +111,16 @@ struct PeerRun {
   /// is valid under the exact semantics, else Failed ("OMPL path invalid under exact semantics:
   /// <reason>", stats' invalid_* fields filled).
   PlanResult finish_with_path(Path path);
+  /// settle_before_planning under the point-mass model (Constraints::point_mass): the start is the
+  /// problem's initial state with `initial_velocity` [map units per time step]. Failed "initial state
+  /// invalid: ..." when MotionValidator::check_pm_state refuses it (at validate_trajectory's heading);
+  /// a one-state trajectory when it lies in a goal that accepts its speed and heading and passes
+  /// validate_trajectory; then the same failures as settle_before_planning. nullopt: plan.
+  std::optional<PlanResult> settle_before_planning_pm(Vec2 initial_velocity);
+  /// finish_with_path for a point-mass trajectory (a state per time step, `velocity` [map units per
+  /// time step] per state): Solved with both when validate_trajectory accepts them, else Failed
+  /// ("OMPL path invalid under exact semantics: <reason>", stats' invalid_* fields filled).
+  PlanResult finish_with_trajectory(Path path, std::vector<Vec2> velocity);
 
   std::chrono::steady_clock::time_point started;
   PlanResult result;
@@ -295,6 +307,11 @@ Path solution_path(const ob::ProblemDefinition& pdef, const M& map) {
   for (std::size_t i = 0; i < ompl_path.getStateCount(); ++i) path.push_back(map.to_xyt(ompl_path.getState(i)));
   return path;
 }
+
+#ifdef MORTONPLAN_HAVE_OMPL_SST
+/// ompl-sst's planner-table entry (src/peers/ompl_sst.cpp), registered by register_ompl_planners().
+PlannerInfo ompl_sst_info();
+#endif
 
 #ifdef MORTONPLAN_HAVE_OMPL_STRRT
 /// ompl-strrt's planner-table entry (src/peers/ompl_strrt.cpp), registered by register_ompl_planners().

@@ -245,7 +245,7 @@ class SearchTree {
       const std::uint32_t p = nodes_[i].parent;
       const StateXYT& a = backward_ ? real_[i] : real_[p];
       const StateXYT& b = backward_ ? real_[p] : real_[i];
-      const bool ok = verified_[i] || (++c_.final_checks, ++c_.motion_checks, validator_.collision().motion_free(a, b));
+      const bool ok = verified_[i] || (++c_.final_checks, ++c_.motion_checks, exactly_free(i, p, a, b));
       if (ok) {
         verified_[i] = 1;
         chain_ok_[i] = chain_ok_[p];
@@ -291,6 +291,13 @@ class SearchTree {
       earlier_state.x = later_state.x + e.x;
       earlier_state.y = later_state.y + e.y;
     }
+  }
+
+  /// The collision check a memo skipped on the motion into node i from its parent p (real a -> b):
+  /// the body's discs over the point-mass step (vel_ is kept only then), else the disc.
+  bool exactly_free(std::uint32_t i, std::uint32_t p, const StateXYT& a, const StateXYT& b) const {
+    if (!vel_.empty()) return !validator_.pm_collision(a, vel_[p], b, vel_[i], heading_[p], false);
+    return validator_.collision().motion_free(a, b);
   }
 
   std::uint32_t push(std::uint32_t parent, const StateXYT& s, const StateXYT& real_state, bool checked) {

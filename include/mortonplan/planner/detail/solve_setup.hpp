@@ -55,7 +55,10 @@ struct SolveSetup {
   void conclude(PlanResult& r) const;
   /// The start state's violation as a Failed result's message, if it breaks a rule.
   std::optional<std::string> start_invalid() const {
-    if (auto v = validator.check_state(problem.initial)) return "start state invalid: " + v->detail;
+    if (auto v = validator.constraints().point_mass
+                     ? validator.check_pm_state(problem.initial, problem.initial_orientation.value_or(0.0))
+                     : validator.check_state(problem.initial))
+      return "start state invalid: " + v->detail;
     return std::nullopt;
   }
 
