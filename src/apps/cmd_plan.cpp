@@ -170,7 +170,7 @@ class ValidateCommand : public Command {
                          " (benchmark id '" + scenario.info.benchmark_id + "')");
       const SolutionTrajectory* t = flag_problem ? sol.find(*flag_problem) : nullptr;
       if (!t) t = &sol.trajectories.front();
-      RecordedPath recorded{t->path, std::nullopt, t->planning_problem, sol.benchmark_id, result_, "solution"};
+      RecordedPath recorded{t->path, std::nullopt, t->planning_problem, sol.benchmark_id, result_, "solution", {}};
       for (const Vec2& v : t->velocity) recorded.velocity.push_back(v * scenario.dt);
       ValidationOptions options = how(copt);
       // The vehicle the solution names (PM1, PM2, PM3), unless a flag names another.

@@ -48,8 +48,8 @@ struct SolutionVerdict {
 /// time step, position, speed |v| and orientation atan2(vy, vx) (the last two under the goal rules of
 /// the constraints); (5) no state collides: the vehicle's cover discs (constraints.radius at
 /// pm_cover_offset along the heading, core/vehicle.hpp; the one disc without the point mass, plus the
-/// clearance) against the obstacles at that step; (6) with road keeping, the vehicle's rectangle (heading atan2(vy, vx),
-/// the last heading moved in while at rest) inside the drivable area at every state.
+/// clearance) against the obstacles at that step; (6) with road keeping, the vehicle's rectangle (heading atan2(vy,
+/// vx), the last heading moved in while at rest) inside the drivable area at every state.
 SolutionVerdict check_solution_criteria(const MotionValidator& validator, const PlanningProblem& problem,
                                         std::span<const StateXYT> path, std::span<const Vec2> velocity,
                                         const SolutionTolerances& tolerances = {});
