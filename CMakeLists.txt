@@ -147,7 +147,8 @@ endif()
 if(MORTONPLAN_HAVE_OMPL)
   # ompl-sst (ompl::control's SST with the point-mass model) builds with every OMPL found.
   set(ompl_srcs ${PROJECT_SOURCE_DIR}/src/peers/ompl_rrt.cpp ${PROJECT_SOURCE_DIR}/src/peers/ompl_sst.cpp
-                ${PROJECT_SOURCE_DIR}/src/peers/detail/ompl_common.cpp)
+                ${PROJECT_SOURCE_DIR}/src/peers/detail/ompl_common.cpp
+                ${PROJECT_SOURCE_DIR}/src/peers/detail/ompl_sst_spaces.cpp)
   if(MORTONPLAN_HAVE_OMPL_STRRT)
     list(APPEND ompl_srcs ${PROJECT_SOURCE_DIR}/src/peers/ompl_strrt.cpp)
   endif()

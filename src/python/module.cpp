@@ -128,7 +128,9 @@ Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::s
   {
     py::gil_scoped_release release;
     out.run = mortonplan::plan(req);
-    if (solution_file && out.solved()) write_solution(scenario, out.run.problem_index, out.path(), *solution_file);
+    if (solution_file && out.solved())
+      write_solution(scenario, out.run.problem_index, out.path(), *solution_file, out.run.result.velocity,
+                     out.run.record.constraints.point_mass ? out.run.record.constraints.vehicle_type : 1);
   }
   return out;
 }

@@ -43,8 +43,12 @@ PlanningRun plan(const PlanningRequest& request, const MotionValidator* judge) {
   run.problem_index = request.request.problem_index;
   run.record = run_record(request.request, request.planner->name, request.scenario_name);
   run.result = run_planner(*request.planner, request.request);
-  if (judge && run.solved())
-    run.validation = validate_path(*judge, request.request.scenario->problems[run.problem_index], run.result.path);
+  if (judge && run.solved()) {
+    const PlanningProblem& problem = request.request.scenario->problems[run.problem_index];
+    run.validation = judge->constraints().point_mass
+                         ? validate_trajectory(*judge, problem, run.result.path, run.result.velocity)
+                         : validate_path(*judge, problem, run.result.path);
+  }
   return run;
 }
 
