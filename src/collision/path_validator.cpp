@@ -39,6 +39,40 @@ ValidationReport fail(std::optional<std::size_t> waypoint, Violation v, std::str
   return r;
 }
 
+/// The verdict on where a path ends: valid when it has no goal or its last state reaches one whose
+/// `refused(goal)` is "" (why an alternative the last state reaches refuses the arrival); else
+/// GoalNotReached naming, per alternative, the time, the region or the refusal. `noun` names the
+/// last state in the message ("last waypoint", "last state").
+template <class Refused>
+ValidationReport goal_verdict(const PlanningProblem& problem, std::span<const StateXYT> path, const char* noun,
+                              Refused&& refused) {
+  const StateXYT& last = path.back();
+  const std::size_t li = path.size() - 1;
+  ValidationReport ok;
+  ok.valid = true;
+  if (problem.goals.empty()) {
+    ok.reason = "valid (no goal)";
+    return ok;
+  }
+  std::string why;
+  for (std::size_t g = 0; g < problem.goals.size(); ++g) {
+    const GoalState& goal = problem.goals[g];
+    const std::string r = !goal.time.contains(last.t)
+                              ? "t=" + num(last.t) + " not in [" + num(goal.time.lo) + ", " + num(goal.time.hi) + "]"
+                          : !goal.reached(last) ? std::string("outside the goal region")
+                                                : refused(goal);
+    if (r.empty()) {
+      ok.goal_index = g;
+      ok.reason = "valid (goal " + std::to_string(g) + ")";
+      return ok;
+    }
+    why += (g ? "; goal " : "goal ") + std::to_string(g) + ": " + r;
+  }
+  std::string d =
+      std::string(noun) + " " + std::to_string(li) + " " + state_text(last) + " reaches no goal (" + why + ")";
+  return fail(li, {ViolationKind::GoalNotReached, std::nullopt, last.t, d}, d);
+}
+
 }  // namespace
 
 ValidationReport validate_path(const MotionValidator& validator, const PlanningProblem& problem,
@@ -67,20 +101,11 @@ ValidationReport validate_path(const MotionValidator& validator, const PlanningP
     std::string reason = "waypoint " + std::to_string(i) + " -> " + std::to_string(i + 1) + ": " + v->detail;
     return fail(i, std::move(*v), std::move(reason));
   }
-  const StateXYT& last = path.back();
-  const std::size_t li = path.size() - 1;
-  ValidationReport ok;
-  ok.valid = true;
-  if (problem.goals.empty()) {
-    ok.reason = "valid (no goal)";
-    return ok;
-  }
   const Constraints& c = validator.constraints();
   const Arrival arrival = arrival_of(path);
   const double mps = arrival.speed / validator.scenario().dt;
   const std::optional<double> heading = arrival.heading ? arrival.heading : problem.initial_orientation;
-  // Why an alternative that the last state reaches refuses the arrival ("" when it accepts it).
-  const auto refused = [&](const GoalState& goal) -> std::string {
+  return goal_verdict(problem, path, "last waypoint", [&](const GoalState& goal) -> std::string {
     if (c.goal_velocity && !goal.speed_ok(mps))
       return "arrives at " + num(mps) + " m/s, not in [" + num(goal.velocity->lo) + ", " + num(goal.velocity->hi) +
              "] m/s";
@@ -88,26 +113,7 @@ ValidationReport validate_path(const MotionValidator& validator, const PlanningP
       return (heading ? "arrives heading " + num(*heading) + " rad" : std::string("arrives with no heading")) +
              ", not in [" + num(goal.orientation->lo) + ", " + num(goal.orientation->hi) + "] rad";
     return "";
-  };
-  for (std::size_t g = 0; g < problem.goals.size(); ++g) {
-    if (!problem.goals[g].reached(last) || !refused(problem.goals[g]).empty()) continue;
-    ok.goal_index = g;
-    ok.reason = "valid (goal " + std::to_string(g) + ")";
-    return ok;
-  }
-  std::string why;
-  for (std::size_t g = 0; g < problem.goals.size(); ++g) {
-    const GoalState& goal = problem.goals[g];
-    why += (g ? "; goal " : "goal ") + std::to_string(g) + ": ";
-    if (!goal.time.contains(last.t))
-      why += "t=" + num(last.t) + " not in [" + num(goal.time.lo) + ", " + num(goal.time.hi) + "]";
-    else if (!goal.reached(last))
-      why += "outside the goal region";
-    else
-      why += refused(goal);
-  }
-  std::string d = "last waypoint " + std::to_string(li) + " " + state_text(last) + " reaches no goal (" + why + ")";
-  return fail(li, {ViolationKind::GoalNotReached, std::nullopt, last.t, d}, d);
+  });
 }
 
 ValidationReport validate_trajectory(const MotionValidator& validator, const PlanningProblem& problem,
@@ -144,40 +150,16 @@ ValidationReport validate_trajectory(const MotionValidator& validator, const Pla
     }
     if (norm(velocity[i + 1]) > 0.0) heading = pm_orientation(velocity[i + 1]);
   }
-  const std::size_t li = path.size() - 1;
-  ValidationReport ok;
-  ok.valid = true;
-  if (problem.goals.empty()) {
-    ok.reason = "valid (no goal)";
-    return ok;
-  }
   const Constraints& c = validator.constraints();
-  const StateXYT& last = path.back();
   const double mps = norm(velocity.back()) / dt, orientation = pm_orientation(velocity.back());
-  const auto refused = [&](const GoalState& goal) -> std::string {
+  return goal_verdict(problem, path, "last state", [&](const GoalState& goal) -> std::string {
     if (c.goal_velocity && !goal.speed_ok(mps))
       return "speed " + num(mps) + " m/s, not in [" + num(goal.velocity->lo) + ", " + num(goal.velocity->hi) + "] m/s";
     if (c.goal_orientation && !goal.heading_ok(orientation))
       return "orientation " + num(orientation) + " rad, not in [" + num(goal.orientation->lo) + ", " +
              num(goal.orientation->hi) + "] rad";
     return "";
-  };
-  std::string why;
-  for (std::size_t g = 0; g < problem.goals.size(); ++g) {
-    const GoalState& goal = problem.goals[g];
-    const std::string r = !goal.time.contains(last.t)
-                              ? "t=" + num(last.t) + " not in [" + num(goal.time.lo) + ", " + num(goal.time.hi) + "]"
-                          : !goal.reached(last) ? std::string("outside the goal region")
-                                                : refused(goal);
-    if (r.empty()) {
-      ok.goal_index = g;
-      ok.reason = "valid (goal " + std::to_string(g) + ")";
-      return ok;
-    }
-    why += (g ? "; goal " : "goal ") + std::to_string(g) + ": " + r;
-  }
-  std::string d = "last state " + std::to_string(li) + " " + state_text(last) + " reaches no goal (" + why + ")";
-  return fail(li, {ViolationKind::GoalNotReached, std::nullopt, last.t, d}, d);
+  });
 }
 
 }  // namespace mortonplan

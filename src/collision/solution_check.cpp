@@ -5,16 +5,13 @@
 #include <cstdio>
 #include <numbers>
 
+#include "mortonplan/core/text.hpp"
 #include "mortonplan/core/vehicle.hpp"
 
 namespace mortonplan {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return format_general(v, 6); }
 
 SolutionVerdict refuse(std::size_t state, std::string reason) {
   return {false, state, std::nullopt, std::move(reason)};

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <utility>
 
 #include "mortonplan/core/error.hpp"
 #include "mortonplan/nn/kd_tree_index.hpp"
@@ -65,24 +66,33 @@ std::string point_mass_planner_names() {
   return out;
 }
 
-/// run_planner's refinement of a point-mass trajectory (refine_trajectory), timed into the result.
-PlanResult refine_point_mass(PlanResult result, const PlanRequest& request, const Deadline& deadline) {
+/// run_planner's refinement, timed into the result: a path by refine_path, a point-mass trajectory
+/// by refine_trajectory, with the request's validator (lent, else one built here under the deadline).
+PlanResult refine_result(PlanResult result, const PlanRequest& request, const Deadline& deadline) {
   const auto start = std::chrono::steady_clock::now();
   RefineOptions options;
   options.seed = request.seed;
   options.time_weight = time_weight_of(request.params);
   options.deadline = deadline;
+  options.keep_arrival = request.constraints.goal_velocity || request.constraints.goal_orientation;
   RefineStats rs;
-  const double heading = request.scenario->problems.at(request.problem_index).initial_orientation.value_or(0.0);
+  const auto refine = [&](const MotionValidator& validator) {
+    if (!request.constraints.point_mass) {
+      result.path = refine_path(validator, result.path, options, &rs);
+      return;
+    }
+    const PlanningProblem& problem = request.scenario->problems.at(request.problem_index);
+    refine_trajectory(validator, result.path, result.velocity, problem.initial_orientation.value_or(0.0), options, &rs);
+  };
   try {
     if (request.validator) {
-      refine_trajectory(lent_validator(request), result.path, result.velocity, heading, options, &rs);
+      refine(lent_validator(request));
     } else {
-      const MotionValidator validator(*request.scenario, request.constraints,
-                                      CommonParams::collision_of(request.params), deadline);
-      refine_trajectory(validator, result.path, result.velocity, heading, options, &rs);
+      refine(MotionValidator(*request.scenario, request.constraints, CommonParams::collision_of(request.params),
+                             deadline));
     }
   } catch (const TimeLimitReached&) {
+    // The refinement's validator was not built in time: the planner's path (it passed validation).
     rs.stopped_at_deadline = true;
     rs.length_xy_before = length_xy(result.path);
     rs.length_xyt_before = length_xyt(result.path, options.time_weight);
@@ -186,33 +196,7 @@ PlanResult run_planner(const PlannerInfo& info, const PlanRequest& request) {
   }
   if (result.status != PlanStatus::Solved) return name_the_rules(result, request.constraints);
   if (!info.capabilities.refine || !CommonParams::from(request.params).refine) return result;
-  if (request.constraints.point_mass) return refine_point_mass(result, request, deadline);
-  const auto start = std::chrono::steady_clock::now();
-  RefineOptions options;
-  options.seed = request.seed;
-  options.time_weight = time_weight_of(request.params);
-  options.deadline = deadline;
-  options.keep_arrival = request.constraints.goal_velocity || request.constraints.goal_orientation;
-  RefineStats rs;
-  try {
-    if (request.validator) {
-      result.path = refine_path(lent_validator(request), result.path, options, &rs);
-    } else {
-      const MotionValidator validator(*request.scenario, request.constraints,
-                                      CommonParams::collision_of(request.params), deadline);
-      result.path = refine_path(validator, result.path, options, &rs);
-    }
-  } catch (const TimeLimitReached&) {
-    // The refinement's validator was not built in time: the planner's path (it passed validate_path).
-    rs.stopped_at_deadline = true;
-    rs.length_xy_before = length_xy(result.path);
-    rs.length_xyt_before = length_xyt(result.path, options.time_weight);
-  }
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  result.time_ms += ms;
-  result.stats.refine =
-      RefineRunStats{ms, rs.checks, rs.length_xy_before, rs.length_xyt_before, rs.stopped_at_deadline};
-  return result;
+  return refine_result(std::move(result), request, deadline);
 }
 
 ParamSet default_params(const PlannerInfo& info) {

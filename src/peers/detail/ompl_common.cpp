@@ -89,6 +89,15 @@ void copy_counters(const Counters& counters, OmplStats& stats) {
   stats.goal_samples = counters.goal_samples;
 }
 
+std::optional<PlanResult> PeerRun::settle_space() {
+  if (space.sampling_box().empty()) return finish(PlanStatus::Failed, "empty sampling box");
+  if (!(space.t_max() > space.t0())) {
+    return finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
+                                          " is not after the initial time " + std::to_string(space.t0()));
+  }
+  return std::nullopt;
+}
+
 std::optional<PlanResult> PeerRun::settle_before_planning() {
   const PlanningProblem& problem = space.problem();
   if (problem.goal_reached(problem.initial)) {
@@ -99,12 +108,7 @@ std::optional<PlanResult> PeerRun::settle_before_planning() {
       return finish(PlanStatus::Solved, "");
     }
   }
-  if (space.sampling_box().empty()) return finish(PlanStatus::Failed, "empty sampling box");
-  if (!(space.t_max() > space.t0())) {
-    return finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
-                                          " is not after the initial time " + std::to_string(space.t0()));
-  }
-  return std::nullopt;
+  return settle_space();
 }
 
 std::optional<PlanResult> PeerRun::settle_before_planning_pm(Vec2 initial_velocity) {
@@ -123,12 +127,7 @@ std::optional<PlanResult> PeerRun::settle_before_planning_pm(Vec2 initial_veloci
       return finish(PlanStatus::Solved, "");
     }
   }
-  if (space.sampling_box().empty()) return finish(PlanStatus::Failed, "empty sampling box");
-  if (!(space.t_max() > space.t0())) {
-    return finish(PlanStatus::Failed, "latest goal time " + std::to_string(space.t_max()) +
-                                          " is not after the initial time " + std::to_string(space.t0()));
-  }
-  return std::nullopt;
+  return settle_space();
 }
 
 PlanResult PeerRun::finish_unsolved(const ob::PlannerStatus& status, bool iteration_cap_hit,
@@ -148,20 +147,12 @@ PlanResult PeerRun::finish_unsolved(const ob::PlannerStatus& status, bool iterat
   return finish(PlanStatus::Failed, why + note);
 }
 
-PlanResult PeerRun::finish_with_path(Path path) {
-  const ValidationReport report = validate_path(space.validator(), space.problem(), path);
-  if (!report.valid) {
-    stats.invalid_path = true;
-    if (report.waypoint) stats.invalid_waypoint = *report.waypoint;
-    stats.invalid_path_waypoints = path.size();
-    return finish(PlanStatus::Failed, "OMPL path invalid under exact semantics: " + report.reason);
-  }
-  result.path = std::move(path);
-  return finish(PlanStatus::Solved, "");
-}
+PlanResult PeerRun::finish_with_path(Path path) { return finish_with_trajectory(std::move(path), {}); }
 
 PlanResult PeerRun::finish_with_trajectory(Path path, std::vector<Vec2> velocity) {
-  const ValidationReport report = validate_trajectory(space.validator(), space.problem(), path, velocity);
+  const ValidationReport report = velocity.empty()
+                                      ? validate_path(space.validator(), space.problem(), path)
+                                      : validate_trajectory(space.validator(), space.problem(), path, velocity);
   if (!report.valid) {
     stats.invalid_path = true;
     if (report.waypoint) stats.invalid_waypoint = *report.waypoint;

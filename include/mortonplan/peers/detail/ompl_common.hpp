@@ -111,6 +111,9 @@ struct PeerRun {
   /// is valid under the exact semantics, else Failed ("OMPL path invalid under exact semantics:
   /// <reason>", stats' invalid_* fields filled).
   PlanResult finish_with_path(Path path);
+  /// The checks both settle_before_planning forms end with: a Failed result for an empty sampling box
+  /// or a latest goal time not after the initial time, else nullopt.
+  std::optional<PlanResult> settle_space();
   /// settle_before_planning under the point-mass model (Constraints::point_mass): the start is the
   /// problem's initial state with `initial_velocity` [map units per time step]. Failed "initial state
   /// invalid: ..." when MotionValidator::check_pm_state refuses it (at validate_trajectory's heading);

@@ -144,23 +144,11 @@ class SearchTree {
       ++c_.kinematic_rejects;
       return std::nullopt;
     }
-    bool checked = true;
-    if (memo_.collision(real_target) == CollisionState::NoCollision) {
-      if (validator_.kinematic_fault(a, b)) {
-        ++c_.kinematic_rejects;
-        return std::nullopt;
-      }
-      ++c_.skipped_checks;
-      checked = false;
-    } else {
-      ++c_.motion_checks;
-      if (auto v = validator_.motion_fault(a, b)) {
-        ++(*v == ViolationKind::Collision ? c_.collision_rejects : c_.kinematic_rejects);
-        memo_.record_collision(real_target);
-        return std::nullopt;
-      }
-    }
-    const std::uint32_t added = push(from, target, real_target, checked);
+    const std::optional<bool> checked = check_new_motion(
+        real_target, true, [&] { return validator_.kinematic_fault(a, b); },
+        [&] { return validator_.motion_fault(a, b); });
+    if (!checked) return std::nullopt;
+    const std::uint32_t added = push(from, target, real_target, *checked);
     memo_.record_node(frame(sample), real_target, added | (backward_ ? kBackwardTreeBit : 0u));
     return added;
   }
@@ -200,23 +188,11 @@ class SearchTree {
     const StateXYT& a = real_[from];
     const Vec2 va = vel_[from];
     const double rest = heading_[from];
-    bool checked = true;
-    if (!exact && memo_.collision(to) == CollisionState::NoCollision) {
-      if (validator_.pm_kinematic_fault(a, va, to, v, rest)) {
-        ++c_.kinematic_rejects;
-        return std::nullopt;
-      }
-      ++c_.skipped_checks;
-      checked = false;
-    } else {
-      ++c_.motion_checks;
-      if (auto k = validator_.pm_step_fault(a, va, to, v, rest)) {
-        ++(*k == ViolationKind::Collision ? c_.collision_rejects : c_.kinematic_rejects);
-        if (!exact) memo_.record_collision(to);
-        return std::nullopt;
-      }
-    }
-    const std::uint32_t added = push(from, to, to, checked);
+    const std::optional<bool> checked = check_new_motion(
+        to, !exact, [&] { return validator_.pm_kinematic_fault(a, va, to, v, rest); },
+        [&] { return validator_.pm_step_fault(a, va, to, v, rest); });
+    if (!checked) return std::nullopt;
+    const std::uint32_t added = push(from, to, to, *checked);
     vel_.push_back(v);
     heading_.push_back(norm(v) > 0.0 ? pm_orientation(v) : rest);
     if (!exact) memo_.record_node(sample, to, added);
@@ -291,6 +267,29 @@ class SearchTree {
       earlier_state.x = later_state.x + e.x;
       earlier_state.y = later_state.y + e.y;
     }
+  }
+
+  /// Algorithm 1's check of a new motion into the real state `key`: where the memo may skip it and the
+  /// cell is NO_COLLISION, the static checks only (`kinematic`), the motion left unverified; else every
+  /// check (`full`), and a bad motion marks the cell COLLISION when the memo may. nullopt when the
+  /// motion is invalid, else whether it was checked exactly.
+  template <class Kinematic, class Full>
+  std::optional<bool> check_new_motion(const StateXYT& key, bool memo_may_skip, Kinematic&& kinematic, Full&& full) {
+    if (memo_may_skip && memo_.collision(key) == CollisionState::NoCollision) {
+      if (kinematic()) {
+        ++c_.kinematic_rejects;
+        return std::nullopt;
+      }
+      ++c_.skipped_checks;
+      return false;
+    }
+    ++c_.motion_checks;
+    if (auto v = full()) {
+      ++(*v == ViolationKind::Collision ? c_.collision_rejects : c_.kinematic_rejects);
+      if (memo_may_skip) memo_.record_collision(key);
+      return std::nullopt;
+    }
+    return true;
   }
 
   /// The collision check a memo skipped on the motion into node i from its parent p (real a -> b):
