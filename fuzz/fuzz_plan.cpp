@@ -32,8 +32,13 @@ void one_input(const std::uint8_t* data, std::size_t size) {
   if (result.path.front() != problem.initial)
     finding("planner '" + info->name + "': the solved path does not start at the initial state");
   const MotionValidator validator(*scenario, request.constraints);
-  const ValidationReport report = validate_path(validator, problem, result.path);
-  if (!report.valid) finding("planner '" + info->name + "': Solved path fails validate_path: " + report.reason);
+  // The point-mass model's trajectories are judged as trajectories (their states and velocities).
+  const bool pm = request.constraints.point_mass;
+  const ValidationReport report = pm ? validate_trajectory(validator, problem, result.path, result.velocity)
+                                     : validate_path(validator, problem, result.path);
+  if (!report.valid)
+    finding("planner '" + info->name + "': Solved path fails " + (pm ? "validate_trajectory: " : "validate_path: ") +
+            report.reason);
 }
 
 }  // namespace

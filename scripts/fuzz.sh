@@ -41,6 +41,8 @@ grep -q '^MORTONPLAN_FUZZ:BOOL=ON' "$build/CMakeCache.txt" ||
 cmake --build "$build" -j "$jobs" --target fuzz_all
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1}"
+# OMPL SST's own leak (tests/lsan.supp says which).
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 seeds="$build/fuzz/seeds"
 if [ ! -d "$seeds/params" ]; then
