@@ -77,6 +77,9 @@ foreach(t test_apps test_eval)  # these run the CLI binary
 endforeach()
 if(TARGET test_apps)
   target_compile_definitions(test_apps PRIVATE MORTONPLAN_EXPECTED_VERSION="${PROJECT_VERSION}")
+  if(MORTONPLAN_HAVE_OMPL)  # the CLI then has ompl-sst
+    target_compile_definitions(test_apps PRIVATE MORTONPLAN_HAVE_OMPL_SST=1)
+  endif()
 endif()
 
 # The stress sample (docs/reliability.md, "Stress"): `mortonplan stress` on a fixed seed, every

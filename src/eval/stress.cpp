@@ -121,7 +121,9 @@ std::vector<std::string> stress_planners(const StressOptions& o) {
     return out;
   }
   for (const std::string& name : o.planners) {
-    find_planner(name, "--planners");
+    if (!find_planner(name, "--planners").capabilities.disc)
+      throw InputError("--planners: '" + name +
+                       "' plans only with the point-mass vehicle; stress plans the disc on synthetic scenarios");
     if (std::find(out.begin(), out.end(), name) != out.end())
       throw InputError("--planners: '" + name + "' listed twice");
     out.push_back(name);

@@ -390,6 +390,9 @@ TEST_F(Cli, StressBadInputsGiveExitTwoAndOneLine) {
   expect_bad("stress --first x", "--first");
   expect_bad("stress --planners rrt,nope", "--planners: unknown planner 'nope'");
   expect_bad("stress --planners rrt,rrt", "--planners: 'rrt' listed twice");
+#ifdef MORTONPLAN_HAVE_OMPL_SST
+  expect_bad("stress --planners ompl-sst", "--planners: 'ompl-sst' plans only with the point-mass vehicle");
+#endif
   expect_bad("stress --planners rrt,", "--planners: empty name");
   expect_bad("stress --store ram", "--store");
   expect_bad("stress --time-limit 0", "--time-limit");
