@@ -23,10 +23,6 @@
 
 namespace mortonplan {
 
-/// The vehicle model and type id written into a solution's benchmark id: PM = point mass (the only
-/// model whose states are positions and velocities) and the vehicle type, PM1 (type 1, Ford Escort)
-/// unless the writer is given another.
-inline constexpr std::string_view kSolutionVehicleId = "PM1";
 /// The cost function id written: JB1, one of those commonroad-io accepts for the PM model.
 inline constexpr std::string_view kSolutionCostId = "JB1";
 
