@@ -42,7 +42,7 @@ std::vector<PlannerInfo>& table() {
        "states, greedy connection; any nearest index and Morton store (store=none: no memo)",
        st_connect_params(),
        []() -> std::unique_ptr<Planner> { return std::make_unique<StConnectPlanner>(); },
-       {.store = true}},
+       {.store = true, .point_mass = true}},
       {"rrt-star",
        "space-time RRT*: cheapest parent and rewiring within a shrinking radius; anytime (--anytime MS keeps "
        "improving the path)",
@@ -54,7 +54,7 @@ std::vector<PlannerInfo>& table() {
        "sampling; anytime (--anytime MS)",
        rrt_star_params(),
        []() -> std::unique_ptr<Planner> { return std::make_unique<StRrtStarPlanner>(); },
-       {.store = true, .anytime = true}},
+       {.store = true, .anytime = true, .point_mass = true}},
   };
   return planners;
 }

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "mortonplan/core/vehicle.hpp"
+#include "mortonplan/planner/steering.hpp"
 
 namespace mortonplan {
 
@@ -63,6 +64,88 @@ bool pm_in_goal(const PlanningSpace& space, const PmState& x) {
   return false;
 }
 
+std::optional<std::vector<PmState>> pm_bridge(const PmState& from, const PmState& to, const PmSteerParams& p) {
+  const double vmax = p.max_speed > 0.0 ? p.max_speed : std::numeric_limits<double>::infinity();
+  const double span = std::round(to.s.t - from.s.t);
+  if (!(span >= 2.0) || span > 100000.0) return std::nullopt;
+  const int steps = static_cast<int>(span);
+  const PmConnection k = pm_connect(from.s.xy(), from.v, to.s.xy(), to.v, steps);
+  if (norm(k.a1) > p.max_accel || norm(k.a2) > p.max_accel) return std::nullopt;
+  std::vector<PmState> out;
+  out.reserve(static_cast<std::size_t>(steps));
+  PmState x = from;
+  for (int i = 0; i < steps; ++i) {
+    const PmState prev = x;
+    x = pm_step(x, i < k.first ? k.a1 : k.a2, 0.0);
+    if (norm(x.v) > vmax ||
+        (p.lanes && std::max(norm(prev.v), norm(x.v)) > p.lanes->speed_bound(prev.s.xy(), x.s.xy())))
+      return std::nullopt;
+    out.push_back(x);
+  }
+  // Land exactly on the aimed state (the steps' rounding; the validator's tolerance covers the last step).
+  out.back() = to;
+  return out;
+}
+
+PmState pm_step_back(const PmState& to, Vec2 a, const PmSteerParams& p) {
+  const Vec2 at = to.s.xy();
+  const double vmax = p.max_speed > 0.0 ? p.max_speed : std::numeric_limits<double>::infinity();
+  Vec2 v = to.v - a;
+  if (p.lanes) {
+    if (norm(v) > 0.0) v = p.lanes->steer_direction(at, v);
+    const double limit = std::min(vmax, p.lanes->speed_bound(at, at - (to.v + v) * 0.5));
+    if (const double n = norm(v); n > limit) v = v * (limit / n);
+    Vec2 a2 = to.v - v;
+    if (const double n = norm(a2); n > p.max_accel) a2 = a2 * (p.max_accel / n);
+    v = to.v - a2;
+  }
+  if (const double n = norm(v); n > vmax) v = v * (vmax / n);
+  const Vec2 q = at - (to.v + v) * 0.5;
+  return {{q.x, q.y, to.s.t - 1.0}, v};
+}
+
+std::optional<PmState> pm_sample_goal_state(const PlanningSpace& space, std::mt19937_64& rng, const PmSteerParams& p,
+                                            int attempts) {
+  const PlanningProblem& problem = space.problem();
+  const Constraints& c = space.constraints();
+  const double dt = space.scenario().dt, t0 = space.t0();
+  const double vmax = p.max_speed > 0.0 ? p.max_speed : std::numeric_limits<double>::infinity();
+  const double v_start = norm(initial_velocity_vector(problem, dt));
+  for (int i = 0; i < attempts; ++i) {
+    StateXYT s = space.sample_goal(rng);
+    s.t = t0 + std::round(s.t - t0);
+    const GoalState* goal = nullptr;
+    for (const GoalState& g : problem.goals)
+      if (g.reached(s)) {
+        goal = &g;
+        break;
+      }
+    if (!goal || s.t < t0 + 2.0 || s.t > space.t_max()) continue;
+    double speed = 0.0;
+    if (c.goal_velocity && goal->velocity)
+      speed = (goal->velocity->lo + (goal->velocity->hi - goal->velocity->lo) * unit_uniform(rng)) * dt;
+    else
+      speed = (v_start > 0.0 ? 1.5 * v_start : 0.5 * std::min(vmax, 1e3)) * unit_uniform(rng);
+    double heading = 0.0;
+    if (c.goal_orientation && goal->orientation) {
+      heading = goal->orientation->lo + (goal->orientation->hi - goal->orientation->lo) * unit_uniform(rng);
+    } else {
+      const Vec2 d = s.xy() - problem.initial.xy();
+      Vec2 u = norm(d) > 0.0 ? d : Vec2{std::cos(problem.initial_orientation.value_or(0.0)),
+                                        std::sin(problem.initial_orientation.value_or(0.0))};
+      if (p.lanes) u = p.lanes->steer_direction(s.xy(), u);
+      heading = std::atan2(u.y, u.x);
+    }
+    double limit = vmax;
+    if (p.lanes) limit = std::min(limit, p.lanes->speed_bound(s.xy(), s.xy()));
+    speed = std::min(speed, limit);
+    const PmState x{s, {speed * std::cos(heading), speed * std::sin(heading)}};
+    if (!pm_in_goal(space, x) || space.validator().check_pm_state(s, heading)) continue;
+    return x;
+  }
+  return std::nullopt;
+}
+
 std::optional<std::vector<PmState>> pm_goal_connection(const PlanningSpace& space, const PmState& from,
                                                        const PmSteerParams& p) {
   const auto& goals = space.problem().goals;
@@ -91,31 +174,9 @@ std::optional<std::vector<PmState>> pm_goal_connection(const PlanningSpace& spac
     for (double tc : candidates) {
       const double t1 = std::clamp(std::ceil(tc), std::ceil(lo), std::floor(hi));
       if (t1 < lo || t1 > hi) continue;
-      const int steps = static_cast<int>(t1 - from.s.t);
-      if (steps < 2 || steps > 100000) continue;
-      const PmConnection k = pm_connect(from.s.xy(), from.v, q, v1, steps);
-      if (norm(k.a1) > p.max_accel || norm(k.a2) > p.max_accel) continue;
-      std::vector<PmState> out;
-      out.reserve(static_cast<std::size_t>(steps));
-      PmState x = from;
-      bool ok = true;
-      for (int i = 0; i < steps && ok; ++i) {
-        const PmState prev = x;
-        x = pm_step(x, i < k.first ? k.a1 : k.a2, 0.0);
-        ok = norm(x.v) <= vmax &&
-             (!p.lanes || std::max(norm(prev.v), norm(x.v)) <= p.lanes->speed_bound(prev.s.xy(), x.s.xy()));
-        out.push_back(x);
-      }
-      if (!ok) continue;
-      // Land exactly on the aimed state (rounding of the steps), then ask the goal's own test.
-      out.back().v = v1;
-      if (out.size() >= 2) {
-        const PmState& prev = out[out.size() - 2];
-        const Vec2 end = prev.s.xy() + (prev.v + v1) * 0.5;
-        out.back().s.x = end.x;
-        out.back().s.y = end.y;
-      }
-      if (pm_in_goal(space, out.back())) return out;
+      const PmState end{{q.x, q.y, t1}, v1};
+      auto out = pm_bridge(from, end, p);
+      if (out && pm_in_goal(space, out->back())) return out;
     }
   }
   return std::nullopt;

@@ -9,6 +9,7 @@
 
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/planner/detail/nn_dispatch.hpp"
+#include "mortonplan/planner/detail/pm_search.hpp"
 #include "mortonplan/planner/detail/rewiring_tree.hpp"
 #include "mortonplan/planner/detail/solve_setup.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
@@ -226,6 +227,11 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
                            MakeMemo&& make_memo) {
   const SolveSetup setup(request, params);
   auto memo = make_memo(setup.space);
+  if (request.constraints.point_mass)  // planner/detail/pm_search.hpp
+    return PmBidirectionalSearch<NN, decltype(memo)>(request, params, setup, memo)
+        .solve(star.anytime_ms, [&](std::mt19937_64& rng) {
+          return sample_conditional(setup.space, rng, setup.steer.max_speed);
+        });
   return StRrtStarSolve<NN, decltype(memo)>(request, params, star, setup, memo).solve();
 }
 

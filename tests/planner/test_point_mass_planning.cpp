@@ -17,6 +17,7 @@
 #include "mortonplan/core/vehicle.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/planner.hpp"
+#include "mortonplan/planner/search_params.hpp"
 #include "mortonplan/service/constraint_options.hpp"
 #include "mortonplan/service/run_config.hpp"
 #include "support/expect_throw.hpp"
@@ -134,16 +135,65 @@ TEST(PointMassPlanning, SolvedTrajectoriesAreValid) {
   EXPECT_GE(solved, runs * 3 / 4);
 }
 
+// The bidirectional planners with the point-mass model (planner/detail/pm_search.hpp): st-connect
+// without a store and with the hashed and CAM stores, and st-rrt-star to its first solution and as an
+// anytime search, seeds 1-5, with and without refinement. Every solved trajectory is valid; an anytime
+// run's progress falls strictly, ends at the returned path's (x, y, w*t) length (the cost it reports,
+// before refinement), and is never costlier than the same seed's first solution.
+TEST(PointMassPlanning, BidirectionalPlannersGiveValidTrajectories) {
+  int runs = 0, solved = 0, improved = 0;
+  for (const Scenario& sc : scenarios()) {
+    const Constraints c = point_mass(sc);
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      for (const bool refine : {false, true}) {
+        const std::string tag = sc.info.benchmark_id + " seed " + std::to_string(seed) + (refine ? " refined" : "");
+        for (const char* store : {"none", "hashed", "cam"}) {
+          const PlanResult r = plan(sc, "st-connect", seed, c, params(refine, store));
+          ++runs;
+          if (r.status != PlanStatus::Solved) continue;
+          ++solved;
+          expect_valid_trajectory(sc, c, r, std::string("st-connect ") + store + " " + tag);
+        }
+        test::ParamOverrides first = params(refine), anytime = params(refine);
+        anytime.emplace_back("anytime", "8e7");  // the iteration limit ends it
+        const PlanResult r1 = plan(sc, "st-rrt-star", seed, c, first);
+        const PlanResult ra = plan(sc, "st-rrt-star", seed, c, anytime);
+        runs += 2;
+        ASSERT_EQ(r1.status, ra.status) << tag;
+        if (r1.status != PlanStatus::Solved) continue;
+        solved += 2;
+        expect_valid_trajectory(sc, c, r1, "st-rrt-star " + tag);
+        expect_valid_trajectory(sc, c, ra, "st-rrt-star anytime " + tag);
+        ASSERT_FALSE(ra.progress.empty()) << tag;
+        for (std::size_t k = 1; k < ra.progress.size(); ++k)
+          EXPECT_LT(ra.progress[k].cost, ra.progress[k - 1].cost) << tag << " improvement " << k;
+        EXPECT_LE(ra.progress.back().cost, ra.progress.front().cost) << tag;
+        if (ra.progress.size() > 1) ++improved;
+        if (!refine) {
+          const double w = SearchParams{}.time_weight;
+          EXPECT_NEAR(ra.progress.back().cost, length_xyt(ra.path, w), 1e-9 * (1 + ra.progress.back().cost)) << tag;
+          EXPECT_NEAR(r1.progress.front().cost, ra.progress.front().cost, 1e-9 * (1 + r1.progress.front().cost))
+              << tag << ": the anytime run's first solution is the first run's";
+        }
+      }
+    }
+  }
+  std::printf("[ point mass ] bidirectional: %d runs, %d solved, %d anytime runs improved\n", runs, solved, improved);
+  EXPECT_GE(solved, runs * 3 / 4);
+  EXPECT_GT(improved, 0);
+}
+
 // The planners without the model refuse it before planning.
 TEST(PointMassPlanning, PlannersWithoutTheModelRefuseIt) {
   const Scenario sc = scenarios()[0];
   const Constraints c = point_mass(sc);
-  for (const char* name : {"st-connect", "rrt-star", "st-rrt-star"}) {
+  for (const char* name : {"rrt-star"}) {
     EXPECT_FALSE(find_planner(name).capabilities.point_mass) << name;
     EXPECT_THROWS_MESSAGE(plan(sc, name, 1, c), InputError,
                           testing::StartsWith("--vehicle: planner '" + std::string(name) + "'"));
   }
-  for (const char* name : {"rrt", "rrt-linear", "rrt-morton"}) EXPECT_TRUE(find_planner(name).capabilities.point_mass);
+  for (const char* name : {"rrt", "rrt-linear", "rrt-morton", "st-connect", "st-rrt-star"})
+    EXPECT_TRUE(find_planner(name).capabilities.point_mass) << name;
 }
 
 // A start already in the goal: the trajectory of one state, at the initial velocity.
@@ -152,7 +202,7 @@ TEST(PointMassPlanning, StartInTheGoal) {
   sc.problems[0].goals[0].position = {Circle{2.0, {0, 0}}};
   sc.problems[0].initial_velocity = 4.0;  // [m/s] along the initial orientation 0
   const Constraints c = point_mass(sc);
-  for (const char* name : {"rrt", "rrt-morton"}) {
+  for (const char* name : {"rrt", "rrt-morton", "st-connect", "st-rrt-star"}) {
     const PlanResult r = plan(sc, name, 1, c, params(false));
     ASSERT_EQ(r.status, PlanStatus::Solved) << name << ": " << r.message;
     ASSERT_EQ(r.path.size(), 1u) << name;

@@ -306,20 +306,21 @@ def test_a_shared_scenario_plans_and_validates():
     f = shared_scenario("USA_US101-20_1_T-1.xml")
     s = mortonplan.load_scenario(f)
     assert s.lanelets > 0 and not s.synthetic
-    # A real scenario defaults to the point-mass vehicle; st-connect plans the disc (vehicle="none").
-    with pytest.raises(mortonplan.InputError, match=r"^--vehicle: planner 'st-connect' plans without vehicle dynamics"):
-        mortonplan.plan(s, planner="st-connect", seed=1)
+    # A real scenario defaults to the point-mass vehicle; rrt-star plans the disc only (vehicle="none").
+    with pytest.raises(mortonplan.InputError, match=r"^--vehicle: planner 'rrt-star' plans without vehicle dynamics"):
+        mortonplan.plan(s, planner="rrt-star", seed=1)
     r = mortonplan.plan(s, planner="st-connect", seed=1, time_limit=60, vehicle="none")
     assert r.solved, r.message
     assert mortonplan.validate(s, r, vehicle="none")
     assert r.constraints["lane_direction"]
     r2 = mortonplan.plan(s, planner="st-connect", seed=1, time_limit=60, ignore_traffic_rules=True, vehicle="none")
     assert not r2.constraints["lane_direction"]
-    pm = mortonplan.plan(s, planner="rrt", seed=1, time_limit=60)
-    assert pm.solved, pm.message
-    assert pm.constraints["point_mass"] and pm.constraints["vehicle_type"] == 1
-    assert len(pm.velocity) == len(pm.path)
-    assert mortonplan.validate(s, pm)
+    for planner in ("rrt", "st-connect"):
+        pm = mortonplan.plan(s, planner=planner, seed=1, time_limit=60)
+        assert pm.solved, pm.message
+        assert pm.constraints["point_mass"] and pm.constraints["vehicle_type"] == 1
+        assert len(pm.velocity) == len(pm.path)
+        assert mortonplan.validate(s, pm)
 
 
 def test_solution_files_validate_against_the_schema_and_back(tmp_path, small):

@@ -8,6 +8,7 @@
 // map units per step^2.
 
 #include <optional>
+#include <random>
 #include <vector>
 
 #include "mortonplan/core/state.hpp"
@@ -45,6 +46,13 @@ PmState pm_step(const PmState& from, Vec2 a, double max_speed);
 /// validator then refuses).
 PmState pm_step(const PmState& from, Vec2 a, const PmSteerParams& p);
 
+/// The time reversal of pm_step: the state one time step before `to` from which the constant
+/// acceleration `a` reaches it (velocity to.v - a, then position to.xy - (v + to.v) / 2). Its velocity is
+/// projected onto the speed disc, and with the lanes' rules turned into the lane's direction at to's
+/// position and shortened to the speed limit of the lanes the step touches, the acceleration then
+/// shortened to max_accel again (as pm_step; the validator decides the step).
+PmState pm_step_back(const PmState& to, Vec2 a, const PmSteerParams& p);
+
 /// The constant acceleration that would take (p, v) to q in `steps` steps (>= 1), shortened to
 /// |a| <= max_accel (direction kept).
 Vec2 pm_aim(Vec2 p, Vec2 v, Vec2 q, int steps, double max_accel);
@@ -52,6 +60,21 @@ Vec2 pm_aim(Vec2 p, Vec2 v, Vec2 q, int steps, double max_accel);
 /// Whether a point-mass state lies in a goal that accepts it: position and time, and under the goal
 /// rules its speed |v| and orientation atan2(vy, vx) (validate_trajectory's test).
 bool pm_in_goal(const PlanningSpace& space, const PmState& x);
+
+/// The states after `from` of the two constant-acceleration pieces of pm_connect (core/vehicle.hpp)
+/// that reach `to` exactly, one per time step (to.s.t - from.s.t rounded, at least 2 steps), the last
+/// state being `to` itself; nullopt when a piece needs |a| > max_accel or a state leaves the speed
+/// limit (and the lanes' speed bounds). Only the dynamics are checked here: the caller checks each step.
+std::optional<std::vector<PmState>> pm_bridge(const PmState& from, const PmState& to, const PmSteerParams& p);
+
+/// A goal state for a backward tree's root, sampled (up to `attempts` tries): a time step of a goal's
+/// window (PlanningSpace::sample_goal, rounded onto the grid, at least 2 steps after the start), a speed
+/// the goal accepts (uniform in its velocity interval; else uniform in [0, 1.5] times the initial speed,
+/// or in [0, max_speed / 2] from rest) and a heading it accepts (uniform in its orientation interval;
+/// else toward the goal from the start, turned into the lane's direction), below the speed limits;
+/// kept when pm_in_goal accepts it and the body there is valid (MotionValidator::check_pm_state).
+std::optional<PmState> pm_sample_goal_state(const PlanningSpace& space, std::mt19937_64& rng, const PmSteerParams& p,
+                                            int attempts);
 
 /// A motion from `from` into a goal, as the states after it (one per time step; the last in a goal,
 /// pm_in_goal), or nullopt: for each goal alternative, the goal point nearest to `from`, an arrival

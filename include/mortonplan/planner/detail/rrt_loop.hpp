@@ -15,6 +15,7 @@
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/memo/memo_store.hpp"
 #include "mortonplan/nn/nearest_index.hpp"
+#include "mortonplan/planner/detail/pm_search.hpp"
 #include "mortonplan/planner/detail/search_tree.hpp"
 #include "mortonplan/planner/detail/solve_setup.hpp"
 #include "mortonplan/planner/memo_policy.hpp"
@@ -138,7 +139,6 @@ PlanResult rrt_pm_loop(ForwardSearch<NN, Memo>& run, const PlanRequest& request,
   const PmState start{run.setup.problem.initial, initial_velocity_vector(run.setup.problem, space.scenario().dt)};
   run.tree.add_pm_root(start.s, start.v, run.setup.problem.initial_orientation.value_or(0.0));
   std::mt19937_64 rng(request.seed);
-  const auto state_of = [&](std::uint32_t n) { return PmState{run.tree.real(n), run.tree.velocity(n)}; };
 
   std::optional<std::uint32_t> goal_leaf;
   if (pm_in_goal(space, start)) goal_leaf = 0;
@@ -148,34 +148,14 @@ PlanResult rrt_pm_loop(ForwardSearch<NN, Memo>& run, const PlanRequest& request,
     const StateXYT sample = draw_sample(space, rng, params);
     const auto near = node_to_extend(run.tree, sample);
     if (!near) continue;
-    const PmState from = state_of(*near);
-    const int horizon = std::max(1, static_cast<int>(std::round(sample.t - from.s.t)));
-    const Vec2 a = pm_aim(from.s.xy(), from.v, sample.xy(), horizon, pm.max_accel);
-    std::uint32_t last = *near;
-    std::optional<std::uint32_t> leaf;
-    for (int k = 0; k < std::min(horizon, pm.max_steps) && !leaf; ++k) {
-      const PmState x = pm_step(state_of(last), a, pm);
-      if (x.s.t > space.t_max()) break;
-      const auto added = run.tree.extend_pm(last, sample, x.s, x.v, false);
-      if (!added) break;
-      last = *added;
-      if (pm_in_goal(space, x)) leaf = last;
-    }
-    if (last == *near) continue;
+    const PmGrowth g = pm_grow(run.tree, *near, sample, pm, space);
+    if (g.last == *near) continue;
+    const std::uint32_t last = g.last;
+    std::optional<std::uint32_t> leaf = g.goal_leaf;
     if (!leaf) {
-      if (auto steps = pm_goal_connection(space, state_of(last), pm)) {
+      if (auto steps = pm_goal_connection(space, run.tree.pm_state(last), pm)) {
         ++run.c.connect_attempts;
-        std::uint32_t at = last;
-        bool ok = true;
-        for (const PmState& x : *steps) {
-          const auto added = run.tree.extend_pm(at, x.s, x.s, x.v, true);
-          if (!added) {
-            ok = false;
-            break;
-          }
-          at = *added;
-        }
-        if (ok) leaf = at;
+        leaf = run.tree.extend_pm_chain(last, *steps);
       }
     }
     if (leaf && run.tree.verify_branch(*leaf)) goal_leaf = leaf;

@@ -14,9 +14,11 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "mortonplan/collision/motion_validator.hpp"
@@ -25,6 +27,7 @@
 #include "mortonplan/nn/nearest_index.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/planner/planning_space.hpp"
+#include "mortonplan/planner/pm_steering.hpp"
 #include "mortonplan/planner/steering.hpp"
 
 namespace mortonplan::detail {
@@ -167,36 +170,62 @@ class SearchTree {
   }
 
   /// Point mass (Constraints::point_mass): a root with its velocity [map units per step]; nodes added
-  /// by extend_pm only, so that node i's velocity and rest heading are velocity(i) and heading(i).
+  /// by extend_pm only, so that node i's velocity, rest heading and cost are velocity(i), heading(i)
+  /// and cost(i).
   std::uint32_t add_pm_root(const StateXYT& real_state, Vec2 v, double rest_heading) {
     const std::uint32_t r = add_root(real_state);
     vel_.push_back(v);
     heading_.push_back(norm(v) > 0.0 ? pm_orientation(v) : rest_heading);
+    cost_.push_back(0.0);
     return r;
   }
   Vec2 velocity(std::uint32_t i) const { return vel_[i]; }
-  /// The rectangle's heading at rest after node i: the last heading it moved in [rad].
+  /// The rectangle's heading at rest at node i [rad]: the last heading it moved in, along the tree
+  /// toward its root. In a backward tree that is a later heading, a guess: a path that joins the tree
+  /// at a state at rest re-checks its steps from rest with the heading it really has there.
   double heading(std::uint32_t i) const { return heading_[i]; }
+  /// Point mass: the length of node i's branch in the (x, y, w*t) metric, to its root (a backward
+  /// tree's: the cost-to-go to its goal root).
+  double cost(std::uint32_t i) const { return cost_[i]; }
+  /// Point mass: node i's real state with its velocity.
+  PmState pm_state(std::uint32_t i) const { return {real_[i], vel_[i]}; }
 
-  /// A forward tree's point-mass step from node `from` to (to, v), one time step of constant
-  /// acceleration (MotionValidator::pm_step_fault): as extend(), the memo keyed by `sample` may skip
-  /// the collision query (the dynamic and static checks always run); `exact` checks it and leaves it
-  /// out of the memo (a goal connection). Returns the new node, or nullopt when the step is invalid.
+  /// A point-mass step of one time step of constant acceleration (MotionValidator::pm_step_fault)
+  /// between node `from` and the new real state (to, v): in a forward tree `to` is one step later, in
+  /// a backward tree one step earlier (the step is checked from it to `from`). As extend(), the memo
+  /// keyed by the real `sample` may skip the collision query (the dynamic and static checks always
+  /// run); `exact` checks it and leaves it out of the memo (a connection). Returns the new node, or
+  /// nullopt when the step is invalid.
   std::optional<std::uint32_t> extend_pm(std::uint32_t from, const StateXYT& sample, const StateXYT& to, Vec2 v,
                                          bool exact) {
-    assert(!backward_);
-    const StateXYT& a = real_[from];
-    const Vec2 va = vel_[from];
-    const double rest = heading_[from];
+    const double rest_new = norm(v) > 0.0 ? pm_orientation(v) : heading_[from];
+    const StateXYT& a = backward_ ? to : real_[from];  // the step in real time: (a, va) -> (b, vb)
+    const StateXYT& b = backward_ ? real_[from] : to;
+    const Vec2 va = backward_ ? v : vel_[from], vb = backward_ ? vel_[from] : v;
+    const double rest = backward_ ? rest_new : heading_[from];
     const std::optional<bool> checked = check_new_motion(
-        to, !exact, [&] { return validator_.pm_kinematic_fault(a, va, to, v, rest); },
-        [&] { return validator_.pm_step_fault(a, va, to, v, rest); });
+        to, !exact, [&] { return validator_.pm_kinematic_fault(a, va, b, vb, rest); },
+        [&] { return validator_.pm_step_fault(a, va, b, vb, rest); });
     if (!checked) return std::nullopt;
-    const std::uint32_t added = push(from, to, to, *checked);
+    const double cost = cost_[from] + std::sqrt(distance2_xyt(a, b, time_weight_));  // before push moves a, b
+    const std::uint32_t added = push(from, frame(to), to, *checked);
     vel_.push_back(v);
-    heading_.push_back(norm(v) > 0.0 ? pm_orientation(v) : rest);
-    if (!exact) memo_.record_node(sample, to, added);
+    heading_.push_back(rest_new);
+    cost_.push_back(cost);
+    if (!exact) memo_.record_node(sample, to, added | (backward_ ? kBackwardTreeBit : 0u));
     return added;
+  }
+  /// extend_pm(exact) along `steps` (each one time step after the one before it, the first one after
+  /// node `from`, in the tree's direction): the last node, or nullopt at the first invalid step (the
+  /// nodes before it stay).
+  std::optional<std::uint32_t> extend_pm_chain(std::uint32_t from, std::span<const PmState> steps) {
+    std::uint32_t at = from;
+    for (const PmState& x : steps) {
+      const auto added = extend_pm(at, x.s, x.s, x.v, true);
+      if (!added) return std::nullopt;
+      at = *added;
+    }
+    return at;
   }
   /// The velocities of append_branch's states, in the same order.
   void append_branch_velocity(std::uint32_t leaf, std::vector<Vec2>& out) const {
@@ -295,7 +324,9 @@ class SearchTree {
   /// The collision check a memo skipped on the motion into node i from its parent p (real a -> b):
   /// the body's discs over the point-mass step (vel_ is kept only then), else the disc.
   bool exactly_free(std::uint32_t i, std::uint32_t p, const StateXYT& a, const StateXYT& b) const {
-    if (!vel_.empty()) return !validator_.pm_collision(a, vel_[p], b, vel_[i], heading_[p], false);
+    if (!vel_.empty())
+      return backward_ ? !validator_.pm_collision(a, vel_[i], b, vel_[p], heading_[i], false)
+                       : !validator_.pm_collision(a, vel_[p], b, vel_[i], heading_[p], false);
     return validator_.collision().motion_free(a, b);
   }
 
@@ -352,6 +383,7 @@ class SearchTree {
   std::vector<std::uint32_t> branch_;  ///< scratch of verify_branch
   std::vector<Vec2> vel_;              ///< point mass: per node, its velocity [map units per step]
   std::vector<double> heading_;        ///< point mass: per node, the rectangle's heading at rest [rad]
+  std::vector<double> cost_;           ///< point mass: per node, cost()
   std::size_t indexed_ = 0;
   std::size_t removed_ = 0;
 };
