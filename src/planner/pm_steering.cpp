@@ -131,8 +131,9 @@ std::optional<PmState> pm_sample_goal_state(const PlanningSpace& space, std::mt1
       heading = goal->orientation->lo + (goal->orientation->hi - goal->orientation->lo) * unit_uniform(rng);
     } else {
       const Vec2 d = s.xy() - problem.initial.xy();
-      Vec2 u = norm(d) > 0.0 ? d : Vec2{std::cos(problem.initial_orientation.value_or(0.0)),
-                                        std::sin(problem.initial_orientation.value_or(0.0))};
+      Vec2 u = norm(d) > 0.0 ? d
+                             : Vec2{std::cos(problem.initial_orientation.value_or(0.0)),
+                                    std::sin(problem.initial_orientation.value_or(0.0))};
       if (p.lanes) u = p.lanes->steer_direction(s.xy(), u);
       heading = std::atan2(u.y, u.x);
     }

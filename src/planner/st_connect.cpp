@@ -27,8 +27,9 @@ PlanResult run_st_connect(const PlanRequest& request, const RrtParams& params, M
   auto memo = make_memo(space);
   using Memo = decltype(memo);
   if (request.constraints.point_mass)  // planner/detail/pm_search.hpp
-    return PmBidirectionalSearch<NN, Memo>(request, params, setup, memo)
-        .solve(std::nullopt, [&](std::mt19937_64& rng) { return space.sample_uniform(rng); });
+    return PmBidirectionalSearch<NN, Memo>(request, params, setup, memo).solve(std::nullopt, [&](std::mt19937_64& rng) {
+      return space.sample_uniform(rng);
+    });
   SearchCounters c;
   SearchTree<NN, Memo> forward(space, params.time_weight, false, memo, c);
   SearchTree<NN, Memo> backward(space, params.time_weight, true, memo, c);

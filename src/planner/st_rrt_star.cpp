@@ -229,9 +229,8 @@ PlanResult run_st_rrt_star(const PlanRequest& request, const RrtParams& params, 
   auto memo = make_memo(setup.space);
   if (request.constraints.point_mass)  // planner/detail/pm_search.hpp
     return PmBidirectionalSearch<NN, decltype(memo)>(request, params, setup, memo)
-        .solve(star.anytime_ms, [&](std::mt19937_64& rng) {
-          return sample_conditional(setup.space, rng, setup.steer.max_speed);
-        });
+        .solve(star.anytime_ms,
+               [&](std::mt19937_64& rng) { return sample_conditional(setup.space, rng, setup.steer.max_speed); });
   return StRrtStarSolve<NN, decltype(memo)>(request, params, star, setup, memo).solve();
 }
 

@@ -99,8 +99,8 @@ class PmBidirectionalSearch {
     anytime_ = {};
     anytime_on_ = anytime_ms.has_value();
     if (auto bad = setup_.start_invalid()) return finish(PlanStatus::Failed, *bad);
-    const auto room = static_cast<std::size_t>(
-        std::min<long long>(setup_.limits.max_iterations * (pm_.max_steps + 1) + 2, 1 << 20));
+    const auto room =
+        static_cast<std::size_t>(std::min<long long>(setup_.limits.max_iterations * (pm_.max_steps + 1) + 2, 1 << 20));
     forward_.reserve(room);
     backward_.reserve(room);
     const PlanningProblem& problem = setup_.problem;
@@ -197,10 +197,10 @@ class PmBidirectionalSearch {
     for (int k = 0; m && k < kJoinTries; ++k) {
       if (setup_.clock.poll()) return;  // a connection takes many steps: the deadline is asked at each try
       const std::uint32_t f = grown_forward ? n : *m, b = grown_forward ? *m : n;
-      const bool hopeless = best_ && forward_.cost(f) + backward_.cost(b) +
-                                         std::sqrt(distance2_xyt(forward_.real(f), backward_.real(b),
-                                                                 params_.time_weight)) >=
-                                     best_->cost;
+      const bool hopeless =
+          best_ && forward_.cost(f) + backward_.cost(b) +
+                           std::sqrt(distance2_xyt(forward_.real(f), backward_.real(b), params_.time_weight)) >=
+                       best_->cost;
       if (other.ready_to_extend(*m) && !hopeless) {
         if (const auto steps = pm_bridge(forward_.pm_state(f), backward_.pm_state(b), pm_)) {
           if (const auto leaf = forward_.extend_pm_chain(f, *steps)) {
