@@ -183,6 +183,37 @@ TEST(PointMassPlanning, BidirectionalPlannersGiveValidTrajectories) {
   EXPECT_GT(improved, 0);
 }
 
+// The paper's suite with the point mass (off road: its start is the map's corner), every planner
+// with the model and every store, seeds 1-5: a solved result has passed validate_trajectory (a
+// planner whose path fails it reports "internal error"), and none does. Caught a join built on a
+// node that an earlier repair in the same iteration had removed.
+TEST(PointMassPlanning, PaperSuiteNeverGivesAnInvalidTrajectory) {
+  int runs = 0, solved = 0;
+  for (const SyntheticConfig& cfg : paper_suite_configs()) {
+    const Scenario sc = generate_synthetic(cfg);
+    Constraints c = with_vehicle_type({}, *vehicle_type(1), sc.dt);
+    c.road_keeping = false;
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const std::string tag = sc.info.benchmark_id + " seed " + std::to_string(seed);
+      for (const char* store : {"none", "hashed", "cam"}) {
+        for (const char* name : {"st-connect", "rrt-morton"}) {
+          const PlanResult r = plan(sc, name, seed, c, params(false, store));
+          ++runs;
+          EXPECT_THAT(r.message, testing::Not(testing::HasSubstr("internal error")))
+              << name << " " << store << " " << tag;
+          if (r.status == PlanStatus::Solved) ++solved;
+        }
+      }
+      const PlanResult r = plan(sc, "st-rrt-star", seed, c, params(false));
+      ++runs;
+      EXPECT_THAT(r.message, testing::Not(testing::HasSubstr("internal error"))) << "st-rrt-star " << tag;
+      if (r.status == PlanStatus::Solved) ++solved;
+    }
+  }
+  std::printf("[ point mass ] paper suite: %d runs, %d solved\n", runs, solved);
+  EXPECT_GE(solved, runs / 2);
+}
+
 // The planners without the model refuse it before planning.
 TEST(PointMassPlanning, PlannersWithoutTheModelRefuseIt) {
   const Scenario sc = scenarios()[0];

@@ -132,7 +132,7 @@ class PmBidirectionalSearch {
           if (const auto leaf = forward_.extend_pm_chain(g.last, *steps)) offer(*leaf, std::nullopt);
         }
       }
-      if (!done(budget)) join(grow_forward, g.last);
+      if (!done(budget) && a.alive(g.last)) join(grow_forward, g.last);  // an offer's repair may remove it
       if (done(budget)) break;
     }
     if (!best_) return finish(PlanStatus::Failed, setup_.clock.failure());

@@ -240,11 +240,17 @@ class SearchTree {
   bool ready_to_extend(std::uint32_t n) { return !memo_.verify_on_extend() || verified_[n] || verify_branch(n); }
 
   /// Checks the unverified motions from the root to `leaf` exactly; on a bad one removes that node's
-  /// subtree, marks its cell COLLISION and returns false.
+  /// subtree, marks its cell COLLISION and returns false. False too when the branch holds a removed
+  /// node (every removed node has an unchecked motion above it, so the walk meets it).
   bool verify_branch(std::uint32_t leaf) {
     if constexpr (!Memo::enabled) return true;  // every motion was checked when it was added
     branch_.clear();
-    for (std::uint32_t i = leaf; !chain_ok_[i]; i = nodes_[i].parent) branch_.push_back(i);
+    // A removed node (a bad motion found in its branch) is never verified again: a branch through
+    // one, built on before the removal, is refused.
+    for (std::uint32_t i = leaf; !chain_ok_[i]; i = nodes_[i].parent) {
+      if (!alive_[i]) return false;
+      branch_.push_back(i);
+    }
     for (auto it = branch_.rbegin(); it != branch_.rend(); ++it) {
       const std::uint32_t i = *it;
       const std::uint32_t p = nodes_[i].parent;
