@@ -8,8 +8,8 @@
 // from goal states with sampled accepted velocities (pm_sample_goal_state), each node one time step of
 // constant acceleration from its parent. Both trees grow toward uniform samples (the backward one in
 // reversed time, pm_step_back); after each growth the new node is joined to the other tree by the
-// exact two-piece connection (pm_bridge) to one of a few nodes there, the nearest and its parents,
-// whose steps are checked exactly and added to the forward tree. The forward tree also tries a
+// exact two-piece connection (pm_bridge) to one node there: the first of the nearest and its
+// parents whose connection keeps the dynamics, its steps checked exactly and added to the forward tree. The forward tree also tries a
 // direct goal connection (pm_goal_connection) as rrt does. A joined path holds every step once; its
 // steps that leave rest in the backward part are re-checked with the heading the path really has at
 // rest there (a backward tree can only guess it). Anytime: each solution cheaper (length in the
@@ -76,7 +76,8 @@ template <class NN, class Memo>
 class PmBidirectionalSearch {
  public:
   using Tree = SearchTree<NN, Memo>;
-  /// How many nodes of the other tree a new node tries to join: the nearest, then its parents.
+  /// How many nodes of the other tree a new node may try to join: the nearest, then its parents, until
+  /// one's connection keeps the dynamics (only that one is checked step by step).
   static constexpr int kJoinTries = 4;
 
   /// `setup` and `memo` must outlive the search.
@@ -186,8 +187,8 @@ class PmBidirectionalSearch {
   }
 
   /// Joins node n of the grown tree to the other tree (pm_bridge from the forward node to the
-  /// backward one, its steps added to the forward tree), trying the other tree's nearest node and
-  /// its parents.
+  /// backward one, its steps added to the forward tree): the first of the other tree's nearest node
+  /// and its parents whose connection keeps the dynamics is tried, and only that one.
   void join(bool grown_forward, std::uint32_t n) {
     Tree& other = grown_forward ? backward_ : forward_;
     if (other.size() == 0) return;
@@ -203,10 +204,10 @@ class PmBidirectionalSearch {
                        best_->cost;
       if (other.ready_to_extend(*m) && !hopeless) {
         if (const auto steps = pm_bridge(forward_.pm_state(f), backward_.pm_state(b), pm_)) {
-          if (const auto leaf = forward_.extend_pm_chain(f, *steps)) {
-            offer(*leaf, b);
-            return;
-          }
+          // One connection per join, valid or not: each costs its steps' exact checks, and a failed
+          // one's valid steps stay in the forward tree.
+          if (const auto leaf = forward_.extend_pm_chain(f, *steps)) offer(*leaf, b);
+          return;
         }
       }
       const std::uint32_t p = other.parent(*m);
