@@ -9,8 +9,8 @@
 // constant acceleration from its parent. Both trees grow toward uniform samples (the backward one in
 // reversed time, pm_step_back); after each growth the new node is joined to the other tree by the
 // exact two-piece connection (pm_bridge) to one node there: the first of the nearest and its
-// parents whose connection keeps the dynamics, its steps checked exactly and added to the forward tree. The forward tree also tries a
-// direct goal connection (pm_goal_connection) as rrt does. A joined path holds every step once; its
+// parents whose connection keeps the dynamics, its steps checked exactly and added to the forward tree. The forward
+// tree also tries a direct goal connection (pm_goal_connection) as rrt does. A joined path holds every step once; its
 // steps that leave rest in the backward part are re-checked with the heading the path really has at
 // rest there (a backward tree can only guess it). Anytime: each solution cheaper (length in the
 // (x, y, w*t) metric) than the best so far is reported; after the first, samples, extensions,
