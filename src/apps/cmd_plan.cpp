@@ -170,15 +170,11 @@ class ValidateCommand : public Command {
                          " (benchmark id '" + scenario.info.benchmark_id + "')");
       const SolutionTrajectory* t = flag_problem ? sol.find(*flag_problem) : nullptr;
       if (!t) t = &sol.trajectories.front();
-      RecordedPath recorded{t->path, std::nullopt, t->planning_problem, sol.benchmark_id, result_, "solution", {}};
+      // Judged as the vehicle it names (PM1, PM2, PM3), unless a flag names one.
+      RecordedPath recorded{t->path,    std::nullopt, t->planning_problem,  sol.benchmark_id, result_,
+                            "solution", {},           sol.pm_vehicle_type()};
       for (const Vec2& v : t->velocity) recorded.velocity.push_back(v * scenario.dt);
-      ValidationOptions options = how(copt);
-      // The vehicle the solution names (PM1, PM2, PM3), unless a flag names another.
-      if (!options.constraints.vehicle_type && sol.vehicle.size() == 3 && sol.vehicle.starts_with("PM") &&
-          sol.vehicle[2] >= '1' && sol.vehicle[2] <= '3' &&
-          apply_constraint_options(default_constraints(scenario), scenario, copt).point_mass)
-        options.constraints.vehicle_type = sol.vehicle[2] - '0';
-      return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, options, false), "states");
+      return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, how(copt), false), "states");
     }
     const ResultFile rf = read_result_file(result_, limit_.bytes());
     const RecordedPath recorded{rf.path,
@@ -187,7 +183,8 @@ class ValidateCommand : public Command {
                                 rf.benchmark_id.empty() ? std::nullopt : std::optional(rf.benchmark_id),
                                 result_,
                                 "result",
-                                rf.velocity};
+                                rf.velocity,
+                                std::nullopt};
     return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, how(copt), true), "waypoints");
   }
 

@@ -197,6 +197,7 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
       r.planning_problem = tr->planning_problem;
       r.benchmark_id = sf.benchmark_id;
       r.noun = "solution";
+      r.vehicle_type = sf.pm_vehicle_type();
     } else {
       const ResultFile rf = read_result_file(*file, limit);
       r.path = rf.path;

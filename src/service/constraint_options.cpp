@@ -62,7 +62,7 @@ constexpr std::array<ConstraintOptionSpec, 16> kSpecs{{
     {"vehicle-type", kVehicle,
      "CommonRoad's vehicle type of the point-mass model: 1 (Ford Escort, 4.298 x 1.674 m, v_max 45.8 m/s), 2 (BMW "
      "320i, 4.508 x 1.610 m, 50.8 m/s), 3 (VW Vanagon, 4.569 x 1.844 m, 41.7 m/s); a_max 11.5 m/s^2 each (default 1)",
-     &O::vehicle_type, nullptr, 3.0},
+     &O::vehicle_type, nullptr, 3.0, nullptr, "", 1.0},
     {"max-accel", kVehicle,
      "the point-mass model's a_max [map units per second^2], > 0 (default: the vehicle type's, 11.5)",
      &O::max_accel_mps2, nullptr},
@@ -129,7 +129,7 @@ void set_constraint_option(ConstraintOptions& options, std::string_view name, st
   for (const ConstraintOptionSpec& s : kSpecs) {
     if (s.name != name) continue;
     if (s.number)
-      options.*s.number = parse_real_in(text, "--" + std::string(name), 0.0, s.max);
+      options.*s.number = parse_real_in(text, "--" + std::string(name), s.min, s.max);
     else if (s.choice)
       options.*s.choice = choice_value(s, text);
     else

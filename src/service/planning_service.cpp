@@ -110,7 +110,11 @@ ValidationRun validate_recorded(const Scenario& scenario, const std::string& sce
     v.report = judge(*options.prepared, problem, path);
     return v;
   }
-  v.judged = judged_constraints(scenario, path.constraints, options.constraints, options.trust_recorded, path.name);
+  ConstraintOptions asked = options.constraints;
+  if (path.vehicle_type && !asked.vehicle_type &&
+      apply_constraint_options(default_constraints(scenario), scenario, asked).point_mass)
+    asked.vehicle_type = *path.vehicle_type;
+  v.judged = judged_constraints(scenario, path.constraints, asked, options.trust_recorded, path.name);
   const MotionValidator validator(scenario, v.judged.constraints);
   v.report = judge(validator, problem, path);
   return v;

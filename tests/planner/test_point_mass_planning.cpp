@@ -327,9 +327,11 @@ TEST(PointMassOptions, Errors) {
   set_constraint_option(o, "max-accel", "9.5");
   EXPECT_EQ(o.max_accel_mps2, 9.5);
   EXPECT_EQ(apply_constraint_options(base, sc, o).vehicle_type, 2);
-  // The text form of an out-of-range type is refused when it is read (the table's range [0, 3]).
+  // The text form of an out-of-range type is refused when it is read (the table's range [1, 3]).
   EXPECT_THROWS_MESSAGE(set_constraint_option(o, "vehicle-type", "4"), InputError,
-                        testing::StartsWith("--vehicle-type: "));
+                        testing::StrEq("--vehicle-type: 4 is out of range [1, 3]"));
+  EXPECT_THROWS_MESSAGE(set_constraint_option(o, "vehicle-type", "0"), InputError,
+                        testing::StrEq("--vehicle-type: 0 is out of range [1, 3]"));
   // The options as arguments, in the table's order.
   ConstraintOptions args;
   args.vehicle = "pm";

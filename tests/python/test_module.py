@@ -323,6 +323,18 @@ def test_a_shared_scenario_plans_and_validates():
         assert mortonplan.validate(s, pm)
 
 
+def test_a_solution_file_is_judged_as_the_vehicle_it_names(tmp_path):
+    s = mortonplan.load_scenario(shared_scenario("USA_US101-20_1_T-1.xml"))
+    out = tmp_path / "pm3.xml"
+    r = mortonplan.plan(s, planner="st-connect", seed=1, time_limit=60, vehicle_type=3, solution=out)
+    assert r.solved, r.message
+    assert "PM3" in out.read_text()
+    v = mortonplan.validate(s, out)
+    assert v.valid, v.reason
+    assert v.constraints["vehicle_type"] == 3, v.judged_under  # as the CLI: the file's PM3, not the default type 1
+    assert mortonplan.validate(s, out, vehicle_type=2).constraints["vehicle_type"] == 2  # an option names another
+
+
 def test_solution_files_validate_against_the_schema_and_back(tmp_path, small):
     out = tmp_path / "solution.xml"
     r = mortonplan.plan(small, seed=2, solution=out, **BOUNDED)

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -105,6 +106,12 @@ struct SolutionFile {
 
   /// The trajectory for planning problem `id`, or nullptr.
   const SolutionTrajectory* find(std::int64_t id) const;
+  /// The point-mass vehicle type the file names ("PM1", "PM2", "PM3"), or nullopt.
+  std::optional<int> pm_vehicle_type() const {
+    if (vehicle.size() == 3 && vehicle.starts_with("PM") && vehicle[2] >= '1' && vehicle[2] <= '3')
+      return vehicle[2] - '0';
+    return std::nullopt;
+  }
 };
 
 /// Reads a CommonRoadSolution file. Reads pmTrajectory, ksTrajectory, stTrajectory and

@@ -48,6 +48,7 @@ struct ConstraintOptionSpec {
   double max = 1e300;
   std::optional<std::string> ConstraintOptions::*choice = nullptr;
   std::string_view choices = "";
+  double min = 0.0;  ///< a number's least value (its range is [min, max])
 };
 
 /// The options, in the order the CLI lists them: radius, clearance, max-speed, off-road, then the

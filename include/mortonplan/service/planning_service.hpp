@@ -84,6 +84,9 @@ struct RecordedPath {
   std::string noun = "result";                   ///< what it is, in messages: "result" or "solution"
   /// A point-mass trajectory's velocities [map units per time step], one per state; empty otherwise.
   std::vector<Vec2> velocity;
+  /// The vehicle type a solution file names (its "PM1".."PM3" vehicle), judged with unless an option
+  /// names a type or the vehicle model is off; nullopt otherwise.
+  std::optional<int> vehicle_type;
 };
 
 /// How to judge it: the options that relax or tighten the scenario's defaults, whether to trust
