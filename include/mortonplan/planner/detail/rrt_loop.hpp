@@ -43,6 +43,13 @@ struct ForwardSearch {
     setup.conclude(result);
     return result;
   }
+  /// The loop both forward searches run: until a goal leaf or a limit, a sample (draw_sample), the
+  /// node to extend toward it (node_to_extend), and `grow(sample, node)`, which extends the tree and
+  /// returns a goal leaf or nullopt; a leaf whose branch verifies ends it. `goal_leaf`: the start's
+  /// own leaf when it already arrives. Returns the verified goal leaf, or nullopt.
+  template <class Grow>
+  std::optional<std::uint32_t> search(std::mt19937_64& rng, const RrtParams& params,
+                                      std::optional<std::uint32_t> goal_leaf, Grow&& grow);
 
   const SolveSetup setup;  // first: its clock starts before the space is built, so set-up counts
   Memo memo;
@@ -64,6 +71,22 @@ std::optional<std::uint32_t> node_to_extend(SearchTree<NN, Memo>& tree, const St
   const auto near = tree.nearest(sample);
   if (!near || !tree.ready_to_extend(*near)) return std::nullopt;
   return near;
+}
+
+template <class NN, class Memo>
+template <class Grow>
+std::optional<std::uint32_t> ForwardSearch<NN, Memo>::search(std::mt19937_64& rng, const RrtParams& params,
+                                                             std::optional<std::uint32_t> goal_leaf, Grow&& grow) {
+  for (long long it = 0; !goal_leaf && it < setup.limits.max_iterations; ++it) {
+    if (setup.clock.poll()) break;
+    ++result.iterations;
+    const StateXYT sample = draw_sample(setup.space, rng, params);
+    const auto near = node_to_extend(tree, sample);
+    if (!near) continue;
+    const std::optional<std::uint32_t> leaf = grow(sample, *near);
+    if (leaf && tree.verify_branch(*leaf)) goal_leaf = leaf;
+  }
+  return goal_leaf;
 }
 
 template <class MakeMemo>
@@ -97,26 +120,21 @@ PlanResult rrt_loop(ForwardSearch<NN, Memo>& run, const PlanRequest& request, co
     if (!e->wait) return n;
     return run.tree.extend_exact(n, *e->wait);
   };
-  std::optional<std::uint32_t> goal_leaf;
-  if (space.start_arrives()) goal_leaf = 0;
-  for (long long it = 0; !goal_leaf && it < run.setup.limits.max_iterations; ++it) {
-    if (run.setup.clock.poll()) break;
-    ++run.result.iterations;
-    const StateXYT sample = draw_sample(space, rng, params);
-    const auto near = node_to_extend(run.tree, sample);
-    if (!near) continue;
-    const StateXYT target = steer(run.tree.state(*near), sample, run.setup.steer);
-    const auto added = run.tree.extend(*near, sample, target);
-    if (!added) continue;
-    std::optional<std::uint32_t> leaf = leaf_after(*added, run.tree.real(*near));
-    if (!leaf) {
-      if (auto g = goal_connection(space, target, run.setup.steer)) {
-        ++run.c.connect_attempts;
-        if (const auto n = run.tree.extend_exact(*added, *g)) leaf = leaf_after(*n, target);
-      }
-    }
-    if (leaf && run.tree.verify_branch(*leaf)) goal_leaf = leaf;
-  }
+  const auto goal_leaf = run.search(rng, params, space.start_arrives() ? std::optional<std::uint32_t>(0) : std::nullopt,
+                                    [&](const StateXYT& sample, std::uint32_t near) -> std::optional<std::uint32_t> {
+                                      const StateXYT target = steer(run.tree.state(near), sample, run.setup.steer);
+                                      const auto added = run.tree.extend(near, sample, target);
+                                      if (!added) return std::nullopt;
+                                      std::optional<std::uint32_t> leaf = leaf_after(*added, run.tree.real(near));
+                                      if (!leaf) {
+                                        if (auto g = goal_connection(space, target, run.setup.steer)) {
+                                          ++run.c.connect_attempts;
+                                          if (const auto n = run.tree.extend_exact(*added, *g))
+                                            leaf = leaf_after(*n, target);
+                                        }
+                                      }
+                                      return leaf;
+                                    });
   if (!goal_leaf) return run.finish(PlanStatus::Failed, run.setup.clock.failure());
   run.tree.append_branch(*goal_leaf, run.result.path);
   return run.finish(PlanStatus::Solved, "");
@@ -140,26 +158,16 @@ PlanResult rrt_pm_loop(ForwardSearch<NN, Memo>& run, const PlanRequest& request,
   run.tree.add_pm_root(start.s, start.v, run.setup.problem.initial_orientation.value_or(0.0));
   std::mt19937_64 rng(request.seed);
 
-  std::optional<std::uint32_t> goal_leaf;
-  if (pm_in_goal(space, start)) goal_leaf = 0;
-  for (long long it = 0; !goal_leaf && it < run.setup.limits.max_iterations; ++it) {
-    if (run.setup.clock.poll()) break;
-    ++run.result.iterations;
-    const StateXYT sample = draw_sample(space, rng, params);
-    const auto near = node_to_extend(run.tree, sample);
-    if (!near) continue;
-    const PmGrowth g = pm_grow(run.tree, *near, sample, pm, space);
-    if (g.last == *near) continue;
-    const std::uint32_t last = g.last;
-    std::optional<std::uint32_t> leaf = g.goal_leaf;
-    if (!leaf) {
-      if (auto steps = pm_goal_connection(space, run.tree.pm_state(last), pm)) {
-        ++run.c.connect_attempts;
-        leaf = run.tree.extend_pm_chain(last, *steps);
-      }
-    }
-    if (leaf && run.tree.verify_branch(*leaf)) goal_leaf = leaf;
-  }
+  const auto goal_leaf =
+      run.search(rng, params, pm_in_goal(space, start) ? std::optional<std::uint32_t>(0) : std::nullopt,
+                 [&](const StateXYT& sample, std::uint32_t near) -> std::optional<std::uint32_t> {
+                   const PmGrowth g = pm_grow(run.tree, near, sample, pm, space);
+                   if (g.last == near || g.goal_leaf) return g.goal_leaf;
+                   const auto steps = pm_goal_connection(space, run.tree.pm_state(g.last), pm);
+                   if (!steps) return std::nullopt;
+                   ++run.c.connect_attempts;
+                   return run.tree.extend_pm_chain(g.last, *steps);
+                 });
   if (!goal_leaf) return run.finish(PlanStatus::Failed, run.setup.clock.failure());
   run.tree.append_branch(*goal_leaf, run.result.path);
   run.tree.append_branch_velocity(*goal_leaf, run.result.velocity);
