@@ -107,8 +107,7 @@ class PlanCommand : public Command {
   void write_and_check_solution(const Scenario& scenario, std::size_t pi, const Constraints& constraints,
                                 const PlanResult& result) const {
     try {
-      write_solution(scenario, pi, result.path, solution_, result.velocity,
-                     constraints.point_mass ? constraints.vehicle_type : 1);
+      write_run_solution(scenario, pi, result, constraints, solution_);
     } catch (const InputError& e) {
       throw InputError("--solution: " + std::string(e.what()));
     }
@@ -171,9 +170,7 @@ class ValidateCommand : public Command {
       const SolutionTrajectory* t = flag_problem ? sol.find(*flag_problem) : nullptr;
       if (!t) t = &sol.trajectories.front();
       // Judged as the vehicle it names (PM1, PM2, PM3), unless a flag names one.
-      RecordedPath recorded{t->path,    std::nullopt, t->planning_problem,  sol.benchmark_id, result_,
-                            "solution", {},           sol.pm_vehicle_type()};
-      for (const Vec2& v : t->velocity) recorded.velocity.push_back(v * scenario.dt);
+      const RecordedPath recorded = recorded_solution(sol, *t, scenario.dt, result_);
       return report(scenario, recorded, validate_recorded(scenario, scenario_, recorded, how(copt), false), "states");
     }
     const ResultFile rf = read_result_file(result_, limit_.bytes());

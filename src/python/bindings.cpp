@@ -18,6 +18,7 @@
 #include "mortonplan/io/commonroad_writer.hpp"
 #include "mortonplan/io/synthetic.hpp"
 #include "mortonplan/planner/search_params.hpp"
+#include "mortonplan/service/planning_service.hpp"
 #include "mortonplan/service/result_json.hpp"
 
 namespace mortonplan::python {
@@ -98,8 +99,7 @@ void bind_result(py::module_& m) {
             const std::optional<std::string> f = as_path(file);
             if (!f) throw InputError("--solution: expected a file name or a path");
             if (!r.solved()) throw InputError("--solution: the run found no path, there is no solution to write");
-            write_solution(s, r.run.problem_index, r.path(), *f, r.run.result.velocity,
-                           r.run.record.constraints.point_mass ? r.run.record.constraints.vehicle_type : 1);
+            write_run_solution(s, r.run.problem_index, r.run.result, r.run.record.constraints, *f);
           },
           py::arg("scenario"), py::arg("file"), "writes the path as a CommonRoad solution file (docs/commonroad.md)")
       .def("__repr__", [](const Result& r) {

@@ -129,8 +129,7 @@ Result plan_run(const Scenario& scenario, const Prepared* prepared, const std::s
     py::gil_scoped_release release;
     out.run = mortonplan::plan(req);
     if (solution_file && out.solved())
-      write_solution(scenario, out.run.problem_index, out.path(), *solution_file, out.run.result.velocity,
-                     out.run.record.constraints.point_mass ? out.run.record.constraints.vehicle_type : 1);
+      write_run_solution(scenario, out.run.problem_index, out.run.result, out.run.record.constraints, *solution_file);
   }
   return out;
 }
@@ -167,7 +166,9 @@ struct Checked {
   bool require_benchmark_id = false;
 };
 
-Checked checked_input(const py::handle& what, const std::optional<std::int64_t>& problem, std::uint64_t limit) {
+/// `dt` [s per time step]: the scenario's, which converts a solution file's velocities.
+Checked checked_input(const py::handle& what, const std::optional<std::int64_t>& problem, std::uint64_t limit,
+                      double dt) {
   Checked c;
   RecordedPath& r = c.recorded;
   if (py::isinstance<Result>(what)) {
@@ -192,12 +193,7 @@ Checked checked_input(const py::handle& what, const std::optional<std::int64_t>&
       const SolutionFile sf = read_solution(*file, limit);
       const SolutionTrajectory* tr = problem ? sf.find(*problem) : &sf.trajectories.front();
       if (!tr) throw InputError(*file + ": no trajectory for planning problem " + std::to_string(*problem));
-      r.path = tr->path;
-      r.velocity = tr->velocity;  // [m/s] here; validate_run converts with the scenario's dt
-      r.planning_problem = tr->planning_problem;
-      r.benchmark_id = sf.benchmark_id;
-      r.noun = "solution";
-      r.vehicle_type = sf.pm_vehicle_type();
+      r = recorded_solution(sf, *tr, dt, r.name);
     } else {
       const ResultFile rf = read_result_file(*file, limit);
       r.path = rf.path;
@@ -226,9 +222,7 @@ Validation validate_run(const Scenario& scenario, const Prepared* prepared, cons
   how.trust_recorded = trust;
   how.planning_problem = problem;
   how.prepared = prepared ? prepared->validator.get() : nullptr;
-  Checked in = checked_input(what, problem, limit);
-  if (in.recorded.noun == "solution")  // a solution file's velocities [m/s] -> [map units per step]
-    for (Vec2& v : in.recorded.velocity) v = v * scenario.dt;
+  const Checked in = checked_input(what, problem, limit, scenario.dt);
   const std::string name = scenario.source_file.empty() ? "this scenario" : scenario.source_file;
   ValidationRun run;
   {

@@ -83,6 +83,24 @@ ValidationReport judge(const MotionValidator& validator, const PlanningProblem& 
 
 }  // namespace
 
+RecordedPath recorded_solution(const SolutionFile& file, const SolutionTrajectory& t, double dt, std::string name) {
+  RecordedPath r;
+  r.path = t.path;
+  for (const Vec2& v : t.velocity) r.velocity.push_back(v * dt);
+  r.planning_problem = t.planning_problem;
+  r.benchmark_id = file.benchmark_id;
+  r.name = std::move(name);
+  r.noun = "solution";
+  r.vehicle_type = file.pm_vehicle_type();
+  return r;
+}
+
+void write_run_solution(const Scenario& scenario, std::size_t problem_index, const PlanResult& result,
+                        const Constraints& constraints, const std::filesystem::path& file) {
+  write_solution(scenario, problem_index, result.path, file, result.velocity,
+                 constraints.point_mass ? constraints.vehicle_type : 1);
+}
+
 ValidationRun validate_recorded(const Scenario& scenario, const std::string& scenario_name, const RecordedPath& path,
                                 const ValidationOptions& options, bool require_benchmark_id) {
   const std::string& id = scenario.info.benchmark_id;

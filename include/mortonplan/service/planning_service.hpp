@@ -10,6 +10,7 @@
 // scenario and lent validator may be shared by concurrent runs.
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "mortonplan/collision/motion_validator.hpp"
 #include "mortonplan/collision/path_validator.hpp"
 #include "mortonplan/core/scenario.hpp"
+#include "mortonplan/io/commonroad_solution.hpp"
 #include "mortonplan/memo/store_trace.hpp"
 #include "mortonplan/planner/planner.hpp"
 #include "mortonplan/service/constraint_options.hpp"
@@ -105,6 +107,16 @@ struct ValidationRun {
   JudgedConstraints judged;
   std::size_t problem_index = 0;
 };
+
+/// Trajectory `t` of solution file `file` as a RecordedPath named `name` in messages: its states, its
+/// velocities converted from [m/s] to [map units per time step] with `dt` [s per time step], its
+/// planning problem, the scenario it names and the vehicle type it names (PM1..PM3).
+RecordedPath recorded_solution(const SolutionFile& file, const SolutionTrajectory& t, double dt, std::string name);
+
+/// Writes a solved run's CommonRoad solution file (write_solution): with the point mass its states
+/// with their velocities and the vehicle type it was planned for, else the path's (named PM1).
+void write_run_solution(const Scenario& scenario, std::size_t problem_index, const PlanResult& result,
+                        const Constraints& constraints, const std::filesystem::path& file);
 
 /// Judges a recorded path on `scenario` (docs/semantics.md, "Which constraints a result is judged
 /// under"). Throws InputError when the path names another scenario ("NAME: a result for scenario
