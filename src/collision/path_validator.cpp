@@ -138,7 +138,7 @@ ValidationReport validate_trajectory(const MotionValidator& validator, const Pla
                     vel_text(v0, dt) + " m/s";
     return fail(0, {ViolationKind::NotAtStart, std::nullopt, s0.t, d}, d);
   }
-  double heading = norm(velocity[0]) > 0.0 ? pm_orientation(velocity[0]) : problem.initial_orientation.value_or(0.0);
+  double heading = pm_heading(velocity[0], problem.initial_orientation.value_or(0.0));
   if (auto v = validator.check_pm_state(s0, heading)) {
     std::string reason = "state 0: " + v->detail;
     return fail(0, std::move(*v), std::move(reason));
@@ -148,7 +148,7 @@ ValidationReport validate_trajectory(const MotionValidator& validator, const Pla
       std::string reason = "state " + std::to_string(i) + " -> " + std::to_string(i + 1) + ": " + v->detail;
       return fail(i, std::move(*v), std::move(reason));
     }
-    if (norm(velocity[i + 1]) > 0.0) heading = pm_orientation(velocity[i + 1]);
+    heading = pm_heading(velocity[i + 1], heading);
   }
   const Constraints& c = validator.constraints();
   const double mps = norm(velocity.back()) / dt, orientation = pm_orientation(velocity.back());

@@ -119,7 +119,7 @@ SolutionVerdict check_solution_criteria(const MotionValidator& validator, const 
   const CollisionWorld exact(validator.scenario(), c.radius + c.clearance);
   double heading = problem.initial_orientation.value_or(0.0);
   for (std::size_t i = 0; i < path.size(); ++i) {
-    if (norm(velocity[i]) > 0.0) heading = pm_orientation(velocity[i]);
+    heading = pm_heading(velocity[i], heading);
     if (const auto hit = body_collision(exact, c, path[i], heading))
       return refuse(i, "state " + std::to_string(i) + ": collides with obstacle " + std::to_string(hit->obstacle_id) +
                            " at time step " + num(path[i].t));

@@ -291,8 +291,7 @@ PlanResult OmplSstPlanner::solve(const PlanRequest& request) {
   const Vec2 v0 = initial_velocity_vector(problem, space.scenario().dt);
   if (auto settled = run.settle_before_planning_pm(v0)) return std::move(*settled);
   // The start's heading: its velocity's, else the initial orientation (validate_trajectory's).
-  const PmFull start{problem.initial, v0,
-                     norm(v0) > 0.0 ? pm_orientation(v0) : problem.initial_orientation.value_or(0.0)};
+  const PmFull start{problem.initial, v0, pm_heading(v0, problem.initial_orientation.value_or(0.0))};
   if (!(c.max_accel > 0.0)) return run.finish(PlanStatus::Failed, "max accel is 0: the vehicle cannot accelerate");
   // |v| never exceeds max_speed, nor (without one) what max_accel reaches by t_max.
   const double speed_bound = c.max_speed > 0.0 ? c.max_speed : norm(v0) + c.max_accel * (space.t_max() - space.t0());

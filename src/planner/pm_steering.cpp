@@ -20,17 +20,28 @@ PmSteerParams pm_steer_params_for(const PlanningSpace& space, double step, doubl
   return p;
 }
 
-PmState pm_step(const PmState& from, Vec2 a, const PmSteerParams& p) {
-  if (!p.lanes) return pm_step(from, a, p.max_speed);
-  const Vec2 at = from.s.xy();
-  Vec2 v = from.v + a;
+namespace {
+
+/// The lanes' rules (p.lanes) on a step whose known end lies at `at` with velocity `known`, its other
+/// end proposed at velocity v: v turned into the lane's direction at `at` and shortened to v_max and
+/// the speed bound of the lanes the step's chord touches (from `at` by dir (known + v) / 2: dir +1 for
+/// a step after the known end, -1 for one before it); returns the change v - known, shortened to
+/// max_accel (direction kept).
+Vec2 lane_aware_change(Vec2 at, Vec2 known, Vec2 v, double dir, const PmSteerParams& p) {
   if (norm(v) > 0.0) v = p.lanes->steer_direction(at, v);
   double limit = p.max_speed > 0.0 ? p.max_speed : std::numeric_limits<double>::infinity();
-  limit = std::min(limit, p.lanes->speed_bound(at, at + (from.v + v) * 0.5));
+  limit = std::min(limit, p.lanes->speed_bound(at, at + (known + v) * (0.5 * dir)));
   if (const double n = norm(v); n > limit) v = v * (limit / n);
-  Vec2 a2 = v - from.v;
-  if (const double n = norm(a2); n > p.max_accel) a2 = a2 * (p.max_accel / n);
-  return pm_step(from, a2, p.max_speed);
+  Vec2 d = v - known;
+  if (const double n = norm(d); n > p.max_accel) d = d * (p.max_accel / n);
+  return d;
+}
+
+}  // namespace
+
+PmState pm_step(const PmState& from, Vec2 a, const PmSteerParams& p) {
+  if (!p.lanes) return pm_step(from, a, p.max_speed);
+  return pm_step(from, lane_aware_change(from.s.xy(), from.v, from.v + a, 1.0, p), p.max_speed);
 }
 
 PmState pm_step(const PmState& from, Vec2 a, double max_speed) {
@@ -91,14 +102,7 @@ PmState pm_step_back(const PmState& to, Vec2 a, const PmSteerParams& p) {
   const Vec2 at = to.s.xy();
   const double vmax = p.max_speed > 0.0 ? p.max_speed : std::numeric_limits<double>::infinity();
   Vec2 v = to.v - a;
-  if (p.lanes) {
-    if (norm(v) > 0.0) v = p.lanes->steer_direction(at, v);
-    const double limit = std::min(vmax, p.lanes->speed_bound(at, at - (to.v + v) * 0.5));
-    if (const double n = norm(v); n > limit) v = v * (limit / n);
-    Vec2 a2 = to.v - v;
-    if (const double n = norm(a2); n > p.max_accel) a2 = a2 * (p.max_accel / n);
-    v = to.v - a2;
-  }
+  if (p.lanes) v = to.v + lane_aware_change(at, to.v, v, -1.0, p);
   if (const double n = norm(v); n > vmax) v = v * (vmax / n);
   const Vec2 q = at - (to.v + v) * 0.5;
   return {{q.x, q.y, to.s.t - 1.0}, v};
@@ -114,13 +118,9 @@ std::optional<PmState> pm_sample_goal_state(const PlanningSpace& space, std::mt1
   for (int i = 0; i < attempts; ++i) {
     StateXYT s = space.sample_goal(rng);
     s.t = t0 + std::round(s.t - t0);
-    const GoalState* goal = nullptr;
-    for (const GoalState& g : problem.goals)
-      if (g.reached(s)) {
-        goal = &g;
-        break;
-      }
-    if (!goal || s.t < t0 + 2.0 || s.t > space.t_max()) continue;
+    const std::optional<std::size_t> g = problem.goal_reached(s);
+    if (!g || s.t < t0 + 2.0 || s.t > space.t_max()) continue;
+    const GoalState* goal = &problem.goals[*g];
     double speed = 0.0;
     if (c.goal_velocity && goal->velocity)
       speed = (goal->velocity->lo + (goal->velocity->hi - goal->velocity->lo) * unit_uniform(rng)) * dt;

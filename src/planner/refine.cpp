@@ -275,7 +275,7 @@ void refine_trajectory(const MotionValidator& validator, Path& path, std::vector
     for (std::size_t s = 0; s + 1 < cand.size() && ok; ++s) {
       ++st.checks;
       ok = !validator.pm_step_fault(cand[s], cand_v[s], cand[s + 1], cand_v[s + 1], heading);
-      if (norm(cand_v[s + 1]) > 0.0) heading = pm_orientation(cand_v[s + 1]);
+      heading = pm_heading(cand_v[s + 1], heading);
     }
     if (!ok) continue;
     std::copy(cand.begin() + 1, cand.end() - 1, path.begin() + i + 1);

@@ -95,6 +95,9 @@ inline Vec2 initial_velocity_vector(const PlanningProblem& p, double dt) {
 
 /// The heading of a point-mass state as CommonRoad computes it: atan2(vy, vx) (0 at rest).
 inline double pm_orientation(Vec2 v) { return std::atan2(v.y, v.x); }
+/// The vehicle rectangle's heading at a state of velocity v [rad]: v's while it moves, else `before`
+/// (the heading it had when it stopped, or the initial orientation), since a body at rest keeps its heading.
+inline double pm_heading(Vec2 v, double before) { return norm(v) > 0.0 ? pm_orientation(v) : before; }
 
 /// One PM step of constant acceleration `a` from (p, v) over one time step (dt = 1 in the planners'
 /// units): the position after it.

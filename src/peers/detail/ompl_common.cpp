@@ -113,8 +113,7 @@ std::optional<PlanResult> PeerRun::settle_before_planning() {
 
 std::optional<PlanResult> PeerRun::settle_before_planning_pm(Vec2 initial_velocity) {
   const PlanningProblem& problem = space.problem();
-  const double heading =
-      norm(initial_velocity) > 0.0 ? pm_orientation(initial_velocity) : problem.initial_orientation.value_or(0.0);
+  const double heading = pm_heading(initial_velocity, problem.initial_orientation.value_or(0.0));
   if (const auto v = space.validator().check_pm_state(problem.initial, heading))
     return finish(PlanStatus::Failed, "initial state invalid: " + v->detail);
   if (pm_in_goal(space, PmState{problem.initial, initial_velocity})) {

@@ -48,7 +48,7 @@ Vec2 uniform_in_disc(ompl::RNG& rng, double r) {
 PmFull pm_after(const PmFull& x, Vec2 a) {
   const Vec2 p = pm_position_after(x.s.xy(), x.v, a);
   const Vec2 v = x.v + a;
-  return {{p.x, p.y, x.s.t + 1.0}, v, norm(v) > 0.0 ? pm_orientation(v) : x.heading};
+  return {{p.x, p.y, x.s.t + 1.0}, v, pm_heading(v, x.heading)};
 }
 
 // ---- OMPL callbacks ---------------------------------------------------------------------------

@@ -97,7 +97,6 @@ class PmBidirectionalSearch {
   /// real states the trees grow toward.
   template <class Sampler>
   PlanResult solve(std::optional<double> anytime_ms, Sampler&& sample) {
-    anytime_ = {};
     anytime_on_ = anytime_ms.has_value();
     if (auto bad = setup_.start_invalid()) return finish(PlanStatus::Failed, *bad);
     const auto room =
@@ -243,14 +242,11 @@ class PmBidirectionalSearch {
 
   /// The steps of `p` from index `from` on that leave rest, checked with the heading the path has at
   /// rest there (the last one it moved in before, else the initial orientation).
-  bool rest_steps_ok(const Best& p, std::size_t from) const {
+  bool rest_steps_ok(const Best& p, std::size_t from) {
     double heading = setup_.problem.initial_orientation.value_or(0.0);
     for (std::size_t i = 0; i + 1 < p.path.size(); ++i) {
-      if (norm(p.velocity[i]) > 0.0) {
-        heading = pm_orientation(p.velocity[i]);
-        continue;
-      }
-      if (i < from) continue;
+      heading = pm_heading(p.velocity[i], heading);
+      if (i < from || norm(p.velocity[i]) > 0.0) continue;
       ++c_.motion_checks;
       if (setup_.validator.pm_step_fault(p.path[i], p.velocity[i], p.path[i + 1], p.velocity[i + 1], heading))
         return false;
@@ -278,7 +274,7 @@ class PmBidirectionalSearch {
   const PlanningSpace& space_;
   Memo& memo_;
   const PmSteerParams pm_;
-  mutable SearchCounters c_;  // rest_steps_ok counts its checks
+  SearchCounters c_;
   PlanResult result_;
   AnytimeStats anytime_;
   bool anytime_on_ = false;

@@ -152,7 +152,7 @@ class SearchTree {
         [&] { return validator_.motion_fault(a, b); });
     if (!checked) return std::nullopt;
     const std::uint32_t added = push(from, target, real_target, *checked);
-    memo_.record_node(frame(sample), real_target, added | (backward_ ? kBackwardTreeBit : 0u));
+    memo_.record_node(frame(sample), real_target, memo_id(added));
     return added;
   }
 
@@ -175,7 +175,7 @@ class SearchTree {
   std::uint32_t add_pm_root(const StateXYT& real_state, Vec2 v, double rest_heading) {
     const std::uint32_t r = add_root(real_state);
     vel_.push_back(v);
-    heading_.push_back(norm(v) > 0.0 ? pm_orientation(v) : rest_heading);
+    heading_.push_back(pm_heading(v, rest_heading));
     cost_.push_back(0.0);
     return r;
   }
@@ -198,7 +198,7 @@ class SearchTree {
   /// nullopt when the step is invalid.
   std::optional<std::uint32_t> extend_pm(std::uint32_t from, const StateXYT& sample, const StateXYT& to, Vec2 v,
                                          bool exact) {
-    const double rest_new = norm(v) > 0.0 ? pm_orientation(v) : heading_[from];
+    const double rest_new = pm_heading(v, heading_[from]);
     const StateXYT& a = backward_ ? to : real_[from];  // the step in real time: (a, va) -> (b, vb)
     const StateXYT& b = backward_ ? real_[from] : to;
     const Vec2 va = backward_ ? v : vel_[from], vb = backward_ ? vel_[from] : v;
@@ -212,7 +212,7 @@ class SearchTree {
     vel_.push_back(v);
     heading_.push_back(rest_new);
     cost_.push_back(cost);
-    if (!exact) memo_.record_node(sample, to, added | (backward_ ? kBackwardTreeBit : 0u));
+    if (!exact) memo_.record_node(sample, to, memo_id(added));
     return added;
   }
   /// extend_pm(exact) along `steps` (each one time step after the one before it, the first one after
@@ -289,6 +289,8 @@ class SearchTree {
     return std::max(extent.x, extent.y) / (space.t_max() - space.t0());
   }
   const StateXYT& real_from_(std::uint32_t i) const { return real_[i]; }
+  /// Node n's id in the memo, which one store shares between the trees: its tree in the top bit.
+  std::uint32_t memo_id(std::uint32_t n) const { return n | (backward_ ? kBackwardTreeBit : 0u); }
   /// Mirroring rounds the time: steering kept the speed limit over the frame's time difference, the
   /// validator checks it over the real one. Shortens the planar step (direction kept) where the two
   /// differ, as steer() does for the forward tree.
